@@ -1,0 +1,288 @@
+//! The side panel: every parameter of the scene, edited in place.
+//!
+//! Kept apart from the viewport so it can be tested headless on its own.
+
+use egui::Ui;
+use glam::Vec3;
+
+use crate::cli::{MAX_COEFFICIENT, MAX_COORDINATE, MAX_SHININESS};
+use crate::scene::{MAX_SEGMENTS, MIN_SEGMENTS, ModelChoice, Scene, Shading};
+
+/// A colour and a scalar: what the panel edits for each coefficient.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ScaledColor {
+    /// Colour, each channel in [0, 1].
+    pub color: [f32; 3],
+    /// Scalar multiplier, in [0, 10].
+    pub scale: f32,
+}
+
+/// Largest scalar on a coefficient's colour.
+pub const MAX_SCALE: f32 = 10.0;
+
+impl ScaledColor {
+    /// Splits a coefficient into a colour with its largest channel at 1 (or
+    /// the value itself when it is already within [0, 1]) and a scalar.
+    pub fn from_vec3(v: Vec3) -> Self {
+        let m = v.max_element();
+        if m <= 1.0 {
+            ScaledColor {
+                color: v.to_array(),
+                scale: 1.0,
+            }
+        } else {
+            ScaledColor {
+                color: (v / m).to_array(),
+                scale: m.min(MAX_SCALE),
+            }
+        }
+    }
+
+    /// The coefficient.
+    pub fn value(&self) -> Vec3 {
+        Vec3::from_array(self.color) * self.scale
+    }
+}
+
+/// Which kind of model the picker has selected.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ModelKind {
+    /// The seed torus.
+    Seed,
+    /// The UV sphere.
+    Sphere,
+    /// The tessellated torus.
+    Torus,
+}
+
+/// The panel's own state: what it edits, in the form it edits it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PanelState {
+    /// Interpolation scheme.
+    pub shading: Shading,
+    /// k_a.
+    pub ka: ScaledColor,
+    /// k_d.
+    pub kd: ScaledColor,
+    /// k_s.
+    pub ks: ScaledColor,
+    /// Shininess n.
+    pub shininess: f32,
+    /// I_a.
+    pub ambient: ScaledColor,
+    /// I_p.
+    pub light_color: ScaledColor,
+    /// The light's position in world space.
+    pub light_pos: [f32; 3],
+    /// The model kind.
+    pub model: ModelKind,
+    /// Tessellation for the procedural models.
+    pub segments: u32,
+}
+
+impl PanelState {
+    /// The panel's view of a scene.
+    pub fn from_scene(scene: &Scene) -> Self {
+        let (model, segments) = match scene.model {
+            ModelChoice::SeedTorus => (ModelKind::Seed, 64),
+            ModelChoice::Sphere { segments } => (ModelKind::Sphere, segments),
+            ModelChoice::Torus { segments } => (ModelKind::Torus, segments),
+        };
+        PanelState {
+            shading: scene.shading,
+            ka: ScaledColor::from_vec3(scene.material.ka),
+            kd: ScaledColor::from_vec3(scene.material.kd),
+            ks: ScaledColor::from_vec3(scene.material.ks),
+            shininess: scene.material.shininess,
+            ambient: ScaledColor::from_vec3(scene.ambient),
+            light_color: ScaledColor::from_vec3(scene.light.color),
+            light_pos: scene.light.position.to_array(),
+            model,
+            segments,
+        }
+    }
+
+    /// The model this state selects.
+    pub fn model_choice(&self) -> ModelChoice {
+        match self.model {
+            ModelKind::Seed => ModelChoice::SeedTorus,
+            ModelKind::Sphere => ModelChoice::Sphere {
+                segments: self.segments,
+            },
+            ModelKind::Torus => ModelChoice::Torus {
+                segments: self.segments,
+            },
+        }
+    }
+
+    /// Replaces any non-finite or out-of-range value with `previous`'s (or
+    /// clamps it), so the scene never receives a value the CLI would refuse.
+    /// egui's number fields accept typed text such as "nan" or "1e40".
+    pub fn sanitize(&mut self, previous: &PanelState) {
+        fn fix(x: &mut f32, prev: f32, lo: f32, hi: f32) {
+            if !x.is_finite() {
+                *x = prev;
+            }
+            *x = x.clamp(lo, hi);
+        }
+        for (c, p) in [
+            (&mut self.ka, &previous.ka),
+            (&mut self.kd, &previous.kd),
+            (&mut self.ks, &previous.ks),
+            (&mut self.ambient, &previous.ambient),
+            (&mut self.light_color, &previous.light_color),
+        ] {
+            for i in 0..3 {
+                fix(&mut c.color[i], p.color[i], 0.0, 1.0);
+            }
+            fix(&mut c.scale, p.scale, 0.0, MAX_SCALE.min(MAX_COEFFICIENT));
+        }
+        fix(&mut self.shininess, previous.shininess, 0.0, MAX_SHININESS);
+        for i in 0..3 {
+            fix(
+                &mut self.light_pos[i],
+                previous.light_pos[i],
+                -MAX_COORDINATE,
+                MAX_COORDINATE,
+            );
+        }
+        self.segments = self.segments.clamp(MIN_SEGMENTS, MAX_SEGMENTS);
+    }
+
+    /// Writes the state into the scene, rebuilding the mesh only when the model changed.
+    pub fn apply(&self, scene: &mut Scene) {
+        scene.shading = self.shading;
+        scene.material.ka = self.ka.value();
+        scene.material.kd = self.kd.value();
+        scene.material.ks = self.ks.value();
+        scene.material.shininess = self.shininess;
+        scene.ambient = self.ambient.value();
+        scene.light.color = self.light_color.value();
+        scene.light.position = Vec3::from_array(self.light_pos);
+        let model = self.model_choice();
+        if model != scene.model {
+            scene.set_model(model);
+        }
+    }
+}
+
+/// What the panel asks of the viewer beyond parameter edits.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct PanelActions {
+    /// "Reset to seed" was clicked.
+    pub reset: bool,
+}
+
+/// Read-only facts the panel displays.
+#[derive(Clone, Debug, Default)]
+pub struct Readout {
+    /// CPU time of the last frame in milliseconds.
+    pub frame_ms: f32,
+    /// Triangles drawn.
+    pub triangles: usize,
+    /// Adapter name and backend.
+    pub adapter: String,
+    /// The last error, shown in red.
+    pub error: Option<String>,
+}
+
+fn scaled_color(ui: &mut Ui, label: &str, c: &mut ScaledColor) {
+    ui.horizontal(|ui| {
+        ui.label(label);
+        ui.color_edit_button_rgb(&mut c.color);
+        ui.add(
+            egui::DragValue::new(&mut c.scale)
+                .speed(0.01)
+                .range(0.0..=MAX_SCALE)
+                .prefix("× "),
+        );
+    });
+}
+
+/// Draws the panel's contents into `ui`.
+pub fn panel_ui(ui: &mut Ui, state: &mut PanelState, readout: &Readout) -> PanelActions {
+    let previous = state.clone();
+    let mut actions = PanelActions::default();
+    ui.heading("phong-lab");
+
+    ui.separator();
+    ui.label("Interpolation");
+    ui.horizontal(|ui| {
+        for s in Shading::ALL {
+            let name = match s {
+                Shading::Flat => "Flat",
+                Shading::Gouraud => "Gouraud",
+                Shading::Phong => "Phong",
+            };
+            ui.selectable_value(&mut state.shading, s, name);
+        }
+    });
+
+    ui.separator();
+    ui.label("Material");
+    scaled_color(ui, "k_a", &mut state.ka);
+    scaled_color(ui, "k_d", &mut state.kd);
+    scaled_color(ui, "k_s", &mut state.ks);
+    ui.horizontal(|ui| {
+        ui.label("n");
+        ui.add(
+            egui::Slider::new(&mut state.shininess, 0.0..=MAX_SHININESS)
+                .logarithmic(true)
+                .smallest_positive(0.1)
+                .show_value(false),
+        );
+        ui.add(
+            egui::DragValue::new(&mut state.shininess)
+                .range(0.0..=MAX_SHININESS)
+                .speed(0.1),
+        );
+    });
+
+    ui.separator();
+    ui.label("Light");
+    scaled_color(ui, "I_a", &mut state.ambient);
+    scaled_color(ui, "I_p", &mut state.light_color);
+    ui.horizontal(|ui| {
+        ui.label("position");
+        for v in &mut state.light_pos {
+            ui.add(egui::DragValue::new(v).speed(0.1));
+        }
+    });
+
+    ui.separator();
+    ui.label("Model");
+    egui::ComboBox::from_id_salt("model")
+        .selected_text(match state.model {
+            ModelKind::Seed => "Seed torus",
+            ModelKind::Sphere => "UV sphere",
+            ModelKind::Torus => "Torus",
+        })
+        .show_ui(ui, |ui| {
+            ui.selectable_value(&mut state.model, ModelKind::Seed, "Seed torus");
+            ui.selectable_value(&mut state.model, ModelKind::Sphere, "UV sphere");
+            ui.selectable_value(&mut state.model, ModelKind::Torus, "Torus");
+        });
+    if state.model != ModelKind::Seed {
+        ui.add(
+            egui::Slider::new(&mut state.segments, MIN_SEGMENTS..=512)
+                .logarithmic(true)
+                .text("segments"),
+        );
+    }
+
+    ui.separator();
+    if ui.button("Reset to seed").clicked() {
+        actions.reset = true;
+    }
+
+    ui.separator();
+    ui.label(format!("frame: {:.2} ms (CPU)", readout.frame_ms));
+    ui.label(format!("triangles: {}", readout.triangles));
+    ui.label(format!("adapter: {}", readout.adapter));
+    if let Some(e) = &readout.error {
+        ui.colored_label(egui::Color32::from_rgb(255, 90, 90), e);
+    }
+
+    state.sanitize(&previous);
+    actions
+}

@@ -1,0 +1,251 @@
+//! The command line: `phong-lab [view]` opens the viewer, `phong-lab render` writes a PNG.
+//!
+//! Every flag is validated while parsing, so a bad value gives a one-line
+//! error naming the flag and a non-zero exit, never a panic.
+
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use glam::Vec3;
+
+use crate::scene::{MAX_SEGMENTS, MIN_SEGMENTS, ModelChoice, Scene, Shading};
+
+/// Largest coefficient or intensity accepted. Larger values only saturate the
+/// image further; they are refused so that a typo (1e9 for 1.9) is noticed.
+pub const MAX_COEFFICIENT: f32 = 1000.0;
+/// Largest shininess exponent, the same bound as the panel's slider.
+pub const MAX_SHININESS: f32 = 10_000.0;
+/// Largest light coordinate magnitude: far beyond where d² overflows f32 (1.8e19),
+/// which the shader guards against, but finite.
+pub const MAX_COORDINATE: f32 = 1e30;
+/// Largest image side `render` accepts (the device's limit may be lower).
+pub const MAX_SIDE: u32 = 16_384;
+
+/// See, measure and test the Phong reflection model on the GPU.
+#[derive(Parser, Debug)]
+#[command(name = "phong-lab", version, about, long_about = None)]
+pub struct Cli {
+    /// What to do; with none, the viewer opens.
+    #[command(subcommand)]
+    pub command: Option<Command>,
+}
+
+/// The subcommands.
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Open the desktop viewer (the default), starting from the given scene.
+    View(SceneArgs),
+    /// Render a scene offscreen to an 8-bit PNG; needs no window or display.
+    Render(RenderArgs),
+}
+
+/// The built-in scenes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum SceneName {
+    /// The seed: three.js TorusGeometry(10, 3, 16, 25).
+    Seed,
+    /// A UV sphere of radius 10 (tessellation from --segments).
+    Sphere,
+    /// A torus like the seed's (tessellation from --segments).
+    Torus,
+}
+
+/// The interpolation scheme, as a flag value.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum ShadingArg {
+    /// One normal per triangle.
+    Flat,
+    /// The model per vertex, the colour interpolated.
+    Gouraud,
+    /// The model per fragment on the renormalized, interpolated normal.
+    Phong,
+}
+
+impl From<ShadingArg> for Shading {
+    fn from(s: ShadingArg) -> Self {
+        match s {
+            ShadingArg::Flat => Shading::Flat,
+            ShadingArg::Gouraud => Shading::Gouraud,
+            ShadingArg::Phong => Shading::Phong,
+        }
+    }
+}
+
+/// A scene and every panel parameter. Unset flags keep the seed's values.
+#[derive(Args, Debug, Clone)]
+pub struct SceneArgs {
+    /// The model.
+    #[arg(long, value_enum, default_value_t = SceneName::Seed)]
+    pub scene: SceneName,
+    /// Tessellation of the procedural models (sphere, torus), 3 to 2048.
+    #[arg(long, default_value_t = 64, value_parser = clap::value_parser!(u32).range(MIN_SEGMENTS as i64..=MAX_SEGMENTS as i64))]
+    pub segments: u32,
+    /// The interpolation scheme.
+    #[arg(long, value_enum, default_value_t = ShadingArg::Phong)]
+    pub shading: ShadingArg,
+    /// Ambient reflectance k_a, as r,g,b (each 0 to 1000) [seed: 0.25,0.25,0.85].
+    #[arg(long, value_name = "R,G,B", value_parser = parse_coefficient)]
+    pub ka: Option<Vec3>,
+    /// Diffuse reflectance k_d, as r,g,b [seed: 0.25,0.25,0.85].
+    #[arg(long, value_name = "R,G,B", value_parser = parse_coefficient)]
+    pub kd: Option<Vec3>,
+    /// Specular reflectance k_s, as r,g,b [seed: 1,1,1].
+    #[arg(long, value_name = "R,G,B", value_parser = parse_coefficient)]
+    pub ks: Option<Vec3>,
+    /// Shininess exponent n, 0 to 10000 [seed: 16].
+    #[arg(long, value_name = "N", value_parser = parse_shininess)]
+    pub n: Option<f32>,
+    /// Ambient intensity I_a, as r,g,b [seed: 0.3,0.3,0.3].
+    #[arg(long, value_name = "R,G,B", value_parser = parse_coefficient)]
+    pub ia: Option<Vec3>,
+    /// Light position in world space, as x,y,z [seed: -20,10,10].
+    #[arg(long, value_name = "X,Y,Z", value_parser = parse_position, allow_hyphen_values = true)]
+    pub light_pos: Option<Vec3>,
+    /// Light intensity I_p (diffuse and specular), as r,g,b [seed: 0.7,0.7,0.7].
+    #[arg(long, value_name = "R,G,B", value_parser = parse_coefficient)]
+    pub light_color: Option<Vec3>,
+}
+
+/// `phong-lab render`'s flags.
+#[derive(Args, Debug)]
+pub struct RenderArgs {
+    /// The scene and its parameters.
+    #[command(flatten)]
+    pub scene: SceneArgs,
+    /// Image size as WIDTHxHEIGHT, each side 1 to 16384.
+    #[arg(long, value_name = "WxH", default_value = "640x480", value_parser = parse_size)]
+    pub size: (u32, u32),
+    /// The PNG to write.
+    #[arg(long, value_name = "FILE", default_value = "phong-lab.png")]
+    pub out: PathBuf,
+}
+
+impl SceneArgs {
+    /// The scene these flags describe.
+    pub fn build(&self) -> Scene {
+        let model = match self.scene {
+            SceneName::Seed => ModelChoice::SeedTorus,
+            SceneName::Sphere => ModelChoice::Sphere {
+                segments: self.segments,
+            },
+            SceneName::Torus => ModelChoice::Torus {
+                segments: self.segments,
+            },
+        };
+        let mut s = Scene::with_model(model);
+        s.shading = self.shading.into();
+        let m = &mut s.material;
+        m.ka = self.ka.unwrap_or(m.ka);
+        m.kd = self.kd.unwrap_or(m.kd);
+        m.ks = self.ks.unwrap_or(m.ks);
+        m.shininess = self.n.unwrap_or(m.shininess);
+        s.ambient = self.ia.unwrap_or(s.ambient);
+        s.light.position = self.light_pos.unwrap_or(s.light.position);
+        s.light.color = self.light_color.unwrap_or(s.light.color);
+        s
+    }
+}
+
+fn parse_vec3(s: &str) -> Result<Vec3, String> {
+    let parts: Vec<&str> = s.split(',').map(str::trim).collect();
+    if parts.len() != 3 {
+        return Err(format!(
+            "expected three comma-separated numbers, got {} value(s)",
+            parts.len()
+        ));
+    }
+    let mut v = [0.0f32; 3];
+    for (slot, p) in v.iter_mut().zip(&parts) {
+        let x: f32 = p.parse().map_err(|_| format!("'{p}' is not a number"))?;
+        if !x.is_finite() {
+            return Err(format!("'{p}' is not finite"));
+        }
+        *slot = x;
+    }
+    Ok(Vec3::from_array(v))
+}
+
+/// r,g,b with each component finite and in [0, MAX_COEFFICIENT].
+pub fn parse_coefficient(s: &str) -> Result<Vec3, String> {
+    let v = parse_vec3(s)?;
+    if v.min_element() < 0.0 {
+        return Err("components must not be negative".into());
+    }
+    if v.max_element() > MAX_COEFFICIENT {
+        return Err(format!("components must be at most {MAX_COEFFICIENT}"));
+    }
+    Ok(v)
+}
+
+/// x,y,z with each component finite and at most MAX_COORDINATE in magnitude.
+pub fn parse_position(s: &str) -> Result<Vec3, String> {
+    let v = parse_vec3(s)?;
+    if v.abs().max_element() > MAX_COORDINATE {
+        return Err(format!(
+            "coordinates must be at most {MAX_COORDINATE:e} in magnitude"
+        ));
+    }
+    Ok(v)
+}
+
+/// A finite shininess in [0, MAX_SHININESS].
+pub fn parse_shininess(s: &str) -> Result<f32, String> {
+    let n: f32 = s
+        .trim()
+        .parse()
+        .map_err(|_| format!("'{s}' is not a number"))?;
+    if !n.is_finite() {
+        return Err(format!("'{s}' is not finite"));
+    }
+    if !(0.0..=MAX_SHININESS).contains(&n) {
+        return Err(format!("must be between 0 and {MAX_SHININESS}"));
+    }
+    Ok(n)
+}
+
+/// WIDTHxHEIGHT with each side in [1, MAX_SIDE].
+pub fn parse_size(s: &str) -> Result<(u32, u32), String> {
+    let (w, h) = s
+        .split_once(['x', 'X'])
+        .ok_or_else(|| format!("expected WIDTHxHEIGHT such as 640x480, got '{s}'"))?;
+    let side = |t: &str| -> Result<u32, String> {
+        let v: u32 = t
+            .trim()
+            .parse()
+            .map_err(|_| format!("'{t}' is not a whole number"))?;
+        if !(1..=MAX_SIDE).contains(&v) {
+            return Err(format!(
+                "each side must be between 1 and {MAX_SIDE}, got {v}"
+            ));
+        }
+        Ok(v)
+    };
+    Ok((side(w)?, side(h)?))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parsers_accept_good_and_refuse_bad_values() {
+        assert_eq!(parse_size("640x480"), Ok((640, 480)));
+        assert!(parse_size("0x480").is_err());
+        assert!(parse_size("100000x100000").is_err());
+        assert!(parse_size("640").is_err());
+        assert_eq!(parse_coefficient("1, 0.5,0"), Ok(Vec3::new(1.0, 0.5, 0.0)));
+        for bad in [
+            "nan,0,0", "inf,0,0", "-1,0,0", "1,2", "1,2,3,4", "a,b,c", "1e9,0,0",
+        ] {
+            assert!(parse_coefficient(bad).is_err(), "{bad}");
+        }
+        assert_eq!(
+            parse_position("-20,10,10"),
+            Ok(Vec3::new(-20.0, 10.0, 10.0))
+        );
+        assert!(parse_position("1e38,0,0").is_err());
+        for bad in ["nan", "inf", "-1", "10001", "x"] {
+            assert!(parse_shininess(bad).is_err(), "{bad}");
+        }
+    }
+}

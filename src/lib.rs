@@ -1,0 +1,13 @@
+//! phong-lab: see, measure and test the Phong reflection model on the GPU.
+//!
+//! - [`model`]: the reflection model in f64, the reference every test trusts.
+//! - [`scene`]: meshes, material, light and camera, with no GPU types.
+//! - [`render`]: the one wgpu renderer every front end draws through.
+//! - [`app`]: the egui viewer.
+//! - [`cli`]: the command line (`render`, and the viewer's flags).
+
+pub mod app;
+pub mod cli;
+pub mod model;
+pub mod render;
+pub mod scene;

@@ -1,0 +1,48 @@
+//! phong-lab's entry point: the only native/web fork, and command-line dispatch.
+
+use std::process::ExitCode;
+
+use anyhow::Context as _;
+use clap::Parser as _;
+use phong_lab::cli::{Cli, Command, RenderArgs, SceneArgs};
+use phong_lab::render::{GpuContext, OffscreenTarget, Renderer, target::DISPLAY_FORMAT};
+
+fn main() -> ExitCode {
+    env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).init();
+    let cli = Cli::parse();
+    let result = match cli.command {
+        None => phong_lab::app::run_native(None),
+        Some(Command::View(args)) => phong_lab::app::run_native(Some(args)),
+        Some(Command::Render(args)) => render(&args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+/// `phong-lab render`: the scene through the shared renderer, to a PNG.
+fn render(args: &RenderArgs) -> anyhow::Result<()> {
+    let scene = SceneArgs::build(&args.scene);
+    let ctx = GpuContext::headless()?;
+    let (width, height) = args.size;
+    let target = OffscreenTarget::new(&ctx.device, width, height, DISPLAY_FORMAT)?;
+    let mut renderer = Renderer::new(&ctx.device);
+    renderer.render(&ctx.device, &ctx.queue, &scene, &(&target).into())?;
+    let image = target.read_rgba8(&ctx.device, &ctx.queue)?;
+    image::DynamicImage::ImageRgba8(image)
+        .to_rgb8()
+        .save(&args.out)
+        .with_context(|| format!("could not write --out {}", args.out.display()))?;
+    eprintln!(
+        "wrote {} ({width}x{height}, {} shading, {} triangles, {})",
+        args.out.display(),
+        scene.shading.name(),
+        scene.mesh.triangle_count(),
+        ctx.adapter_label()
+    );
+    Ok(())
+}

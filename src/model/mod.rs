@@ -1,0 +1,166 @@
+//! The Phong reflection model on the CPU, in f64: the reference every test trusts.
+//!
+//! Mirrors `shaders/lighting.wgsl`, guard for guard. Any change here must be
+//! made there too.
+//!
+//! `I = Ia·ka + Ip·(kd·max(N·L, 0) + ks·max(R·V, 0)^n)`, with
+//! `L = normalize(light − p)`, `V = normalize(eye − p)`, `R = reflect(−L, N)`.
+
+pub mod raycast;
+
+use glam::DVec3;
+
+/// Reflection coefficients and the shininess exponent.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Material {
+    /// Ambient reflectance k_a.
+    pub ka: DVec3,
+    /// Diffuse reflectance k_d.
+    pub kd: DVec3,
+    /// Specular reflectance k_s.
+    pub ks: DVec3,
+    /// Shininess exponent n.
+    pub shininess: f64,
+}
+
+/// A point light and the ambient term, in the same space as the surface point.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Lighting {
+    /// Ambient intensity I_a.
+    pub ambient: DVec3,
+    /// Light position.
+    pub light_pos: DVec3,
+    /// Light intensity I_p, used for both diffuse and specular.
+    pub light_color: DVec3,
+    /// Eye position.
+    pub eye: DVec3,
+}
+
+/// Normalizes `v`, returning zero for a zero-length `v` (see `safe_normalize` in the WGSL).
+pub fn safe_normalize(v: DVec3) -> DVec3 {
+    let m = v.abs().max_element();
+    // Same threshold as the WGSL, so both agree on what "no direction" means.
+    if !(m > 1e-30) {
+        return DVec3::ZERO;
+    }
+    let s = v / m;
+    s / s.length()
+}
+
+/// `max(R·V, 0)^n` with the conventions of the WGSL `specular_power`.
+pub fn specular_power(r_dot_v: f64, n: f64) -> f64 {
+    let rv = r_dot_v.min(1.0);
+    if rv < 0.0 {
+        return 0.0;
+    }
+    if n <= 0.0 {
+        return 1.0;
+    }
+    if rv <= 0.0 {
+        return 0.0;
+    }
+    rv.powf(n)
+}
+
+/// `reflect(i, n) = i − 2·(n·i)·n`, as WGSL defines it (n need not be unit length).
+pub fn reflect(i: DVec3, n: DVec3) -> DVec3 {
+    i - 2.0 * n.dot(i) * n
+}
+
+/// How the normal is treated before the model runs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum NormalHandling {
+    /// Normalize the normal (what the shaders do).
+    Renormalize,
+    /// Use the normal as given: the original's bug with interpolated normals.
+    AsIs,
+}
+
+/// The model at surface point `p` with normal `n`, unclamped.
+pub fn phong(p: DVec3, n: DVec3, m: &Material, l: &Lighting, nh: NormalHandling) -> DVec3 {
+    let n = match nh {
+        NormalHandling::Renormalize => safe_normalize(n),
+        NormalHandling::AsIs => n,
+    };
+    let light_dir = safe_normalize(l.light_pos - p);
+    let v = safe_normalize(l.eye - p);
+    let ambient = l.ambient * m.ka;
+    let n_dot_l = n.dot(light_dir);
+    if !(n_dot_l > 0.0) {
+        return ambient;
+    }
+    let r = reflect(-light_dir, n);
+    let spec = specular_power(r.dot(v), m.shininess);
+    ambient + l.light_color * (m.kd * n_dot_l + m.ks * spec)
+}
+
+/// The display value of an intensity: clamped to [0, 1], no sRGB encoding.
+pub fn display(c: DVec3) -> DVec3 {
+    c.clamp(DVec3::ZERO, DVec3::ONE)
+}
+
+/// An intensity in [0, 1] as 8-bit levels, rounded as UNORM stores round.
+pub fn to_levels(c: DVec3) -> [f64; 3] {
+    let d = display(c) * 255.0;
+    [d.x, d.y, d.z]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn setup() -> (Material, Lighting) {
+        (
+            Material {
+                ka: DVec3::splat(0.0),
+                kd: DVec3::splat(1.0),
+                ks: DVec3::splat(1.0),
+                shininess: 16.0,
+            },
+            Lighting {
+                ambient: DVec3::ZERO,
+                light_pos: DVec3::new(0.0, 0.0, 10.0),
+                light_color: DVec3::ONE,
+                eye: DVec3::new(0.0, 0.0, 10.0),
+            },
+        )
+    }
+
+    #[test]
+    fn head_on_light_gives_full_diffuse_and_specular() {
+        let (m, l) = setup();
+        let c = phong(DVec3::ZERO, DVec3::Z, &m, &l, NormalHandling::Renormalize);
+        // N·L = 1 and R·V = 1 exactly, so kd + ks = 2 in every channel.
+        assert!((c - DVec3::splat(2.0)).abs().max_element() < 1e-12, "{c}");
+    }
+
+    #[test]
+    fn reflection_vector_has_the_right_sign() {
+        // Light up and to the left, eye at the mirror position: R = reflect(-L, N)
+        // must point at the eye, so R·V = 1 and the highlight is full.
+        let (m, mut l) = setup();
+        l.light_pos = DVec3::new(-5.0, 0.0, 5.0);
+        l.eye = DVec3::new(5.0, 0.0, 5.0);
+        let m = Material {
+            kd: DVec3::ZERO,
+            ..m
+        };
+        let c = phong(DVec3::ZERO, DVec3::Z, &m, &l, NormalHandling::Renormalize);
+        assert!((c.x - 1.0).abs() < 1e-12, "{c}");
+        // The eye on the light's side sees no highlight at n = 16.
+        l.eye = l.light_pos;
+        let c = phong(DVec3::ZERO, DVec3::Z, &m, &l, NormalHandling::Renormalize);
+        assert!(c.x < 1e-6, "{c}");
+    }
+
+    #[test]
+    fn guards_handle_degenerate_vectors() {
+        assert_eq!(safe_normalize(DVec3::ZERO), DVec3::ZERO);
+        let far = safe_normalize(DVec3::new(1e300, 1e300, 0.0));
+        assert!((far.length() - 1.0).abs() < 1e-12);
+        assert_eq!(specular_power(-0.5, 0.0), 0.0);
+        assert_eq!(specular_power(0.0, 0.0), 1.0);
+        assert_eq!(specular_power(0.0, 16.0), 0.0);
+        assert_eq!(specular_power(1.0 + 1e-7, 1e4), 1.0);
+    }
+}

@@ -1,0 +1,227 @@
+//! The f64 reference image: the scene's own triangles ray-cast per pixel centre,
+//! then shaded with the reference model under each interpolation scheme.
+//!
+//! Mirrors the schemes in `shaders/shading.wgsl`. The ray's hit gives
+//! barycentrics in world space, which are exactly the perspective-correct
+//! barycentrics the rasterizer interpolates with.
+
+use glam::{DMat3, DMat4, DVec3, DVec4};
+
+use super::{Lighting, Material, NormalHandling, display, phong};
+use crate::scene::{Scene, Shading};
+
+/// Where a pixel's centre ray first meets a front-facing triangle.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Hit {
+    /// Triangle index.
+    pub triangle: u32,
+    /// Barycentric weights of the triangle's three vertices.
+    pub bary: DVec3,
+    /// Ray parameter (distance along the unnormalized ray), for depth order.
+    pub t: f64,
+}
+
+/// The triangles of a scene in world space and f64.
+pub struct WorldMesh {
+    positions: Vec<DVec3>,
+    normals: Vec<DVec3>,
+    indices: Vec<u32>,
+}
+
+impl WorldMesh {
+    /// Transforms the scene's smooth mesh to world space. Normals use the
+    /// inverse transpose, keeping their lengths' relative behaviour intact.
+    pub fn from_scene(scene: &Scene) -> Self {
+        let m = scene.world_from_local.as_dmat4();
+        let nm = DMat3::from_mat4(m).inverse().transpose();
+        WorldMesh {
+            positions: scene
+                .mesh
+                .positions
+                .iter()
+                .map(|p| m.transform_point3(p.as_dvec3()))
+                .collect(),
+            normals: scene
+                .mesh
+                .normals
+                .iter()
+                .map(|n| nm * n.as_dvec3())
+                .collect(),
+            indices: scene.mesh.indices.clone(),
+        }
+    }
+
+    fn tri(&self, t: u32) -> [usize; 3] {
+        let i = 3 * t as usize;
+        [
+            self.indices[i] as usize,
+            self.indices[i + 1] as usize,
+            self.indices[i + 2] as usize,
+        ]
+    }
+}
+
+/// The hit per pixel of a `width`×`height` image, row-major from the top.
+pub struct HitBuffer {
+    /// Image width in pixels.
+    pub width: u32,
+    /// Image height in pixels.
+    pub height: u32,
+    /// One entry per pixel; `None` where the ray hits nothing.
+    pub hits: Vec<Option<Hit>>,
+    mesh: WorldMesh,
+    eye: DVec3,
+}
+
+/// Ray-casts every pixel centre of the scene at the given size, culling back
+/// faces as the GPU pipeline does.
+pub fn cast(scene: &Scene, width: u32, height: u32) -> HitBuffer {
+    let mesh = WorldMesh::from_scene(scene);
+    let aspect = width as f32 / height as f32;
+    let clip_from_world =
+        (scene.camera.clip_from_view(aspect) * scene.camera.view_from_world()).as_dmat4();
+    let world_from_clip = clip_from_world.inverse();
+    let eye = scene.camera.eye.as_dvec3();
+    let (w, h) = (width as usize, height as usize);
+    let mut hits: Vec<Option<Hit>> = vec![None; w * h];
+
+    let ray_dir = |px: usize, py: usize| -> DVec3 {
+        let ndc_x = (px as f64 + 0.5) / width as f64 * 2.0 - 1.0;
+        let ndc_y = 1.0 - (py as f64 + 0.5) / height as f64 * 2.0;
+        let far = world_from_clip * DVec4::new(ndc_x, ndc_y, 1.0, 1.0);
+        far.truncate() / far.w - eye
+    };
+
+    for t in 0..(mesh.indices.len() / 3) as u32 {
+        let [ia, ib, ic] = mesh.tri(t);
+        let (a, b, c) = (mesh.positions[ia], mesh.positions[ib], mesh.positions[ic]);
+        let e1 = b - a;
+        let e2 = c - a;
+        // Counter-clockwise front faces; a face seen edge-on or from behind is culled.
+        if e1.cross(e2).dot(eye - a) <= 0.0 {
+            continue;
+        }
+        let Some((x0, y0, x1, y1)) = screen_bounds(&clip_from_world, [a, b, c], width, height)
+        else {
+            continue;
+        };
+        for py in y0..=y1 {
+            for px in x0..=x1 {
+                let d = ray_dir(px, py);
+                if let Some((tt, u, v)) = intersect(eye, d, a, e1, e2) {
+                    let slot = &mut hits[py * w + px];
+                    if slot.is_none_or(|old| tt < old.t) {
+                        *slot = Some(Hit {
+                            triangle: t,
+                            bary: DVec3::new(1.0 - u - v, u, v),
+                            t: tt,
+                        });
+                    }
+                }
+            }
+        }
+    }
+    HitBuffer {
+        width,
+        height,
+        hits,
+        mesh,
+        eye,
+    }
+}
+
+/// The pixel rectangle a triangle can cover, or `None` if it is off screen.
+/// A triangle crossing the eye plane gets the whole screen (rare; correct but slow).
+fn screen_bounds(
+    clip_from_world: &DMat4,
+    verts: [DVec3; 3],
+    width: u32,
+    height: u32,
+) -> Option<(usize, usize, usize, usize)> {
+    let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
+    for v in verts {
+        let c = *clip_from_world * v.extend(1.0);
+        if c.w <= 1e-9 {
+            return Some((0, 0, width as usize - 1, height as usize - 1));
+        }
+        let sx = (c.x / c.w + 1.0) * 0.5 * width as f64;
+        let sy = (1.0 - c.y / c.w) * 0.5 * height as f64;
+        lo = lo.min(DVec3::new(sx, sy, 0.0));
+        hi = hi.max(DVec3::new(sx, sy, 0.0));
+    }
+    // Pixel centres at i + 0.5 inside [lo, hi]; one pixel of slack for rounding.
+    let x0 = (lo.x - 1.0).floor().max(0.0);
+    let y0 = (lo.y - 1.0).floor().max(0.0);
+    let x1 = (hi.x + 1.0).ceil().min(width as f64 - 1.0);
+    let y1 = (hi.y + 1.0).ceil().min(height as f64 - 1.0);
+    if x0 > x1 || y0 > y1 {
+        return None;
+    }
+    Some((x0 as usize, y0 as usize, x1 as usize, y1 as usize))
+}
+
+/// Möller–Trumbore: (t, u, v) of the ray o + t·d against triangle (a, a+e1, a+e2).
+fn intersect(o: DVec3, d: DVec3, a: DVec3, e1: DVec3, e2: DVec3) -> Option<(f64, f64, f64)> {
+    let p = d.cross(e2);
+    let det = e1.dot(p);
+    if det.abs() < 1e-300 {
+        return None;
+    }
+    let inv = 1.0 / det;
+    let s = o - a;
+    let u = s.dot(p) * inv;
+    if !(0.0..=1.0).contains(&u) {
+        return None;
+    }
+    let q = s.cross(e1);
+    let v = d.dot(q) * inv;
+    if v < 0.0 || u + v > 1.0 {
+        return None;
+    }
+    let t = e2.dot(q) * inv;
+    (t > 0.0).then_some((t, u, v))
+}
+
+impl HitBuffer {
+    /// The reference display colour (each channel in [0, 1]) of every pixel
+    /// under `shading`, `None` where nothing is hit.
+    pub fn shade(
+        &self,
+        shading: Shading,
+        material: &Material,
+        lighting: &Lighting,
+        normals: NormalHandling,
+    ) -> Vec<Option<DVec3>> {
+        let m = &self.mesh;
+        self.hits
+            .iter()
+            .map(|hit| {
+                let hit = (*hit)?;
+                let [ia, ib, ic] = m.tri(hit.triangle);
+                let bary = hit.bary;
+                let lerp = |v: &[DVec3]| v[ia] * bary.x + v[ib] * bary.y + v[ic] * bary.z;
+                let p = lerp(&m.positions);
+                let c = match shading {
+                    Shading::Phong => phong(p, lerp(&m.normals), material, lighting, normals),
+                    Shading::Flat => {
+                        let (a, b, c) = (m.positions[ia], m.positions[ib], m.positions[ic]);
+                        let face = (b - a).cross(c - a).normalize_or_zero();
+                        phong(p, face, material, lighting, normals)
+                    }
+                    Shading::Gouraud => {
+                        let at = |i: usize| {
+                            phong(m.positions[i], m.normals[i], material, lighting, normals)
+                        };
+                        at(ia) * bary.x + at(ib) * bary.y + at(ic) * bary.z
+                    }
+                };
+                Some(display(c))
+            })
+            .collect()
+    }
+
+    /// The eye position the rays start from.
+    pub fn eye(&self) -> DVec3 {
+        self.eye
+    }
+}

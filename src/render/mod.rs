@@ -1,0 +1,52 @@
+//! Everything that talks to wgpu: the device, the pipelines, the render
+//! targets and readback. The renderer never knows where it draws: the viewer,
+//! the command line, the tests and the benchmark all hand it a texture view.
+
+pub mod context;
+pub mod renderer;
+pub mod shader;
+pub mod target;
+pub mod uniforms;
+
+pub use context::GpuContext;
+pub use renderer::{PipelineKey, Renderer};
+pub use target::OffscreenTarget;
+
+/// What can go wrong on the GPU side.
+#[derive(Debug, thiserror::Error)]
+pub enum RenderError {
+    /// No adapter could be found.
+    #[error(
+        "no GPU adapter found ({0}). On Linux without a GPU, install Mesa's software Vulkan driver \
+         (`apt-get install mesa-vulkan-drivers`); to choose a backend, set WGPU_BACKEND \
+         (e.g. WGPU_BACKEND=vulkan or WGPU_BACKEND=gl)"
+    )]
+    NoAdapter(String),
+    /// The adapter refused to create a device.
+    #[error("the GPU adapter refused to create a device: {0}")]
+    RequestDevice(#[from] wgpu::RequestDeviceError),
+    /// A render target size the device cannot hold.
+    #[error("render size {width}x{height} is invalid: each side must be between 1 and {max}")]
+    BadSize {
+        /// Requested width.
+        width: u32,
+        /// Requested height.
+        height: u32,
+        /// The device's largest 2D texture side.
+        max: u32,
+    },
+    /// A mesh whose vertex or index buffer exceeds the device's buffer limit.
+    #[error("the mesh needs a {needed}-byte buffer but this device allows at most {max} bytes")]
+    MeshTooLarge {
+        /// Bytes needed.
+        needed: u64,
+        /// The device's max_buffer_size.
+        max: u64,
+    },
+    /// Reading the image back failed.
+    #[error("reading the rendered image back failed: {0}")]
+    Readback(String),
+    /// The device reported a validation or out-of-memory error.
+    #[error("the GPU reported an error: {0}")]
+    Gpu(String),
+}

@@ -1,0 +1,332 @@
+//! The one renderer behind the viewer, the command line, the tests and the benchmark.
+//!
+//! Long-lived state (pipelines, mesh buffers) lives here; per-frame state is
+//! the `Scene` handed to `render`.
+
+use std::collections::HashMap;
+use std::sync::Arc;
+
+use wgpu::util::DeviceExt;
+
+use super::RenderError;
+use super::shader::{self, Program};
+use super::target::DEPTH_FORMAT;
+use super::uniforms::{FrameUniforms, Vertex};
+use crate::scene::{Mesh, Scene, Shading};
+
+/// What a pipeline is specialized for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct PipelineKey {
+    /// The entry points.
+    pub program: Program,
+    /// The colour target's format.
+    pub format: wgpu::TextureFormat,
+}
+
+/// Where one frame draws.
+pub struct RenderTarget<'a> {
+    /// Colour attachment.
+    pub color: &'a wgpu::TextureView,
+    /// Its format.
+    pub format: wgpu::TextureFormat,
+    /// Depth attachment (`DEPTH_FORMAT`, same size).
+    pub depth: &'a wgpu::TextureView,
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+}
+
+impl<'a> From<&'a super::OffscreenTarget> for RenderTarget<'a> {
+    fn from(t: &'a super::OffscreenTarget) -> Self {
+        RenderTarget {
+            color: &t.color_view,
+            format: t.format,
+            depth: &t.depth_view,
+            width: t.width,
+            height: t.height,
+        }
+    }
+}
+
+/// Options for one pass, used by the benchmark.
+#[derive(Default)]
+pub struct PassOptions<'a> {
+    /// Draw with the constant-colour fragment shader instead of the model.
+    pub null_fragment: bool,
+    /// Timestamp writes at the start and end of the pass.
+    pub timestamp_writes: Option<wgpu::RenderPassTimestampWrites<'a>>,
+    /// A pipeline-statistics query to wrap the draw in: (set, index).
+    pub statistics: Option<(&'a wgpu::QuerySet, u32)>,
+}
+
+struct GpuMesh {
+    /// The CPU mesh this was uploaded from, for identity.
+    source: Arc<Mesh>,
+    flat: bool,
+    vertices: wgpu::Buffer,
+    indices: wgpu::Buffer,
+    index_count: u32,
+}
+
+/// Pipelines, uniforms and mesh buffers.
+pub struct Renderer {
+    module: wgpu::ShaderModule,
+    pipeline_layout: wgpu::PipelineLayout,
+    uniforms: wgpu::Buffer,
+    bind_group: wgpu::BindGroup,
+    pipelines: HashMap<PipelineKey, wgpu::RenderPipeline>,
+    meshes: Vec<GpuMesh>,
+}
+
+impl Renderer {
+    /// Compiles the shader module and creates the uniform buffer. Pipelines
+    /// are created on first need.
+    pub fn new(device: &wgpu::Device) -> Self {
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("Renderer::module"),
+            source: wgpu::ShaderSource::Wgsl(shader::source().into()),
+        });
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("Renderer::bind_group_layout"),
+            entries: &[wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+                ty: wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Uniform,
+                    has_dynamic_offset: false,
+                    min_binding_size: wgpu::BufferSize::new(
+                        std::mem::size_of::<FrameUniforms>() as u64
+                    ),
+                },
+                count: None,
+            }],
+        });
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("Renderer::pipeline_layout"),
+            bind_group_layouts: &[Some(&layout)],
+            immediate_size: 0,
+        });
+        let uniforms = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("Renderer::uniforms"),
+            size: std::mem::size_of::<FrameUniforms>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("Renderer::bind_group"),
+            layout: &layout,
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: uniforms.as_entire_binding(),
+            }],
+        });
+        Renderer {
+            module,
+            pipeline_layout,
+            uniforms,
+            bind_group,
+            pipelines: HashMap::new(),
+            meshes: Vec::new(),
+        }
+    }
+
+    /// Number of pipelines created so far.
+    pub fn pipeline_count(&self) -> usize {
+        self.pipelines.len()
+    }
+
+    fn pipeline(&mut self, device: &wgpu::Device, key: PipelineKey) -> &wgpu::RenderPipeline {
+        let (module, layout) = (&self.module, &self.pipeline_layout);
+        self.pipelines.entry(key).or_insert_with(|| {
+            let (vs, fs) = key.program.entry_points();
+            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some("Renderer::pipeline"),
+                layout: Some(layout),
+                vertex: wgpu::VertexState {
+                    module,
+                    entry_point: Some(vs),
+                    compilation_options: Default::default(),
+                    buffers: &[Some(Vertex::LAYOUT)],
+                },
+                primitive: wgpu::PrimitiveState {
+                    topology: wgpu::PrimitiveTopology::TriangleList,
+                    front_face: wgpu::FrontFace::Ccw,
+                    cull_mode: Some(wgpu::Face::Back),
+                    ..Default::default()
+                },
+                depth_stencil: Some(wgpu::DepthStencilState {
+                    format: DEPTH_FORMAT,
+                    depth_write_enabled: Some(true),
+                    depth_compare: Some(wgpu::CompareFunction::Less),
+                    stencil: Default::default(),
+                    bias: Default::default(),
+                }),
+                multisample: Default::default(),
+                fragment: Some(wgpu::FragmentState {
+                    module,
+                    entry_point: Some(fs),
+                    compilation_options: Default::default(),
+                    targets: &[Some(key.format.into())],
+                }),
+                multiview_mask: None,
+                cache: None,
+            })
+        })
+    }
+
+    /// Uploads `mesh` (flattened for flat shading) unless it is already on the GPU.
+    fn mesh_index(
+        &mut self,
+        device: &wgpu::Device,
+        mesh: &Arc<Mesh>,
+        flat: bool,
+    ) -> Result<usize, RenderError> {
+        if let Some(i) = self
+            .meshes
+            .iter()
+            .position(|m| m.flat == flat && Arc::ptr_eq(&m.source, mesh))
+        {
+            return Ok(i);
+        }
+        let flattened;
+        let m: &Mesh = if flat {
+            flattened = mesh.flattened();
+            &flattened
+        } else {
+            mesh
+        };
+        let vertices: Vec<Vertex> = m
+            .positions
+            .iter()
+            .zip(&m.normals)
+            .map(|(p, n)| Vertex {
+                position: p.to_array(),
+                normal: n.to_array(),
+            })
+            .collect();
+        let max = device.limits().max_buffer_size;
+        for needed in [
+            std::mem::size_of_val(vertices.as_slice()) as u64,
+            std::mem::size_of_val(m.indices.as_slice()) as u64,
+        ] {
+            if needed > max {
+                return Err(RenderError::MeshTooLarge { needed, max });
+            }
+        }
+        let gpu = GpuMesh {
+            source: mesh.clone(),
+            flat,
+            vertices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("GpuMesh::vertices"),
+                contents: bytemuck::cast_slice(&vertices),
+                usage: wgpu::BufferUsages::VERTEX,
+            }),
+            indices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("GpuMesh::indices"),
+                contents: bytemuck::cast_slice(&m.indices),
+                usage: wgpu::BufferUsages::INDEX,
+            }),
+            index_count: m.indices.len() as u32,
+        };
+        // Keep the smooth and flat versions of the current model; drop older ones.
+        self.meshes.retain(|g| Arc::ptr_eq(&g.source, mesh));
+        self.meshes.push(gpu);
+        Ok(self.meshes.len() - 1)
+    }
+
+    /// Records one frame of `scene` into `encoder`, clearing the target to black.
+    pub fn encode(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        encoder: &mut wgpu::CommandEncoder,
+        scene: &Scene,
+        target: &RenderTarget,
+        options: PassOptions,
+    ) -> Result<(), RenderError> {
+        super::target::check_size(device, target.width, target.height)?;
+        let uniforms = FrameUniforms::new(scene, target.width as f32 / target.height as f32);
+        queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&uniforms));
+        let mesh = self.mesh_index(device, &scene.mesh, scene.shading == Shading::Flat)?;
+        let program = if options.null_fragment {
+            Program::Null
+        } else {
+            Program::Shaded(scene.shading)
+        };
+        let key = PipelineKey {
+            program,
+            format: target.format,
+        };
+        self.pipeline(device, key);
+        let pipeline = &self.pipelines[&key];
+        let mesh = &self.meshes[mesh];
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("Renderer::pass"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: target.color,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                    store: wgpu::StoreOp::Store,
+                },
+            })],
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: target.depth,
+                depth_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(1.0),
+                    store: wgpu::StoreOp::Discard,
+                }),
+                stencil_ops: None,
+            }),
+            timestamp_writes: options.timestamp_writes,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        pass.set_pipeline(pipeline);
+        pass.set_bind_group(0, &self.bind_group, &[]);
+        pass.set_vertex_buffer(0, mesh.vertices.slice(..));
+        pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
+        if let Some((set, index)) = options.statistics {
+            pass.begin_pipeline_statistics_query(set, index);
+        }
+        pass.draw_indexed(0..mesh.index_count, 0, 0..1);
+        if options.statistics.is_some() {
+            pass.end_pipeline_statistics_query();
+        }
+        Ok(())
+    }
+
+    /// Renders one frame of `scene` and submits it, reporting any GPU
+    /// validation or out-of-memory error instead of panicking.
+    pub fn render(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        scene: &Scene,
+        target: &RenderTarget,
+    ) -> Result<(), RenderError> {
+        let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let oom = device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("Renderer::render"),
+        });
+        let result = self.encode(
+            device,
+            queue,
+            &mut encoder,
+            scene,
+            target,
+            PassOptions::default(),
+        );
+        queue.submit([encoder.finish()]);
+        let oom = pollster::block_on(oom.pop());
+        let validation = pollster::block_on(scope.pop());
+        result?;
+        if let Some(e) = validation.or(oom) {
+            return Err(RenderError::Gpu(e.to_string()));
+        }
+        Ok(())
+    }
+}
