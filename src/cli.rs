@@ -84,25 +84,25 @@ pub struct SceneArgs {
     #[arg(long, value_enum, default_value_t = ShadingArg::Phong)]
     pub shading: ShadingArg,
     /// Ambient reflectance k_a, as r,g,b (each 0 to 1000) [seed: 0.25,0.25,0.85].
-    #[arg(long, value_name = "R,G,B", value_parser = parse_coefficient)]
+    #[arg(long, value_name = "R,G,B", value_parser = parse_coefficient, allow_hyphen_values = true)]
     pub ka: Option<Vec3>,
     /// Diffuse reflectance k_d, as r,g,b [seed: 0.25,0.25,0.85].
-    #[arg(long, value_name = "R,G,B", value_parser = parse_coefficient)]
+    #[arg(long, value_name = "R,G,B", value_parser = parse_coefficient, allow_hyphen_values = true)]
     pub kd: Option<Vec3>,
     /// Specular reflectance k_s, as r,g,b [seed: 1,1,1].
-    #[arg(long, value_name = "R,G,B", value_parser = parse_coefficient)]
+    #[arg(long, value_name = "R,G,B", value_parser = parse_coefficient, allow_hyphen_values = true)]
     pub ks: Option<Vec3>,
     /// Shininess exponent n, 0 to 10000 [seed: 16].
-    #[arg(long, value_name = "N", value_parser = parse_shininess)]
+    #[arg(long, value_name = "N", value_parser = parse_shininess, allow_hyphen_values = true)]
     pub n: Option<f32>,
     /// Ambient intensity I_a, as r,g,b [seed: 0.3,0.3,0.3].
-    #[arg(long, value_name = "R,G,B", value_parser = parse_coefficient)]
+    #[arg(long, value_name = "R,G,B", value_parser = parse_coefficient, allow_hyphen_values = true)]
     pub ia: Option<Vec3>,
     /// Light position in world space, as x,y,z [seed: -20,10,10].
     #[arg(long, value_name = "X,Y,Z", value_parser = parse_position, allow_hyphen_values = true)]
     pub light_pos: Option<Vec3>,
     /// Light intensity I_p (diffuse and specular), as r,g,b [seed: 0.7,0.7,0.7].
-    #[arg(long, value_name = "R,G,B", value_parser = parse_coefficient)]
+    #[arg(long, value_name = "R,G,B", value_parser = parse_coefficient, allow_hyphen_values = true)]
     pub light_color: Option<Vec3>,
 }
 

@@ -8,6 +8,7 @@
 
 pub mod app;
 pub mod cli;
+pub mod metric;
 pub mod model;
 pub mod render;
 pub mod scene;

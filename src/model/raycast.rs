@@ -182,7 +182,39 @@ fn intersect(o: DVec3, d: DVec3, a: DVec3, e1: DVec3, e2: DVec3) -> Option<(f64,
     (t > 0.0).then_some((t, u, v))
 }
 
+/// The surface a pixel sees, in world space.
+#[derive(Clone, Copy, Debug)]
+pub struct Surface {
+    /// The hit point (the interpolated position).
+    pub position: DVec3,
+    /// The interpolated vertex normal, not renormalized.
+    pub normal: DVec3,
+    /// The triangle's geometric unit normal.
+    pub face_normal: DVec3,
+    /// The triangle's vertex positions and normals.
+    pub vertices: [(DVec3, DVec3); 3],
+    /// Barycentric weights of the vertices.
+    pub bary: DVec3,
+}
+
 impl HitBuffer {
+    /// The surface seen by pixel `index` (row-major), if any.
+    pub fn surface(&self, index: usize) -> Option<Surface> {
+        let hit = self.hits.get(index).copied().flatten()?;
+        let m = &self.mesh;
+        let [ia, ib, ic] = m.tri(hit.triangle);
+        let b = hit.bary;
+        let vertices = [ia, ib, ic].map(|i| (m.positions[i], m.normals[i]));
+        let [(pa, na), (pb, nb), (pc, nc)] = vertices;
+        Some(Surface {
+            position: pa * b.x + pb * b.y + pc * b.z,
+            normal: na * b.x + nb * b.y + nc * b.z,
+            face_normal: (pb - pa).cross(pc - pa).normalize_or_zero(),
+            vertices,
+            bary: b,
+        })
+    }
+
     /// The reference display colour (each channel in [0, 1]) of every pixel
     /// under `shading`, `None` where nothing is hit.
     pub fn shade(
@@ -192,27 +224,16 @@ impl HitBuffer {
         lighting: &Lighting,
         normals: NormalHandling,
     ) -> Vec<Option<DVec3>> {
-        let m = &self.mesh;
-        self.hits
-            .iter()
-            .map(|hit| {
-                let hit = (*hit)?;
-                let [ia, ib, ic] = m.tri(hit.triangle);
-                let bary = hit.bary;
-                let lerp = |v: &[DVec3]| v[ia] * bary.x + v[ib] * bary.y + v[ic] * bary.z;
-                let p = lerp(&m.positions);
+        (0..self.hits.len())
+            .map(|i| {
+                let s = self.surface(i)?;
                 let c = match shading {
-                    Shading::Phong => phong(p, lerp(&m.normals), material, lighting, normals),
-                    Shading::Flat => {
-                        let (a, b, c) = (m.positions[ia], m.positions[ib], m.positions[ic]);
-                        let face = (b - a).cross(c - a).normalize_or_zero();
-                        phong(p, face, material, lighting, normals)
-                    }
+                    Shading::Phong => phong(s.position, s.normal, material, lighting, normals),
+                    Shading::Flat => phong(s.position, s.face_normal, material, lighting, normals),
                     Shading::Gouraud => {
-                        let at = |i: usize| {
-                            phong(m.positions[i], m.normals[i], material, lighting, normals)
-                        };
-                        at(ia) * bary.x + at(ib) * bary.y + at(ic) * bary.z
+                        let at = |(p, n): (DVec3, DVec3)| phong(p, n, material, lighting, normals);
+                        let [a, b, c] = s.vertices;
+                        at(a) * s.bary.x + at(b) * s.bary.y + at(c) * s.bary.z
                     }
                 };
                 Some(display(c))

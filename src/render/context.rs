@@ -18,10 +18,18 @@ impl GpuContext {
     /// Opens the default adapter (honouring `WGPU_BACKEND` and
     /// `WGPU_ADAPTER_NAME`) with no surface, for offscreen rendering.
     pub fn headless() -> Result<Self, RenderError> {
-        let instance =
-            wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
-        let adapter =
-            pollster::block_on(
+        // Without WGPU_BACKEND, try the primary backends (Vulkan, Metal, DX12)
+        // before GL: probing EGL where it has no driver only prints noise.
+        let candidates = match wgpu::Backends::from_env() {
+            Some(b) => vec![b],
+            None => vec![wgpu::Backends::PRIMARY, wgpu::Backends::GL],
+        };
+        let mut last_error = String::from("no backend enabled");
+        for backends in candidates {
+            let mut desc = wgpu::InstanceDescriptor::new_without_display_handle_from_env();
+            desc.backends = backends;
+            let instance = wgpu::Instance::new(desc);
+            match pollster::block_on(
                 instance.request_adapter(&wgpu::RequestAdapterOptions {
                     power_preference: wgpu::PowerPreference::from_env()
                         .unwrap_or(wgpu::PowerPreference::HighPerformance),
@@ -29,9 +37,12 @@ impl GpuContext {
                     compatible_surface: None,
                     apply_limit_buckets: false,
                 }),
-            )
-            .map_err(|e| RenderError::NoAdapter(e.to_string()))?;
-        Self::from_adapter(adapter)
+            ) {
+                Ok(adapter) => return Self::from_adapter(adapter),
+                Err(e) => last_error = e.to_string(),
+            }
+        }
+        Err(RenderError::NoAdapter(last_error))
     }
 
     /// Opens a device on `adapter` with the optional features the tools use

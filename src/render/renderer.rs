@@ -235,7 +235,7 @@ impl Renderer {
         Ok(self.meshes.len() - 1)
     }
 
-    /// Records one frame of `scene` into `encoder`, clearing the target to black.
+    /// Records one frame of `scene` into `encoder`, clearing the target to transparent black.
     pub fn encode(
         &mut self,
         device: &wgpu::Device,
@@ -268,7 +268,8 @@ impl Renderer {
                 depth_slice: None,
                 resolve_target: None,
                 ops: wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                    // Alpha 0 marks uncovered pixels, so readback can tell coverage from black.
+                    load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
                     store: wgpu::StoreOp::Store,
                 },
             })],

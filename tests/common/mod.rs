@@ -1,0 +1,119 @@
+//! Shared test helpers: a fresh device per test, offscreen rendering, snapshots.
+#![allow(dead_code)]
+
+use std::path::PathBuf;
+
+use phong_lab::metric::{self, CoverageImage};
+use phong_lab::render::{GpuContext, OffscreenTarget, Renderer};
+use phong_lab::scene::Scene;
+
+/// A fresh adapter and device. Tests render on whatever `WGPU_BACKEND`
+/// selects; CI has only lavapipe.
+pub fn gpu() -> GpuContext {
+    // Quiet Mesa's "XDG_RUNTIME_DIR is invalid" noise without touching the user's setup.
+    if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
+        let dir = std::env::temp_dir().join(format!("phong-lab-xdg-{}", std::process::id()));
+        let _ = std::fs::create_dir_all(&dir);
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::PermissionsExt;
+            let _ = std::fs::set_permissions(&dir, std::fs::Permissions::from_mode(0o700));
+        }
+        // SAFETY: set before any thread of this test reads the environment through Mesa.
+        unsafe { std::env::set_var("XDG_RUNTIME_DIR", dir) };
+    }
+    GpuContext::headless().expect("a GPU adapter (install mesa-vulkan-drivers for lavapipe)")
+}
+
+/// Renders `scene` into an RGBA8 target through the shared renderer.
+pub fn render_rgba8(ctx: &GpuContext, scene: &Scene, width: u32, height: u32) -> image::RgbaImage {
+    let target =
+        OffscreenTarget::new(&ctx.device, width, height, wgpu::TextureFormat::Rgba8Unorm).unwrap();
+    let mut r = Renderer::new(&ctx.device);
+    r.render(&ctx.device, &ctx.queue, scene, &(&target).into())
+        .unwrap();
+    target.read_rgba8(&ctx.device, &ctx.queue).unwrap()
+}
+
+/// Renders `scene` into an `Rgba32Float` target: the shader's output before quantization.
+pub fn render_f32(ctx: &GpuContext, scene: &Scene, width: u32, height: u32) -> Vec<[f32; 4]> {
+    let target =
+        OffscreenTarget::new(&ctx.device, width, height, wgpu::TextureFormat::Rgba32Float).unwrap();
+    let mut r = Renderer::new(&ctx.device);
+    r.render(&ctx.device, &ctx.queue, scene, &(&target).into())
+        .unwrap();
+    target.read_rgba32f(&ctx.device, &ctx.queue).unwrap()
+}
+
+/// Renders and converts to a coverage image.
+pub fn render_coverage(ctx: &GpuContext, scene: &Scene, width: u32, height: u32) -> CoverageImage {
+    metric::from_rgba32f(&render_f32(ctx, scene, width, height))
+}
+
+fn snapshot_dir() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/snapshots")
+}
+
+/// Compares `image` with `tests/snapshots/{name}.png`.
+///
+/// A missing reference fails unless `UPDATE_SNAPSHOTS=1`, which (re)writes it.
+/// On failure, `{name}.new.png` and `{name}.diff.png` (gitignored) are written
+/// beside the reference.
+///
+/// Tolerance: a pixel "differs" when a channel is off by more than 3 levels.
+/// The f32 model on different GPUs and drivers agrees to about 1 level (UNORM
+/// rounding plus exp2/log2 error, measured at ≤ 1 level between lavapipe and
+/// the f64 reference in `tests/reference.rs`), so 3 is a margin of 2. Pixels
+/// on the silhouette can flip whole when rasterizers break edge ties
+/// differently: the seed torus's outlines are about 0.5% of a 640×480 image,
+/// so at most 1% of pixels may differ.
+pub fn assert_snapshot(name: &str, image: &image::RgbaImage) {
+    let path = snapshot_dir().join(format!("{name}.png"));
+    let update = std::env::var("UPDATE_SNAPSHOTS").is_ok_and(|v| v == "1");
+    let rgb = image::DynamicImage::ImageRgba8(image.clone()).to_rgb8();
+    if update {
+        rgb.save(&path).unwrap();
+        eprintln!("updated {}", path.display());
+        return;
+    }
+    let Ok(reference) = image::open(&path) else {
+        let new = snapshot_dir().join(format!("{name}.new.png"));
+        rgb.save(&new).unwrap();
+        panic!(
+            "missing snapshot {}; wrote {}. Look at it, then run: UPDATE_SNAPSHOTS=1 cargo test",
+            path.display(),
+            new.display()
+        );
+    };
+    let reference = reference.to_rgb8();
+    assert_eq!(
+        reference.dimensions(),
+        rgb.dimensions(),
+        "{name}: size differs from the reference"
+    );
+    let mut diff = image::RgbImage::new(rgb.width(), rgb.height());
+    let mut differing = 0usize;
+    let mut worst = 0u8;
+    for ((a, b), d) in rgb.pixels().zip(reference.pixels()).zip(diff.pixels_mut()) {
+        let e = (0..3).map(|i| a[i].abs_diff(b[i])).max().unwrap();
+        worst = worst.max(e);
+        if e > 3 {
+            differing += 1;
+            *d = image::Rgb([255, 0, 255]);
+        } else {
+            *d = image::Rgb([e * 60, e * 60, e * 60]);
+        }
+    }
+    let total = (rgb.width() * rgb.height()) as usize;
+    if differing * 100 > total {
+        rgb.save(snapshot_dir().join(format!("{name}.new.png")))
+            .unwrap();
+        diff.save(snapshot_dir().join(format!("{name}.diff.png")))
+            .unwrap();
+        panic!(
+            "{name}: {differing} of {total} pixels differ by more than 3 levels (worst {worst}); \
+             wrote {name}.new.png and {name}.diff.png in tests/snapshots. If the change is intended, \
+             run: UPDATE_SNAPSHOTS=1 cargo test"
+        );
+    }
+}

@@ -1,0 +1,178 @@
+//! The GPU against the f64 reference, and the original's two bugs pinned down.
+
+mod common;
+
+use glam::{DVec3, DVec4};
+use phong_lab::metric::{self, compare};
+use phong_lab::model::{self, NormalHandling, raycast};
+use phong_lab::scene::{ModelChoice, Scene, Shading};
+
+const W: u32 = 640;
+const H: u32 = 480;
+
+/// Mean and 99th-percentile bounds from the foundation issue, in 8-bit levels.
+/// The GPU image is 8-bit, so half a level of each comparison is quantization.
+const MEAN_BOUND: f64 = 1.0;
+const P99_BOUND: f64 = 3.0;
+
+fn gpu_vs_reference(shading: Shading) -> metric::Comparison {
+    let ctx = common::gpu();
+    let mut scene = Scene::seed();
+    scene.shading = shading;
+    let gpu = metric::from_rgba8(&common::render_rgba8(&ctx, &scene, W, H));
+    let hits = raycast::cast(&scene, W, H);
+    let reference = hits.shade(
+        shading,
+        &scene.reference_material(),
+        &scene.reference_lighting(),
+        NormalHandling::Renormalize,
+    );
+    compare(&gpu, &reference)
+}
+
+fn check(shading: Shading) {
+    let c = gpu_vs_reference(shading);
+    eprintln!(
+        "{}: {} pixels, mean {:.3}, p99 {:.1}, max {:.1} levels; coverage differs on {} pixels",
+        shading.name(),
+        c.shading.count,
+        c.shading.mean,
+        c.shading.p99,
+        c.shading.max,
+        c.geometric_pixels()
+    );
+    // The seed torus covers about 24% of the image; fewer means the scene broke.
+    assert!(c.shading.count > 60_000, "{c:?}");
+    assert!(c.shading.mean <= MEAN_BOUND, "{c:?}");
+    assert!(c.shading.p99 <= P99_BOUND, "{c:?}");
+    // Rasterization and ray-casting agree on coverage except for pixel
+    // centres within rounding of an edge: well under 1% of covered pixels.
+    assert!(c.geometric_pixels() * 100 < c.shading.count, "{c:?}");
+}
+
+#[test]
+fn phong_matches_the_f64_reference() {
+    check(Shading::Phong);
+}
+
+#[test]
+fn gouraud_matches_the_per_vertex_reference() {
+    check(Shading::Gouraud);
+}
+
+#[test]
+fn flat_matches_the_face_normal_reference() {
+    check(Shading::Flat);
+}
+
+/// The point of a sphere (centre c, radius r) whose mirror reflection of the
+/// light reaches the eye: N bisects L and V there. Solved by fixed-point
+/// iteration, which converges fast for an eye and light outside the sphere.
+fn mirror_point(c: DVec3, r: f64, light: DVec3, eye: DVec3) -> DVec3 {
+    let mut n = ((light - c).normalize() + (eye - c).normalize()).normalize();
+    for _ in 0..200 {
+        let p = c + r * n;
+        n = ((light - p).normalize() + (eye - p).normalize()).normalize();
+    }
+    c + r * n
+}
+
+fn project(scene: &Scene, p: DVec3) -> (f64, f64) {
+    let clip_from_world = (scene.camera.clip_from_view(W as f32 / H as f32)
+        * scene.camera.view_from_world())
+    .as_dmat4();
+    let c: DVec4 = clip_from_world * p.extend(1.0);
+    // Pixel-centre coordinates: pixel (i, j) has its centre at (i, j).
+    (
+        (c.x / c.w + 1.0) * 0.5 * W as f64 - 0.5,
+        (1.0 - c.y / c.w) * 0.5 * H as f64 - 0.5,
+    )
+}
+
+fn argmax(values: impl Iterator<Item = f64>) -> Option<(usize, f64)> {
+    values
+        .enumerate()
+        .filter(|(_, v)| *v > 0.0)
+        .max_by(|a, b| a.1.total_cmp(&b.1))
+}
+
+fn distance(index: usize, (x, y): (f64, f64)) -> f64 {
+    let (px, py) = ((index % W as usize) as f64, (index / W as usize) as f64);
+    ((px - x).powi(2) + (py - y).powi(2)).sqrt()
+}
+
+/// Bug (a): the view and reflection vectors had opposite signs that cancelled.
+/// The specular peak must land where the light's mirror direction meets the eye.
+#[test]
+fn specular_peak_sits_at_the_analytic_mirror_point() {
+    let ctx = common::gpu();
+    let mut scene = Scene::with_model(ModelChoice::Sphere { segments: 256 });
+    scene.shading = Shading::Phong;
+    // Specular only, sharp lobe, no saturation (Ip·ks = 0.7 < 1).
+    scene.material.ka = glam::Vec3::ZERO;
+    scene.material.kd = glam::Vec3::ZERO;
+    scene.material.shininess = 64.0;
+    let l = scene.reference_lighting();
+    let expected = project(&scene, mirror_point(DVec3::ZERO, 10.0, l.light_pos, l.eye));
+
+    let image = common::render_f32(&ctx, &scene, W, H);
+    let (peak, _) = argmax(image.iter().map(|p| p[0] as f64)).expect("a highlight");
+    let d = distance(peak, expected);
+    eprintln!("GPU peak at pixel {peak}, {d:.2} px from the analytic mirror point {expected:?}");
+    assert!(d <= 2.0, "specular peak is {d:.2} px from the mirror point");
+
+    // The check has teeth: with R or V negated (either one; both give −R·V),
+    // the same peak finder lands far from the mirror point.
+    let hits = raycast::cast(&scene, W, H);
+    let m = scene.reference_material();
+    let flipped = (0..hits.hits.len()).map(|i| {
+        let Some(s) = hits.surface(i) else { return 0.0 };
+        let n = s.normal.normalize();
+        let light = model::safe_normalize(l.light_pos - s.position);
+        let v = model::safe_normalize(l.eye - s.position);
+        if n.dot(light) <= 0.0 {
+            return 0.0;
+        }
+        let rv = model::reflect(-light, n).dot(v);
+        model::specular_power(-rv, m.shininess)
+    });
+    if let Some((wrong, _)) = argmax(flipped) {
+        let d = distance(wrong, expected);
+        eprintln!("with a flipped sign the peak would be {d:.1} px away");
+        assert!(d > 20.0, "a flipped sign would also pass ({d:.1} px)");
+    }
+}
+
+/// Bug (b): interpolated normals were not renormalized. On a coarse mesh the
+/// Phong scheme must match the renormalized reference and not the other.
+#[test]
+fn phong_renormalizes_interpolated_normals() {
+    let ctx = common::gpu();
+    let mut scene = Scene::with_model(ModelChoice::Sphere { segments: 8 });
+    scene.shading = Shading::Phong;
+    let gpu = common::render_coverage(&ctx, &scene, W, H);
+    let hits = raycast::cast(&scene, W, H);
+    let (m, l) = (scene.reference_material(), scene.reference_lighting());
+    let good = compare(
+        &gpu,
+        &hits.shade(Shading::Phong, &m, &l, NormalHandling::Renormalize),
+    );
+    let bad = compare(
+        &gpu,
+        &hits.shade(Shading::Phong, &m, &l, NormalHandling::AsIs),
+    );
+    eprintln!(
+        "against renormalized: {:?}\nagainst unnormalized: {:?}",
+        good.shading, bad.shading
+    );
+    // Float target against f64: only the shader's f32 arithmetic differs.
+    assert!(good.shading.p99 <= 1.0, "{good:?}");
+    assert!(good.shading.max <= 3.0, "{good:?}");
+    // An 8-segment sphere's interpolated normals shrink to cos(22.5°)·cos(22.5°)
+    // ≈ 0.85 at face centres, which moves the highlight by tens of levels.
+    assert!(bad.shading.max >= 20.0, "{bad:?}");
+    assert!(
+        bad.shading.mean > 5.0 * good.shading.mean.max(0.01),
+        "{bad:?}"
+    );
+}
