@@ -80,3 +80,26 @@ fn an_unwritable_output_path_is_an_error_not_a_panic() {
     assert!(!o.status.success());
     assert!(err.contains("--out") && !err.contains("panicked"), "{err}");
 }
+
+#[test]
+fn no_adapter_is_a_clear_error_naming_wgpu_backend() {
+    // Metal does not exist on Linux (nor DX12), so no adapter can be found.
+    let backend = if cfg!(target_os = "macos") {
+        "dx12"
+    } else {
+        "metal"
+    };
+    let o = Command::new(env!("CARGO_BIN_EXE_phong-lab"))
+        .args(["render", "--out", "/dev/null"])
+        .env("WGPU_BACKEND", backend)
+        .env("RUST_LOG", "off")
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success());
+    assert!(
+        err.contains("WGPU_BACKEND") && err.contains("mesa-vulkan-drivers"),
+        "{err}"
+    );
+    assert!(!err.contains("panicked"), "{err}");
+}

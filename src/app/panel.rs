@@ -186,10 +186,34 @@ pub struct Readout {
     pub error: Option<String>,
 }
 
+/// sRGB decoding of a display value in [0, 1].
+fn linear_from_display(v: f32) -> f32 {
+    if v <= 0.04045 {
+        v / 12.92
+    } else {
+        ((v + 0.055) / 1.055).powf(2.4)
+    }
+}
+
+/// sRGB encoding of a linear value in [0, 1].
+fn display_from_linear(v: f32) -> f32 {
+    if v <= 0.0031308 {
+        v * 12.92
+    } else {
+        1.055 * v.powf(1.0 / 2.4) - 0.055
+    }
+}
+
 fn scaled_color(ui: &mut Ui, label: &str, c: &mut ScaledColor) {
     ui.horizontal(|ui| {
         ui.label(label);
-        ui.color_edit_button_rgb(&mut c.color);
+        // The model's values are display values (no sRGB encoding), while
+        // egui's picker edits linear RGB: convert so the swatch shows the
+        // colour the renderer draws, and write back only on an edit.
+        let mut linear = c.color.map(linear_from_display);
+        if ui.color_edit_button_rgb(&mut linear).changed() {
+            c.color = linear.map(display_from_linear);
+        }
         ui.add(
             egui::DragValue::new(&mut c.scale)
                 .speed(0.01)
@@ -224,17 +248,18 @@ pub fn panel_ui(ui: &mut Ui, state: &mut PanelState, readout: &Readout) -> Panel
     scaled_color(ui, "k_d", &mut state.kd);
     scaled_color(ui, "k_s", &mut state.ks);
     ui.horizontal(|ui| {
-        ui.label("n");
         ui.add(
             egui::Slider::new(&mut state.shininess, 0.0..=MAX_SHININESS)
                 .logarithmic(true)
                 .smallest_positive(0.1)
-                .show_value(false),
+                .show_value(false)
+                .text("n"),
         );
         ui.add(
             egui::DragValue::new(&mut state.shininess)
                 .range(0.0..=MAX_SHININESS)
-                .speed(0.1),
+                .speed(0.1)
+                .prefix("n = "),
         );
     });
 
@@ -243,15 +268,16 @@ pub fn panel_ui(ui: &mut Ui, state: &mut PanelState, readout: &Readout) -> Panel
     scaled_color(ui, "I_a", &mut state.ambient);
     scaled_color(ui, "I_p", &mut state.light_color);
     ui.horizontal(|ui| {
-        ui.label("position");
+        let label = ui.label("position");
         for v in &mut state.light_pos {
-            ui.add(egui::DragValue::new(v).speed(0.1));
+            ui.add(egui::DragValue::new(v).speed(0.1))
+                .labelled_by(label.id);
         }
     });
 
     ui.separator();
     ui.label("Model");
-    egui::ComboBox::from_id_salt("model")
+    egui::ComboBox::from_label("model")
         .selected_text(match state.model {
             ModelKind::Seed => "Seed torus",
             ModelKind::Sphere => "UV sphere",

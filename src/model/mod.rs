@@ -37,6 +37,8 @@ pub struct Lighting {
 }
 
 /// Normalizes `v`, returning zero for a zero-length `v` (see `safe_normalize` in the WGSL).
+// The negated comparison is deliberate: it also takes the NaN path, as in the WGSL.
+#[allow(clippy::neg_cmp_op_on_partial_ord)]
 pub fn safe_normalize(v: DVec3) -> DVec3 {
     let m = v.abs().max_element();
     // Same threshold as the WGSL, so both agree on what "no direction" means.
@@ -77,6 +79,8 @@ pub enum NormalHandling {
 }
 
 /// The model at surface point `p` with normal `n`, unclamped.
+// The negated comparison is deliberate: a NaN N·L takes the ambient-only path, as in the WGSL.
+#[allow(clippy::neg_cmp_op_on_partial_ord)]
 pub fn phong(p: DVec3, n: DVec3, m: &Material, l: &Lighting, nh: NormalHandling) -> DVec3 {
     let n = match nh {
         NormalHandling::Renormalize => safe_normalize(n),

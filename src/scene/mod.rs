@@ -7,7 +7,7 @@ pub mod mesh;
 pub use camera::{Camera, OrbitCamera};
 pub use mesh::Mesh;
 
-use glam::{DVec3, Mat3, Mat4, Vec3};
+use glam::{Mat3, Mat4, Vec3};
 use std::sync::Arc;
 
 use crate::model;
@@ -213,7 +213,7 @@ impl Scene {
             ambient: self.ambient.as_dvec3(),
             light_pos: self.light.position.as_dvec3(),
             light_color: self.light.color.as_dvec3(),
-            eye: DVec3::from(self.camera.eye.as_dvec3()),
+            eye: self.camera.eye.as_dvec3(),
         }
     }
 }
