@@ -3,14 +3,30 @@
 // Mirrors `src/model/mod.rs` (the f64 reference). Any change here must be made
 // there too: the tests compare the two pixel by pixel.
 //
-//   I = Ia*ka + Ip * (kd * max(N.L, 0) + ks * max(R.V, 0)^n)
+//   I = Ia*ka + sum over lights of Ip * (kd * max(N.L, 0) + ks * max(R.V, 0)^n)
 //   L = normalize(light - p), V = normalize(eye - p), R = reflect(-L, N)
 //
 // All vectors are in view space, where the eye sits at the origin.
 //
+// This file is specialized before compilation (src/render/shader.rs):
+// `#if NAME` / `#else` / `#endif` lines keep or drop the lines between them,
+// so a term a scene does not use is absent from the compiled shader. In the
+// "uber" variant used as the benchmark's baseline, the same directives inside
+// a function become runtime `if`s on `frame.counts.z`. POINT_LIGHT_COUNT and
+// DIRECTIONAL_LIGHT_COUNT become literals (or uniform reads in the uber variant).
+//
 // Guards: WGSL lets an implementation assume that no NaN or Inf occurs, so a
 // NaN produced first and "cleaned up" by max() afterwards is indeterminate.
 // Every guard below therefore runs *before* the operation it protects.
+
+// Keep in sync with `render::uniforms::GpuLight`.
+struct Light {
+    // Point light: xyz is the position in view space.
+    // Directional light: xyz is the unit direction towards the light, in view space.
+    vector: vec4<f32>,
+    // rgb: Ip (colour times intensity), used for both diffuse and specular.
+    color: vec4<f32>,
+}
 
 // Keep in sync with `render::uniforms::FrameUniforms`.
 struct Frame {
@@ -18,17 +34,17 @@ struct Frame {
     view_from_local: mat4x4<f32>,
     // Inverse transpose of the upper 3x3 of view_from_local, computed on the CPU.
     normal_from_local: mat3x3<f32>,
-    // xyz: the light's position in view space.
-    light_pos_view: vec4<f32>,
-    // rgb: Ip, used for both the diffuse and the specular term.
-    light_color: vec4<f32>,
     // rgb: Ia.
     ambient: vec4<f32>,
     ka: vec4<f32>,
     kd: vec4<f32>,
     ks: vec4<f32>,
-    // x: the shininess exponent n.
+    // x: the shininess exponent n; y, z: linear and quadratic attenuation.
     params: vec4<f32>,
+    // x: point lights, y: directional lights (lights[x..x+y]), z: term flags
+    // (1 ambient, 2 diffuse, 4 specular, 8 attenuation; read by the uber variant only).
+    counts: vec4<u32>,
+    lights: array<Light, 16>,
 }
 
 @group(0) @binding(0) var<uniform> frame: Frame;
@@ -51,10 +67,11 @@ fn safe_normalize(v: vec3<f32>) -> vec3<f32> {
     return s * inverseSqrt(dot(s, s));
 }
 
+#if SPECULAR
 // max(R.V, 0)^n with the conventions of the reference.
 fn specular_power(r_dot_v: f32, n: f32) -> f32 {
-    // Guard: dot products of unit vectors can round above 1; pow of a base
-    // above 1 with n = 1e4 would blow up.
+    // Guard: dot products of unit vectors can round above 1; a base above 1
+    // raised to n = 1e4 would blow up.
     let rv = min(r_dot_v, 1.0);
     // Guard: the lobe does not extend behind the reflection direction, and
     // pow(0, 0) is undefined, so R.V < 0 gives no specular for every n.
@@ -66,29 +83,79 @@ fn specular_power(r_dot_v: f32, n: f32) -> f32 {
     if n <= 0.0 {
         return 1.0;
     }
-    // Guard: pow(0, n) is evaluated as exp2(n * log2(0)) = exp2(-Inf) on
-    // many GPUs; log2(0) must never be evaluated.
+    // Guard: pow(0, n) is exp2(n * log2(0)) = exp2(-Inf) on many GPUs;
+    // log2(0) must never be evaluated.
     if rv <= 0.0 {
         return 0.0;
     }
-    return exp2(n * log2(rv));
+    return pow(rv, n);
+}
+#endif
+
+#if ATTENUATION
+// 1 / (1 + kl*d + kq*d^2), the classic OpenGL form with a constant term of 1.
+fn attenuation(d: vec3<f32>) -> f32 {
+    let m = max(max(abs(d.x), abs(d.y)), abs(d.z));
+    // Guard (case: the light on the surface): distance 0 attenuates nothing.
+    if !(m > 1e-30) {
+        return 1.0;
+    }
+    // Scaled first, so the length itself cannot overflow.
+    let dist = m * length(d / m);
+    // Guard (case: a light 1e20 away): d^2 overflows f32 beyond ~1.8e19;
+    // the limit of the expression there is 0 for any kq > 0 or kl > 0.
+    if dist > 1e18 {
+        return 0.0;
+    }
+    return 1.0 / (1.0 + frame.params.y * dist + frame.params.z * dist * dist);
+}
+#endif
+
+// One light's diffuse and specular contribution. l is the unit direction
+// towards the light (or zero), n the unit normal (or zero), v towards the eye.
+fn light_term(n: vec3<f32>, v: vec3<f32>, l: vec3<f32>, radiance: vec3<f32>, tint: vec3<f32>) -> vec3<f32> {
+    var c = vec3<f32>(0.0);
+    let n_dot_l = dot(n, l);
+    // No diffuse and no specular on the side facing away from the light.
+    if n_dot_l > 0.0 {
+#if DIFFUSE
+        c += frame.kd.rgb * tint * n_dot_l;
+#endif
+#if SPECULAR
+        let r = reflect(-l, n);
+        c += frame.ks.rgb * specular_power(dot(r, v), frame.params.x);
+#endif
+    }
+    return radiance * c;
 }
 
 // The model at one surface point. p and n are in view space; n need not be
-// unit length (it is normalized here, with the guard above).
-fn phong_model(p: vec3<f32>, n_in: vec3<f32>) -> vec3<f32> {
+// unit length (it is normalized here, with the guard above). tint is the
+// vertex colour, multiplying k_a and k_d (1 without vertex colours).
+fn phong_model(p: vec3<f32>, n_in: vec3<f32>, tint: vec3<f32>) -> vec3<f32> {
     let n = safe_normalize(n_in);
-    let l = safe_normalize(frame.light_pos_view.xyz - p);
     let v = safe_normalize(-p);
-    let ambient = frame.ambient.rgb * frame.ka.rgb;
-    let n_dot_l = dot(n, l);
-    // No diffuse and no specular on the side facing away from the light.
-    if !(n_dot_l > 0.0) {
-        return ambient;
+    var c = vec3<f32>(0.0);
+#if AMBIENT
+    c += frame.ambient.rgb * frame.ka.rgb * tint;
+#endif
+#if POINT_LIGHTS
+    for (var i = 0u; i < POINT_LIGHT_COUNT; i++) {
+        let d = frame.lights[i].vector.xyz - p;
+        var radiance = frame.lights[i].color.rgb;
+#if ATTENUATION
+        radiance *= attenuation(d);
+#endif
+        c += light_term(n, v, safe_normalize(d), radiance, tint);
     }
-    let r = reflect(-l, n);
-    let spec = specular_power(dot(r, v), frame.params.x);
-    return ambient + frame.light_color.rgb * (frame.kd.rgb * n_dot_l + frame.ks.rgb * spec);
+#endif
+#if DIRECTIONAL_LIGHTS
+    for (var i = 0u; i < DIRECTIONAL_LIGHT_COUNT; i++) {
+        let light = frame.lights[POINT_LIGHT_COUNT + i];
+        c += light_term(n, v, light.vector.xyz, light.color.rgb, tint);
+    }
+#endif
+    return c;
 }
 
 // Display value: the model's intensities, clamped, with no sRGB encoding

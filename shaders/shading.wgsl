@@ -2,16 +2,32 @@
 // around `phong_model` (lighting.wgsl, which is prepended to this file).
 //
 // Mirrors the schemes in `src/model/raycast.rs`.
+// VERTEX_COLORS and DOUBLE_SIDED are always resolved at the text level.
 
 struct VertexIn {
     @location(0) position: vec3<f32>,
     @location(1) normal: vec3<f32>,
+#if VERTEX_COLORS
+    @location(2) color: vec3<f32>,
+#endif
+}
+
+fn vertex_tint(v: VertexIn) -> vec3<f32> {
+#if VERTEX_COLORS
+    return v.color;
+#else
+    return vec3<f32>(1.0);
+#endif
 }
 
 // Gouraud: the model runs per vertex and the colour is interpolated.
 struct GouraudOut {
     @builtin(position) clip: vec4<f32>,
     @location(0) color: vec3<f32>,
+#if DOUBLE_SIDED
+    // Two-sided lighting: the back face's colour, with the normal negated.
+    @location(1) back_color: vec3<f32>,
+#endif
 }
 
 @vertex
@@ -22,12 +38,20 @@ fn vs_gouraud(v: VertexIn) -> GouraudOut {
     out.clip = frame.clip_from_local * vec4<f32>(v.position, 1.0);
     // Unclamped: the clamp happens per fragment, as a WebGL framebuffer
     // clamps gl_FragColor, so interpolation sees the model's intensities.
-    out.color = phong_model(p, n);
+    out.color = phong_model(p, n, vertex_tint(v));
+#if DOUBLE_SIDED
+    out.back_color = phong_model(p, -n, vertex_tint(v));
+#endif
     return out;
 }
 
 @fragment
-fn fs_gouraud(in: GouraudOut) -> @location(0) vec4<f32> {
+fn fs_gouraud(in: GouraudOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
+#if DOUBLE_SIDED
+    if !front {
+        return display(in.back_color);
+    }
+#endif
     return display(in.color);
 }
 
@@ -39,6 +63,7 @@ struct PhongOut {
     @builtin(position) clip: vec4<f32>,
     @location(0) view_pos: vec3<f32>,
     @location(1) view_normal: vec3<f32>,
+    @location(2) tint: vec3<f32>,
 }
 
 @vertex
@@ -47,12 +72,19 @@ fn vs_phong(v: VertexIn) -> PhongOut {
     out.clip = frame.clip_from_local * vec4<f32>(v.position, 1.0);
     out.view_pos = (frame.view_from_local * vec4<f32>(v.position, 1.0)).xyz;
     out.view_normal = frame.normal_from_local * v.normal;
+    out.tint = vertex_tint(v);
     return out;
 }
 
 @fragment
-fn fs_phong(in: PhongOut) -> @location(0) vec4<f32> {
-    return display(phong_model(in.view_pos, in.view_normal));
+fn fs_phong(in: PhongOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
+    var n = in.view_normal;
+#if DOUBLE_SIDED
+    if !front {
+        n = -n;
+    }
+#endif
+    return display(phong_model(in.view_pos, n, in.tint));
 }
 
 // A constant colour: the cheapest fragment work with the same geometry and

@@ -8,7 +8,9 @@ use std::path::PathBuf;
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use glam::Vec3;
 
-use crate::scene::{MAX_SEGMENTS, MIN_SEGMENTS, ModelChoice, Scene, Shading};
+use crate::model::Terms;
+use crate::render::shader::MAX_LIGHTS;
+use crate::scene::{Light, LightKind, MAX_SEGMENTS, MIN_SEGMENTS, ModelChoice, Scene, Shading};
 
 /// Largest coefficient or intensity accepted. Larger values only saturate the
 /// image further; they are refused so that a typo (1e9 for 1.9) is noticed.
@@ -104,6 +106,39 @@ pub struct SceneArgs {
     /// Light intensity I_p (diffuse and specular), as r,g,b [seed: 0.7,0.7,0.7].
     #[arg(long, value_name = "R,G,B", value_parser = parse_coefficient, allow_hyphen_values = true)]
     pub light_color: Option<Vec3>,
+    /// The first light's kind; for a directional light --light-pos is the direction towards it.
+    #[arg(long, value_enum, default_value_t = LightKindArg::Point)]
+    pub light_kind: LightKindArg,
+    /// Add a point light at x,y,z (optionally @r,g,b); repeatable, 16 lights in all.
+    #[arg(long, value_name = "X,Y,Z[@R,G,B]", value_parser = parse_light, allow_hyphen_values = true)]
+    pub point_light: Vec<(Vec3, Vec3)>,
+    /// Add a directional light from direction x,y,z (optionally @r,g,b); repeatable.
+    #[arg(long, value_name = "X,Y,Z[@R,G,B]", value_parser = parse_light, allow_hyphen_values = true)]
+    pub dir_light: Vec<(Vec3, Vec3)>,
+    /// Distance attenuation of point lights, 1/(1 + kl·d + kq·d²), as kl,kq [seed: off].
+    #[arg(long, value_name = "KL,KQ", value_parser = parse_attenuation)]
+    pub attenuation: Option<[f32; 2]>,
+    /// Switch the ambient term off.
+    #[arg(long)]
+    pub no_ambient: bool,
+    /// Switch the diffuse term off.
+    #[arg(long)]
+    pub no_diffuse: bool,
+    /// Switch the specular term off.
+    #[arg(long)]
+    pub no_specular: bool,
+    /// Light back faces (with the normal negated) instead of culling them.
+    #[arg(long)]
+    pub double_sided: bool,
+}
+
+/// A light kind, as a flag value.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum LightKindArg {
+    /// A point light at --light-pos.
+    Point,
+    /// A directional light shining from direction --light-pos.
+    Directional,
 }
 
 /// `phong-lab render`'s flags.
@@ -121,8 +156,14 @@ pub struct RenderArgs {
 }
 
 impl SceneArgs {
-    /// The scene these flags describe.
-    pub fn build(&self) -> Scene {
+    /// The scene these flags describe, or an error naming the flag at fault.
+    pub fn build(&self) -> Result<Scene, String> {
+        let lights = 1 + self.point_light.len() + self.dir_light.len();
+        if lights > MAX_LIGHTS {
+            return Err(format!(
+                "--point-light/--dir-light: {lights} lights given, at most {MAX_LIGHTS} are supported"
+            ));
+        }
         let model = match self.scene {
             SceneName::Seed => ModelChoice::SeedTorus,
             SceneName::Sphere => ModelChoice::Sphere {
@@ -140,9 +181,26 @@ impl SceneArgs {
         m.ks = self.ks.unwrap_or(m.ks);
         m.shininess = self.n.unwrap_or(m.shininess);
         s.ambient = self.ia.unwrap_or(s.ambient);
-        s.light.position = self.light_pos.unwrap_or(s.light.position);
-        s.light.color = self.light_color.unwrap_or(s.light.color);
-        s
+        let first = &mut s.lights[0];
+        first.vector = self.light_pos.unwrap_or(first.vector);
+        first.color = self.light_color.unwrap_or(first.color);
+        if self.light_kind == LightKindArg::Directional {
+            first.kind = LightKind::Directional;
+        }
+        for &(p, c) in &self.point_light {
+            s.lights.push(Light::point(p, c));
+        }
+        for &(d, c) in &self.dir_light {
+            s.lights.push(Light::directional(d, c));
+        }
+        s.attenuation = self.attenuation.unwrap_or(s.attenuation);
+        s.terms = Terms {
+            ambient: !self.no_ambient,
+            diffuse: !self.no_diffuse,
+            specular: !self.no_specular,
+        };
+        s.double_sided = self.double_sided;
+        Ok(s)
     }
 }
 
@@ -186,6 +244,42 @@ pub fn parse_position(s: &str) -> Result<Vec3, String> {
         ));
     }
     Ok(v)
+}
+
+/// x,y,z[@r,g,b]: a light's position or direction and its colour (default 0.7 grey).
+pub fn parse_light(s: &str) -> Result<(Vec3, Vec3), String> {
+    let (v, c) = match s.split_once('@') {
+        Some((v, c)) => (v, Some(c)),
+        None => (s, None),
+    };
+    let v = parse_position(v)?;
+    let c = c
+        .map(parse_coefficient)
+        .transpose()?
+        .unwrap_or(Vec3::splat(0.7));
+    Ok((v, c))
+}
+
+/// kl,kq: two finite, non-negative attenuation coefficients.
+pub fn parse_attenuation(s: &str) -> Result<[f32; 2], String> {
+    let parts: Vec<&str> = s.split(',').map(str::trim).collect();
+    let [kl, kq] = parts.as_slice() else {
+        return Err(format!(
+            "expected two comma-separated numbers kl,kq, got {} value(s)",
+            parts.len()
+        ));
+    };
+    let mut out = [0.0f32; 2];
+    for (slot, p) in out.iter_mut().zip([kl, kq]) {
+        let x: f32 = p.parse().map_err(|_| format!("'{p}' is not a number"))?;
+        if !x.is_finite() || x < 0.0 || x > MAX_COEFFICIENT {
+            return Err(format!(
+                "'{p}' must be finite and between 0 and {MAX_COEFFICIENT}"
+            ));
+        }
+        *slot = x;
+    }
+    Ok(out)
 }
 
 /// A finite shininess in [0, MAX_SHININESS].

@@ -26,7 +26,7 @@ fn main() -> ExitCode {
 
 /// `phong-lab render`: the scene through the shared renderer, to a PNG.
 fn render(args: &RenderArgs) -> anyhow::Result<()> {
-    let scene = SceneArgs::build(&args.scene);
+    let scene = SceneArgs::build(&args.scene).map_err(anyhow::Error::msg)?;
     let ctx = GpuContext::headless()?;
     let (width, height) = args.size;
     let target = OffscreenTarget::new(&ctx.device, width, height, DISPLAY_FORMAT)?;

@@ -17,7 +17,7 @@ fn readout() -> Readout {
 #[test]
 fn panel_matches_its_snapshot() {
     let mut harness = Harness::builder()
-        .with_size(egui::vec2(320.0, 560.0))
+        .with_size(egui::vec2(340.0, 700.0))
         .wgpu()
         .build_ui_state(
             |ui, state: &mut PanelState| {
@@ -55,13 +55,13 @@ fn sanitize_refuses_non_finite_and_clamps_absurd_values() {
     s.shininess = f32::NAN;
     s.ka.scale = f32::INFINITY;
     s.kd.color[0] = -3.0;
-    s.light_pos[1] = f32::NEG_INFINITY;
+    s.lights[0].vector[1] = f32::NEG_INFINITY;
     s.segments = 0;
     s.sanitize(&seed);
     assert_eq!(s.shininess, seed.shininess);
     assert_eq!(s.ka.scale, seed.ka.scale);
     assert_eq!(s.kd.color[0], 0.0);
-    assert_eq!(s.light_pos[1], seed.light_pos[1]);
+    assert_eq!(s.lights[0].vector[1], seed.lights[0].vector[1]);
     assert_eq!(s.segments, phong_lab::scene::MIN_SEGMENTS);
     s.shininess = 1e9;
     s.sanitize(&seed);

@@ -113,7 +113,8 @@ fn specular_peak_sits_at_the_analytic_mirror_point() {
     scene.material.kd = glam::Vec3::ZERO;
     scene.material.shininess = 64.0;
     let l = scene.reference_lighting();
-    let expected = project(&scene, mirror_point(DVec3::ZERO, 10.0, l.light_pos, l.eye));
+    let light_pos = scene.lights[0].vector.as_dvec3();
+    let expected = project(&scene, mirror_point(DVec3::ZERO, 10.0, light_pos, l.eye));
 
     let image = common::render_f32(&ctx, &scene, W, H);
     let (peak, _) = argmax(image.iter().map(|p| p[0] as f64)).expect("a highlight");
@@ -128,7 +129,7 @@ fn specular_peak_sits_at_the_analytic_mirror_point() {
     let flipped = (0..hits.hits.len()).map(|i| {
         let Some(s) = hits.surface(i) else { return 0.0 };
         let n = s.normal.normalize();
-        let light = model::safe_normalize(l.light_pos - s.position);
+        let light = model::safe_normalize(light_pos - s.position);
         let v = model::safe_normalize(l.eye - s.position);
         if n.dot(light) <= 0.0 {
             return 0.0;

@@ -189,7 +189,10 @@ impl eframe::App for PhongApp {
 
 /// Opens the desktop viewer, starting from `args`' scene (the seed if none).
 pub fn run_native(args: Option<SceneArgs>) -> anyhow::Result<()> {
-    let scene = args.map(|a| a.build()).unwrap_or_else(Scene::seed);
+    let scene = match args {
+        Some(a) => a.build().map_err(anyhow::Error::msg)?,
+        None => Scene::seed(),
+    };
     let options = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default()
             .with_inner_size([1280.0, 800.0])

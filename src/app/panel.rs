@@ -6,7 +6,9 @@ use egui::Ui;
 use glam::Vec3;
 
 use crate::cli::{MAX_COEFFICIENT, MAX_COORDINATE, MAX_SHININESS};
-use crate::scene::{MAX_SEGMENTS, MIN_SEGMENTS, ModelChoice, Scene, Shading};
+use crate::model::Terms;
+use crate::render::shader::MAX_LIGHTS;
+use crate::scene::{Light, LightKind, MAX_SEGMENTS, MIN_SEGMENTS, ModelChoice, Scene, Shading};
 
 /// A colour and a scalar: what the panel edits for each coefficient.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -44,6 +46,17 @@ impl ScaledColor {
     }
 }
 
+/// One light as the panel edits it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LightState {
+    /// Point or directional.
+    pub kind: LightKind,
+    /// Position, or direction towards the light.
+    pub vector: [f32; 3],
+    /// Colour and intensity.
+    pub color: ScaledColor,
+}
+
 /// Which kind of model the picker has selected.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ModelKind {
@@ -70,10 +83,16 @@ pub struct PanelState {
     pub shininess: f32,
     /// I_a.
     pub ambient: ScaledColor,
-    /// I_p.
-    pub light_color: ScaledColor,
-    /// The light's position in world space.
-    pub light_pos: [f32; 3],
+    /// The lights.
+    pub lights: Vec<LightState>,
+    /// Distance attenuation on.
+    pub attenuation_on: bool,
+    /// Linear and quadratic attenuation coefficients.
+    pub attenuation: [f32; 2],
+    /// Term switches.
+    pub terms: Terms,
+    /// Light back faces instead of culling them.
+    pub double_sided: bool,
     /// The model kind.
     pub model: ModelKind,
     /// Tessellation for the procedural models.
@@ -95,8 +114,24 @@ impl PanelState {
             ks: ScaledColor::from_vec3(scene.material.ks),
             shininess: scene.material.shininess,
             ambient: ScaledColor::from_vec3(scene.ambient),
-            light_color: ScaledColor::from_vec3(scene.light.color),
-            light_pos: scene.light.position.to_array(),
+            lights: scene
+                .lights
+                .iter()
+                .map(|l| LightState {
+                    kind: l.kind,
+                    vector: l.vector.to_array(),
+                    color: ScaledColor::from_vec3(l.radiance()),
+                })
+                .collect(),
+            attenuation_on: scene.attenuation != [0.0, 0.0],
+            attenuation: if scene.attenuation == [0.0, 0.0] {
+                // A gentle default for when the user switches it on.
+                [0.0, 0.002]
+            } else {
+                scene.attenuation
+            },
+            terms: scene.terms,
+            double_sided: scene.double_sided,
             model,
             segments,
         }
@@ -125,27 +160,52 @@ impl PanelState {
             }
             *x = x.clamp(lo, hi);
         }
-        for (c, p) in [
+        let fallback = LightState {
+            kind: LightKind::Point,
+            vector: [0.0; 3],
+            color: ScaledColor::from_vec3(Vec3::splat(0.7)),
+        };
+        self.lights.truncate(MAX_LIGHTS);
+        let previous_lights =
+            (0..self.lights.len()).map(|i| previous.lights.get(i).copied().unwrap_or(fallback));
+        let previous_lights: Vec<LightState> = previous_lights.collect();
+        for (l, p) in self.lights.iter_mut().zip(&previous_lights) {
+            for i in 0..3 {
+                fix(
+                    &mut l.vector[i],
+                    p.vector[i],
+                    -MAX_COORDINATE,
+                    MAX_COORDINATE,
+                );
+            }
+        }
+        for i in 0..2 {
+            fix(
+                &mut self.attenuation[i],
+                previous.attenuation[i],
+                0.0,
+                MAX_COEFFICIENT,
+            );
+        }
+        let mut colors: Vec<(&mut ScaledColor, &ScaledColor)> = vec![
             (&mut self.ka, &previous.ka),
             (&mut self.kd, &previous.kd),
             (&mut self.ks, &previous.ks),
             (&mut self.ambient, &previous.ambient),
-            (&mut self.light_color, &previous.light_color),
-        ] {
+        ];
+        colors.extend(
+            self.lights
+                .iter_mut()
+                .zip(&previous_lights)
+                .map(|(l, p)| (&mut l.color, &p.color)),
+        );
+        for (c, p) in colors {
             for i in 0..3 {
                 fix(&mut c.color[i], p.color[i], 0.0, 1.0);
             }
             fix(&mut c.scale, p.scale, 0.0, MAX_SCALE.min(MAX_COEFFICIENT));
         }
         fix(&mut self.shininess, previous.shininess, 0.0, MAX_SHININESS);
-        for i in 0..3 {
-            fix(
-                &mut self.light_pos[i],
-                previous.light_pos[i],
-                -MAX_COORDINATE,
-                MAX_COORDINATE,
-            );
-        }
         self.segments = self.segments.clamp(MIN_SEGMENTS, MAX_SEGMENTS);
     }
 
@@ -157,8 +217,23 @@ impl PanelState {
         scene.material.ks = self.ks.value();
         scene.material.shininess = self.shininess;
         scene.ambient = self.ambient.value();
-        scene.light.color = self.light_color.value();
-        scene.light.position = Vec3::from_array(self.light_pos);
+        scene.lights = self
+            .lights
+            .iter()
+            .map(|l| Light {
+                kind: l.kind,
+                vector: Vec3::from_array(l.vector),
+                color: l.color.value(),
+                intensity: 1.0,
+            })
+            .collect();
+        scene.attenuation = if self.attenuation_on {
+            self.attenuation
+        } else {
+            [0.0, 0.0]
+        };
+        scene.terms = self.terms;
+        scene.double_sided = self.double_sided;
         let model = self.model_choice();
         if model != scene.model {
             scene.set_model(model);
@@ -263,15 +338,83 @@ pub fn panel_ui(ui: &mut Ui, state: &mut PanelState, readout: &Readout) -> Panel
         );
     });
 
-    ui.separator();
-    ui.label("Light");
-    scaled_color(ui, "I_a", &mut state.ambient);
-    scaled_color(ui, "I_p", &mut state.light_color);
     ui.horizontal(|ui| {
-        let label = ui.label("position");
-        for v in &mut state.light_pos {
-            ui.add(egui::DragValue::new(v).speed(0.1))
-                .labelled_by(label.id);
+        ui.checkbox(&mut state.terms.ambient, "ambient");
+        ui.checkbox(&mut state.terms.diffuse, "diffuse");
+        ui.checkbox(&mut state.terms.specular, "specular");
+    });
+    ui.checkbox(&mut state.double_sided, "double-sided");
+
+    ui.separator();
+    ui.label("Lights");
+    scaled_color(ui, "I_a", &mut state.ambient);
+    let mut remove = None;
+    for (i, light) in state.lights.iter_mut().enumerate() {
+        ui.push_id(i, |ui| {
+            ui.horizontal(|ui| {
+                egui::ComboBox::from_label(format!("light {i}"))
+                    .selected_text(match light.kind {
+                        LightKind::Point => "point",
+                        LightKind::Directional => "directional",
+                    })
+                    .show_ui(ui, |ui| {
+                        ui.selectable_value(&mut light.kind, LightKind::Point, "point");
+                        ui.selectable_value(&mut light.kind, LightKind::Directional, "directional");
+                    });
+                if ui.small_button("remove").clicked() {
+                    remove = Some(i);
+                }
+            });
+            scaled_color(ui, "I_p", &mut light.color);
+            ui.horizontal(|ui| {
+                let label = ui.label(match light.kind {
+                    LightKind::Point => "position",
+                    LightKind::Directional => "towards",
+                });
+                for v in &mut light.vector {
+                    ui.add(egui::DragValue::new(v).speed(0.1))
+                        .labelled_by(label.id);
+                }
+            });
+        });
+    }
+    if let Some(i) = remove {
+        state.lights.remove(i);
+    }
+    ui.horizontal(|ui| {
+        let room = state.lights.len() < MAX_LIGHTS;
+        let grey = ScaledColor::from_vec3(Vec3::splat(0.7));
+        if ui.add_enabled(room, egui::Button::new("+ point")).clicked() {
+            state.lights.push(LightState {
+                kind: LightKind::Point,
+                vector: [20.0, 10.0, 10.0],
+                color: grey,
+            });
+        }
+        if ui
+            .add_enabled(room, egui::Button::new("+ directional"))
+            .clicked()
+        {
+            state.lights.push(LightState {
+                kind: LightKind::Directional,
+                vector: [0.0, 1.0, 1.0],
+                color: grey,
+            });
+        }
+    });
+    ui.horizontal(|ui| {
+        ui.checkbox(&mut state.attenuation_on, "attenuation");
+        if state.attenuation_on {
+            ui.add(
+                egui::DragValue::new(&mut state.attenuation[0])
+                    .speed(0.001)
+                    .prefix("kl "),
+            );
+            ui.add(
+                egui::DragValue::new(&mut state.attenuation[1])
+                    .speed(0.0001)
+                    .prefix("kq "),
+            );
         }
     });
 

@@ -23,17 +23,58 @@ pub struct Material {
     pub shininess: f64,
 }
 
-/// A point light and the ambient term, in the same space as the surface point.
+/// A light as the reference sees it, in the same space as the surface point.
 #[derive(Clone, Copy, Debug, PartialEq)]
+pub enum RefLight {
+    /// A point light at a position.
+    Point {
+        /// Position.
+        position: DVec3,
+        /// I_p: colour times intensity.
+        color: DVec3,
+    },
+    /// A light at infinity.
+    Directional {
+        /// Unit direction towards the light.
+        direction: DVec3,
+        /// I_p: colour times intensity.
+        color: DVec3,
+    },
+}
+
+/// Which terms of the model are evaluated.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct Terms {
+    /// I_a·k_a.
+    pub ambient: bool,
+    /// k_d·max(N·L, 0).
+    pub diffuse: bool,
+    /// k_s·max(R·V, 0)^n.
+    pub specular: bool,
+}
+
+impl Terms {
+    /// All three terms.
+    pub const ALL: Terms = Terms {
+        ambient: true,
+        diffuse: true,
+        specular: true,
+    };
+}
+
+/// The lights, the ambient term and the eye, in the surface point's space.
+#[derive(Clone, Debug, PartialEq)]
 pub struct Lighting {
     /// Ambient intensity I_a.
     pub ambient: DVec3,
-    /// Light position.
-    pub light_pos: DVec3,
-    /// Light intensity I_p, used for both diffuse and specular.
-    pub light_color: DVec3,
+    /// The lights.
+    pub lights: Vec<RefLight>,
     /// Eye position.
     pub eye: DVec3,
+    /// Linear and quadratic distance attenuation of point lights (0, 0 = none).
+    pub attenuation: [f64; 2],
+    /// The terms evaluated.
+    pub terms: Terms,
 }
 
 /// Normalizes `v`, returning zero for a zero-length `v` (see `safe_normalize` in the WGSL).
@@ -78,24 +119,74 @@ pub enum NormalHandling {
     AsIs,
 }
 
-/// The model at surface point `p` with normal `n`, unclamped.
-// The negated comparison is deliberate: a NaN N·L takes the ambient-only path, as in the WGSL.
-#[allow(clippy::neg_cmp_op_on_partial_ord)]
-pub fn phong(p: DVec3, n: DVec3, m: &Material, l: &Lighting, nh: NormalHandling) -> DVec3 {
+/// `1 / (1 + kl·d + kq·d²)` for the vector `d` from the surface to a point light
+/// (see `attenuation` in the WGSL).
+pub fn attenuation(d: DVec3, k: [f64; 2]) -> f64 {
+    let dist = d.length();
+    // The WGSL's guard: beyond 1e18 (where f32 d² overflows) the limit is 0.
+    if dist > 1e18 {
+        return 0.0;
+    }
+    1.0 / (1.0 + k[0] * dist + k[1] * dist * dist)
+}
+
+/// The model at surface point `p` with normal `n` and vertex colour `tint`, unclamped.
+pub fn phong_tinted(
+    p: DVec3,
+    n: DVec3,
+    tint: DVec3,
+    m: &Material,
+    l: &Lighting,
+    nh: NormalHandling,
+) -> DVec3 {
     let n = match nh {
         NormalHandling::Renormalize => safe_normalize(n),
         NormalHandling::AsIs => n,
     };
-    let light_dir = safe_normalize(l.light_pos - p);
     let v = safe_normalize(l.eye - p);
-    let ambient = l.ambient * m.ka;
-    let n_dot_l = n.dot(light_dir);
-    if !(n_dot_l > 0.0) {
-        return ambient;
+    let mut c = DVec3::ZERO;
+    if l.terms.ambient {
+        c += l.ambient * m.ka * tint;
     }
-    let r = reflect(-light_dir, n);
-    let spec = specular_power(r.dot(v), m.shininess);
-    ambient + l.light_color * (m.kd * n_dot_l + m.ks * spec)
+    let attenuate = l.attenuation != [0.0, 0.0];
+    for light in &l.lights {
+        let (dir, radiance) = match *light {
+            RefLight::Point { position, color } => {
+                let d = position - p;
+                let a = if attenuate {
+                    attenuation(d, l.attenuation)
+                } else {
+                    1.0
+                };
+                (safe_normalize(d), color * a)
+            }
+            RefLight::Directional { direction, color } => (direction, color),
+        };
+        c += radiance * light_term(n, v, dir, tint, m, l.terms);
+    }
+    c
+}
+
+/// One light's diffuse and specular factor (see `light_term` in the WGSL).
+// The positive comparison is deliberate: a NaN N·L contributes nothing, as in the WGSL.
+fn light_term(n: DVec3, v: DVec3, dir: DVec3, tint: DVec3, m: &Material, terms: Terms) -> DVec3 {
+    let n_dot_l = n.dot(dir);
+    let mut c = DVec3::ZERO;
+    if n_dot_l > 0.0 {
+        if terms.diffuse {
+            c += m.kd * tint * n_dot_l;
+        }
+        if terms.specular {
+            let r = reflect(-dir, n);
+            c += m.ks * specular_power(r.dot(v), m.shininess);
+        }
+    }
+    c
+}
+
+/// The model with no vertex colour.
+pub fn phong(p: DVec3, n: DVec3, m: &Material, l: &Lighting, nh: NormalHandling) -> DVec3 {
+    phong_tinted(p, n, DVec3::ONE, m, l, nh)
 }
 
 /// The display value of an intensity: clamped to [0, 1], no sRGB encoding.
@@ -123,9 +214,13 @@ mod tests {
             },
             Lighting {
                 ambient: DVec3::ZERO,
-                light_pos: DVec3::new(0.0, 0.0, 10.0),
-                light_color: DVec3::ONE,
+                lights: vec![RefLight::Point {
+                    position: DVec3::new(0.0, 0.0, 10.0),
+                    color: DVec3::ONE,
+                }],
                 eye: DVec3::new(0.0, 0.0, 10.0),
+                attenuation: [0.0, 0.0],
+                terms: Terms::ALL,
             },
         )
     }
@@ -143,7 +238,10 @@ mod tests {
         // Light up and to the left, eye at the mirror position: R = reflect(-L, N)
         // must point at the eye, so R·V = 1 and the highlight is full.
         let (m, mut l) = setup();
-        l.light_pos = DVec3::new(-5.0, 0.0, 5.0);
+        l.lights[0] = RefLight::Point {
+            position: DVec3::new(-5.0, 0.0, 5.0),
+            color: DVec3::ONE,
+        };
         l.eye = DVec3::new(5.0, 0.0, 5.0);
         let m = Material {
             kd: DVec3::ZERO,
@@ -152,7 +250,7 @@ mod tests {
         let c = phong(DVec3::ZERO, DVec3::Z, &m, &l, NormalHandling::Renormalize);
         assert!((c.x - 1.0).abs() < 1e-12, "{c}");
         // The eye on the light's side sees no highlight at n = 16.
-        l.eye = l.light_pos;
+        l.eye = DVec3::new(-5.0, 0.0, 5.0);
         let c = phong(DVec3::ZERO, DVec3::Z, &m, &l, NormalHandling::Renormalize);
         assert!(c.x < 1e-6, "{c}");
     }

@@ -7,7 +7,7 @@
 
 use glam::{DMat3, DMat4, DVec3, DVec4};
 
-use super::{Lighting, Material, NormalHandling, display, phong};
+use super::{Lighting, Material, NormalHandling, display, phong_tinted};
 use crate::scene::{Scene, Shading};
 
 /// Where a pixel's centre ray first meets a front-facing triangle.
@@ -19,13 +19,18 @@ pub struct Hit {
     pub bary: DVec3,
     /// Ray parameter (distance along the unnormalized ray), for depth order.
     pub t: f64,
+    /// The triangle is seen from behind (only kept for double-sided scenes).
+    pub back: bool,
 }
 
 /// The triangles of a scene in world space and f64.
 pub struct WorldMesh {
     positions: Vec<DVec3>,
     normals: Vec<DVec3>,
+    colors: Option<Vec<DVec3>>,
     indices: Vec<u32>,
+    /// +1, or −1 when the transform mirrors (front faces then wind clockwise).
+    winding: f64,
 }
 
 impl WorldMesh {
@@ -33,7 +38,14 @@ impl WorldMesh {
     /// inverse transpose, keeping their lengths' relative behaviour intact.
     pub fn from_scene(scene: &Scene) -> Self {
         let m = scene.world_from_local.as_dmat4();
-        let nm = DMat3::from_mat4(m).inverse().transpose();
+        let m3 = DMat3::from_mat4(m);
+        // As `scene::normal_matrix`: the cofactor matrix, sign-corrected.
+        let sign = if m3.determinant() < 0.0 { -1.0 } else { 1.0 };
+        let nm = DMat3::from_cols(
+            m3.y_axis.cross(m3.z_axis),
+            m3.z_axis.cross(m3.x_axis),
+            m3.x_axis.cross(m3.y_axis),
+        ) * sign;
         WorldMesh {
             positions: scene
                 .mesh
@@ -47,7 +59,13 @@ impl WorldMesh {
                 .iter()
                 .map(|n| nm * n.as_dvec3())
                 .collect(),
+            colors: scene
+                .mesh
+                .colors
+                .as_ref()
+                .map(|c| c.iter().map(|c| c.as_dvec3()).collect()),
             indices: scene.mesh.indices.clone(),
+            winding: sign,
         }
     }
 
@@ -77,6 +95,7 @@ pub struct HitBuffer {
 /// faces as the GPU pipeline does.
 pub fn cast(scene: &Scene, width: u32, height: u32) -> HitBuffer {
     let mesh = WorldMesh::from_scene(scene);
+    let double_sided = scene.double_sided;
     let aspect = width as f32 / height as f32;
     let clip_from_world =
         (scene.camera.clip_from_view(aspect) * scene.camera.view_from_world()).as_dmat4();
@@ -97,8 +116,10 @@ pub fn cast(scene: &Scene, width: u32, height: u32) -> HitBuffer {
         let (a, b, c) = (mesh.positions[ia], mesh.positions[ib], mesh.positions[ic]);
         let e1 = b - a;
         let e2 = c - a;
-        // Counter-clockwise front faces; a face seen edge-on or from behind is culled.
-        if e1.cross(e2).dot(eye - a) <= 0.0 {
+        // Counter-clockwise front faces (clockwise when mirrored); a face seen
+        // edge-on or from behind is culled unless the scene is double-sided.
+        let back = e1.cross(e2).dot(eye - a) * mesh.winding <= 0.0;
+        if back && !double_sided {
             continue;
         }
         let Some((x0, y0, x1, y1)) = screen_bounds(&clip_from_world, [a, b, c], width, height)
@@ -115,6 +136,7 @@ pub fn cast(scene: &Scene, width: u32, height: u32) -> HitBuffer {
                             triangle: t,
                             bary: DVec3::new(1.0 - u - v, u, v),
                             t: tt,
+                            back,
                         });
                     }
                 }
@@ -182,17 +204,22 @@ fn intersect(o: DVec3, d: DVec3, a: DVec3, e1: DVec3, e2: DVec3) -> Option<(f64,
     (t > 0.0).then_some((t, u, v))
 }
 
-/// The surface a pixel sees, in world space.
+/// The surface a pixel sees, in world space. For a back face of a
+/// double-sided scene the normals are already negated.
 #[derive(Clone, Copy, Debug)]
 pub struct Surface {
     /// The hit point (the interpolated position).
     pub position: DVec3,
     /// The interpolated vertex normal, not renormalized.
     pub normal: DVec3,
-    /// The triangle's geometric unit normal.
+    /// The triangle's geometric unit normal, on the side of the front face.
     pub face_normal: DVec3,
     /// The triangle's vertex positions and normals.
     pub vertices: [(DVec3, DVec3); 3],
+    /// The vertex colours (1 without vertex colours).
+    pub vertex_tints: [DVec3; 3],
+    /// The interpolated vertex colour.
+    pub tint: DVec3,
     /// Barycentric weights of the vertices.
     pub bary: DVec3,
 }
@@ -202,17 +229,57 @@ impl HitBuffer {
     pub fn surface(&self, index: usize) -> Option<Surface> {
         let hit = self.hits.get(index).copied().flatten()?;
         let m = &self.mesh;
-        let [ia, ib, ic] = m.tri(hit.triangle);
+        let idx = m.tri(hit.triangle);
         let b = hit.bary;
-        let vertices = [ia, ib, ic].map(|i| (m.positions[i], m.normals[i]));
+        let side = if hit.back { -1.0 } else { 1.0 };
+        let vertices = idx.map(|i| (m.positions[i], m.normals[i] * side));
+        let vertex_tints = idx.map(|i| m.colors.as_ref().map_or(DVec3::ONE, |c| c[i]));
         let [(pa, na), (pb, nb), (pc, nc)] = vertices;
         Some(Surface {
             position: pa * b.x + pb * b.y + pc * b.z,
             normal: na * b.x + nb * b.y + nc * b.z,
-            face_normal: (pb - pa).cross(pc - pa).normalize_or_zero(),
+            face_normal: (pb - pa).cross(pc - pa).normalize_or_zero() * m.winding * side,
             vertices,
+            vertex_tints,
+            tint: vertex_tints[0] * b.x + vertex_tints[1] * b.y + vertex_tints[2] * b.z,
             bary: b,
         })
+    }
+
+    /// The reference colour (unclamped) of every pixel under `shading`,
+    /// `None` where nothing is hit.
+    pub fn intensities(
+        &self,
+        shading: Shading,
+        material: &Material,
+        lighting: &Lighting,
+        normals: NormalHandling,
+    ) -> Vec<Option<DVec3>> {
+        (0..self.hits.len())
+            .map(|i| {
+                let s = self.surface(i)?;
+                Some(match shading {
+                    Shading::Phong => {
+                        phong_tinted(s.position, s.normal, s.tint, material, lighting, normals)
+                    }
+                    Shading::Flat => phong_tinted(
+                        s.position,
+                        s.face_normal,
+                        s.tint,
+                        material,
+                        lighting,
+                        normals,
+                    ),
+                    Shading::Gouraud => {
+                        let at = |k: usize| {
+                            let (p, n) = s.vertices[k];
+                            phong_tinted(p, n, s.vertex_tints[k], material, lighting, normals)
+                        };
+                        at(0) * s.bary.x + at(1) * s.bary.y + at(2) * s.bary.z
+                    }
+                })
+            })
+            .collect()
     }
 
     /// The reference display colour (each channel in [0, 1]) of every pixel
@@ -224,20 +291,9 @@ impl HitBuffer {
         lighting: &Lighting,
         normals: NormalHandling,
     ) -> Vec<Option<DVec3>> {
-        (0..self.hits.len())
-            .map(|i| {
-                let s = self.surface(i)?;
-                let c = match shading {
-                    Shading::Phong => phong(s.position, s.normal, material, lighting, normals),
-                    Shading::Flat => phong(s.position, s.face_normal, material, lighting, normals),
-                    Shading::Gouraud => {
-                        let at = |(p, n): (DVec3, DVec3)| phong(p, n, material, lighting, normals);
-                        let [a, b, c] = s.vertices;
-                        at(a) * s.bary.x + at(b) * s.bary.y + at(c) * s.bary.z
-                    }
-                };
-                Some(display(c))
-            })
+        self.intensities(shading, material, lighting, normals)
+            .into_iter()
+            .map(|c| c.map(display))
             .collect()
     }
 

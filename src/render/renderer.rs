@@ -9,18 +9,68 @@ use std::sync::Arc;
 use wgpu::util::DeviceExt;
 
 use super::RenderError;
-use super::shader::{self, Program};
+use super::shader::{self, FeatureKey, MAX_LIGHTS, Program, Specialization};
 use super::target::DEPTH_FORMAT;
-use super::uniforms::{FrameUniforms, Vertex};
-use crate::scene::{Mesh, Scene, Shading};
+use super::uniforms::{COLOR_LAYOUT, FrameUniforms, Vertex};
+use crate::scene::{LightKind, Mesh, Scene, Shading};
 
-/// What a pipeline is specialized for.
+/// What a pipeline is built for: the scene's features and the target format.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct PipelineKey {
-    /// The entry points.
-    pub program: Program,
+    /// What the shader computes.
+    pub features: FeatureKey,
     /// The colour target's format.
     pub format: wgpu::TextureFormat,
+}
+
+/// A pipeline built so far, for the variant inspector and the benchmark.
+#[derive(Clone, Debug)]
+pub struct VariantInfo {
+    /// Its key.
+    pub key: PipelineKey,
+    /// Wall time to specialize, compile and create it (cold).
+    pub created_in: std::time::Duration,
+}
+
+/// The feature key a scene needs under `program`.
+pub fn feature_key(scene: &Scene, program: Program) -> FeatureKey {
+    let terms = scene.active_terms();
+    let count = |kind| {
+        scene
+            .lights
+            .iter()
+            .filter(|l| l.kind == kind)
+            .count()
+            .min(MAX_LIGHTS) as u8
+    };
+    let point_lights = count(LightKind::Point);
+    let directional_lights = count(LightKind::Directional).min(MAX_LIGHTS as u8 - point_lights);
+    FeatureKey {
+        program,
+        point_lights,
+        directional_lights,
+        ambient: terms.ambient,
+        diffuse: terms.diffuse,
+        specular: terms.specular,
+        attenuation: scene.attenuation != [0.0, 0.0] && point_lights > 0,
+        vertex_colors: scene.mesh.colors.is_some(),
+        double_sided: scene.double_sided,
+        mirrored: scene.mirrored(),
+    }
+}
+
+/// The key under which a pipeline is cached: features a variant ignores
+/// are normalized away, so that, e.g., every lighting setup shares the one uber pipeline.
+fn cache_key(mut k: FeatureKey, mode: Specialization) -> FeatureKey {
+    if k.program == Program::Null || mode == Specialization::Uber {
+        k.point_lights = 0;
+        k.directional_lights = 0;
+        k.ambient = false;
+        k.diffuse = false;
+        k.specular = false;
+        k.attenuation = false;
+    }
+    k
 }
 
 /// Where one frame draws.
@@ -65,28 +115,31 @@ struct GpuMesh {
     source: Arc<Mesh>,
     flat: bool,
     vertices: wgpu::Buffer,
+    colors: Option<wgpu::Buffer>,
     indices: wgpu::Buffer,
     index_count: u32,
 }
 
 /// Pipelines, uniforms and mesh buffers.
 pub struct Renderer {
-    module: wgpu::ShaderModule,
+    mode: Specialization,
     pipeline_layout: wgpu::PipelineLayout,
     uniforms: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
     pipelines: HashMap<PipelineKey, wgpu::RenderPipeline>,
+    variants: Vec<VariantInfo>,
     meshes: Vec<GpuMesh>,
 }
 
 impl Renderer {
-    /// Compiles the shader module and creates the uniform buffer. Pipelines
-    /// are created on first need.
+    /// Creates the uniform buffer. Pipelines, one per scene feature key,
+    /// are specialized and created on first need, never up front.
     pub fn new(device: &wgpu::Device) -> Self {
-        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("Renderer::module"),
-            source: wgpu::ShaderSource::Wgsl(shader::source().into()),
-        });
+        Self::with_specialization(device, Specialization::Specialized)
+    }
+
+    /// A renderer whose pipelines use `mode` (the benchmark's uber baseline).
+    pub fn with_specialization(device: &wgpu::Device, mode: Specialization) -> Self {
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("Renderer::bind_group_layout"),
             entries: &[wgpu::BindGroupLayoutEntry {
@@ -122,11 +175,12 @@ impl Renderer {
             }],
         });
         Renderer {
-            module,
+            mode,
             pipeline_layout,
             uniforms,
             bind_group,
             pipelines: HashMap::new(),
+            variants: Vec::new(),
             meshes: Vec::new(),
         }
     }
@@ -136,43 +190,102 @@ impl Renderer {
         self.pipelines.len()
     }
 
-    fn pipeline(&mut self, device: &wgpu::Device, key: PipelineKey) -> &wgpu::RenderPipeline {
-        let (module, layout) = (&self.module, &self.pipeline_layout);
-        self.pipelines.entry(key).or_insert_with(|| {
-            let (vs, fs) = key.program.entry_points();
-            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some("Renderer::pipeline"),
-                layout: Some(layout),
-                vertex: wgpu::VertexState {
-                    module,
-                    entry_point: Some(vs),
-                    compilation_options: Default::default(),
-                    buffers: &[Some(Vertex::LAYOUT)],
+    /// The pipelines created so far, in creation order, with their cold creation times.
+    pub fn variants(&self) -> &[VariantInfo] {
+        &self.variants
+    }
+
+    /// The specialization mode.
+    pub fn specialization(&self) -> Specialization {
+        self.mode
+    }
+
+    /// The cache key `scene` needs under `program` for a target of `format`.
+    pub fn pipeline_key(
+        &self,
+        scene: &Scene,
+        program: Program,
+        format: wgpu::TextureFormat,
+    ) -> PipelineKey {
+        PipelineKey {
+            features: cache_key(feature_key(scene, program), self.mode),
+            format,
+        }
+    }
+
+    /// Creates the pipeline for `key` unless it exists; returns whether it was created.
+    pub fn ensure_pipeline(
+        &mut self,
+        device: &wgpu::Device,
+        key: PipelineKey,
+    ) -> Result<bool, RenderError> {
+        if self.pipelines.contains_key(&key) {
+            return Ok(false);
+        }
+        let started = std::time::Instant::now();
+        let source = shader::compose(&key.features, self.mode)
+            .map_err(|e| RenderError::Gpu(e.to_string()))?;
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("Renderer::module"),
+            source: wgpu::ShaderSource::Wgsl(source.into()),
+        });
+        let (vs, fs) = key.features.program.entry_points();
+        let f = &key.features;
+        let buffers = [
+            Some(Vertex::LAYOUT),
+            f.vertex_colors.then_some(COLOR_LAYOUT),
+        ];
+        let buffers = if f.vertex_colors {
+            &buffers[..]
+        } else {
+            &buffers[..1]
+        };
+        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("Renderer::pipeline"),
+            layout: Some(&self.pipeline_layout),
+            vertex: wgpu::VertexState {
+                module: &module,
+                entry_point: Some(vs),
+                compilation_options: Default::default(),
+                buffers,
+            },
+            primitive: wgpu::PrimitiveState {
+                topology: wgpu::PrimitiveTopology::TriangleList,
+                front_face: if f.mirrored {
+                    wgpu::FrontFace::Cw
+                } else {
+                    wgpu::FrontFace::Ccw
                 },
-                primitive: wgpu::PrimitiveState {
-                    topology: wgpu::PrimitiveTopology::TriangleList,
-                    front_face: wgpu::FrontFace::Ccw,
-                    cull_mode: Some(wgpu::Face::Back),
-                    ..Default::default()
+                cull_mode: if f.double_sided {
+                    None
+                } else {
+                    Some(wgpu::Face::Back)
                 },
-                depth_stencil: Some(wgpu::DepthStencilState {
-                    format: DEPTH_FORMAT,
-                    depth_write_enabled: Some(true),
-                    depth_compare: Some(wgpu::CompareFunction::Less),
-                    stencil: Default::default(),
-                    bias: Default::default(),
-                }),
-                multisample: Default::default(),
-                fragment: Some(wgpu::FragmentState {
-                    module,
-                    entry_point: Some(fs),
-                    compilation_options: Default::default(),
-                    targets: &[Some(key.format.into())],
-                }),
-                multiview_mask: None,
-                cache: None,
-            })
-        })
+                ..Default::default()
+            },
+            depth_stencil: Some(wgpu::DepthStencilState {
+                format: DEPTH_FORMAT,
+                depth_write_enabled: Some(true),
+                depth_compare: Some(wgpu::CompareFunction::Less),
+                stencil: Default::default(),
+                bias: Default::default(),
+            }),
+            multisample: Default::default(),
+            fragment: Some(wgpu::FragmentState {
+                module: &module,
+                entry_point: Some(fs),
+                compilation_options: Default::default(),
+                targets: &[Some(key.format.into())],
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
+        self.pipelines.insert(key, pipeline);
+        self.variants.push(VariantInfo {
+            key,
+            created_in: started.elapsed(),
+        });
+        Ok(true)
     }
 
     /// Uploads `mesh` (flattened for flat shading) unless it is already on the GPU.
@@ -222,6 +335,14 @@ impl Renderer {
                 contents: bytemuck::cast_slice(&vertices),
                 usage: wgpu::BufferUsages::VERTEX,
             }),
+            colors: m.colors.as_ref().map(|c| {
+                let c: Vec<[f32; 3]> = c.iter().map(|c| c.to_array()).collect();
+                device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                    label: Some("GpuMesh::colors"),
+                    contents: bytemuck::cast_slice(&c),
+                    usage: wgpu::BufferUsages::VERTEX,
+                })
+            }),
             indices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
                 label: Some("GpuMesh::indices"),
                 contents: bytemuck::cast_slice(&m.indices),
@@ -254,11 +375,8 @@ impl Renderer {
         } else {
             Program::Shaded(scene.shading)
         };
-        let key = PipelineKey {
-            program,
-            format: target.format,
-        };
-        self.pipeline(device, key);
+        let key = self.pipeline_key(scene, program, target.format);
+        self.ensure_pipeline(device, key)?;
         let pipeline = &self.pipelines[&key];
         let mesh = &self.meshes[mesh];
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
@@ -288,6 +406,9 @@ impl Renderer {
         pass.set_pipeline(pipeline);
         pass.set_bind_group(0, &self.bind_group, &[]);
         pass.set_vertex_buffer(0, mesh.vertices.slice(..));
+        if let Some(colors) = &mesh.colors {
+            pass.set_vertex_buffer(1, colors.slice(..));
+        }
         pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
         if let Some((set, index)) = options.statistics {
             pass.begin_pipeline_statistics_query(set, index);

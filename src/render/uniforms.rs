@@ -5,7 +5,19 @@
 
 use bytemuck::{Pod, Zeroable};
 
-use crate::scene::Scene;
+use super::shader::MAX_LIGHTS;
+use crate::scene::{LightKind, Scene};
+
+/// One light (`Light` in lighting.wgsl).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable, PartialEq)]
+pub struct GpuLight {
+    /// xyz: position (point) or unit direction towards the light
+    /// (directional), in view space; w: padding.
+    pub vector: [f32; 4],
+    /// rgb: I_p; w: padding.
+    pub color: [f32; 4],
+}
 
 /// The per-frame uniform block (`Frame` in lighting.wgsl).
 #[repr(C)]
@@ -15,12 +27,8 @@ pub struct FrameUniforms {
     pub clip_from_local: [[f32; 4]; 4],
     /// Local to view space, column-major.
     pub view_from_local: [[f32; 4]; 4],
-    /// Inverse transpose of view_from_local's 3×3; WGSL pads each column to 16 bytes.
+    /// The normal matrix of view_from_local; WGSL pads each column to 16 bytes.
     pub normal_from_local: [[f32; 4]; 3],
-    /// xyz: the light in view space; w: padding.
-    pub light_pos_view: [f32; 4],
-    /// rgb: I_p; w: padding.
-    pub light_color: [f32; 4],
     /// rgb: I_a; w: padding.
     pub ambient: [f32; 4],
     /// rgb: k_a; w: padding.
@@ -29,16 +37,53 @@ pub struct FrameUniforms {
     pub kd: [f32; 4],
     /// rgb: k_s; w: padding.
     pub ks: [f32; 4],
-    /// x: shininess n; yzw: padding.
+    /// x: shininess n; y, z: linear and quadratic attenuation; w: padding.
     pub params: [f32; 4],
+    /// x: point lights; y: directional lights; z: term flags
+    /// (1 ambient, 2 diffuse, 4 specular, 8 attenuation); w: padding.
+    pub counts: [u32; 4],
+    /// Point lights first, then directional lights.
+    pub lights: [GpuLight; MAX_LIGHTS],
 }
 
 impl FrameUniforms {
     /// The uniforms for `scene` drawn into a target of `aspect` (width / height).
+    /// Lights beyond `MAX_LIGHTS` are dropped (the scene's builders refuse them).
     pub fn new(scene: &Scene, aspect: f32) -> Self {
         let t = scene.transforms(aspect);
         let m = &scene.material;
         let n = t.normal_from_local;
+        let mut lights = [GpuLight::zeroed(); MAX_LIGHTS];
+        let points = scene.lights.iter().filter(|l| l.kind == LightKind::Point);
+        let directionals = scene
+            .lights
+            .iter()
+            .filter(|l| l.kind == LightKind::Directional);
+        let mut count = [0u32; 2];
+        for (slot, light) in lights.iter_mut().zip(points.chain(directionals)) {
+            let vector = match light.kind {
+                LightKind::Point => {
+                    count[0] += 1;
+                    t.view_from_world.transform_point3(light.vector)
+                }
+                LightKind::Directional => {
+                    count[1] += 1;
+                    t.view_from_world
+                        .transform_vector3(light.vector)
+                        .normalize_or_zero()
+                }
+            };
+            *slot = GpuLight {
+                vector: vector.extend(0.0).to_array(),
+                color: light.radiance().extend(0.0).to_array(),
+            };
+        }
+        let terms = scene.active_terms();
+        let attenuation = scene.attenuation != [0.0, 0.0];
+        let flags = u32::from(terms.ambient)
+            | (u32::from(terms.diffuse) << 1)
+            | (u32::from(terms.specular) << 2)
+            | (u32::from(attenuation) << 3);
         FrameUniforms {
             clip_from_local: t.clip_from_local.to_cols_array_2d(),
             view_from_local: t.view_from_local.to_cols_array_2d(),
@@ -47,13 +92,13 @@ impl FrameUniforms {
                 n.y_axis.extend(0.0).to_array(),
                 n.z_axis.extend(0.0).to_array(),
             ],
-            light_pos_view: t.light_pos_view.extend(1.0).to_array(),
-            light_color: scene.light.color.extend(0.0).to_array(),
             ambient: scene.ambient.extend(0.0).to_array(),
             ka: m.ka.extend(0.0).to_array(),
             kd: m.kd.extend(0.0).to_array(),
             ks: m.ks.extend(0.0).to_array(),
-            params: [m.shininess, 0.0, 0.0, 0.0],
+            params: [m.shininess, scene.attenuation[0], scene.attenuation[1], 0.0],
+            counts: [count[0], count[1], flags, 0],
+            lights,
         }
     }
 }
@@ -76,3 +121,10 @@ impl Vertex {
         attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3],
     };
 }
+
+/// The optional second vertex buffer: one colour per vertex (`@location(2)`).
+pub const COLOR_LAYOUT: wgpu::VertexBufferLayout<'static> = wgpu::VertexBufferLayout {
+    array_stride: 12,
+    step_mode: wgpu::VertexStepMode::Vertex,
+    attributes: &wgpu::vertex_attr_array![2 => Float32x3],
+};

@@ -11,6 +11,8 @@ pub struct Mesh {
     pub positions: Vec<Vec3>,
     /// Vertex normals, one per position. Not necessarily unit length.
     pub normals: Vec<Vec3>,
+    /// Optional per-vertex colours (glTF `COLOR_0`), multiplying k_a and k_d.
+    pub colors: Option<Vec<Vec3>>,
     /// Three indices per triangle.
     pub indices: Vec<u32>,
 }
@@ -104,9 +106,16 @@ impl Mesh {
     /// The same triangles, unindexed, each vertex carrying its triangle's
     /// geometric normal: the input of flat shading.
     pub fn flattened(&self) -> Mesh {
-        let mut out = Mesh::default();
+        let mut out = Mesh {
+            colors: self.colors.as_ref().map(|_| Vec::new()),
+            ..Mesh::default()
+        };
         for t in 0..self.triangle_count() {
-            let [a, b, c] = self.triangle(t).map(|i| self.positions[i as usize]);
+            let tri = self.triangle(t);
+            if let (Some(src), Some(dst)) = (&self.colors, &mut out.colors) {
+                dst.extend(tri.map(|i| src[i as usize]));
+            }
+            let [a, b, c] = tri.map(|i| self.positions[i as usize]);
             // A zero-area triangle gets a zero normal; the shader's guard treats
             // it as "no direction" (ambient only) instead of dividing by zero.
             let n = (b - a).cross(c - a).normalize_or_zero();

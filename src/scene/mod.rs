@@ -51,13 +51,54 @@ pub struct Material {
     pub shininess: f32,
 }
 
-/// A point light in world space.
+/// What kind of light a [`Light`] is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum LightKind {
+    /// Light from a point, in all directions.
+    Point,
+    /// Light from infinitely far away, from one direction.
+    Directional,
+}
+
+/// A light in world space.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct PointLight {
-    /// Position in world space.
-    pub position: Vec3,
-    /// Intensity I_p, used for both the diffuse and the specular term.
+pub struct Light {
+    /// Point or directional.
+    pub kind: LightKind,
+    /// Point: the position. Directional: the direction *towards* the light
+    /// (normalized when used; a zero vector lights nothing).
+    pub vector: Vec3,
+    /// Colour; times `intensity` it is I_p, used for diffuse and specular.
     pub color: Vec3,
+    /// Scalar intensity.
+    pub intensity: f32,
+}
+
+impl Light {
+    /// A point light of intensity 1.
+    pub fn point(position: Vec3, color: Vec3) -> Self {
+        Light {
+            kind: LightKind::Point,
+            vector: position,
+            color,
+            intensity: 1.0,
+        }
+    }
+
+    /// A directional light of intensity 1, shining from `towards_light`.
+    pub fn directional(towards_light: Vec3, color: Vec3) -> Self {
+        Light {
+            kind: LightKind::Directional,
+            vector: towards_light,
+            color,
+            intensity: 1.0,
+        }
+    }
+
+    /// I_p.
+    pub fn radiance(&self) -> Vec3 {
+        self.color * self.intensity
+    }
 }
 
 /// Which built-in model a scene shows.
@@ -124,8 +165,15 @@ pub struct Scene {
     pub world_from_local: Mat4,
     /// Reflection coefficients.
     pub material: Material,
-    /// The point light.
-    pub light: PointLight,
+    /// The lights; at most `render::shader::MAX_LIGHTS`.
+    pub lights: Vec<Light>,
+    /// Linear and quadratic attenuation of point lights, `1/(1 + kl·d + kq·d²)`;
+    /// (0, 0), the seed's, is off.
+    pub attenuation: [f32; 2],
+    /// Which terms are switched on (a term with zero coefficients is off too).
+    pub terms: model::Terms,
+    /// Light back faces (normal negated) instead of culling them.
+    pub double_sided: bool,
     /// Ambient intensity I_a.
     pub ambient: Vec3,
     /// The camera.
@@ -155,10 +203,10 @@ impl Scene {
                 ks: Vec3::ONE,
                 shininess: 16.0,
             },
-            light: PointLight {
-                position: Vec3::new(-20.0, 10.0, 10.0),
-                color: Vec3::splat(0.7),
-            },
+            lights: vec![Light::point(Vec3::new(-20.0, 10.0, 10.0), Vec3::splat(0.7))],
+            attenuation: [0.0, 0.0],
+            terms: model::Terms::ALL,
+            double_sided: false,
             ambient: Vec3::splat(0.3),
             camera: Camera::seed(),
             shading: Shading::Phong,
@@ -186,13 +234,32 @@ impl Scene {
         let view_from_world = self.camera.view_from_world();
         let view_from_local = view_from_world * self.world_from_local;
         let clip_from_local = self.camera.clip_from_view(aspect) * view_from_local;
-        // The inverse transpose keeps normals perpendicular under non-uniform scale.
-        let normal_from_local = Mat3::from_mat4(view_from_local).inverse().transpose();
+        // The inverse transpose keeps normals perpendicular under non-uniform
+        // scale. For a singular transform (a zero scale axis) there is no
+        // inverse; the cofactor matrix (det · inverse transpose) is defined
+        // everywhere and points the same way, and the shader renormalizes.
+        let normal_from_local = normal_matrix(Mat3::from_mat4(view_from_local));
         Transforms {
             clip_from_local,
             view_from_local,
             normal_from_local,
-            light_pos_view: view_from_world.transform_point3(self.light.position),
+            view_from_world,
+        }
+    }
+
+    /// Whether the object transform mirrors (negative determinant), which
+    /// turns counter-clockwise front faces clockwise on screen.
+    pub fn mirrored(&self) -> bool {
+        Mat3::from_mat4(self.world_from_local).determinant() < 0.0
+    }
+
+    /// Whether each term is on: switched on, and with a non-zero coefficient.
+    pub fn active_terms(&self) -> model::Terms {
+        let m = &self.material;
+        model::Terms {
+            ambient: self.terms.ambient && (self.ambient * m.ka).max_element() > 0.0,
+            diffuse: self.terms.diffuse && m.kd.max_element() > 0.0,
+            specular: self.terms.specular && m.ks.max_element() > 0.0,
         }
     }
 
@@ -211,11 +278,47 @@ impl Scene {
     pub fn reference_lighting(&self) -> model::Lighting {
         model::Lighting {
             ambient: self.ambient.as_dvec3(),
-            light_pos: self.light.position.as_dvec3(),
-            light_color: self.light.color.as_dvec3(),
+            lights: self
+                .lights
+                .iter()
+                .map(|l| match l.kind {
+                    LightKind::Point => model::RefLight::Point {
+                        position: l.vector.as_dvec3(),
+                        color: l.radiance().as_dvec3(),
+                    },
+                    LightKind::Directional => model::RefLight::Directional {
+                        direction: model::safe_normalize(l.vector.as_dvec3()),
+                        color: l.radiance().as_dvec3(),
+                    },
+                })
+                .collect(),
             eye: self.camera.eye.as_dvec3(),
+            attenuation: self.attenuation.map(f64::from),
+            terms: self.active_terms(),
         }
     }
+}
+
+/// The normal matrix of `m`: its cofactor matrix, which is `det(m)·inverse(m)ᵀ`,
+/// times the sign of the determinant (so mirrored normals still point out),
+/// divided by its largest entry (so scenes at 1e-6 or 1e6 scale keep normals
+/// of reasonable length). Only the direction matters: the shaders renormalize.
+pub fn normal_matrix(m: Mat3) -> Mat3 {
+    let sign = if m.determinant() < 0.0 { -1.0 } else { 1.0 };
+    let c = cofactor(m) * sign;
+    let largest = c.to_cols_array().iter().fold(0.0f32, |a, v| a.max(v.abs()));
+    if largest > 0.0 && largest.is_finite() {
+        c * (1.0 / largest)
+    } else {
+        c
+    }
+}
+
+/// The cofactor matrix of `m`: `det(m) · inverse(m)ᵀ` where the inverse
+/// exists, and still defined (and finite) where it does not.
+pub fn cofactor(m: Mat3) -> Mat3 {
+    let (a, b, c) = (m.x_axis, m.y_axis, m.z_axis);
+    Mat3::from_cols(b.cross(c), c.cross(a), a.cross(b))
 }
 
 /// The per-frame transforms derived from a scene.
@@ -227,6 +330,6 @@ pub struct Transforms {
     pub view_from_local: Mat4,
     /// Inverse transpose of view_from_local's 3×3.
     pub normal_from_local: Mat3,
-    /// The light in view space.
-    pub light_pos_view: Vec3,
+    /// World to view, for the lights.
+    pub view_from_world: Mat4,
 }
