@@ -272,7 +272,7 @@ pub fn parse_attenuation(s: &str) -> Result<[f32; 2], String> {
     let mut out = [0.0f32; 2];
     for (slot, p) in out.iter_mut().zip([kl, kq]) {
         let x: f32 = p.parse().map_err(|_| format!("'{p}' is not a number"))?;
-        if !x.is_finite() || x < 0.0 || x > MAX_COEFFICIENT {
+        if !x.is_finite() || !(0.0..=MAX_COEFFICIENT).contains(&x) {
             return Err(format!(
                 "'{p}' must be finite and between 0 and {MAX_COEFFICIENT}"
             ));
