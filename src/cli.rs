@@ -39,6 +39,94 @@ pub enum Command {
     View(SceneArgs),
     /// Render a scene offscreen to an 8-bit PNG; needs no window or display.
     Render(RenderArgs),
+    /// Print the shader specialized for a scene, and the feature key it derived.
+    Shader(ShaderArgs),
+}
+
+/// `phong-lab shader`'s flags.
+#[derive(Args, Debug)]
+pub struct ShaderArgs {
+    /// The scene and its parameters.
+    #[command(flatten)]
+    pub scene: SceneArgs,
+    /// The language to print.
+    #[arg(long, value_enum, default_value_t = Emit::Wgsl)]
+    pub emit: Emit,
+    /// Which stage (GLSL is one entry point per stage; WGSL and SPIR-V hold both).
+    #[arg(long, value_enum, default_value_t = StageArg::Both)]
+    pub stage: StageArg,
+    /// Print the uber-shader (runtime branches) instead of the specialized one.
+    #[arg(long)]
+    pub uber: bool,
+}
+
+/// Output languages of `phong-lab shader`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum Emit {
+    /// The specialized WGSL that wgpu compiles.
+    Wgsl,
+    /// GLSL ES 3.00, as the WebGL2 backend receives it.
+    Glsl,
+    /// SPIR-V, disassembled.
+    SpirvAsm,
+}
+
+/// Shader stages, as a flag value.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum StageArg {
+    /// The vertex stage.
+    Vertex,
+    /// The fragment stage.
+    Fragment,
+    /// Both stages.
+    Both,
+}
+
+/// `phong-lab shader`: the specialized shader of a scene, as text.
+pub fn shader_text(args: &ShaderArgs) -> Result<String, String> {
+    use crate::render::renderer::feature_key;
+    use crate::render::shader::{self, Program, Specialization};
+    use rspirv::binary::Disassemble as _;
+    let scene = args.scene.build()?;
+    let key = feature_key(&scene, Program::Shaded(scene.shading));
+    let mode = if args.uber {
+        Specialization::Uber
+    } else {
+        Specialization::Specialized
+    };
+    let src = shader::compose(&key, mode).map_err(|e| e.to_string())?;
+    let v = shader::validate(&src).map_err(|e| e.to_string())?;
+    let (vs, fs) = key.program.entry_points();
+    let mut out = format!(
+        "// phong-lab shader: {mode:?} variant\n// key: {}\n// defines: {}\n// entry points: {vs}, {fs}\n",
+        key.describe(),
+        key.defines().join(" ")
+    );
+    match args.emit {
+        Emit::Wgsl => out.push_str(&src),
+        Emit::Glsl => {
+            let stages = match args.stage {
+                StageArg::Vertex => vec![(vs, naga::ShaderStage::Vertex)],
+                StageArg::Fragment => vec![(fs, naga::ShaderStage::Fragment)],
+                StageArg::Both => vec![
+                    (vs, naga::ShaderStage::Vertex),
+                    (fs, naga::ShaderStage::Fragment),
+                ],
+            };
+            for (entry, stage) in stages {
+                out.push_str(&format!("// ---- {entry} ({stage:?}) ----\n"));
+                out.push_str(&v.to_glsl_es300(entry, stage).map_err(|e| e.to_string())?);
+            }
+        }
+        Emit::SpirvAsm => {
+            let words = v.to_spirv().map_err(|e| e.to_string())?;
+            let module = rspirv::dr::load_words(&words)
+                .map_err(|e| format!("SPIR-V disassembly failed: {e}"))?;
+            out.push_str(&module.disassemble());
+            out.push('\n');
+        }
+    }
+    Ok(out)
 }
 
 /// The built-in scenes.

@@ -103,3 +103,38 @@ fn no_adapter_is_a_clear_error_naming_wgpu_backend() {
     );
     assert!(!err.contains("panicked"), "{err}");
 }
+
+#[test]
+fn shader_command_prints_the_specialized_variant() {
+    let glsl = |extra: &[&str]| {
+        let mut args = vec![
+            "shader",
+            "--scene",
+            "seed",
+            "--shading",
+            "phong",
+            "--emit",
+            "glsl",
+            "--stage",
+            "fragment",
+        ];
+        args.extend_from_slice(extra);
+        let o = phong_lab(&args);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        String::from_utf8(o.stdout).unwrap()
+    };
+    let diffuse_only = glsl(&["--ks", "0,0,0"]);
+    assert!(
+        diffuse_only.contains("// key: phong 1p+0d [AD]"),
+        "{diffuse_only}"
+    );
+    assert!(!diffuse_only.contains("pow("));
+    let seed = glsl(&[]);
+    assert!(seed.contains("[ADS]") && seed.contains("pow("));
+    for emit in ["wgsl", "spirv-asm"] {
+        let o = phong_lab(&["shader", "--emit", emit]);
+        assert!(o.status.success());
+        let text = String::from_utf8(o.stdout).unwrap();
+        assert!(text.contains("fs_phong"), "{emit}");
+    }
+}

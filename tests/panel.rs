@@ -11,6 +11,8 @@ fn readout() -> Readout {
         triangles: 800,
         adapter: "test adapter (Vulkan)".into(),
         error: None,
+        key: "phong 1p+0d [ADS]".into(),
+        variants: vec![("phong 1p+0d [ADS]".into(), 12.5)],
     }
 }
 

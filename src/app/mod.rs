@@ -183,6 +183,25 @@ impl eframe::App for PhongApp {
                 }
             });
         self.readout.triangles = self.scene.mesh.triangle_count();
+        let key = self.renderer.pipeline_key(
+            &self.scene,
+            crate::render::shader::Program::Shaded(self.scene.shading),
+            DISPLAY_FORMAT,
+        );
+        self.readout.key = key.features.describe();
+        if self.readout.variants.len() != self.renderer.variants().len() {
+            self.readout.variants = self
+                .renderer
+                .variants()
+                .iter()
+                .map(|v| {
+                    (
+                        v.key.features.describe(),
+                        v.created_in.as_secs_f32() * 1000.0,
+                    )
+                })
+                .collect();
+        }
         self.readout.frame_ms = started.elapsed().as_secs_f32() * 1000.0;
     }
 }

@@ -259,6 +259,10 @@ pub struct Readout {
     pub adapter: String,
     /// The last error, shown in red.
     pub error: Option<String>,
+    /// The feature key of the current frame.
+    pub key: String,
+    /// Pipelines built so far: description and cold creation time in ms.
+    pub variants: Vec<(String, f32)>,
 }
 
 /// sRGB decoding of a display value in [0, 1].
@@ -448,6 +452,12 @@ pub fn panel_ui(ui: &mut Ui, state: &mut PanelState, readout: &Readout) -> Panel
     ui.label(format!("frame: {:.2} ms (CPU)", readout.frame_ms));
     ui.label(format!("triangles: {}", readout.triangles));
     ui.label(format!("adapter: {}", readout.adapter));
+    egui::CollapsingHeader::new("Shader variants").show(ui, |ui| {
+        ui.label(format!("current: {}", readout.key));
+        for (name, ms) in &readout.variants {
+            ui.label(format!("{name}: {ms:.1} ms"));
+        }
+    });
     if let Some(e) = &readout.error {
         ui.colored_label(egui::Color32::from_rgb(255, 90, 90), e);
     }
