@@ -41,6 +41,42 @@ pub enum Command {
     Render(RenderArgs),
     /// Print the shader specialized for a scene, and the feature key it derived.
     Shader(ShaderArgs),
+    /// Measure GPU time and error against the f64 reference across schemes,
+    /// tessellation, shininess and resolution.
+    Bench(BenchArgs),
+}
+
+/// `phong-lab bench`'s flags.
+#[derive(Args, Debug)]
+pub struct BenchArgs {
+    /// Folder for the CSV and the plot (created if missing).
+    #[arg(long, value_name = "DIR", default_value = "bench-out")]
+    pub out: PathBuf,
+    /// A short sweep (under a minute on lavapipe).
+    #[arg(long)]
+    pub quick: bool,
+    /// Error budget for the "auto" pick, in 8-bit levels ("2" or "2/255").
+    #[arg(long, value_name = "LEVELS", default_value = "2/255", value_parser = parse_budget)]
+    pub budget: f64,
+    /// Compare specialized pipelines with the uber-shader instead of sweeping.
+    #[arg(long)]
+    pub variants: bool,
+}
+
+/// An error budget in 8-bit levels: "2", "2.5" or "2/255"; finite, in (0, 255].
+pub fn parse_budget(s: &str) -> Result<f64, String> {
+    let t = s.trim();
+    let v: f64 = match t.strip_suffix("/255") {
+        Some(n) => n.trim().parse(),
+        None => t.parse(),
+    }
+    .map_err(|_| format!("'{s}' is not a number of levels such as 2 or 2/255"))?;
+    if !v.is_finite() || v <= 0.0 || v > 255.0 {
+        return Err(format!(
+            "must be more than 0 and at most 255 levels, got '{s}'"
+        ));
+    }
+    Ok(v)
 }
 
 /// `phong-lab shader`'s flags.

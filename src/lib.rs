@@ -7,6 +7,7 @@
 //! - [`cli`]: the command line (`render`, and the viewer's flags).
 
 pub mod app;
+pub mod bench;
 pub mod cli;
 pub mod metric;
 pub mod model;

@@ -14,6 +14,7 @@ fn main() -> ExitCode {
         None => phong_lab::app::run_native(None),
         Some(Command::View(args)) => phong_lab::app::run_native(Some(args)),
         Some(Command::Render(args)) => render(&args),
+        Some(Command::Bench(args)) => phong_lab::bench::run_cli(&args).map_err(anyhow::Error::msg),
         Some(Command::Shader(args)) => phong_lab::cli::shader_text(&args)
             .map(|text| print!("{text}"))
             .map_err(anyhow::Error::msg),

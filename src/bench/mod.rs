@@ -1,0 +1,91 @@
+//! Accuracy against time: `phong-lab bench`.
+//!
+//! Every configuration goes through the same `Renderer` as the viewer. GPU
+//! time comes from timestamp queries; error comes from comparing the 8-bit
+//! image with the f64 reference of the analytic surface.
+
+pub mod analytic;
+pub mod sweep;
+pub mod timing;
+pub mod variants;
+
+use std::io::Write as _;
+
+use crate::cli::BenchArgs;
+use crate::render::GpuContext;
+
+/// `phong-lab bench`: runs the sweep (or the variant comparison) and writes
+/// the table to stdout, the CSV and plot to `--out`, the "auto" pick last.
+pub fn run_cli(args: &BenchArgs) -> Result<(), String> {
+    // Cold pipeline creation means no driver shader cache (Mesa keeps one on disk).
+    // SAFETY: set before any other thread exists or the driver is loaded.
+    unsafe { std::env::set_var("MESA_SHADER_CACHE_DISABLE", "true") };
+    let ctx = GpuContext::headless().map_err(|e| e.to_string())?;
+    std::fs::create_dir_all(&args.out).map_err(|e| format!("--out {}: {e}", args.out.display()))?;
+    let info = ctx.adapter.get_info();
+    let header = format!(
+        "phong-lab bench on {} ({:?}, driver {} {}), {}",
+        info.name,
+        info.backend,
+        info.driver,
+        info.driver_info,
+        if ctx
+            .device
+            .features()
+            .contains(wgpu::Features::TIMESTAMP_QUERY)
+        {
+            "GPU timestamps"
+        } else {
+            "no timestamp queries: CPU wall time of submit + wait"
+        }
+    );
+    println!("{header}\n");
+    if args.variants {
+        return run_variants(&ctx, args);
+    }
+    let config = if args.quick {
+        sweep::SweepConfig::quick(args.budget)
+    } else {
+        sweep::SweepConfig::full(args.budget)
+    };
+    let bar = indicatif::ProgressBar::new(config.len() as u64);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} {elapsed} {msg}")
+            .map_err(|e| e.to_string())?,
+    );
+    let rows = sweep::run(&ctx, &config, |msg| {
+        bar.set_message(msg.to_string());
+        bar.inc(1);
+    })
+    .map_err(|e| e.to_string())?;
+    bar.finish_and_clear();
+    println!("{}", sweep::markdown(&rows));
+    let csv = args.out.join("accuracy.csv");
+    std::fs::write(&csv, sweep::csv(&rows)).map_err(|e| format!("{}: {e}", csv.display()))?;
+    let svg = args.out.join("accuracy.svg");
+    sweep::plot(&rows, &svg).map_err(|e| format!("{}: {e}", svg.display()))?;
+    println!("wrote {} and {}\n", csv.display(), svg.display());
+    println!(
+        "{}",
+        sweep::picks_text(&sweep::auto_picks(&rows, args.budget), args.budget)
+    );
+    std::io::stdout().flush().map_err(|e| e.to_string())
+}
+
+fn run_variants(ctx: &GpuContext, args: &BenchArgs) -> Result<(), String> {
+    let (sizes, frames, rounds): (&[(u32, u32)], usize, usize) = if args.quick {
+        (&[(640, 360)], 5, 2)
+    } else {
+        (&[(1280, 720), (1920, 1080)], 15, 3)
+    };
+    let creation = variants::creation_times(ctx).map_err(|e| e.to_string())?;
+    let hitches = variants::hitches(ctx, sizes[0]).map_err(|e| e.to_string())?;
+    let rows = variants::compare(ctx, sizes, frames, rounds, |m| eprintln!("  {m}"))
+        .map_err(|e| e.to_string())?;
+    let report = variants::report(&rows, &creation, &hitches);
+    println!("{report}");
+    let path = args.out.join("variants.md");
+    std::fs::write(&path, &report).map_err(|e| format!("{}: {e}", path.display()))?;
+    println!("wrote {}", path.display());
+    Ok(())
+}

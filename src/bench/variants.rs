@@ -1,0 +1,189 @@
+//! `phong-lab bench --variants`: specialized pipelines against one uber-shader
+//! with runtime branches, and what specialization costs (creation, hitches).
+
+use std::fmt::Write as _;
+use std::time::Instant;
+
+use glam::Vec3;
+
+use crate::render::renderer::PipelineKey;
+use crate::render::shader::{Program, Specialization};
+use crate::render::target::DISPLAY_FORMAT;
+use crate::render::{GpuContext, OffscreenTarget, RenderError, Renderer};
+use crate::scene::{Light, ModelChoice, Scene, Shading};
+
+use super::timing;
+
+/// The scenes compared.
+pub fn scenes() -> Vec<(&'static str, Scene)> {
+    let base = || {
+        let mut s = Scene::with_model(ModelChoice::Torus { segments: 128 });
+        s.shading = Shading::Phong;
+        s
+    };
+    let mut diffuse = base();
+    diffuse.material.ks = Vec3::ZERO;
+    let one = base();
+    let mut sixteen = base();
+    sixteen.lights.clear();
+    for i in 0..16 {
+        let a = i as f32 / 16.0 * std::f32::consts::TAU;
+        let c = Vec3::splat(0.7 / 8.0);
+        sixteen.lights.push(if i % 2 == 0 {
+            Light::point(Vec3::new(30.0 * a.cos(), 30.0 * a.sin(), 15.0), c)
+        } else {
+            Light::directional(Vec3::new(a.cos(), a.sin(), 0.7), c)
+        });
+    }
+    vec![
+        ("diffuse-only", diffuse),
+        ("one light", one),
+        ("16 lights", sixteen),
+    ]
+}
+
+/// One scene's comparison.
+#[derive(Clone, Debug)]
+pub struct VariantRow {
+    /// Scene name.
+    pub scene: &'static str,
+    /// Resolution.
+    pub size: (u32, u32),
+    /// Specialized median ms.
+    pub specialized_ms: f64,
+    /// Uber median ms.
+    pub uber_ms: f64,
+}
+
+/// Runs the comparison: both renderers timed alternately in `rounds` rounds,
+/// the median of each taken over all rounds' frames.
+pub fn compare(
+    ctx: &GpuContext,
+    sizes: &[(u32, u32)],
+    frames: usize,
+    rounds: usize,
+    mut progress: impl FnMut(&str),
+) -> Result<Vec<VariantRow>, RenderError> {
+    let mut out = Vec::new();
+    let mut spec = Renderer::new(&ctx.device);
+    let mut uber = Renderer::with_specialization(&ctx.device, Specialization::Uber);
+    for &(w, h) in sizes {
+        let target = OffscreenTarget::new(&ctx.device, w, h, DISPLAY_FORMAT)?;
+        for (name, scene) in scenes() {
+            let (mut a, mut b) = (Vec::new(), Vec::new());
+            for _ in 0..rounds {
+                a.push(
+                    timing::time_frames(ctx, &mut spec, &scene, &target, false, 2, frames)?
+                        .median_ms,
+                );
+                b.push(
+                    timing::time_frames(ctx, &mut uber, &scene, &target, false, 2, frames)?
+                        .median_ms,
+                );
+            }
+            a.sort_by(f64::total_cmp);
+            b.sort_by(f64::total_cmp);
+            out.push(VariantRow {
+                scene: name,
+                size: (w, h),
+                specialized_ms: a[a.len() / 2],
+                uber_ms: b[b.len() / 2],
+            });
+            progress(&format!("{name} {w}x{h}"));
+        }
+    }
+    Ok(out)
+}
+
+/// Cold creation time of each scene's specialized pipeline and of the uber
+/// pipeline, each in a fresh renderer.
+pub fn creation_times(ctx: &GpuContext) -> Result<Vec<(String, f64)>, RenderError> {
+    let mut out = Vec::new();
+    for (name, scene) in scenes() {
+        for mode in [Specialization::Specialized, Specialization::Uber] {
+            let mut r = Renderer::with_specialization(&ctx.device, mode);
+            let key: PipelineKey =
+                r.pipeline_key(&scene, Program::Shaded(scene.shading), DISPLAY_FORMAT);
+            r.ensure_pipeline(&ctx.device, key)?;
+            let ms = r.variants()[0].created_in.as_secs_f64() * 1e3;
+            let wanted =
+                crate::render::renderer::feature_key(&scene, Program::Shaded(scene.shading));
+            out.push((
+                format!("{name}, {mode:?} (scene key {})", wanted.describe()),
+                ms,
+            ));
+        }
+    }
+    Ok(out)
+}
+
+/// Frame wall times (encode, submit, wait) through a sequence of panel
+/// changes, each needing a new variant: the worst is the hitch a user feels.
+pub fn hitches(ctx: &GpuContext, size: (u32, u32)) -> Result<Vec<(String, f64)>, RenderError> {
+    let target = OffscreenTarget::new(&ctx.device, size.0, size.1, DISPLAY_FORMAT)?;
+    let mut r = Renderer::new(&ctx.device);
+    let mut scene = Scene::seed();
+    type Change = (&'static str, fn(&mut Scene));
+    let changes: [Change; 7] = [
+        ("seed (first frame)", |_| {}),
+        ("k_s = 0", |s| s.material.ks = Vec3::ZERO),
+        ("k_s = 1", |s| s.material.ks = Vec3::ONE),
+        ("Gouraud", |s| s.shading = Shading::Gouraud),
+        ("Flat", |s| s.shading = Shading::Flat),
+        ("+ point light", |s| {
+            s.lights
+                .push(Light::point(Vec3::new(20.0, 0.0, 20.0), Vec3::splat(0.3)))
+        }),
+        ("attenuation on", |s| s.attenuation = [0.0, 0.001]),
+    ];
+    let mut out = Vec::new();
+    for (name, change) in changes {
+        change(&mut scene);
+        let started = Instant::now();
+        r.render(&ctx.device, &ctx.queue, &scene, &(&target).into())?;
+        ctx.device
+            .poll(wgpu::PollType::Wait {
+                submission_index: None,
+                timeout: Some(std::time::Duration::from_secs(60)),
+            })
+            .map_err(|e| RenderError::Readback(e.to_string()))?;
+        out.push((name.to_string(), started.elapsed().as_secs_f64() * 1e3));
+    }
+    Ok(out)
+}
+
+/// The report as markdown.
+pub fn report(
+    rows: &[VariantRow],
+    creation: &[(String, f64)],
+    hitches: &[(String, f64)],
+) -> String {
+    let mut s = String::from(
+        "| scene | size | specialized ms | uber ms | specialized / uber |\n|---|---|---:|---:|---:|\n",
+    );
+    for r in rows {
+        let _ = writeln!(
+            s,
+            "| {} | {}×{} | {:.4} | {:.4} | {:.3} |",
+            r.scene,
+            r.size.0,
+            r.size.1,
+            r.specialized_ms,
+            r.uber_ms,
+            r.specialized_ms / r.uber_ms
+        );
+    }
+    s.push_str(
+        "\nPipeline creation, cold (shader cache disabled):\n\n| variant | ms |\n|---|---:|\n",
+    );
+    for (name, ms) in creation {
+        let _ = writeln!(s, "| {name} | {ms:.1} |");
+    }
+    s.push_str("\nFrame wall time through panel changes that each need a new variant:\n\n| change | frame ms |\n|---|---:|\n");
+    for (name, ms) in hitches {
+        let _ = writeln!(s, "| {name} | {ms:.1} |");
+    }
+    let worst = hitches.iter().map(|h| h.1).fold(0.0, f64::max);
+    let _ = writeln!(s, "\nWorst frame: {worst:.1} ms");
+    s
+}
