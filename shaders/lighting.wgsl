@@ -159,7 +159,12 @@ fn phong_model(p: vec3<f32>, n_in: vec3<f32>, tint: vec3<f32>) -> vec3<f32> {
 }
 
 // Display value: the model's intensities, clamped, with no sRGB encoding
-// (the original wrote them straight to a WebGL canvas).
+// (the original wrote them straight to a WebGL canvas). The UNCLAMPED variant
+// writes the raw intensities to a float target, for the NaN/range checks.
 fn display(c: vec3<f32>) -> vec4<f32> {
+#if UNCLAMPED
+    return vec4<f32>(c, 1.0);
+#else
     return vec4<f32>(clamp(c, vec3<f32>(0.0), vec3<f32>(1.0)), 1.0);
+#endif
 }

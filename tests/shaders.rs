@@ -26,6 +26,7 @@ fn reachable_keys() -> Vec<FeatureKey> {
                     vertex_colors: on(4),
                     double_sided: on(5),
                     mirrored: on(6),
+                    unclamped: bits % 3 == 0,
                 });
             }
         }

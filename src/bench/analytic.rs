@@ -16,6 +16,11 @@ pub enum Surface {
         /// Radius.
         radius: f64,
     },
+    /// An axis-aligned ellipsoid at the origin (a sphere under non-uniform scale).
+    Ellipsoid {
+        /// Semi-axes.
+        radii: DVec3,
+    },
     /// A torus around the Z axis (the ring in the XY plane, as three.js builds it).
     Torus {
         /// Ring radius.
@@ -43,12 +48,15 @@ impl Surface {
             Surface::Torus { radius, tube } => {
                 DVec2::new(p.truncate().length() - radius, p.z).length() - tube
             }
+            // Not a true distance; the ellipsoid is intersected in closed form instead.
+            Surface::Ellipsoid { radii } => (p / radii).length() - 1.0,
         }
     }
 
     fn normal(&self, p: DVec3) -> DVec3 {
         match *self {
             Surface::Sphere { .. } => p.normalize(),
+            Surface::Ellipsoid { radii } => (p / (radii * radii)).normalize(),
             Surface::Torus { radius, .. } => {
                 let ring = p.truncate().normalize_or_zero() * radius;
                 (p - ring.extend(0.0)).normalize()
@@ -60,12 +68,24 @@ impl Surface {
         match *self {
             Surface::Sphere { radius } => radius,
             Surface::Torus { radius, tube } => radius + tube,
+            Surface::Ellipsoid { radii } => radii.max_element(),
         }
     }
 
     /// First hit of the ray o + t·d (d unit length): exact for the sphere,
     /// sphere tracing on the exact distance function for the torus.
     fn intersect(&self, o: DVec3, d: DVec3) -> Option<DVec3> {
+        if let Surface::Ellipsoid { radii } = *self {
+            // In the space where the ellipsoid is the unit sphere.
+            let (o2, d2) = (o / radii, d / radii);
+            let (a, b, c) = (d2.dot(d2), o2.dot(d2), o2.dot(o2) - 1.0);
+            let disc = b * b - a * c;
+            if disc < 0.0 {
+                return None;
+            }
+            let t = (-b - disc.sqrt()) / a;
+            return (t > 0.0).then(|| o + d * t);
+        }
         // Both surfaces lie inside their bounding sphere: start the march there.
         let b = o.dot(d);
         let r = self.bounding_radius();

@@ -134,6 +134,7 @@ pub fn time_frames(
                 end_of_pass_write_index: Some(1),
             }),
             statistics: None,
+            raw_intensities: false,
         };
         renderer.encode(
             &ctx.device,

@@ -56,6 +56,7 @@ pub fn feature_key(scene: &Scene, program: Program) -> FeatureKey {
         vertex_colors: scene.mesh.colors.is_some(),
         double_sided: scene.double_sided,
         mirrored: scene.mirrored(),
+        unclamped: false,
     }
 }
 
@@ -104,6 +105,8 @@ impl<'a> From<&'a super::OffscreenTarget> for RenderTarget<'a> {
 pub struct PassOptions<'a> {
     /// Draw with the constant-colour fragment shader instead of the model.
     pub null_fragment: bool,
+    /// Write the model's raw intensities, unclamped (use a float target).
+    pub raw_intensities: bool,
     /// Timestamp writes at the start and end of the pass.
     pub timestamp_writes: Option<wgpu::RenderPassTimestampWrites<'a>>,
     /// A pipeline-statistics query to wrap the draw in: (set, index).
@@ -375,7 +378,8 @@ impl Renderer {
         } else {
             Program::Shaded(scene.shading)
         };
-        let key = self.pipeline_key(scene, program, target.format);
+        let mut key = self.pipeline_key(scene, program, target.format);
+        key.features.unclamped = options.raw_intensities;
         self.ensure_pipeline(device, key)?;
         let pipeline = &self.pipelines[&key];
         let mesh = &self.meshes[mesh];
@@ -429,19 +433,24 @@ impl Renderer {
         scene: &Scene,
         target: &RenderTarget,
     ) -> Result<(), RenderError> {
+        self.render_with(device, queue, scene, target, PassOptions::default())
+    }
+
+    /// `render` with pass options (raw intensities, the null shader).
+    pub fn render_with(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        scene: &Scene,
+        target: &RenderTarget,
+        options: PassOptions,
+    ) -> Result<(), RenderError> {
         let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
         let oom = device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("Renderer::render"),
         });
-        let result = self.encode(
-            device,
-            queue,
-            &mut encoder,
-            scene,
-            target,
-            PassOptions::default(),
-        );
+        let result = self.encode(device, queue, &mut encoder, scene, target, options);
         queue.submit([encoder.finish()]);
         let oom = pollster::block_on(oom.pop());
         let validation = pollster::block_on(scope.pop());

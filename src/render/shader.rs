@@ -39,6 +39,8 @@ pub struct FeatureKey {
     pub double_sided: bool,
     /// The object transform mirrors (negative determinant): front faces wind clockwise.
     pub mirrored: bool,
+    /// Write the raw intensities, unclamped (for float targets and the NaN checks).
+    pub unclamped: bool,
 }
 
 impl FeatureKey {
@@ -55,6 +57,7 @@ impl FeatureKey {
             vertex_colors: false,
             double_sided: false,
             mirrored: false,
+            unclamped: false,
         }
     }
 
@@ -69,6 +72,7 @@ impl FeatureKey {
             (self.attenuation && self.point_lights > 0, "ATTENUATION"),
             (self.vertex_colors, "VERTEX_COLORS"),
             (self.double_sided, "DOUBLE_SIDED"),
+            (self.unclamped, "UNCLAMPED"),
         ]
         .into_iter()
         .filter_map(|(on, name)| on.then_some(name))
@@ -94,6 +98,7 @@ impl FeatureKey {
             (self.vertex_colors, " vcol"),
             (self.double_sided, " 2-sided"),
             (self.mirrored, " mirrored"),
+            (self.unclamped, " raw"),
         ]
         .into_iter()
         .filter_map(|(on, t)| on.then_some(t))

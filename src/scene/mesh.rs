@@ -103,6 +103,28 @@ impl Mesh {
         mesh
     }
 
+    /// A square in the XY plane, side `size`, centred on the origin, facing +Z,
+    /// with `segments` × `segments` quads.
+    pub fn plane(size: f32, segments: u32) -> Mesh {
+        let mut mesh = Mesh::default();
+        let n = segments.max(1);
+        for j in 0..=n {
+            for i in 0..=n {
+                let (u, v) = (i as f32 / n as f32 - 0.5, j as f32 / n as f32 - 0.5);
+                mesh.positions.push(Vec3::new(u * size, v * size, 0.0));
+                mesh.normals.push(Vec3::Z);
+            }
+        }
+        for j in 0..n {
+            for i in 0..n {
+                let a = j * (n + 1) + i;
+                let (b, c, d) = (a + 1, a + n + 2, a + n + 1);
+                mesh.indices.extend_from_slice(&[a, b, c, a, c, d]);
+            }
+        }
+        mesh
+    }
+
     /// The same triangles, unindexed, each vertex carrying its triangle's
     /// geometric normal: the input of flat shading.
     pub fn flattened(&self) -> Mesh {

@@ -2,6 +2,7 @@
 //! Nothing here knows about wgpu.
 
 pub mod camera;
+pub mod hard_cases;
 pub mod mesh;
 
 pub use camera::{Camera, OrbitCamera};

@@ -1,0 +1,535 @@
+//! The hard cases (`phong_lab::scene::hard_cases`), each rendered in every
+//! scheme into an `Rgba32Float` target with the model's raw, unclamped
+//! intensities, checked for NaN, Inf and negative values, compared with the
+//! f64 reference, and held to its one-line expectation.
+
+mod common;
+
+use glam::{DVec3, Vec3};
+use phong_lab::bench::analytic::{self, Surface};
+use phong_lab::metric::{self, CoverageImage, compare};
+use phong_lab::model::{NormalHandling, raycast};
+use phong_lab::render::renderer::PassOptions;
+use phong_lab::render::{GpuContext, OffscreenTarget, Renderer};
+use phong_lab::scene::hard_cases::{self, HardCase};
+use phong_lab::scene::{Scene, Shading};
+
+const W: u32 = 256;
+const H: u32 = 192;
+
+/// f32 arithmetic against f64: the model's intensities agree to about 1e-6
+/// relative for ordinary exponents; 1e-3 absolute is a quarter of an 8-bit
+/// level and leaves room for pow's error at n = 16 (a few ulps of exp2/log2).
+const RAW_TOLERANCE: f64 = 1e-3;
+
+/// For values that should be exact: perspective-correct interpolation of a
+/// constant varying multiplies and divides by 1/w, which on lavapipe moves
+/// it by up to ~6e-6 (measured: 0.25500116 for 0.25500003); 1e-5 is that
+/// with a margin, and still 400× below one 8-bit level.
+const EXACT_TOLERANCE: f64 = 1e-5;
+
+fn case(name: &str) -> HardCase {
+    hard_cases::all()
+        .into_iter()
+        .find(|c| c.name == name)
+        .unwrap_or_else(|| panic!("no case {name}"))
+}
+
+fn raw(ctx: &GpuContext, scene: &Scene) -> CoverageImage {
+    let target = OffscreenTarget::new(&ctx.device, W, H, wgpu::TextureFormat::Rgba32Float).unwrap();
+    let mut r = Renderer::new(&ctx.device);
+    let options = PassOptions {
+        raw_intensities: true,
+        ..Default::default()
+    };
+    r.render_with(&ctx.device, &ctx.queue, scene, &(&target).into(), options)
+        .unwrap();
+    let pixels = target.read_rgba32f(&ctx.device, &ctx.queue).unwrap();
+    // The float check: every value written must be finite and not negative.
+    for (i, p) in pixels.iter().enumerate() {
+        assert!(
+            p.iter().all(|v| v.is_finite()),
+            "pixel {i} is not finite: {p:?}"
+        );
+        assert!(p.iter().all(|v| *v >= 0.0), "pixel {i} is negative: {p:?}");
+    }
+    metric::from_rgba32f(&pixels)
+}
+
+fn reference(scene: &Scene) -> CoverageImage {
+    raycast::cast(scene, W, H).intensities(
+        scene.shading,
+        &scene.reference_material(),
+        &scene.reference_lighting(),
+        NormalHandling::Renormalize,
+    )
+}
+
+fn covered(img: &CoverageImage) -> usize {
+    img.iter().filter(|p| p.is_some()).count()
+}
+
+/// p99 of |GPU − reference| over pixels both cover, in intensity units.
+fn p99_error(gpu: &CoverageImage, reference: &CoverageImage) -> f64 {
+    // compare() works in levels (×255); convert back.
+    compare(gpu, reference).shading.p99 / 255.0
+}
+
+/// Runs `f` on the case's scene in each scheme, after the universal checks
+/// (no NaN, Inf or negative value, something drawn).
+fn each_scheme(name: &str, mut f: impl FnMut(Shading, &Scene, &CoverageImage)) {
+    let c = case(name);
+    let ctx = common::gpu();
+    for shading in Shading::ALL {
+        let mut scene = (c.build)();
+        scene.shading = shading;
+        let img = raw(&ctx, &scene);
+        assert!(
+            covered(&img) > 0,
+            "{name} ({}): nothing drawn",
+            shading.name()
+        );
+        f(shading, &scene, &img);
+    }
+}
+
+fn assert_matches_reference(name: &str, tolerance: f64) {
+    each_scheme(name, |shading, scene, img| {
+        let e = p99_error(img, &reference(scene));
+        eprintln!("{name} ({}): p99 {e:.2e}", shading.name());
+        assert!(
+            e <= tolerance,
+            "{name} ({}): p99 error {e:.2e} > {tolerance:.0e}",
+            shading.name()
+        );
+    });
+}
+
+fn assert_all_ambient(name: &str, schemes: &[Shading]) {
+    each_scheme(name, |shading, scene, img| {
+        if !schemes.contains(&shading) {
+            return;
+        }
+        let ambient = (scene.ambient * scene.material.ka).as_dvec3();
+        for p in img.iter().flatten() {
+            // Exactly I_a·k_a, up to interpolation's rounding.
+            assert!(
+                (*p - ambient).abs().max_element() < EXACT_TOLERANCE,
+                "{name} ({}): {p} vs {ambient}",
+                shading.name()
+            );
+        }
+    });
+}
+
+#[test]
+fn every_case_in_every_scheme_is_finite_and_non_negative() {
+    let ctx = common::gpu();
+    for c in hard_cases::all() {
+        for shading in Shading::ALL {
+            let mut scene = (c.build)();
+            scene.shading = shading;
+            // raw() asserts finiteness and sign of every pixel.
+            let img = raw(&ctx, &scene);
+            assert!(
+                covered(&img) > 0,
+                "{} ({}): nothing drawn",
+                c.name,
+                shading.name()
+            );
+        }
+        assert!(!c.expect.is_empty());
+    }
+}
+
+#[test]
+fn shininess_0_gives_full_specular_where_lit_and_facing() {
+    each_scheme("shininess 0", |shading, scene, img| {
+        let mut spec_only = scene.clone();
+        spec_only.terms.ambient = false;
+        spec_only.terms.diffuse = false;
+        let ctx = common::gpu();
+        let s = raw(&ctx, &spec_only);
+        let full = (scene.lights[0].radiance() * scene.material.ks).x as f64;
+        let values: Vec<f64> = s.iter().flatten().map(|c| c.x).collect();
+        let at_full = values
+            .iter()
+            .filter(|v| (**v - full).abs() < EXACT_TOLERANCE)
+            .count();
+        let at_zero = values.iter().filter(|v| v.abs() < EXACT_TOLERANCE).count();
+        // Specular is all or nothing at n = 0 per evaluation. Gouraud blends
+        // vertex values across triangles that straddle N·L = 0 or R·V = 0, so
+        // it is held to the reference alone.
+        assert!(
+            at_full > values.len() / 4,
+            "{}: {at_full} of {}",
+            shading.name(),
+            values.len()
+        );
+        if shading != Shading::Gouraud {
+            assert!(
+                (at_full + at_zero) as f64 >= 0.99 * values.len() as f64,
+                "{}",
+                shading.name()
+            );
+        }
+        assert!(p99_error(img, &reference(scene)) <= RAW_TOLERANCE);
+    });
+}
+
+#[test]
+fn shininess_1_matches_the_reference() {
+    assert_matches_reference("shininess 1", RAW_TOLERANCE);
+}
+
+#[test]
+fn shininess_10000_matches_the_reference() {
+    // pow(x, 1e4) = exp2(1e4·log2 x): an error of one ulp in x near 1
+    // (6e-8) becomes 1e4·6e-8 = 6e-4 relative, and the f32 dot product
+    // feeding it carries a few ulps more: up to ~4e-3 relative, times
+    // k_s·I_p = 0.7, about 3e-3 absolute. Bound: 5e-3 (1.3 levels).
+    assert_matches_reference("shininess 10000", 5e-3);
+}
+
+#[test]
+fn r_dot_v_above_1_never_exceeds_the_peak() {
+    each_scheme("R·V rounds above 1", |shading, scene, img| {
+        let m = &scene.material;
+        let l = scene.lights[0].radiance();
+        // The brightest any point can be: ambient + diffuse at N·L = 1 + full specular.
+        let peak = (scene.ambient * m.ka + l * (m.kd + m.ks)).as_dvec3();
+        for p in img.iter().flatten() {
+            assert!(
+                p.x <= peak.x + 1e-5 && p.z <= peak.z + 1e-5,
+                "{}: {p} > {peak}",
+                shading.name()
+            );
+        }
+        // The highlight is not lost to the guard: the brightest pixel is as
+        // bright as the reference's at the same pixel centres (the 5e-3 of
+        // the n = 1e4 case).
+        let brightest = |img: &CoverageImage| img.iter().flatten().map(|p| p.x).fold(0.0, f64::max);
+        let (gpu, reference) = (brightest(img), brightest(&reference(scene)));
+        assert!(
+            gpu >= reference - 5e-3,
+            "{}: brightest {gpu} vs {reference}",
+            shading.name()
+        );
+    });
+}
+
+#[test]
+fn light_behind_gives_ambient_only() {
+    assert_all_ambient("light behind", &Shading::ALL);
+}
+
+#[test]
+fn back_faces_get_no_diffuse_or_specular() {
+    assert_all_ambient("back faces", &Shading::ALL);
+}
+
+/// Mean raw intensity over covered pixels at each elevation from +3° to −3°
+/// in 0.1° steps, for the GPU and the f64 reference.
+fn sweep(ctx: &GpuContext, shading: Shading, eye_side: bool) -> Vec<(f64, f64)> {
+    (-30..=30)
+        .map(|step| {
+            let mut scene = hard_cases::grazing(-step as f32 * 0.1);
+            if eye_side {
+                // The light comes from behind the eye instead of from beyond the plane.
+                scene.lights[0].vector.y = -scene.lights[0].vector.y;
+            }
+            scene.shading = shading;
+            let mean = |img: &CoverageImage| {
+                img.iter().flatten().map(|p| p.max_element()).sum::<f64>() / covered(img) as f64
+            };
+            (mean(&raw(ctx, &scene)), mean(&reference(&scene)))
+        })
+        .collect()
+}
+
+#[test]
+fn grazing_light_sweeps_through_the_horizon_without_pops() {
+    let ctx = common::gpu();
+    for shading in Shading::ALL {
+        // Light from the eye's side: R points away from the eye near the
+        // horizon, so only diffuse changes, by k_d·I_p·Δ(sin θ) = 0.85·0.7·0.00175
+        // ≈ 1e-3 per 0.1° step. A pop (a term switching on or off) would be larger.
+        let s = sweep(&ctx, shading, true);
+        let worst = s
+            .windows(2)
+            .map(|w| (w[1].0 - w[0].0).abs())
+            .fold(0.0, f64::max);
+        eprintln!("{} (eye side): largest step {worst:.2e}", shading.name());
+        assert!(worst < 1.5e-3, "{}: a step of {worst:.2e}", shading.name());
+        // Light from beyond the plane: at the horizon R = −L points towards
+        // the eye, so the model itself cuts a visible highlight off where N·L
+        // reaches 0 (its terminator discontinuity, in the reference too). The
+        // GPU must follow the reference step for step: no extra pops.
+        let s = sweep(&ctx, shading, false);
+        for (i, w) in s.windows(2).enumerate() {
+            let (gpu, reference) = (w[1].0 - w[0].0, w[1].1 - w[0].1);
+            assert!(
+                (gpu - reference).abs() < RAW_TOLERANCE,
+                "{} step {i}: {gpu:.2e} vs {reference:.2e}",
+                shading.name()
+            );
+        }
+        for (i, (gpu, _)) in s.iter().enumerate().skip(31) {
+            let ambient = 0.3 * 0.85;
+            assert!(
+                (gpu - ambient).abs() < EXACT_TOLERANCE,
+                "{}: lit below the horizon at step {i}",
+                shading.name()
+            );
+        }
+    }
+}
+
+#[test]
+fn light_on_the_surface_matches_the_reference() {
+    assert_matches_reference("light on the surface", RAW_TOLERANCE);
+}
+
+#[test]
+fn eye_on_the_surface_draws_without_nan() {
+    // each_scheme's universal checks are the whole expectation here.
+    each_scheme("eye on the surface", |_, _, _| {});
+}
+
+#[test]
+fn a_light_1e20_away_lights_like_a_directional_light() {
+    let ctx = common::gpu();
+    each_scheme("light 1e20 away", |shading, scene, img| {
+        let mut dir = scene.clone();
+        dir.lights[0] = phong_lab::scene::Light::directional(
+            scene.lights[0].vector / 1e20,
+            scene.lights[0].color,
+        );
+        let d = raw(&ctx, &dir);
+        let e = p99_error(img, &d);
+        assert!(e <= RAW_TOLERANCE, "{}: {e}", shading.name());
+        assert!(p99_error(img, &reference(scene)) <= RAW_TOLERANCE);
+    });
+}
+
+#[test]
+fn a_light_1e20_away_attenuates_to_nothing() {
+    assert_all_ambient("light 1e20 away, attenuated", &Shading::ALL);
+}
+
+#[test]
+fn zero_length_normals_give_ambient_only() {
+    assert_all_ambient("zero-length normals", &[Shading::Gouraud, Shading::Phong]);
+    // Flat shading uses the face's geometric normal, so it is lit normally.
+    each_scheme("zero-length normals", |shading, scene, img| {
+        if shading == Shading::Flat {
+            assert!(p99_error(img, &reference(scene)) <= RAW_TOLERANCE);
+        }
+    });
+}
+
+#[test]
+fn cancelling_normals_match_the_reference() {
+    assert_matches_reference("cancelling normals", RAW_TOLERANCE);
+}
+
+#[test]
+fn non_unit_normals_light_as_unit_normals() {
+    let ctx = common::gpu();
+    each_scheme("non-unit normals", |shading, _, img| {
+        let mut unit = Scene::with_model(phong_lab::scene::ModelChoice::Sphere { segments: 64 });
+        unit.shading = shading;
+        let u = raw(&ctx, &unit);
+        // Renormalizing a √3-long vector differs from the unit one by ulps.
+        assert!(
+            compare(img, &u).shading.max / 255.0 < 1e-5,
+            "{}",
+            shading.name()
+        );
+    });
+}
+
+#[test]
+fn non_uniform_scale_lights_like_the_analytic_ellipsoid() {
+    let ctx = common::gpu();
+    let mut scene = (case("non-uniform scale").build)();
+    scene.shading = Shading::Phong;
+    let gpu = metric::from_rgba8(&common::render_rgba8(&ctx, &scene, W, H));
+    let hits = analytic::cast(
+        Surface::Ellipsoid {
+            radii: DVec3::new(20.0, 10.0, 10.0),
+        },
+        &scene,
+        W,
+        H,
+    );
+    let c = compare(&gpu, &hits.shade(&scene));
+    eprintln!("ellipsoid: {c:?}");
+    // The 256-segment mesh is within a fraction of a level of the true
+    // surface (the benchmark's sphere rows), so the seed bounds apply.
+    assert!(c.shading.mean <= 1.0 && c.shading.p99 <= 3.0, "{c:?}");
+    assert!(
+        (c.geometric_pixels() as f64) < 0.01 * c.shading.count as f64,
+        "{c:?}"
+    );
+    // With the plain model-view matrix instead of its inverse transpose the
+    // normals would tilt the wrong way: the same check against a sphere's
+    // normals (what a wrong normal matrix gives) fails by far.
+    let wrong: CoverageImage = hits
+        .hits
+        .iter()
+        .map(|h| {
+            h.map(|(p, _)| {
+                let n = (p / DVec3::new(0.5, 1.0, 1.0)).normalize();
+                let (m, l) = (scene.reference_material(), scene.reference_lighting());
+                phong_lab::model::display(phong_lab::model::phong(
+                    p,
+                    n,
+                    &m,
+                    &l,
+                    NormalHandling::Renormalize,
+                ))
+            })
+        })
+        .collect();
+    assert!(compare(&gpu, &wrong).shading.p99 > 10.0);
+}
+
+#[test]
+fn mirrored_scale_draws_and_lights_front_faces() {
+    assert_matches_reference("mirrored", RAW_TOLERANCE);
+    let ctx = common::gpu();
+    let mirrored = raw(&ctx, &(case("mirrored").build)());
+    let mut plain = (case("mirrored").build)();
+    plain.world_from_local = glam::Mat4::IDENTITY;
+    let plain = raw(&ctx, &plain);
+    // A sphere mirrored is the same sphere: the same pixels are covered.
+    assert_eq!(covered(&mirrored), covered(&plain));
+}
+
+#[test]
+fn singular_scale_lights_the_disc_with_its_normal() {
+    each_scheme("singular scale", |shading, scene, img| {
+        if shading == Shading::Flat {
+            // Every face of the flattened sphere has zero area: no normal, ambient only.
+            return;
+        }
+        assert!(
+            p99_error(img, &reference(scene)) <= RAW_TOLERANCE,
+            "{}",
+            shading.name()
+        );
+    });
+}
+
+#[test]
+fn degenerate_triangles_change_nothing() {
+    let ctx = common::gpu();
+    each_scheme("degenerate triangles", |shading, _, img| {
+        let mut clean = Scene::with_model(phong_lab::scene::ModelChoice::Sphere { segments: 32 });
+        clean.shading = shading;
+        assert_eq!(img, &raw(&ctx, &clean), "{}", shading.name());
+    });
+}
+
+fn assert_same_as_unit_scale(name: &str) {
+    let ctx = common::gpu();
+    each_scheme(name, |shading, _, img| {
+        let mut unit = hard_cases::scaled_scene(1.0);
+        unit.shading = shading;
+        let c = compare(img, &raw(&ctx, &unit));
+        // Scale changes only f32 rounding: a 1e-6-relative error in positions
+        // moves no pixel's coverage except at exact edge ties.
+        assert!(
+            c.shading.p99 / 255.0 <= RAW_TOLERANCE,
+            "{name} ({}): {c:?}",
+            shading.name()
+        );
+        assert!(
+            c.geometric_pixels() * 200 < c.shading.count,
+            "{name} ({}): {c:?}",
+            shading.name()
+        );
+    });
+}
+
+#[test]
+fn huge_coordinates_render_as_unit_scale() {
+    assert_same_as_unit_scale("huge coordinates");
+}
+
+#[test]
+fn tiny_coordinates_render_as_unit_scale() {
+    assert_same_as_unit_scale("tiny coordinates");
+}
+
+#[test]
+fn k_above_1_saturates_and_never_wraps() {
+    let ctx = common::gpu();
+    each_scheme("k above 1", |shading, scene, img| {
+        let display = metric::from_rgba8(&common::render_rgba8(&ctx, scene, W, H));
+        let mut saturated = 0;
+        for (r, d) in img.iter().zip(&display) {
+            let (Some(r), Some(d)) = (r, d) else { continue };
+            for ch in 0..3 {
+                if r[ch] >= 1.0 {
+                    saturated += 1;
+                    assert_eq!(
+                        d[ch],
+                        1.0,
+                        "{}: raw {} displays {}",
+                        shading.name(),
+                        r[ch],
+                        d[ch]
+                    );
+                }
+            }
+        }
+        assert!(saturated > 1000, "{}: the case saturates", shading.name());
+    });
+}
+
+#[test]
+fn gouraud_pixels_stay_within_their_vertex_intensities() {
+    let ctx = common::gpu();
+    let mut scene = (case("Gouraud convexity").build)();
+    scene.shading = Shading::Gouraud;
+    let img = raw(&ctx, &scene);
+    let hits = raycast::cast(&scene, W, H);
+    let (m, l) = (scene.reference_material(), scene.reference_lighting());
+    let mut checked = 0;
+    for (i, px) in img.iter().enumerate() {
+        let (Some(px), Some(s)) = (px, hits.surface(i)) else {
+            continue;
+        };
+        let vi: Vec<DVec3> = s
+            .vertices
+            .iter()
+            .map(|(p, n)| phong_lab::model::phong(*p, *n, &m, &l, NormalHandling::Renormalize))
+            .collect();
+        let lo = vi.iter().fold(DVec3::INFINITY, |a, v| a.min(*v));
+        let hi = vi.iter().fold(DVec3::NEG_INFINITY, |a, v| a.max(*v));
+        // f32 interpolation and the f32 vertex model: 1e-5 of slack.
+        let eps = DVec3::splat(1e-5);
+        assert!(
+            px.cmpge(lo - eps).all() && px.cmple(hi + eps).all(),
+            "pixel {i}: {px} outside [{lo}, {hi}]"
+        );
+        checked += 1;
+    }
+    assert!(checked > 5000);
+}
+
+#[test]
+fn k_values_and_terms_never_make_negative_light() {
+    // A sanity check of the guard order across the other extremes at once:
+    // zero light, zero coefficients, n = 0 on a grazing plane.
+    let ctx = common::gpu();
+    let mut scene = hard_cases::grazing(0.0);
+    scene.material.shininess = 0.0;
+    scene.material.kd = Vec3::ZERO;
+    for shading in Shading::ALL {
+        scene.shading = shading;
+        raw(&ctx, &scene);
+    }
+}
