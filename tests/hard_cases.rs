@@ -533,3 +533,19 @@ fn k_values_and_terms_never_make_negative_light() {
         raw(&ctx, &scene);
     }
 }
+
+#[test]
+fn the_light_on_the_surface_case_puts_it_exactly_on_a_vertex() {
+    let s = (case("light on the surface").build)();
+    let light = s.lights[0].vector;
+    assert!(s.mesh.positions.contains(&light), "{light}");
+    assert!(
+        (light - Vec3::new(7.0, 0.0, 0.0)).length() < 1e-5,
+        "the inner equator: {light}"
+    );
+    // Something is lit beyond ambient: across the hole faces the light.
+    let ctx = common::gpu();
+    let img = raw(&ctx, &s);
+    let ambient = (s.ambient * s.material.ka).as_dvec3();
+    assert!(img.iter().flatten().any(|p| p.x > ambient.x + 0.05));
+}

@@ -13,6 +13,7 @@ fn readout() -> Readout {
         error: None,
         key: "phong 1p+0d [ADS]".into(),
         variants: vec![("phong 1p+0d [ADS]".into(), 12.5)],
+        ..Default::default()
     }
 }
 
@@ -23,7 +24,12 @@ fn panel_matches_its_snapshot() {
         .wgpu()
         .build_ui_state(
             |ui, state: &mut PanelState| {
-                panel_ui(ui, state, &readout());
+                panel_ui(
+                    ui,
+                    state,
+                    &mut phong_lab::app::panel::ViewOptions::default(),
+                    &readout(),
+                );
             },
             PanelState::from_scene(&Scene::seed()),
         );
@@ -36,7 +42,12 @@ fn panel_matches_its_snapshot() {
 fn clicking_a_scheme_changes_the_scene() {
     let mut harness = Harness::builder().build_ui_state(
         |ui, state: &mut PanelState| {
-            panel_ui(ui, state, &readout());
+            panel_ui(
+                ui,
+                state,
+                &mut phong_lab::app::panel::ViewOptions::default(),
+                &readout(),
+            );
         },
         PanelState::from_scene(&Scene::seed()),
     );

@@ -4,26 +4,84 @@
 //! an `Rgba8Unorm` texture that egui shows 1:1 (nearest filtering, no
 //! dithering), so the viewer shows exactly the pixels `render` writes.
 
+pub mod accuracy;
 pub mod panel;
 
+use std::sync::Arc;
 use std::time::Instant;
 
 use eframe::egui_wgpu;
 
+use crate::bench::analytic::{self, Surface};
 use crate::cli::SceneArgs;
+use crate::metric::{self, CoverageImage};
 use crate::render::renderer::{PassOptions, RenderTarget};
+use crate::render::shader::Program;
 use crate::render::target::DISPLAY_FORMAT;
-use crate::render::{OffscreenTarget, Renderer, context};
-use crate::scene::{Camera, OrbitCamera, Scene};
-use panel::{PanelState, Readout};
+use crate::render::uniforms::FrameUniforms;
+use crate::render::{OffscreenTarget, RenderError, Renderer, context};
+use crate::scene::{Camera, ModelChoice, OrbitCamera, Scene, Shading, hard_cases};
+use accuracy::PassTimer;
+use panel::{HeatmapMode, PanelState, Readout, ViewOptions};
+
+/// An offscreen target shown by egui.
+struct Viewport {
+    target: OffscreenTarget,
+    id: egui::TextureId,
+}
+
+impl Viewport {
+    /// Makes `slot` hold a `width`×`height` viewport, re-registering the texture on resize.
+    fn ensure(
+        slot: &mut Option<Viewport>,
+        rs: &egui_wgpu::RenderState,
+        width: u32,
+        height: u32,
+    ) -> Result<(), RenderError> {
+        if slot
+            .as_ref()
+            .is_some_and(|v| v.target.width == width && v.target.height == height)
+        {
+            return Ok(());
+        }
+        let target = OffscreenTarget::new(&rs.device, width, height, DISPLAY_FORMAT)?;
+        let mut egui_renderer = rs.renderer.write();
+        let id = match slot {
+            Some(v) => {
+                egui_renderer.update_egui_texture_from_wgpu_texture(
+                    &rs.device,
+                    &target.color_view,
+                    wgpu::FilterMode::Nearest,
+                    v.id,
+                );
+                v.id
+            }
+            None => egui_renderer.register_native_texture(
+                &rs.device,
+                &target.color_view,
+                wgpu::FilterMode::Nearest,
+            ),
+        };
+        *slot = Some(Viewport { target, id });
+        Ok(())
+    }
+}
 
 /// The viewer's state.
 pub struct PhongApp {
     scene: Scene,
     panel: PanelState,
+    view: ViewOptions,
     orbit: OrbitCamera,
     renderer: Renderer,
-    viewport: Option<(OffscreenTarget, egui::TextureId)>,
+    main: Option<Viewport>,
+    second: Option<Viewport>,
+    raw: Option<OffscreenTarget>,
+    heat: Option<egui::TextureHandle>,
+    overlay: Option<egui::TextureHandle>,
+    /// The analytic reference and the uniforms, size and model it was computed for.
+    reference: Option<(Vec<u8>, CoverageImage)>,
+    timer: Option<PassTimer>,
     readout: Readout,
 }
 
@@ -37,11 +95,18 @@ impl PhongApp {
         context::install_error_handler(&rs.device);
         Ok(PhongApp {
             panel: PanelState::from_scene(&scene),
+            view: ViewOptions::default(),
             orbit: OrbitCamera {
                 camera: scene.camera,
             },
             renderer: Renderer::new(&rs.device),
-            viewport: None,
+            main: None,
+            second: None,
+            raw: None,
+            heat: None,
+            overlay: None,
+            reference: None,
+            timer: PassTimer::new(&rs.device, &rs.queue),
             readout: Readout {
                 adapter: context::adapter_label(&rs.adapter.get_info()),
                 ..Default::default()
@@ -50,68 +115,162 @@ impl PhongApp {
         })
     }
 
-    /// Renders the scene at `width`×`height` into the viewport texture and
-    /// returns its egui id; keeps the previous image on failure.
-    fn draw_viewport(
+    /// Renders `scene` into `target`, timing the pass when `timed`.
+    fn draw(
         &mut self,
         rs: &egui_wgpu::RenderState,
-        width: u32,
-        height: u32,
-    ) -> Option<egui::TextureId> {
-        let resized = self
-            .viewport
-            .as_ref()
-            .is_none_or(|(t, _)| t.width != width || t.height != height);
-        if resized {
-            match OffscreenTarget::new(&rs.device, width, height, DISPLAY_FORMAT) {
-                Ok(target) => {
-                    let mut egui_renderer = rs.renderer.write();
-                    let id = match &self.viewport {
-                        Some((_, id)) => {
-                            egui_renderer.update_egui_texture_from_wgpu_texture(
-                                &rs.device,
-                                &target.color_view,
-                                wgpu::FilterMode::Nearest,
-                                *id,
-                            );
-                            *id
-                        }
-                        None => egui_renderer.register_native_texture(
-                            &rs.device,
-                            &target.color_view,
-                            wgpu::FilterMode::Nearest,
-                        ),
-                    };
-                    self.viewport = Some((target, id));
-                }
-                Err(e) => {
-                    self.readout.error = Some(e.to_string());
-                    return self.viewport.as_ref().map(|(_, id)| *id);
-                }
-            }
-        }
-        let (target, id) = self.viewport.as_ref()?;
+        scene: &Scene,
+        which: Which,
+        timed: bool,
+    ) -> Result<(), RenderError> {
+        let target = match which {
+            Which::Main => &self.main,
+            Which::Second => &self.second,
+        };
+        let Some(v) = target else { return Ok(()) };
         let mut encoder = rs
             .device
             .create_command_encoder(&wgpu::CommandEncoderDescriptor {
                 label: Some("PhongApp::viewport"),
             });
-        let result = self.renderer.encode(
+        let writes = if timed {
+            self.timer.as_ref().and_then(|t| t.writes())
+        } else {
+            None
+        };
+        let used_timer = writes.is_some();
+        let options = PassOptions {
+            timestamp_writes: writes,
+            ..Default::default()
+        };
+        // On error the encoder is dropped unsubmitted: the texture keeps the last good frame.
+        self.renderer.encode(
             &rs.device,
             &rs.queue,
             &mut encoder,
-            &self.scene,
-            &RenderTarget::from(target),
-            PassOptions::default(),
-        );
-        match result {
-            Ok(()) => {
-                rs.queue.submit([encoder.finish()]);
-            }
-            // The encoder is dropped unsubmitted: the texture keeps the last good frame.
-            Err(e) => self.readout.error = Some(e.to_string()),
+            scene,
+            &RenderTarget::from(&v.target),
+            options,
+        )?;
+        if used_timer && let Some(t) = &self.timer {
+            t.resolve(&mut encoder);
         }
-        Some(*id)
+        rs.queue.submit([encoder.finish()]);
+        if used_timer && let Some(t) = &self.timer {
+            t.start_map();
+        }
+        Ok(())
+    }
+
+    /// Everything the viewport shows this frame.
+    fn draw_all(
+        &mut self,
+        ctx: &egui::Context,
+        rs: &egui_wgpu::RenderState,
+        width: u32,
+        height: u32,
+    ) -> Result<(), RenderError> {
+        Viewport::ensure(&mut self.main, rs, width, height)?;
+        let scene = self.scene.clone();
+        let with = |shading| {
+            let mut s = scene.clone();
+            s.shading = shading;
+            s
+        };
+        if self.view.split {
+            Viewport::ensure(&mut self.second, rs, width, height)?;
+            self.draw(rs, &with(Shading::Gouraud), Which::Main, true)?;
+            self.draw(rs, &with(Shading::Phong), Which::Second, false)?;
+        } else {
+            self.draw(rs, &scene, Which::Main, true)?;
+        }
+        if let Some(t) = &mut self.timer {
+            t.collect(&rs.device);
+            self.readout.gpu_ms = t.history.iter().copied().collect();
+        }
+
+        self.readout.heat = None;
+        if self.view.heatmap != HeatmapMode::Off {
+            let main = self.main.as_ref().expect("ensured above");
+            let image = metric::from_rgba8(&main.target.read_rgba8(&rs.device, &rs.queue)?);
+            let reference = match self.view.heatmap {
+                HeatmapMode::VsReference => self.analytic_reference(width, height),
+                _ => {
+                    Viewport::ensure(&mut self.second, rs, width, height)?;
+                    self.draw(rs, &with(Shading::Phong), Which::Second, false)?;
+                    let second = self.second.as_ref().expect("ensured above");
+                    Some(metric::from_rgba8(
+                        &second.target.read_rgba8(&rs.device, &rs.queue)?,
+                    ))
+                }
+            };
+            match reference {
+                Some(reference) => {
+                    let (img, mean, max) = accuracy::heatmap(&image, &reference, width as usize);
+                    self.readout.heat = Some((mean, max));
+                    set_texture(ctx, &mut self.heat, "heatmap", img);
+                }
+                None => {
+                    self.readout.auto_message =
+                        Some("the f64 reference exists for the sphere and torus models".into());
+                    self.view.heatmap = HeatmapMode::Off;
+                }
+            }
+        }
+
+        self.readout.nan_pixels = None;
+        if self.view.nan_overlay {
+            if self
+                .raw
+                .as_ref()
+                .is_none_or(|t| t.width != width || t.height != height)
+            {
+                self.raw = Some(OffscreenTarget::new(
+                    &rs.device,
+                    width,
+                    height,
+                    wgpu::TextureFormat::Rgba32Float,
+                )?);
+            }
+            let raw = self.raw.as_ref().expect("created above");
+            let options = PassOptions {
+                raw_intensities: true,
+                ..Default::default()
+            };
+            self.renderer
+                .render_with(&rs.device, &rs.queue, &scene, &raw.into(), options)?;
+            let pixels = raw.read_rgba32f(&rs.device, &rs.queue)?;
+            let (img, bad) = accuracy::nan_overlay(&pixels, width as usize);
+            self.readout.nan_pixels = Some(bad);
+            set_texture(ctx, &mut self.overlay, "nan_overlay", img);
+        }
+        Ok(())
+    }
+
+    /// The analytic f64 reference at this size, recomputed only when the
+    /// scene's uniforms, model or size change.
+    fn analytic_reference(&mut self, width: u32, height: u32) -> Option<CoverageImage> {
+        // The analytic surfaces are the untransformed built-in models.
+        if self.scene.world_from_local != glam::Mat4::IDENTITY {
+            return None;
+        }
+        let mut key = bytemuck::bytes_of(&FrameUniforms::new(
+            &self.scene,
+            width as f32 / height as f32,
+        ))
+        .to_vec();
+        key.extend_from_slice(&width.to_le_bytes());
+        key.extend_from_slice(&height.to_le_bytes());
+        key.extend_from_slice(format!("{:?}", self.scene.model).as_bytes());
+        if let Some((k, img)) = &self.reference
+            && *k == key
+        {
+            return Some(img.clone());
+        }
+        let surface = Surface::of(self.scene.model);
+        let img = analytic::cast(surface, &self.scene, width, height).shade(&self.scene);
+        self.reference = Some((key, img.clone()));
+        Some(img)
     }
 
     fn handle_orbit(&mut self, ui: &egui::Ui, response: &egui::Response) {
@@ -136,6 +295,70 @@ impl PhongApp {
         }
         self.scene.camera = self.orbit.camera;
     }
+
+    fn load_scene(&mut self, scene: Scene) {
+        self.scene = scene;
+        self.orbit.camera = self.scene.camera;
+        self.panel = PanelState::from_scene(&self.scene);
+        self.readout.error = None;
+    }
+
+    fn auto(&mut self) {
+        let model = match self.scene.model {
+            ModelChoice::Sphere { .. } => "sphere",
+            _ => "torus",
+        };
+        let size = self
+            .main
+            .as_ref()
+            .map_or((1280, 720), |v| (v.target.width, v.target.height));
+        let result = std::fs::read_to_string(&self.view.bench_csv)
+            .map_err(|e| format!("{}: {e}; run `phong-lab bench` first", self.view.bench_csv))
+            .and_then(|csv| {
+                accuracy::auto_pick(
+                    &csv,
+                    model,
+                    self.scene.material.shininess,
+                    size,
+                    self.view.budget,
+                )
+            });
+        self.readout.auto_message = Some(match result {
+            Ok((scheme, segments)) => {
+                self.panel.shading = match scheme.as_str() {
+                    "flat" => Shading::Flat,
+                    "gouraud" => Shading::Gouraud,
+                    _ => Shading::Phong,
+                };
+                self.panel.model = if model == "sphere" {
+                    panel::ModelKind::Sphere
+                } else {
+                    panel::ModelKind::Torus
+                };
+                self.panel.segments = segments;
+                format!("auto: {scheme} with {segments} segments")
+            }
+            Err(e) => e,
+        });
+    }
+}
+
+#[derive(Clone, Copy)]
+enum Which {
+    Main,
+    Second,
+}
+
+fn set_texture(
+    ctx: &egui::Context,
+    slot: &mut Option<egui::TextureHandle>,
+    name: &str,
+    img: egui::ColorImage,
+) {
+    match slot {
+        Some(t) => t.set(img, egui::TextureOptions::NEAREST),
+        None => *slot = Some(ctx.load_texture(name, img, egui::TextureOptions::NEAREST)),
+    }
 }
 
 impl eframe::App for PhongApp {
@@ -145,12 +368,20 @@ impl eframe::App for PhongApp {
             .resizable(false)
             .show(ui, |ui| {
                 egui::ScrollArea::vertical().show(ui, |ui| {
-                    let actions = panel::panel_ui(ui, &mut self.panel, &self.readout);
+                    let actions =
+                        panel::panel_ui(ui, &mut self.panel, &mut self.view, &self.readout);
                     if actions.reset {
-                        self.scene = Scene::seed();
-                        self.orbit.camera = self.scene.camera;
-                        self.panel = PanelState::from_scene(&self.scene);
-                        self.readout.error = None;
+                        self.load_scene(Scene::seed());
+                        self.readout.hard_case = None;
+                    }
+                    if let Some(i) = actions.hard_case
+                        && let Some(c) = hard_cases::all().into_iter().nth(i)
+                    {
+                        self.load_scene((c.build)());
+                        self.readout.hard_case = Some((c.name.to_string(), c.expect.to_string()));
+                    }
+                    if actions.auto {
+                        self.auto();
                     }
                     self.panel.apply(&mut self.scene);
                 });
@@ -163,7 +394,21 @@ impl eframe::App for PhongApp {
                 let width = (rect.width() * ppp).floor() as u32;
                 let height = (rect.height() * ppp).floor() as u32;
                 let response = ui.allocate_rect(rect, egui::Sense::click_and_drag());
-                self.handle_orbit(ui, &response);
+                // The divider sits on top of the viewport and takes its own drags.
+                let divider_x = rect.min.x + self.view.split_at * rect.width();
+                let divider =
+                    egui::Rect::from_x_y_ranges(divider_x - 4.0..=divider_x + 4.0, rect.y_range());
+                let divider_response = self.view.split.then(|| {
+                    ui.interact(divider, ui.scope_id().with("divider"), egui::Sense::drag())
+                });
+                if let Some(d) = &divider_response
+                    && d.dragged()
+                {
+                    self.view.split_at =
+                        (self.view.split_at + d.drag_delta().x / rect.width()).clamp(0.0, 1.0);
+                } else {
+                    self.handle_orbit(ui, &response);
+                }
                 // A minimized or 0×0 window has nothing to draw into: skip the frame.
                 if width == 0 || height == 0 {
                     return;
@@ -171,21 +416,60 @@ impl eframe::App for PhongApp {
                 let Some(rs) = frame.wgpu_render_state() else {
                     return;
                 };
-                if let Some(id) = self.draw_viewport(rs, width, height) {
-                    let size = egui::vec2(width as f32, height as f32) / ppp;
-                    let image_rect = egui::Rect::from_min_size(rect.min, size);
-                    ui.painter().image(
-                        id,
-                        image_rect,
-                        egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0)),
-                        egui::Color32::WHITE,
-                    );
+                if let Err(e) = self.draw_all(ui.ctx(), rs, width, height) {
+                    self.readout.error = Some(e.to_string());
+                }
+                let size = egui::vec2(width as f32, height as f32) / ppp;
+                let image_rect = egui::Rect::from_min_size(rect.min, size);
+                let full = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
+                let painter = ui.painter();
+                if let (HeatmapMode::VsPhong | HeatmapMode::VsReference, Some(h)) =
+                    (self.view.heatmap, &self.heat)
+                {
+                    painter.image(h.id(), image_rect, full, egui::Color32::WHITE);
+                } else if let Some(main) = &self.main {
+                    painter.image(main.id, image_rect, full, egui::Color32::WHITE);
+                    if self.view.split
+                        && let Some(second) = &self.second
+                    {
+                        let s = self.view.split_at;
+                        let right = egui::Rect::from_min_max(
+                            egui::pos2(image_rect.min.x + s * image_rect.width(), image_rect.min.y),
+                            image_rect.max,
+                        );
+                        let uv = egui::Rect::from_min_max(egui::pos2(s, 0.0), egui::pos2(1.0, 1.0));
+                        painter.image(second.id, right, uv, egui::Color32::WHITE);
+                        painter.vline(
+                            right.min.x,
+                            image_rect.y_range(),
+                            egui::Stroke::new(1.0, egui::Color32::WHITE),
+                        );
+                        painter.text(
+                            image_rect.min + egui::vec2(8.0, 8.0),
+                            egui::Align2::LEFT_TOP,
+                            "Gouraud",
+                            egui::FontId::default(),
+                            egui::Color32::WHITE,
+                        );
+                        painter.text(
+                            egui::pos2(image_rect.max.x - 8.0, image_rect.min.y + 8.0),
+                            egui::Align2::RIGHT_TOP,
+                            "Phong",
+                            egui::FontId::default(),
+                            egui::Color32::WHITE,
+                        );
+                    }
+                }
+                if self.view.nan_overlay
+                    && let Some(o) = &self.overlay
+                {
+                    painter.image(o.id(), image_rect, full, egui::Color32::WHITE);
                 }
             });
         self.readout.triangles = self.scene.mesh.triangle_count();
         let key = self.renderer.pipeline_key(
             &self.scene,
-            crate::render::shader::Program::Shaded(self.scene.shading),
+            Program::Shaded(self.scene.shading),
             DISPLAY_FORMAT,
         );
         self.readout.key = key.features.describe();
@@ -203,7 +487,37 @@ impl eframe::App for PhongApp {
                 .collect();
         }
         self.readout.frame_ms = started.elapsed().as_secs_f32() * 1000.0;
+        if self.timer.is_some() {
+            // Keep the GPU-time plot moving.
+            ui.ctx().request_repaint();
+        }
     }
+}
+
+/// The device the viewer asks eframe for: eframe's defaults plus timestamp
+/// queries where the adapter has them, and the adapter's buffer size limit
+/// (large tessellations need big vertex buffers).
+fn wgpu_setup() -> egui_wgpu::WgpuSetup {
+    let mut setup = egui_wgpu::WgpuSetupCreateNew::without_display_handle();
+    setup.device_descriptor = Arc::new(|adapter| {
+        let gl = adapter.get_info().backend == wgpu::Backend::Gl;
+        let base = if gl {
+            wgpu::Limits::downlevel_webgl2_defaults()
+        } else {
+            wgpu::Limits::default()
+        };
+        wgpu::DeviceDescriptor {
+            label: Some("phong-lab viewer device"),
+            required_features: adapter.features() & wgpu::Features::TIMESTAMP_QUERY,
+            required_limits: wgpu::Limits {
+                max_texture_dimension_2d: 8192.min(adapter.limits().max_texture_dimension_2d),
+                max_buffer_size: adapter.limits().max_buffer_size,
+                ..base
+            },
+            ..Default::default()
+        }
+    });
+    egui_wgpu::WgpuSetup::CreateNew(setup)
 }
 
 /// Opens the desktop viewer, starting from `args`' scene (the seed if none).
@@ -212,7 +526,7 @@ pub fn run_native(args: Option<SceneArgs>) -> anyhow::Result<()> {
         Some(a) => a.build().map_err(anyhow::Error::msg)?,
         None => Scene::seed(),
     };
-    let options = eframe::NativeOptions {
+    let mut options = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default()
             .with_inner_size([1280.0, 800.0])
             .with_title("phong-lab"),
@@ -221,6 +535,7 @@ pub fn run_native(args: Option<SceneArgs>) -> anyhow::Result<()> {
         dithering: false,
         ..Default::default()
     };
+    options.wgpu_options.wgpu_setup = wgpu_setup();
     eframe::run_native(
         "phong-lab",
         options,

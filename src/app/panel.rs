@@ -241,11 +241,57 @@ impl PanelState {
     }
 }
 
+/// What the heat-map compares the current image with.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum HeatmapMode {
+    /// No heat-map.
+    #[default]
+    Off,
+    /// The Phong image of the same scene.
+    VsPhong,
+    /// The f64 reference of the analytic surface (sphere and torus models).
+    VsReference,
+}
+
+/// How the viewport shows the scene; not part of the scene.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ViewOptions {
+    /// Gouraud on the left, Phong on the right.
+    pub split: bool,
+    /// Where the divider sits, as a fraction of the width.
+    pub split_at: f32,
+    /// The difference heat-map.
+    pub heatmap: HeatmapMode,
+    /// Paint NaN, Inf and negative raw intensities magenta.
+    pub nan_overlay: bool,
+    /// Error budget for the "auto" button, in 8-bit levels.
+    pub budget: f64,
+    /// The bench CSV the "auto" button reads.
+    pub bench_csv: String,
+}
+
+impl Default for ViewOptions {
+    fn default() -> Self {
+        ViewOptions {
+            split: false,
+            split_at: 0.5,
+            heatmap: HeatmapMode::Off,
+            nan_overlay: false,
+            budget: 2.0,
+            bench_csv: "bench-out/accuracy.csv".into(),
+        }
+    }
+}
+
 /// What the panel asks of the viewer beyond parameter edits.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct PanelActions {
     /// "Reset to seed" was clicked.
     pub reset: bool,
+    /// A hard case was picked (its index in `hard_cases::all()`).
+    pub hard_case: Option<usize>,
+    /// "auto" was clicked.
+    pub auto: bool,
 }
 
 /// Read-only facts the panel displays.
@@ -263,6 +309,16 @@ pub struct Readout {
     pub key: String,
     /// Pipelines built so far: description and cold creation time in ms.
     pub variants: Vec<(String, f32)>,
+    /// Recent GPU times of the viewport pass in ms (empty without timestamps).
+    pub gpu_ms: Vec<f64>,
+    /// The heat-map's mean and max error in levels.
+    pub heat: Option<(f64, f64)>,
+    /// Pixels the NaN overlay flags.
+    pub nan_pixels: Option<usize>,
+    /// The last message of the "auto" button.
+    pub auto_message: Option<String>,
+    /// The loaded hard case's name and expectation.
+    pub hard_case: Option<(String, String)>,
 }
 
 /// sRGB decoding of a display value in [0, 1].
@@ -303,7 +359,12 @@ fn scaled_color(ui: &mut Ui, label: &str, c: &mut ScaledColor) {
 }
 
 /// Draws the panel's contents into `ui`.
-pub fn panel_ui(ui: &mut Ui, state: &mut PanelState, readout: &Readout) -> PanelActions {
+pub fn panel_ui(
+    ui: &mut Ui,
+    state: &mut PanelState,
+    view: &mut ViewOptions,
+    readout: &Readout,
+) -> PanelActions {
     let previous = state.clone();
     let mut actions = PanelActions::default();
     ui.heading("phong-lab");
@@ -444,9 +505,84 @@ pub fn panel_ui(ui: &mut Ui, state: &mut PanelState, readout: &Readout) -> Panel
     }
 
     ui.separator();
-    if ui.button("Reset to seed").clicked() {
-        actions.reset = true;
+    ui.horizontal(|ui| {
+        if ui.button("Reset to seed").clicked() {
+            actions.reset = true;
+        }
+        egui::ComboBox::from_label("hard cases")
+            .selected_text(readout.hard_case.as_ref().map_or("…", |(n, _)| n.as_str()))
+            .show_ui(ui, |ui| {
+                for (i, c) in crate::scene::hard_cases::all().iter().enumerate() {
+                    if ui
+                        .selectable_label(false, c.name)
+                        .on_hover_text(c.expect)
+                        .clicked()
+                    {
+                        actions.hard_case = Some(i);
+                    }
+                }
+            });
+    });
+    if let Some((_, expect)) = &readout.hard_case {
+        ui.label(format!("expected: {expect}"));
     }
+
+    egui::CollapsingHeader::new("Accuracy").show(ui, |ui| {
+        if readout.gpu_ms.is_empty() {
+            ui.label("GPU time: no timestamp queries on this adapter");
+        } else {
+            let last = readout.gpu_ms.last().copied().unwrap_or_default();
+            ui.label(format!("GPU time: {last:.3} ms (pass, timestamps)"));
+            let points: Vec<[f64; 2]> = readout
+                .gpu_ms
+                .iter()
+                .enumerate()
+                .map(|(i, v)| [i as f64, *v])
+                .collect();
+            egui_plot::Plot::new("gpu_ms")
+                .height(70.0)
+                .include_y(0.0)
+                .show_axes([false, true])
+                .allow_drag(false)
+                .allow_zoom(false)
+                .allow_scroll(false)
+                .show(ui, |p| p.line(egui_plot::Line::new("GPU ms", points)));
+        }
+        ui.checkbox(&mut view.split, "split: Gouraud | Phong (drag the divider)");
+        ui.horizontal(|ui| {
+            ui.label("heat-map");
+            ui.selectable_value(&mut view.heatmap, HeatmapMode::Off, "off");
+            ui.selectable_value(&mut view.heatmap, HeatmapMode::VsPhong, "vs Phong");
+            ui.selectable_value(&mut view.heatmap, HeatmapMode::VsReference, "vs f64");
+        });
+        if let Some((mean, max)) = readout.heat {
+            ui.label(format!(
+                "error: mean {mean:.2}, max {max:.1} levels (16+ = yellow, cyan = coverage)"
+            ));
+        }
+        ui.checkbox(&mut view.nan_overlay, "NaN / out-of-range overlay");
+        if let Some(n) = readout.nan_pixels {
+            ui.label(format!("{n} pixels NaN, Inf or negative"));
+        }
+        ui.horizontal(|ui| {
+            if ui
+                .button("auto")
+                .on_hover_text("the bench's cheapest scheme and tessellation for the budget")
+                .clicked()
+            {
+                actions.auto = true;
+            }
+            ui.add(
+                egui::DragValue::new(&mut view.budget)
+                    .range(0.1..=64.0)
+                    .speed(0.1)
+                    .prefix("budget "),
+            );
+        });
+        if let Some(m) = &readout.auto_message {
+            ui.label(m);
+        }
+    });
 
     ui.separator();
     ui.label(format!("frame: {:.2} ms (CPU)", readout.frame_ms));

@@ -19,7 +19,11 @@ use crate::render::GpuContext;
 pub fn run_cli(args: &BenchArgs) -> Result<(), String> {
     // Cold pipeline creation means no driver shader cache (Mesa keeps one on disk).
     // SAFETY: set before any other thread exists or the driver is loaded.
-    unsafe { std::env::set_var("MESA_SHADER_CACHE_DISABLE", "true") };
+    unsafe {
+        std::env::set_var("MESA_SHADER_CACHE_DISABLE", "true");
+        // NVIDIA's driver keeps its own on-disk cache.
+        std::env::set_var("__GL_SHADER_DISK_CACHE", "0");
+    }
     let ctx = GpuContext::headless().map_err(|e| e.to_string())?;
     std::fs::create_dir_all(&args.out).map_err(|e| format!("--out {}: {e}", args.out.display()))?;
     let info = ctx.adapter.get_info();

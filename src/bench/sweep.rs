@@ -544,3 +544,125 @@ pub fn plot(rows: &[Row], path: &Path) -> Result<(), String> {
     root.present().map_err(|e| e.to_string())?;
     Ok(())
 }
+
+fn static_name(s: &str, known: &[&'static str]) -> Result<&'static str, String> {
+    known
+        .iter()
+        .find(|k| **k == s)
+        .copied()
+        .ok_or_else(|| format!("unknown value '{s}' (expected one of {})", known.join(", ")))
+}
+
+/// Reads a CSV written by [`csv`] back into rows (for the viewer's "auto" button).
+pub fn parse_csv(text: &str) -> Result<Vec<Row>, String> {
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().ok_or("the CSV is empty")?.split(',').collect();
+    let col = |name: &str| {
+        header
+            .iter()
+            .position(|h| *h == name)
+            .ok_or_else(|| format!("the CSV has no column {name}"))
+    };
+    let c = |name: &str| col(name);
+    let (scheme, model, segments, triangles, shininess, width, height) = (
+        c("scheme")?,
+        c("model")?,
+        c("segments")?,
+        c("triangles")?,
+        c("shininess")?,
+        c("width")?,
+        c("height")?,
+    );
+    let (median, p10, p90, source, null) = (
+        c("gpu_ms_median")?,
+        c("gpu_ms_p10")?,
+        c("gpu_ms_p90")?,
+        c("time_source")?,
+        c("null_ms")?,
+    );
+    let (count, mean, p99, max, geom, peak) = (
+        c("shading_pixels")?,
+        c("shading_mean_levels")?,
+        c("shading_p99_levels")?,
+        c("shading_max_levels")?,
+        c("geometric_pixels")?,
+        c("highlight_peak_error_levels")?,
+    );
+    let mut rows = Vec::new();
+    for (i, line) in lines.enumerate() {
+        let f: Vec<&str> = line.split(',').collect();
+        let at = |k: usize| f.get(k).copied().unwrap_or("");
+        let num = |k: usize| -> Result<f64, String> {
+            at(k).parse::<f64>().map_err(|_| {
+                format!(
+                    "line {}: column {} is '{}', not a number",
+                    i + 2,
+                    header[k],
+                    at(k)
+                )
+            })
+        };
+        let scheme_name = static_name(at(scheme), &["flat", "gouraud", "phong", "null"])?;
+        let error = if scheme_name == "null" {
+            None
+        } else {
+            Some(Comparison {
+                shading: metric::ErrorStats {
+                    count: num(count)? as usize,
+                    mean: num(mean)?,
+                    p99: num(p99)?,
+                    max: num(max)?,
+                },
+                only_in_image: num(geom)? as usize,
+                only_in_reference: 0,
+            })
+        };
+        rows.push(Row {
+            scheme: scheme_name,
+            model: static_name(at(model), &["sphere", "torus"])?,
+            segments: num(segments)? as u32,
+            triangles: num(triangles)? as usize,
+            shininess: if error.is_some() {
+                num(shininess)? as f32
+            } else {
+                f32::NAN
+            },
+            width: num(width)? as u32,
+            height: num(height)? as u32,
+            timing: Timing {
+                median_ms: num(median)?,
+                p10_ms: num(p10)?,
+                p90_ms: num(p90)?,
+                frames: 0,
+                source: if at(source) == "cpu-wall" {
+                    timing::TimeSource::CpuWall
+                } else {
+                    timing::TimeSource::GpuTimestamps
+                },
+            },
+            null_ms: num(null)?,
+            invocations: None,
+            error,
+            // Recovered so that geometric_fraction() reads as written.
+            reference_pixels: 0,
+            highlight_peak_error: if error.is_some() {
+                num(peak)?
+            } else {
+                f64::NAN
+            },
+        });
+    }
+    // reference_pixels is not in the CSV; recover it from the written fraction.
+    let fraction = c("geometric_fraction")?;
+    for (row, line) in rows.iter_mut().zip(text.lines().skip(1)) {
+        let f: Vec<&str> = line.split(',').collect();
+        if let (Some(e), Ok(frac)) = (row.error, f.get(fraction).unwrap_or(&"").parse::<f64>()) {
+            row.reference_pixels = if frac > 0.0 {
+                (e.geometric_pixels() as f64 / frac).round() as usize
+            } else {
+                e.shading.count
+            };
+        }
+    }
+    Ok(rows)
+}

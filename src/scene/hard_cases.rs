@@ -131,10 +131,12 @@ pub fn all() -> Vec<HardCase> {
         },
         HardCase {
             name: "light on the surface",
-            expect: "a point light exactly at a vertex: L has zero length there, no NaN, the rest lit normally",
+            expect: "a point light exactly at a vertex of the torus's inner ring: L = 0 there, no NaN; across the hole is lit",
             build: || {
-                let mut s = plane_scene();
-                s.lights = vec![Light::point(Vec3::new(0.0, 0.0, 0.0), Vec3::splat(0.7))];
+                let mut s = Scene::seed();
+                // The inner-equator vertex on +X (j = 8 of 16 radial segments, i = 0), taken exactly.
+                let on_surface = s.mesh.positions[8 * 26];
+                s.lights[0].vector = on_surface;
                 s
             },
         },
