@@ -10,7 +10,9 @@ use glam::Vec3;
 
 use crate::model::Terms;
 use crate::render::shader::MAX_LIGHTS;
-use crate::scene::{Light, LightKind, MAX_SEGMENTS, MIN_SEGMENTS, ModelChoice, Scene, Shading};
+use crate::scene::{
+    Light, LightKind, MAX_SEGMENTS, MIN_SEGMENTS, ModelChoice, Scene, Shading, gltf_import,
+};
 
 /// Largest coefficient or intensity accepted. Larger values only saturate the
 /// image further; they are refused so that a typo (1e9 for 1.9) is noticed.
@@ -35,8 +37,8 @@ pub struct Cli {
 /// The subcommands.
 #[derive(Subcommand, Debug)]
 pub enum Command {
-    /// Open the desktop viewer (the default), starting from the given scene.
-    View(SceneArgs),
+    /// Open the desktop viewer (the default), starting from the given scene or file.
+    View(ViewArgs),
     /// Render a scene offscreen to an 8-bit PNG; needs no window or display.
     Render(RenderArgs),
     /// Print the shader specialized for a scene, and the feature key it derived.
@@ -61,6 +63,9 @@ pub struct BenchArgs {
     /// Compare specialized pipelines with the uber-shader instead of sweeping.
     #[arg(long)]
     pub variants: bool,
+    /// Time loading this glTF file on the CPU (parse, validate, flatten) instead of sweeping.
+    #[arg(long, value_name = "FILE")]
+    pub load: Option<PathBuf>,
 }
 
 /// An error budget in 8-bit levels: "2", "2.5" or "2/255"; finite, in (0, 255].
@@ -165,8 +170,8 @@ pub fn shader_text(args: &ShaderArgs) -> Result<String, String> {
     Ok(out)
 }
 
-/// The built-in scenes.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+/// Where a scene comes from.
+#[derive(Clone, Debug, PartialEq, Eq)]
 pub enum SceneName {
     /// The seed: three.js TorusGeometry(10, 3, 16, 25).
     Seed,
@@ -174,6 +179,27 @@ pub enum SceneName {
     Sphere,
     /// A torus like the seed's (tessellation from --segments).
     Torus,
+    /// A glTF 2.0 file (.gltf or .glb).
+    File(PathBuf),
+}
+
+/// `seed`, `sphere`, `torus`, or a path ending in .gltf or .glb.
+pub fn parse_scene(s: &str) -> Result<SceneName, String> {
+    match s {
+        "seed" => Ok(SceneName::Seed),
+        "sphere" => Ok(SceneName::Sphere),
+        "torus" => Ok(SceneName::Torus),
+        _ => {
+            let lower = s.to_ascii_lowercase();
+            if lower.ends_with(".gltf") || lower.ends_with(".glb") {
+                Ok(SceneName::File(PathBuf::from(s)))
+            } else {
+                Err(format!(
+                    "expected seed, sphere, torus or a .gltf/.glb file, got '{s}'"
+                ))
+            }
+        }
+    }
 }
 
 /// The interpolation scheme, as a flag value.
@@ -200,9 +226,15 @@ impl From<ShadingArg> for Shading {
 /// A scene and every panel parameter. Unset flags keep the seed's values.
 #[derive(Args, Debug, Clone)]
 pub struct SceneArgs {
-    /// The model.
-    #[arg(long, value_enum, default_value_t = SceneName::Seed)]
+    /// The model: seed, sphere, torus, or a .gltf/.glb file.
+    #[arg(long, value_name = "SCENE", default_value = "seed", value_parser = parse_scene)]
     pub scene: SceneName,
+    /// Which scene of a glTF file (default: its default scene).
+    #[arg(long, value_name = "N")]
+    pub gltf_scene: Option<usize>,
+    /// Weld a glTF mesh's vertices and give them area-weighted normals.
+    #[arg(long)]
+    pub smooth_normals: bool,
     /// Tessellation of the procedural models (sphere, torus), 3 to 2048.
     #[arg(long, default_value_t = 64, value_parser = clap::value_parser!(u32).range(MIN_SEGMENTS as i64..=MAX_SEGMENTS as i64))]
     pub segments: u32,
@@ -265,6 +297,28 @@ pub enum LightKindArg {
     Directional,
 }
 
+/// `phong-lab view`'s arguments.
+#[derive(Args, Debug, Clone)]
+pub struct ViewArgs {
+    /// A .gltf or .glb file to open (the same as --scene FILE).
+    #[arg(value_name = "FILE")]
+    pub file: Option<PathBuf>,
+    /// The scene and its parameters.
+    #[command(flatten)]
+    pub scene: SceneArgs,
+}
+
+impl ViewArgs {
+    /// The scene arguments, with FILE taking the place of --scene.
+    pub fn scene_args(&self) -> Result<SceneArgs, String> {
+        let mut a = self.scene.clone();
+        if let Some(f) = &self.file {
+            a.scene = parse_scene(&f.to_string_lossy()).map_err(|e| format!("FILE: {e}"))?;
+        }
+        Ok(a)
+    }
+}
+
 /// `phong-lab render`'s flags.
 #[derive(Args, Debug)]
 pub struct RenderArgs {
@@ -282,13 +336,7 @@ pub struct RenderArgs {
 impl SceneArgs {
     /// The scene these flags describe, or an error naming the flag at fault.
     pub fn build(&self) -> Result<Scene, String> {
-        let lights = 1 + self.point_light.len() + self.dir_light.len();
-        if lights > MAX_LIGHTS {
-            return Err(format!(
-                "--point-light/--dir-light: {lights} lights given, at most {MAX_LIGHTS} are supported"
-            ));
-        }
-        let model = match self.scene {
+        let model = match &self.scene {
             SceneName::Seed => ModelChoice::SeedTorus,
             SceneName::Sphere => ModelChoice::Sphere {
                 segments: self.segments,
@@ -296,8 +344,25 @@ impl SceneArgs {
             SceneName::Torus => ModelChoice::Torus {
                 segments: self.segments,
             },
+            SceneName::File(_) => ModelChoice::Imported,
         };
-        let mut s = Scene::with_model(model);
+        let mut s = match &self.scene {
+            SceneName::File(path) => {
+                let mut imported = gltf_import::load_file(path, self.gltf_scene)
+                    .map_err(|e| format!("--scene: {e}"))?;
+                if self.smooth_normals {
+                    imported.mesh = gltf_import::smooth_normals(&imported.mesh);
+                }
+                Scene::from_import(imported)
+            }
+            _ => Scene::with_model(model),
+        };
+        let lights = s.lights.len() + self.point_light.len() + self.dir_light.len();
+        if lights > MAX_LIGHTS {
+            return Err(format!(
+                "--point-light/--dir-light: {lights} lights in all, at most {MAX_LIGHTS} are supported"
+            ));
+        }
         s.shading = self.shading.into();
         let m = &mut s.material;
         m.ka = self.ka.unwrap_or(m.ka);
@@ -305,11 +370,12 @@ impl SceneArgs {
         m.ks = self.ks.unwrap_or(m.ks);
         m.shininess = self.n.unwrap_or(m.shininess);
         s.ambient = self.ia.unwrap_or(s.ambient);
-        let first = &mut s.lights[0];
-        first.vector = self.light_pos.unwrap_or(first.vector);
-        first.color = self.light_color.unwrap_or(first.color);
-        if self.light_kind == LightKindArg::Directional {
-            first.kind = LightKind::Directional;
+        if let Some(first) = s.lights.first_mut() {
+            first.vector = self.light_pos.unwrap_or(first.vector);
+            first.color = self.light_color.unwrap_or(first.color);
+            if self.light_kind == LightKindArg::Directional {
+                first.kind = LightKind::Directional;
+            }
         }
         for &(p, c) in &self.point_light {
             s.lights.push(Light::point(p, c));

@@ -13,3 +13,14 @@ pub mod metric;
 pub mod model;
 pub mod render;
 pub mod scene;
+
+/// The fuzz target's body (`fuzz/`): bytes to scene, which must return, never panic.
+pub fn fuzz_gltf_bytes(data: &[u8]) -> Result<scene::Scene, scene::gltf_import::LoadError> {
+    scene::gltf_import::load_bytes(
+        data,
+        "fuzz input",
+        scene::gltf_import::Resources::None,
+        None,
+    )
+    .map(scene::Scene::from_import)
+}

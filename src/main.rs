@@ -12,7 +12,10 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         None => phong_lab::app::run_native(None),
-        Some(Command::View(args)) => phong_lab::app::run_native(Some(args)),
+        Some(Command::View(args)) => args
+            .scene_args()
+            .map_err(anyhow::Error::msg)
+            .and_then(|a| phong_lab::app::run_native(Some(a))),
         Some(Command::Render(args)) => render(&args),
         Some(Command::Bench(args)) => phong_lab::bench::run_cli(&args).map_err(anyhow::Error::msg),
         Some(Command::Shader(args)) => phong_lab::cli::shader_text(&args)

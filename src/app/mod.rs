@@ -20,7 +20,9 @@ use crate::render::shader::Program;
 use crate::render::target::DISPLAY_FORMAT;
 use crate::render::uniforms::FrameUniforms;
 use crate::render::{OffscreenTarget, RenderError, Renderer, context};
-use crate::scene::{Camera, ModelChoice, OrbitCamera, Scene, Shading, hard_cases};
+use crate::scene::{
+    Camera, ModelChoice, OrbitCamera, Scene, Shading, assets, gltf_import, hard_cases,
+};
 use accuracy::PassTimer;
 use panel::{HeatmapMode, PanelState, Readout, ViewOptions};
 
@@ -67,8 +69,19 @@ impl Viewport {
     }
 }
 
+/// A model the picker lists after the built-in procedural ones.
+enum ModelSource {
+    /// GLB bytes compiled in.
+    Builtin(&'static [u8]),
+    /// A file opened this session, as loaded (before smoothing).
+    Loaded(Box<gltf_import::Imported>),
+}
+
 /// The viewer's state.
 pub struct PhongApp {
+    models: Vec<(String, ModelSource)>,
+    /// Which entry of `models` is shown, if one is.
+    current_model: Option<usize>,
     scene: Scene,
     panel: PanelState,
     view: ViewOptions,
@@ -93,7 +106,18 @@ impl PhongApp {
             .as_ref()
             .ok_or_else(|| anyhow::anyhow!("eframe started without its wgpu renderer"))?;
         context::install_error_handler(&rs.device);
+        let models = assets::BUILTIN
+            .iter()
+            .map(|(name, bytes)| (name.to_string(), ModelSource::Builtin(bytes)))
+            .collect::<Vec<_>>();
         Ok(PhongApp {
+            readout: Readout {
+                adapter: context::adapter_label(&rs.adapter.get_info()),
+                models: models.iter().map(|(n, _)| n.clone()).collect(),
+                ..Default::default()
+            },
+            models,
+            current_model: None,
             panel: PanelState::from_scene(&scene),
             view: ViewOptions::default(),
             orbit: OrbitCamera {
@@ -107,10 +131,6 @@ impl PhongApp {
             overlay: None,
             reference: None,
             timer: PassTimer::new(&rs.device, &rs.queue),
-            readout: Readout {
-                adapter: context::adapter_label(&rs.adapter.get_info()),
-                ..Default::default()
-            },
             scene,
         })
     }
@@ -267,7 +287,7 @@ impl PhongApp {
         {
             return Some(img.clone());
         }
-        let surface = Surface::of(self.scene.model);
+        let surface = Surface::of(self.scene.model)?;
         let img = analytic::cast(surface, &self.scene, width, height).shade(&self.scene);
         self.reference = Some((key, img.clone()));
         Some(img)
@@ -301,6 +321,67 @@ impl PhongApp {
         self.orbit.camera = self.scene.camera;
         self.panel = PanelState::from_scene(&self.scene);
         self.readout.error = None;
+    }
+
+    /// Shows model `i` of the list; on failure the error goes to the panel
+    /// and the current scene stays.
+    fn open_model(&mut self, i: usize) {
+        let Some((name, source)) = self.models.get(i) else {
+            return;
+        };
+        let name = name.clone();
+        let imported = match source {
+            ModelSource::Builtin(bytes) => {
+                gltf_import::load_bytes(bytes, &name, gltf_import::Resources::None, None)
+            }
+            ModelSource::Loaded(imported) => Ok((**imported).clone()),
+        };
+        match imported {
+            Ok(imported) => self.show_import(imported, &name),
+            Err(e) => self.readout.error = Some(e.to_string()),
+        }
+    }
+
+    fn show_import(&mut self, mut imported: gltf_import::Imported, name: &str) {
+        if self.view.smooth_normals {
+            imported.mesh = gltf_import::smooth_normals(&imported.mesh);
+        }
+        let shading = self.scene.shading;
+        let mut scene = Scene::from_import(imported);
+        scene.shading = shading;
+        self.load_scene(scene);
+        self.readout.model_name = name.to_string();
+        self.readout.hard_case = None;
+    }
+
+    /// Loads a file (from the path field or a drop) into the list and shows it.
+    fn open_loaded(
+        &mut self,
+        result: Result<gltf_import::Imported, gltf_import::LoadError>,
+        name: String,
+    ) {
+        match result {
+            Ok(imported) => {
+                self.models
+                    .push((name.clone(), ModelSource::Loaded(Box::new(imported))));
+                self.readout.models.push(name);
+                self.current_model = Some(self.models.len() - 1);
+                self.open_model(self.models.len() - 1);
+            }
+            Err(e) => self.readout.error = Some(e.to_string()),
+        }
+    }
+
+    fn handle_drops(&mut self, ctx: &egui::Context) {
+        let dropped = ctx.input(|i| i.raw.dropped_files.clone());
+        for f in dropped {
+            let path = f.path().to_path_buf();
+            let name = path.file_name().map_or_else(
+                || path.display().to_string(),
+                |n| n.to_string_lossy().into_owned(),
+            );
+            self.open_loaded(gltf_import::load_file(&path, None), name);
+        }
     }
 
     fn auto(&mut self) {
@@ -364,6 +445,7 @@ fn set_texture(
 impl eframe::App for PhongApp {
     fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
         let started = Instant::now();
+        self.handle_drops(ui.ctx());
         egui::Panel::left("parameters")
             .resizable(false)
             .show(ui, |ui| {

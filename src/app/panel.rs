@@ -66,6 +66,8 @@ pub enum ModelKind {
     Sphere,
     /// The tessellated torus.
     Torus,
+    /// The scene's own mesh (a file or a hard case): kept as it is.
+    Imported,
 }
 
 /// The panel's own state: what it edits, in the form it edits it.
@@ -93,6 +95,8 @@ pub struct PanelState {
     pub terms: Terms,
     /// Light back faces instead of culling them.
     pub double_sided: bool,
+    /// Use the file's vertex colours.
+    pub vertex_colors: bool,
     /// The model kind.
     pub model: ModelKind,
     /// Tessellation for the procedural models.
@@ -106,6 +110,7 @@ impl PanelState {
             ModelChoice::SeedTorus => (ModelKind::Seed, 64),
             ModelChoice::Sphere { segments } => (ModelKind::Sphere, segments),
             ModelChoice::Torus { segments } => (ModelKind::Torus, segments),
+            ModelChoice::Imported => (ModelKind::Imported, 64),
         };
         PanelState {
             shading: scene.shading,
@@ -132,6 +137,7 @@ impl PanelState {
             },
             terms: scene.terms,
             double_sided: scene.double_sided,
+            vertex_colors: scene.vertex_colors,
             model,
             segments,
         }
@@ -147,6 +153,7 @@ impl PanelState {
             ModelKind::Torus => ModelChoice::Torus {
                 segments: self.segments,
             },
+            ModelKind::Imported => ModelChoice::Imported,
         }
     }
 
@@ -234,6 +241,7 @@ impl PanelState {
         };
         scene.terms = self.terms;
         scene.double_sided = self.double_sided;
+        scene.vertex_colors = self.vertex_colors;
         let model = self.model_choice();
         if model != scene.model {
             scene.set_model(model);
@@ -268,6 +276,10 @@ pub struct ViewOptions {
     pub budget: f64,
     /// The bench CSV the "auto" button reads.
     pub bench_csv: String,
+    /// The path typed into the "Open" field.
+    pub open_path: String,
+    /// Weld and smooth imported meshes.
+    pub smooth_normals: bool,
 }
 
 impl Default for ViewOptions {
@@ -279,12 +291,15 @@ impl Default for ViewOptions {
             nan_overlay: false,
             budget: 2.0,
             bench_csv: "bench-out/accuracy.csv".into(),
+            open_path: String::new(),
+            smooth_normals: false,
         }
     }
 }
 
 /// What the panel asks of the viewer beyond parameter edits.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[allow(clippy::struct_excessive_bools)]
 pub struct PanelActions {
     /// "Reset to seed" was clicked.
     pub reset: bool,
@@ -292,6 +307,12 @@ pub struct PanelActions {
     pub hard_case: Option<usize>,
     /// "auto" was clicked.
     pub auto: bool,
+    /// A model of the viewer's list was picked (index into `Readout::models`).
+    pub open_model: Option<usize>,
+    /// "Open" was clicked for `ViewOptions::open_path`.
+    pub open_path: bool,
+    /// The smooth-normals toggle changed.
+    pub smooth_changed: bool,
 }
 
 /// Read-only facts the panel displays.
@@ -319,6 +340,10 @@ pub struct Readout {
     pub auto_message: Option<String>,
     /// The loaded hard case's name and expectation.
     pub hard_case: Option<(String, String)>,
+    /// Models the picker lists after the built-ins (shipped assets, opened files).
+    pub models: Vec<String>,
+    /// The name of the current imported model.
+    pub model_name: String,
 }
 
 /// sRGB decoding of a display value in [0, 1].
@@ -339,6 +364,27 @@ fn display_from_linear(v: f32) -> f32 {
     }
 }
 
+/// Widgets whose rectangles the panel records each frame, for the browser
+/// test's real clicks and drags (`window.phongLab.widgets`).
+pub const TRACKED_WIDGETS: &[&str] = &[
+    "Flat",
+    "Gouraud",
+    "Phong",
+    "k_a scale",
+    "k_d scale",
+    "k_s scale",
+];
+
+fn track(ui: &Ui, name: &str, rect: egui::Rect) {
+    ui.ctx()
+        .data_mut(|d| d.insert_temp(egui::Id::unique(("phong-lab widget", name)), rect));
+}
+
+/// Where `name` (one of [`TRACKED_WIDGETS`]) was drawn last frame, in points.
+pub fn widget_rect(ctx: &egui::Context, name: &str) -> Option<egui::Rect> {
+    ctx.data(|d| d.get_temp(egui::Id::unique(("phong-lab widget", name))))
+}
+
 fn scaled_color(ui: &mut Ui, label: &str, c: &mut ScaledColor) {
     ui.horizontal(|ui| {
         ui.label(label);
@@ -349,12 +395,13 @@ fn scaled_color(ui: &mut Ui, label: &str, c: &mut ScaledColor) {
         if ui.color_edit_button_rgb(&mut linear).changed() {
             c.color = linear.map(display_from_linear);
         }
-        ui.add(
+        let scale = ui.add(
             egui::DragValue::new(&mut c.scale)
                 .speed(0.01)
                 .range(0.0..=MAX_SCALE)
                 .prefix("× "),
         );
+        track(ui, &format!("{label} scale"), scale.rect);
     });
 }
 
@@ -378,7 +425,8 @@ pub fn panel_ui(
                 Shading::Gouraud => "Gouraud",
                 Shading::Phong => "Phong",
             };
-            ui.selectable_value(&mut state.shading, s, name);
+            let r = ui.selectable_value(&mut state.shading, s, name);
+            track(ui, name, r.rect);
         }
     });
 
@@ -490,13 +538,42 @@ pub fn panel_ui(
             ModelKind::Seed => "Seed torus",
             ModelKind::Sphere => "UV sphere",
             ModelKind::Torus => "Torus",
+            ModelKind::Imported => readout.model_name.as_str(),
         })
         .show_ui(ui, |ui| {
             ui.selectable_value(&mut state.model, ModelKind::Seed, "Seed torus");
             ui.selectable_value(&mut state.model, ModelKind::Sphere, "UV sphere");
             ui.selectable_value(&mut state.model, ModelKind::Torus, "Torus");
+            for (i, name) in readout.models.iter().enumerate() {
+                if ui.selectable_label(false, name).clicked() {
+                    actions.open_model = Some(i);
+                }
+            }
         });
-    if state.model != ModelKind::Seed {
+    ui.horizontal(|ui| {
+        let field = ui.add(
+            egui::TextEdit::singleline(&mut view.open_path)
+                .hint_text("path to .gltf / .glb")
+                .desired_width(150.0),
+        );
+        let enter = field.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
+        if ui.button("Open").clicked() || enter {
+            actions.open_path = true;
+        }
+    });
+    ui.label("or drop a .gltf / .glb file on the window");
+    if state.model == ModelKind::Imported {
+        ui.horizontal(|ui| {
+            if ui
+                .checkbox(&mut view.smooth_normals, "smooth normals")
+                .changed()
+            {
+                actions.smooth_changed = true;
+            }
+            ui.checkbox(&mut state.vertex_colors, "file colours");
+        });
+    }
+    if matches!(state.model, ModelKind::Sphere | ModelKind::Torus) {
         ui.add(
             egui::Slider::new(&mut state.segments, MIN_SEGMENTS..=512)
                 .logarithmic(true)

@@ -31,14 +31,16 @@ pub enum Surface {
 }
 
 impl Surface {
-    /// The surface a built-in model approximates (all of them have radius 10).
-    pub fn of(model: ModelChoice) -> Surface {
+    /// The surface a built-in model approximates (all of them have radius 10);
+    /// `None` for an imported mesh.
+    pub fn of(model: ModelChoice) -> Option<Surface> {
         match model {
-            ModelChoice::Sphere { .. } => Surface::Sphere { radius: 10.0 },
-            ModelChoice::SeedTorus | ModelChoice::Torus { .. } => Surface::Torus {
+            ModelChoice::Sphere { .. } => Some(Surface::Sphere { radius: 10.0 }),
+            ModelChoice::SeedTorus | ModelChoice::Torus { .. } => Some(Surface::Torus {
                 radius: 10.0,
                 tube: 3.0,
-            },
+            }),
+            ModelChoice::Imported => None,
         }
     }
 
@@ -170,7 +172,7 @@ mod tests {
 
     #[test]
     fn torus_march_lands_on_the_surface_with_outward_normals() {
-        let s = Surface::of(ModelChoice::SeedTorus);
+        let s = Surface::of(ModelChoice::SeedTorus).unwrap();
         let o = DVec3::new(0.0, 0.0, 25.0);
         // Straight down onto the tube's top at x = 10.
         let d = (DVec3::new(10.0, 0.0, 3.0) - o).normalize();

@@ -17,6 +17,9 @@ use crate::render::GpuContext;
 /// `phong-lab bench`: runs the sweep (or the variant comparison) and writes
 /// the table to stdout, the CSV and plot to `--out`, the "auto" pick last.
 pub fn run_cli(args: &BenchArgs) -> Result<(), String> {
+    if let Some(path) = &args.load {
+        return time_load(path);
+    }
     // Cold pipeline creation means no driver shader cache (Mesa keeps one on disk).
     // SAFETY: set before any other thread exists or the driver is loaded.
     unsafe {
@@ -91,5 +94,42 @@ fn run_variants(ctx: &GpuContext, args: &BenchArgs) -> Result<(), String> {
     let path = args.out.join("variants.md");
     std::fs::write(&path, &report).map_err(|e| format!("{}: {e}", path.display()))?;
     println!("wrote {}", path.display());
+    Ok(())
+}
+
+/// CPU time of loading a glTF file: the median and spread of 21 loads after
+/// one warm-up (which also brings the file into the page cache).
+fn time_load(path: &std::path::Path) -> Result<(), String> {
+    use crate::scene::{Scene, gltf_import};
+    let once = || -> Result<(f64, usize), String> {
+        let started = std::time::Instant::now();
+        let imported = gltf_import::load_file(path, None).map_err(|e| e.to_string())?;
+        let triangles = imported.mesh.triangle_count();
+        let scene = Scene::from_import(imported);
+        let ms = started.elapsed().as_secs_f64() * 1e3;
+        drop(scene);
+        Ok((ms, triangles))
+    };
+    once()?;
+    let mut times = Vec::new();
+    let mut triangles = 0;
+    for _ in 0..21 {
+        let (ms, t) = once()?;
+        times.push(ms);
+        triangles = t;
+    }
+    times.sort_by(f64::total_cmp);
+    println!(
+        "load {}: {triangles} triangles, median {:.2} ms (min {:.2}, max {:.2}) over 21 loads, {} build",
+        path.display(),
+        times[10],
+        times[0],
+        times[20],
+        if cfg!(debug_assertions) {
+            "debug"
+        } else {
+            "release"
+        }
+    );
     Ok(())
 }

@@ -188,7 +188,14 @@ pub fn run(
         let target = OffscreenTarget::new(&ctx.device, width, height, DISPLAY_FORMAT)?;
         for &kind in &config.models {
             let base = Scene::with_model(kind.choice(config.segments[0]));
-            let reference_hits = analytic::cast(Surface::of(base.model), &base, width, height);
+            let surface = match kind {
+                ModelKind::Sphere => Surface::Sphere { radius: 10.0 },
+                ModelKind::Torus => Surface::Torus {
+                    radius: 10.0,
+                    tube: 3.0,
+                },
+            };
+            let reference_hits = analytic::cast(surface, &base, width, height);
             let mut references: HashMap<u32, metric::CoverageImage> = HashMap::new();
             for &n in &config.shininess {
                 let mut s = base.clone();

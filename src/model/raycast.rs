@@ -63,6 +63,7 @@ impl WorldMesh {
                 .mesh
                 .colors
                 .as_ref()
+                .filter(|_| scene.vertex_colors)
                 .map(|c| c.iter().map(|c| c.as_dvec3()).collect()),
             indices: scene.mesh.indices.clone(),
             winding: sign,

@@ -53,7 +53,7 @@ pub fn feature_key(scene: &Scene, program: Program) -> FeatureKey {
         diffuse: terms.diffuse,
         specular: terms.specular,
         attenuation: scene.attenuation != [0.0, 0.0] && point_lights > 0,
-        vertex_colors: scene.mesh.colors.is_some(),
+        vertex_colors: scene.uses_vertex_colors(),
         double_sided: scene.double_sided,
         mirrored: scene.mirrored(),
         unclamped: false,
@@ -410,7 +410,9 @@ impl Renderer {
         pass.set_pipeline(pipeline);
         pass.set_bind_group(0, &self.bind_group, &[]);
         pass.set_vertex_buffer(0, mesh.vertices.slice(..));
-        if let Some(colors) = &mesh.colors {
+        if key.features.vertex_colors
+            && let Some(colors) = &mesh.colors
+        {
             pass.set_vertex_buffer(1, colors.slice(..));
         }
         pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);

@@ -1,7 +1,9 @@
 //! The CPU-side scene: meshes, material, light, camera and the seed preset.
 //! Nothing here knows about wgpu.
 
+pub mod assets;
 pub mod camera;
+pub mod gltf_import;
 pub mod hard_cases;
 pub mod mesh;
 
@@ -117,6 +119,8 @@ pub enum ModelChoice {
         /// Tubular segments (around the ring).
         segments: u32,
     },
+    /// A mesh loaded from a file (or built by hand): kept as it is.
+    Imported,
 }
 
 /// Largest segment count a procedural model accepts (2048² quads is ~8M triangles).
@@ -140,6 +144,8 @@ impl ModelChoice {
                 let radial = ((s as f32) * 16.0 / 25.0).round().max(3.0) as u32;
                 Mesh::torus(10.0, 3.0, radial, s)
             }
+            // There is nothing to rebuild from: `Scene::set_model` keeps the mesh.
+            ModelChoice::Imported => Mesh::default(),
         }
     }
 
@@ -149,6 +155,7 @@ impl ModelChoice {
             ModelChoice::SeedTorus => "seed torus (16×25)".into(),
             ModelChoice::Sphere { segments } => format!("UV sphere ({segments})"),
             ModelChoice::Torus { segments } => format!("torus ({segments})"),
+            ModelChoice::Imported => "imported mesh".into(),
         }
     }
 }
@@ -175,6 +182,8 @@ pub struct Scene {
     pub terms: model::Terms,
     /// Light back faces (normal negated) instead of culling them.
     pub double_sided: bool,
+    /// Use the mesh's vertex colours (if it has any); off, only k_a and k_d colour it.
+    pub vertex_colors: bool,
     /// Ambient intensity I_a.
     pub ambient: Vec3,
     /// The camera.
@@ -208,18 +217,69 @@ impl Scene {
             attenuation: [0.0, 0.0],
             terms: model::Terms::ALL,
             double_sided: false,
+            vertex_colors: true,
             ambient: Vec3::splat(0.3),
             camera: Camera::seed(),
             shading: Shading::Phong,
         }
     }
 
-    /// Replaces the model, keeping material, light and camera.
+    /// Replaces the model, keeping material, light and camera. `Imported`
+    /// keeps the current mesh.
     pub fn set_model(&mut self, model: ModelChoice) {
+        if model == ModelChoice::Imported {
+            self.model = model;
+            return;
+        }
         let mesh = model.build();
         self.flat_mesh = Arc::new(mesh.flattened());
         self.mesh = Arc::new(mesh);
         self.model = model;
+    }
+
+    /// A scene around an imported glTF: the file's colours (k_a = k_d = 1
+    /// times the vertex colours), its k_s if it has one, its lights, or one
+    /// light placed relative to the bounds as the seed's is to the torus; the
+    /// camera framed on the bounds.
+    pub fn from_import(imported: gltf_import::Imported) -> Self {
+        let mut s = Scene::seed();
+        s.mesh = Arc::new(imported.mesh);
+        s.flat_mesh = Arc::new(Mesh::default());
+        s.model = ModelChoice::Imported;
+        s.material.ka = Vec3::ONE;
+        s.material.kd = Vec3::ONE;
+        if let Some(ks) = imported.specular {
+            s.material.ks = ks;
+        }
+        let (centre, radius) = s.mesh.bounds().map_or((Vec3::ZERO, 1.0), |(lo, hi)| {
+            ((lo + hi) * 0.5, ((hi - lo).length() * 0.5).max(1e-6))
+        });
+        s.frame(centre, radius);
+        s.lights = if imported.lights.is_empty() {
+            // The seed's light sits at (−20, 10, 10) for a torus of outer radius 13.
+            vec![Light::point(
+                centre + Vec3::new(-20.0, 10.0, 10.0) / 13.0 * radius,
+                Vec3::splat(0.7),
+            )]
+        } else {
+            imported.lights
+        };
+        s
+    }
+
+    /// Points the camera at a sphere (centre, radius) so it fills the view as the seed torus does.
+    pub fn frame(&mut self, centre: Vec3, radius: f32) {
+        // The seed torus (outer radius 13) is seen from 25 units: keep that ratio.
+        let distance = radius * 25.0 / 13.0;
+        self.camera.target = centre;
+        self.camera.eye = centre + Vec3::Z * distance;
+        self.camera.near = distance * 0.004;
+        self.camera.far = distance * 40.0;
+    }
+
+    /// Whether vertex colours take part: the mesh has them and they are switched on.
+    pub fn uses_vertex_colors(&self) -> bool {
+        self.vertex_colors && self.mesh.colors.is_some()
     }
 
     /// The mesh the current scheme draws.

@@ -1,0 +1,726 @@
+//! glTF 2.0 import (`.gltf` with external or `data:` buffers, and `.glb`):
+//! every node of a scene, flattened into one world-space mesh.
+//!
+//! Everything read from the file is checked before it is used, so a bad file
+//! gives a [`LoadError`] naming the file and what is wrong, never a panic, an
+//! unbounded allocation or a hang. The gltf crate panics on some invalid
+//! files; that is contained too.
+//!
+//! Materials: each primitive's `baseColorFactor` times its `COLOR_0` becomes
+//! the vertex colour, which multiplies k_a and k_d (both set to 1 on load, so
+//! the file's colours show; the panel can change or switch them off).
+//! `KHR_materials_specular` (factor × colour) of the first material that has
+//! it sets k_s. `KHR_lights_punctual` lights become scene lights.
+
+use std::collections::HashMap;
+use std::path::Path;
+
+use base64::Engine as _;
+use glam::{Mat3, Mat4, Vec3};
+
+use super::{Light, LightKind, Mesh};
+
+/// Extensions a file may require that phong-lab honours (or may ignore safely).
+pub const SUPPORTED_REQUIRED_EXTENSIONS: &[&str] =
+    &["KHR_lights_punctual", "KHR_materials_specular"];
+
+/// Largest file or external buffer read (bytes).
+pub const MAX_FILE_BYTES: u64 = 1 << 30;
+/// Largest triangle count accepted after triangulation.
+pub const MAX_TRIANGLES: usize = 20_000_000;
+/// Largest node count accepted.
+pub const MAX_NODES: usize = 1_000_000;
+
+/// Why a file could not be loaded. Every message names the file.
+#[derive(Debug, thiserror::Error)]
+pub enum LoadError {
+    /// The file (or a buffer beside it) could not be read.
+    #[error("{file}: cannot read {what}: {reason}")]
+    Io {
+        /// The glTF file.
+        file: String,
+        /// What was being read.
+        what: String,
+        /// The OS error.
+        reason: String,
+    },
+    /// The gltf crate rejected the file (JSON, GLB container, indices).
+    #[error("{file}: not a valid glTF 2.0 file: {reason}")]
+    Parse {
+        /// The glTF file.
+        file: String,
+        /// The parser's message.
+        reason: String,
+    },
+    /// The file parses but its content is invalid or unsupported.
+    #[error("{file}: {reason}")]
+    Invalid {
+        /// The glTF file.
+        file: String,
+        /// What is wrong, naming the accessor, node or index.
+        reason: String,
+    },
+}
+
+/// What a glTF file contributes to a scene.
+#[derive(Clone, Debug)]
+pub struct Imported {
+    /// Every triangle of the scene in world space; colours from the materials.
+    pub mesh: Mesh,
+    /// k_s from `KHR_materials_specular`, if any material has it.
+    pub specular: Option<Vec3>,
+    /// Lights from `KHR_lights_punctual` (intensities scaled, see [`load_bytes`]).
+    pub lights: Vec<Light>,
+    /// Primitives skipped because their mode is points or lines.
+    pub skipped_primitives: usize,
+    /// Whether any primitive lacked normals (and got flat ones).
+    pub flat_normals_added: bool,
+}
+
+/// Where external buffers are looked up.
+pub enum Resources<'a> {
+    /// Beside the file on disk.
+    Dir(&'a Path),
+    /// None: only GLB blobs and `data:` URIs (the browser's file picker).
+    None,
+}
+
+/// Loads a `.gltf` or `.glb` file from disk, resolving external buffers beside it.
+pub fn load_file(path: &Path, scene_index: Option<usize>) -> Result<Imported, LoadError> {
+    let file = path.display().to_string();
+    let bytes = read_limited(path, &file, "the file")?;
+    let dir = path.parent().unwrap_or(Path::new("."));
+    load_bytes(&bytes, &file, Resources::Dir(dir), scene_index)
+}
+
+fn read_limited(path: &Path, file: &str, what: &str) -> Result<Vec<u8>, LoadError> {
+    let io = |reason: String| LoadError::Io {
+        file: file.to_string(),
+        what: what.to_string(),
+        reason,
+    };
+    let len = std::fs::metadata(path)
+        .map_err(|e| io(e.to_string()))?
+        .len();
+    if len > MAX_FILE_BYTES {
+        return Err(io(format!(
+            "{len} bytes is more than the {MAX_FILE_BYTES}-byte limit"
+        )));
+    }
+    std::fs::read(path).map_err(|e| io(e.to_string()))
+}
+
+/// Loads glTF bytes. `file` names the source in errors; `scene_index`
+/// picks a scene (default: the file's default scene, else the first).
+///
+/// glTF light intensities are photometric (candela, lux); they are scaled so
+/// the brightest light has I_p = 0.7, the seed's, keeping their ratios.
+pub fn load_bytes(
+    bytes: &[u8],
+    file: &str,
+    resources: Resources,
+    scene_index: Option<usize>,
+) -> Result<Imported, LoadError> {
+    // The gltf crate panics on some malformed input; turn that into an error.
+    let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        load_inner(bytes, file, resources, scene_index)
+    }));
+    match result {
+        Ok(r) => r,
+        Err(panic) => {
+            let msg = panic
+                .downcast_ref::<&str>()
+                .map(|s| s.to_string())
+                .or_else(|| panic.downcast_ref::<String>().cloned())
+                .unwrap_or_else(|| "unknown".into());
+            Err(LoadError::Invalid {
+                file: file.to_string(),
+                reason: format!("the glTF parser failed on this file ({msg})"),
+            })
+        }
+    }
+}
+
+fn load_inner(
+    bytes: &[u8],
+    file: &str,
+    resources: Resources,
+    scene_index: Option<usize>,
+) -> Result<Imported, LoadError> {
+    let invalid = |reason: String| LoadError::Invalid {
+        file: file.to_string(),
+        reason,
+    };
+    let gltf = gltf::Gltf::from_slice(bytes).map_err(|e| LoadError::Parse {
+        file: file.to_string(),
+        reason: e.to_string(),
+    })?;
+    let doc = &gltf.document;
+    for ext in doc.extensions_required() {
+        if !SUPPORTED_REQUIRED_EXTENSIONS.contains(&ext) {
+            return Err(invalid(format!(
+                "requires extension {ext}, which phong-lab does not support (supported: {})",
+                SUPPORTED_REQUIRED_EXTENSIONS.join(", ")
+            )));
+        }
+    }
+    let buffers = load_buffers(doc, gltf.blob.as_deref(), file, &resources)?;
+    check_views_and_accessors(doc, &buffers, file)?;
+
+    let nodes: Vec<gltf::Node> = doc.nodes().collect();
+    if nodes.len() > MAX_NODES {
+        return Err(invalid(format!(
+            "{} nodes is more than the {MAX_NODES} supported",
+            nodes.len()
+        )));
+    }
+    // Each node has at most one parent, and the node graph has no cycle.
+    let mut parent: Vec<Option<usize>> = vec![None; nodes.len()];
+    for n in &nodes {
+        for c in n.children() {
+            if let Some(p) = parent[c.index()] {
+                return Err(invalid(format!(
+                    "node {} has two parents (nodes {p} and {}); glTF requires a tree",
+                    c.index(),
+                    n.index()
+                )));
+            }
+            parent[c.index()] = Some(n.index());
+        }
+    }
+    for start in 0..nodes.len() {
+        // Walking up from any node must reach a root within nodes.len() steps.
+        let mut at = start;
+        for _ in 0..=nodes.len() {
+            match parent[at] {
+                Some(p) => at = p,
+                None => break,
+            }
+            if at == start {
+                return Err(invalid(format!(
+                    "node {start} is its own ancestor (a cycle in the node hierarchy)"
+                )));
+            }
+        }
+    }
+
+    let scene = match scene_index {
+        Some(i) => doc.scenes().nth(i).ok_or_else(|| {
+            invalid(format!(
+                "--gltf-scene {i}: the file has {} scene(s)",
+                doc.scenes().count()
+            ))
+        })?,
+        None => match doc.default_scene().or_else(|| doc.scenes().next()) {
+            Some(s) => s,
+            None => return Err(invalid("the file has no scene".into())),
+        },
+    };
+    for root in scene.nodes() {
+        if let Some(p) = parent[root.index()] {
+            return Err(invalid(format!(
+                "scene {} lists node {} as a root, but node {p} is its parent",
+                scene.index(),
+                root.index()
+            )));
+        }
+    }
+
+    let mut out = Imported {
+        mesh: Mesh {
+            colors: Some(Vec::new()),
+            ..Mesh::default()
+        },
+        specular: None,
+        lights: Vec::new(),
+        skipped_primitives: 0,
+        flat_normals_added: false,
+    };
+    let mut raw_lights: Vec<(LightKind, Vec3, Vec3, f32)> = Vec::new();
+    // Iterative traversal: (node, parent's world transform).
+    let mut stack: Vec<(gltf::Node, Mat4)> = scene.nodes().map(|n| (n, Mat4::IDENTITY)).collect();
+    while let Some((node, parent_world)) = stack.pop() {
+        let local = Mat4::from_cols_array_2d(&node.transform().matrix());
+        if !local.is_finite() {
+            return Err(invalid(format!(
+                "node {}: its transform contains NaN or Inf",
+                node.index()
+            )));
+        }
+        let world = parent_world * local;
+        if !world.is_finite() {
+            return Err(invalid(format!(
+                "node {}: its world transform overflows",
+                node.index()
+            )));
+        }
+        if let Some(mesh) = node.mesh() {
+            for prim in mesh.primitives() {
+                add_primitive(
+                    &mut out,
+                    &prim,
+                    &buffers,
+                    world,
+                    node.index(),
+                    mesh.index(),
+                    file,
+                )?;
+                if out.specular.is_none()
+                    && let Some(s) = prim.material().specular()
+                {
+                    let c = Vec3::from_array(s.specular_color_factor()) * s.specular_factor();
+                    if c.is_finite() && c.min_element() >= 0.0 {
+                        out.specular = Some(c);
+                    }
+                }
+            }
+        }
+        if let Some(light) = node.light() {
+            let color = Vec3::from_array(light.color());
+            let intensity = light.intensity();
+            if color.is_finite() && intensity.is_finite() && intensity >= 0.0 {
+                match light.kind() {
+                    gltf::khr_lights_punctual::Kind::Directional => {
+                        // A directional light shines along its node's −Z: towards it is +Z.
+                        let towards = world.transform_vector3(Vec3::Z).normalize_or_zero();
+                        raw_lights.push((LightKind::Directional, towards, color, intensity));
+                    }
+                    // Spot lights are treated as point lights (no cone in the model).
+                    _ => raw_lights.push((
+                        LightKind::Point,
+                        world.transform_point3(Vec3::ZERO),
+                        color,
+                        intensity,
+                    )),
+                }
+            }
+        }
+        for c in node.children() {
+            stack.push((c, world));
+        }
+    }
+    if out.mesh.indices.is_empty() {
+        return Err(invalid(format!(
+            "scene {} has no triangles ({} primitive(s) were points or lines)",
+            scene.index(),
+            out.skipped_primitives
+        )));
+    }
+    let brightest = raw_lights.iter().map(|l| l.3).fold(0.0f32, f32::max);
+    out.lights = raw_lights
+        .into_iter()
+        .take(crate::render::shader::MAX_LIGHTS)
+        .map(|(kind, vector, color, intensity)| Light {
+            kind,
+            vector,
+            color,
+            intensity: if brightest > 0.0 {
+                0.7 * intensity / brightest
+            } else {
+                0.0
+            },
+        })
+        .collect();
+    Ok(out)
+}
+
+fn load_buffers(
+    doc: &gltf::Document,
+    blob: Option<&[u8]>,
+    file: &str,
+    resources: &Resources,
+) -> Result<Vec<Vec<u8>>, LoadError> {
+    let invalid = |reason: String| LoadError::Invalid {
+        file: file.to_string(),
+        reason,
+    };
+    let mut out = Vec::new();
+    for b in doc.buffers() {
+        let data = match b.source() {
+            gltf::buffer::Source::Bin => blob
+                .ok_or_else(|| {
+                    invalid(format!(
+                        "buffer {} refers to the GLB binary chunk, but there is none",
+                        b.index()
+                    ))
+                })?
+                .to_vec(),
+            gltf::buffer::Source::Uri(uri) => {
+                if let Some(rest) = uri.strip_prefix("data:") {
+                    let (meta, payload) = rest.split_once(',').ok_or_else(|| {
+                        invalid(format!(
+                            "buffer {}: data URI has no ',' before its payload",
+                            b.index()
+                        ))
+                    })?;
+                    if !meta.ends_with(";base64") {
+                        return Err(invalid(format!(
+                            "buffer {}: data URI is not base64 (\"data:{meta},…\"); only base64 is supported",
+                            b.index()
+                        )));
+                    }
+                    base64::engine::general_purpose::STANDARD
+                        .decode(payload)
+                        .map_err(|e| {
+                            invalid(format!(
+                                "buffer {}: data URI is not valid base64: {e}",
+                                b.index()
+                            ))
+                        })?
+                } else {
+                    match resources {
+                        Resources::Dir(dir) => {
+                            let name = percent_decode(uri);
+                            if name.contains("://") {
+                                return Err(invalid(format!(
+                                    "buffer {}: remote URI {uri} is not supported; only files beside the model",
+                                    b.index()
+                                )));
+                            }
+                            let path = dir.join(&name);
+                            read_limited(
+                                &path,
+                                file,
+                                &format!("buffer {} ({})", b.index(), path.display()),
+                            )?
+                        }
+                        Resources::None => {
+                            return Err(invalid(format!(
+                                "buffer {} is the external file {uri}; load a .glb or a .gltf with embedded data instead",
+                                b.index()
+                            )));
+                        }
+                    }
+                }
+            }
+        };
+        if data.len() < b.length() {
+            return Err(invalid(format!(
+                "buffer {} declares {} bytes but holds {}",
+                b.index(),
+                b.length(),
+                data.len()
+            )));
+        }
+        out.push(data);
+    }
+    Ok(out)
+}
+
+fn percent_decode(s: &str) -> String {
+    let bytes = s.as_bytes();
+    let mut out = Vec::with_capacity(bytes.len());
+    let mut i = 0;
+    while i < bytes.len() {
+        if bytes[i] == b'%'
+            && i + 2 < bytes.len()
+            && let Ok(v) = u8::from_str_radix(
+                std::str::from_utf8(&bytes[i + 1..i + 3]).unwrap_or("zz"),
+                16,
+            )
+        {
+            out.push(v);
+            i += 3;
+        } else {
+            out.push(bytes[i]);
+            i += 1;
+        }
+    }
+    String::from_utf8_lossy(&out).into_owned()
+}
+
+/// Every buffer view lies inside its buffer, and every accessor (and sparse
+/// part) inside its view: then reading can never overrun.
+fn check_views_and_accessors(
+    doc: &gltf::Document,
+    buffers: &[Vec<u8>],
+    file: &str,
+) -> Result<(), LoadError> {
+    let invalid = |reason: String| LoadError::Invalid {
+        file: file.to_string(),
+        reason,
+    };
+    for v in doc.views() {
+        let len = buffers[v.buffer().index()].len();
+        let end = v.offset().checked_add(v.length());
+        if end.is_none_or(|e| e > len) {
+            return Err(invalid(format!(
+                "buffer view {} (offset {}, length {}) overruns buffer {} of {len} bytes",
+                v.index(),
+                v.offset(),
+                v.length(),
+                v.buffer().index()
+            )));
+        }
+    }
+    let fits = |view: &gltf::buffer::View, offset: usize, count: usize, elem: usize| -> bool {
+        if count == 0 {
+            return offset <= view.length();
+        }
+        let stride = view.stride().unwrap_or(elem);
+        stride
+            .checked_mul(count - 1)
+            .and_then(|x| x.checked_add(offset))
+            .and_then(|x| x.checked_add(elem))
+            .is_some_and(|end| end <= view.length())
+    };
+    for a in doc.accessors() {
+        if let Some(view) = a.view()
+            && !fits(&view, a.offset(), a.count(), a.size())
+        {
+            return Err(invalid(format!(
+                "accessor {} ({} elements of {} bytes at offset {}) overruns buffer view {} of {} bytes",
+                a.index(),
+                a.count(),
+                a.size(),
+                a.offset(),
+                view.index(),
+                view.length()
+            )));
+        }
+        if let Some(sparse) = a.sparse() {
+            let n = sparse.count();
+            if n > a.count() {
+                return Err(invalid(format!(
+                    "accessor {}: {n} sparse values for {} elements",
+                    a.index(),
+                    a.count()
+                )));
+            }
+            let iv = sparse.indices().view();
+            let isize = sparse.indices().index_type().size();
+            if !fits(&iv, sparse.indices().offset(), n, isize) {
+                return Err(invalid(format!(
+                    "accessor {}: its sparse indices overrun buffer view {}",
+                    a.index(),
+                    iv.index()
+                )));
+            }
+            let vv = sparse.values().view();
+            if !fits(&vv, sparse.values().offset(), n, a.size()) {
+                return Err(invalid(format!(
+                    "accessor {}: its sparse values overrun buffer view {}",
+                    a.index(),
+                    vv.index()
+                )));
+            }
+        }
+    }
+    Ok(())
+}
+
+fn add_primitive(
+    out: &mut Imported,
+    prim: &gltf::Primitive,
+    buffers: &[Vec<u8>],
+    world: Mat4,
+    node: usize,
+    mesh: usize,
+    file: &str,
+) -> Result<(), LoadError> {
+    let at = format!("node {node}, mesh {mesh}, primitive {}", prim.index());
+    let invalid = |reason: String| LoadError::Invalid {
+        file: file.to_string(),
+        reason: format!("{at}: {reason}"),
+    };
+    use gltf::mesh::Mode;
+    let mode = prim.mode();
+    if !matches!(
+        mode,
+        Mode::Triangles | Mode::TriangleStrip | Mode::TriangleFan
+    ) {
+        out.skipped_primitives += 1;
+        return Ok(());
+    }
+    let reader = prim.reader(|b| buffers.get(b.index()).map(|v| &v[..]));
+    let positions: Vec<Vec3> = reader
+        .read_positions()
+        .ok_or_else(|| invalid("has no POSITION attribute, which glTF requires".into()))?
+        .map(Vec3::from_array)
+        .collect();
+    let count = positions.len();
+    if let Some(i) = positions.iter().position(|p| !p.is_finite()) {
+        let acc = prim
+            .get(&gltf::Semantic::Positions)
+            .map_or(0, |a| a.index());
+        return Err(invalid(format!(
+            "POSITION accessor {acc}: vertex {i} is NaN or Inf"
+        )));
+    }
+    let check_count = |name: &str, n: usize, acc: usize| {
+        if n != count {
+            Err(invalid(format!(
+                "{name} accessor {acc} has {n} elements, but POSITION has {count}"
+            )))
+        } else {
+            Ok(())
+        }
+    };
+    let normals: Option<Vec<Vec3>> = reader
+        .read_normals()
+        .map(|it| it.map(Vec3::from_array).collect());
+    if let Some(n) = &normals {
+        check_count(
+            "NORMAL",
+            n.len(),
+            prim.get(&gltf::Semantic::Normals).map_or(0, |a| a.index()),
+        )?;
+    }
+    let colors: Option<Vec<Vec3>> = reader
+        .read_colors(0)
+        .map(|c| c.into_rgb_f32().map(Vec3::from_array).collect());
+    if let Some(c) = &colors {
+        check_count(
+            "COLOR_0",
+            c.len(),
+            prim.get(&gltf::Semantic::Colors(0))
+                .map_or(0, |a| a.index()),
+        )?;
+    }
+    let indices: Vec<u32> = match reader.read_indices() {
+        Some(ix) => ix.into_u32().collect(),
+        None => (0..count as u32).collect(),
+    };
+    if let Some((k, &i)) = indices
+        .iter()
+        .enumerate()
+        .find(|(_, i)| **i as usize >= count)
+    {
+        let acc = prim.indices().map_or(0, |a| a.index());
+        return Err(invalid(format!(
+            "index accessor {acc}: element {k} is {i}, but there are only {count} vertices"
+        )));
+    }
+    let triangles = triangulate(mode, &indices);
+    if out.mesh.triangle_count() + triangles.len() > MAX_TRIANGLES {
+        return Err(invalid(format!(
+            "the scene has more than {MAX_TRIANGLES} triangles"
+        )));
+    }
+    let base = Vec3::from_slice(&prim.material().pbr_metallic_roughness().base_color_factor()[..3]);
+    let base = if base.is_finite() {
+        base.max(Vec3::ZERO)
+    } else {
+        Vec3::ONE
+    };
+
+    let normal_matrix = super::normal_matrix(Mat3::from_mat4(world));
+    let mirrored = Mat3::from_mat4(world).determinant() < 0.0;
+    let world_pos: Vec<Vec3> = positions
+        .iter()
+        .map(|p| world.transform_point3(*p))
+        .collect();
+    if world_pos.iter().any(|p| !p.is_finite()) {
+        return Err(invalid("a vertex's world position overflows f32".into()));
+    }
+    let tint = |i: usize| base * colors.as_ref().map_or(Vec3::ONE, |c| c[i]);
+    let m = &mut out.mesh;
+    let vcol = m.colors.get_or_insert_with(Vec::new);
+    match &normals {
+        Some(normals) => {
+            let start = m.positions.len() as u32;
+            for i in 0..count {
+                m.positions.push(world_pos[i]);
+                // A non-finite normal is treated as missing (zero): the shader's guard handles it.
+                let n = normal_matrix * normals[i];
+                m.normals.push(if n.is_finite() { n } else { Vec3::ZERO });
+                vcol.push(tint(i));
+            }
+            for [a, b, c] in triangles {
+                // A mirroring transform turns counter-clockwise into clockwise: swap to keep front faces.
+                let t = if mirrored { [a, c, b] } else { [a, b, c] };
+                m.indices.extend(t.map(|i| start + i));
+            }
+        }
+        None => {
+            // glTF §3.7.2.1: without normals, flat normals.
+            out.flat_normals_added = true;
+            for [a, b, c] in triangles {
+                let t = if mirrored { [a, c, b] } else { [a, b, c] };
+                let [pa, pb, pc] = t.map(|i| world_pos[i as usize]);
+                let n = (pb - pa).cross(pc - pa).normalize_or_zero();
+                for (i, p) in t.into_iter().zip([pa, pb, pc]) {
+                    m.indices.push(m.positions.len() as u32);
+                    m.positions.push(p);
+                    m.normals.push(n);
+                    vcol.push(tint(i as usize));
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Triangle lists from the three triangle modes.
+fn triangulate(mode: gltf::mesh::Mode, ix: &[u32]) -> Vec<[u32; 3]> {
+    use gltf::mesh::Mode;
+    match mode {
+        Mode::TriangleStrip => (2..ix.len())
+            .map(|i| {
+                // Every other triangle of a strip is reversed to keep the winding.
+                if i % 2 == 0 {
+                    [ix[i - 2], ix[i - 1], ix[i]]
+                } else {
+                    [ix[i - 1], ix[i - 2], ix[i]]
+                }
+            })
+            .collect(),
+        Mode::TriangleFan => (2..ix.len()).map(|i| [ix[0], ix[i - 1], ix[i]]).collect(),
+        _ => ix.chunks_exact(3).map(|t| [t[0], t[1], t[2]]).collect(),
+    }
+}
+
+/// Welds vertices at equal positions and gives them area-weighted normals
+/// (the panel's "smooth normals"). Colours of welded vertices are averaged.
+pub fn smooth_normals(mesh: &Mesh) -> Mesh {
+    let mut index_of: HashMap<[u32; 3], u32> = HashMap::new();
+    let mut out = Mesh {
+        colors: mesh.colors.as_ref().map(|_| Vec::new()),
+        ..Mesh::default()
+    };
+    let mut color_sums: Vec<(Vec3, f32)> = Vec::new();
+    let mut remap = Vec::with_capacity(mesh.positions.len());
+    for (i, p) in mesh.positions.iter().enumerate() {
+        let key = p.to_array().map(f32::to_bits);
+        let j = *index_of.entry(key).or_insert_with(|| {
+            out.positions.push(*p);
+            out.normals.push(Vec3::ZERO);
+            color_sums.push((Vec3::ZERO, 0.0));
+            (out.positions.len() - 1) as u32
+        });
+        if let Some(c) = &mesh.colors {
+            color_sums[j as usize].0 += c[i];
+            color_sums[j as usize].1 += 1.0;
+        }
+        remap.push(j);
+    }
+    for t in mesh.indices.chunks_exact(3) {
+        let [a, b, c] = [
+            remap[t[0] as usize],
+            remap[t[1] as usize],
+            remap[t[2] as usize],
+        ];
+        let (pa, pb, pc) = (
+            out.positions[a as usize],
+            out.positions[b as usize],
+            out.positions[c as usize],
+        );
+        // The cross product's length is twice the area: area weighting for free.
+        let n = (pb - pa).cross(pc - pa);
+        for v in [a, b, c] {
+            out.normals[v as usize] += n;
+        }
+        out.indices.extend_from_slice(&[a, b, c]);
+    }
+    for n in &mut out.normals {
+        *n = n.normalize_or_zero();
+    }
+    if let Some(colors) = &mut out.colors {
+        colors.extend(
+            color_sums
+                .iter()
+                .map(|(s, k)| if *k > 0.0 { *s / *k } else { Vec3::ONE }),
+        );
+    }
+    out
+}

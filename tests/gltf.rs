@@ -1,0 +1,254 @@
+//! glTF import: the real models of the workplace's `models/` folder, the
+//! shipped assets, hand-made invalid files with their exact errors, and the
+//! fuzz target's code path.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+
+use phong_lab::metric;
+use phong_lab::render::renderer::PassOptions;
+use phong_lab::render::{OffscreenTarget, Renderer};
+use phong_lab::scene::gltf_import::{self, Resources};
+use phong_lab::scene::{Scene, Shading, assets};
+
+/// The real models: `PHONG_LAB_MODELS`, else `../shared/models` beside the
+/// checkout. CI sets the variable, so there a missing folder fails; a fresh
+/// clone without the folder skips these checks with a message.
+fn models_dir() -> Option<PathBuf> {
+    if let Some(dir) = std::env::var_os("PHONG_LAB_MODELS") {
+        let dir = PathBuf::from(dir);
+        assert!(
+            dir.is_dir(),
+            "PHONG_LAB_MODELS={} is not a folder",
+            dir.display()
+        );
+        return Some(dir);
+    }
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/models");
+    if dir.is_dir() {
+        Some(dir)
+    } else {
+        eprintln!("skipped: no models folder (set PHONG_LAB_MODELS)");
+        None
+    }
+}
+
+/// Triangle counts from the models folder's README.
+const MODELS: &[(&str, usize)] = &[
+    ("spot.glb", 5_856),
+    ("teapot.glb", 6_320),
+    ("suzanne.glb", 968),
+    ("stanford-bunny.glb", 69_451),
+    ("fandisk-flat.glb", 12_946),
+    ("Box.gltf", 12),
+    ("Box.glb", 12),
+    ("box_sparse.gltf", 12),
+    ("box_sparse.glb", 12),
+    ("TriangleWithoutIndices.gltf", 1),
+    ("SimpleMeshes.gltf", 2),
+];
+
+fn render_raw(ctx: &phong_lab::render::GpuContext, scene: &Scene, w: u32, h: u32) -> Vec<[f32; 4]> {
+    let target = OffscreenTarget::new(&ctx.device, w, h, wgpu::TextureFormat::Rgba32Float).unwrap();
+    let mut r = Renderer::new(&ctx.device);
+    let options = PassOptions {
+        raw_intensities: true,
+        ..Default::default()
+    };
+    r.render_with(&ctx.device, &ctx.queue, scene, &(&target).into(), options)
+        .unwrap();
+    target.read_rgba32f(&ctx.device, &ctx.queue).unwrap()
+}
+
+#[test]
+fn every_real_model_loads_with_its_triangle_count_and_renders_without_nan() {
+    let Some(dir) = models_dir() else { return };
+    let ctx = common::gpu();
+    for (name, triangles) in MODELS {
+        let imported =
+            gltf_import::load_file(&dir.join(name), None).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(imported.mesh.triangle_count(), *triangles, "{name}");
+        let m = &imported.mesh;
+        assert!(
+            m.positions.iter().chain(&m.normals).all(|v| v.is_finite()),
+            "{name}"
+        );
+        let scene = Scene::from_import(imported);
+        for shading in Shading::ALL {
+            let mut s = scene.clone();
+            s.shading = shading;
+            let px = render_raw(&ctx, &s, 96, 72);
+            assert!(
+                px.iter()
+                    .all(|p| p.iter().all(|v| v.is_finite() && *v >= 0.0)),
+                "{name} {shading:?}"
+            );
+            let covered = px.iter().filter(|p| p[3] > 0.5).count();
+            assert!(
+                covered > 20,
+                "{name} {shading:?}: the framed model covers {covered} pixels"
+            );
+        }
+    }
+}
+
+#[test]
+fn models_without_normals_get_flat_normals_and_two_nodes_share_a_mesh() {
+    let Some(dir) = models_dir() else { return };
+    let fandisk = gltf_import::load_file(&dir.join("fandisk-flat.glb"), None).unwrap();
+    assert!(fandisk.flat_normals_added);
+    // Flat: the three vertices of each triangle carry its geometric normal.
+    let m = &fandisk.mesh;
+    for t in 0..m.triangle_count() {
+        let [a, b, c] = m.triangle(t).map(|i| i as usize);
+        let g = (m.positions[b] - m.positions[a])
+            .cross(m.positions[c] - m.positions[a])
+            .normalize_or_zero();
+        assert!(
+            (m.normals[a] - g).length() < 1e-5 && m.normals[a] == m.normals[c],
+            "triangle {t}"
+        );
+    }
+    // SimpleMeshes: one mesh used by two nodes, the second translated by +1 in x.
+    let simple = gltf_import::load_file(&dir.join("SimpleMeshes.gltf"), None).unwrap();
+    let (lo, hi) = simple.mesh.bounds().unwrap();
+    assert!((hi.x - lo.x - 2.0).abs() < 1e-6, "{lo} {hi}");
+    // The sparse box equals the plain one after the sparse substitution.
+    let plain = gltf_import::load_file(&dir.join("Box.gltf"), None).unwrap();
+    let sparse = gltf_import::load_file(&dir.join("box_sparse.gltf"), None).unwrap();
+    assert_eq!(plain.mesh.triangle_count(), sparse.mesh.triangle_count());
+    assert!(sparse.mesh.bounds().is_some());
+}
+
+#[test]
+fn shipped_assets_load() {
+    for (name, bytes) in assets::BUILTIN {
+        let imported = gltf_import::load_bytes(bytes, name, Resources::None, None)
+            .unwrap_or_else(|e| panic!("{e}"));
+        assert!(imported.mesh.triangle_count() > 0, "{name}");
+    }
+}
+
+#[test]
+fn framed_assets_match_their_snapshots() {
+    let ctx = common::gpu();
+    for (file, bytes) in [
+        ("suzanne", assets::BUILTIN[0].1),
+        ("spot", assets::BUILTIN[1].1),
+        ("fandisk", assets::BUILTIN[2].1),
+    ] {
+        let imported = gltf_import::load_bytes(bytes, file, Resources::None, None).unwrap();
+        let mut scene = Scene::from_import(imported);
+        scene.shading = Shading::Phong;
+        let image = common::render_rgba8(&ctx, &scene, 320, 240);
+        common::assert_snapshot(&format!("gltf_{file}"), &image);
+    }
+}
+
+#[test]
+fn smooth_normals_weld_and_average() {
+    let Some(dir) = models_dir() else { return };
+    let fandisk = gltf_import::load_file(&dir.join("fandisk-flat.glb"), None).unwrap();
+    let smooth = gltf_import::smooth_normals(&fandisk.mesh);
+    assert_eq!(smooth.triangle_count(), fandisk.mesh.triangle_count());
+    // Welding shares vertices: far fewer than three per triangle.
+    assert!(smooth.positions.len() * 2 < fandisk.mesh.positions.len());
+    assert!(
+        smooth
+            .normals
+            .iter()
+            .all(|n| (n.length() - 1.0).abs() < 1e-4)
+    );
+}
+
+#[test]
+fn every_invalid_file_is_rejected_with_its_exact_error() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/gltf_invalid");
+    let expected = std::fs::read_to_string(dir.join("expected.txt")).unwrap();
+    let mut n = 0;
+    for line in expected.lines() {
+        let (file, want) = line.split_once('\t').unwrap();
+        let path = dir.join(file);
+        let err = match gltf_import::load_file(&path, None) {
+            Ok(_) => panic!("{file} loaded"),
+            Err(e) => e.to_string(),
+        };
+        assert!(err.contains(want), "{file}: expected '{want}', got '{err}'");
+        assert!(
+            err.contains(file),
+            "{file}: the error must name the file: '{err}'"
+        );
+        n += 1;
+    }
+    assert!(n >= 15);
+}
+
+/// The fuzz target's code path (`fuzz/fuzz_targets/gltf_bytes.rs`), run on
+/// deterministic mutations of the valid files: truncations, bit flips and
+/// byte overwrites. Every outcome is Ok or Err; none panics or hangs.
+#[test]
+fn mutated_files_never_panic() {
+    let mut corpus: Vec<Vec<u8>> = assets::BUILTIN.iter().map(|(_, b)| b.to_vec()).collect();
+    if let Some(dir) = models_dir() {
+        for f in [
+            "Box.gltf",
+            "box_sparse.glb",
+            "TriangleWithoutIndices.gltf",
+            "SimpleMeshes.gltf",
+            "suzanne.glb",
+        ] {
+            corpus.push(std::fs::read(dir.join(f)).unwrap());
+        }
+    }
+    let mut state = 0x9E37_79B9_7F4A_7C15u64;
+    let mut rand = move || {
+        // xorshift64*: deterministic, so a failure reproduces.
+        state ^= state >> 12;
+        state ^= state << 25;
+        state ^= state >> 27;
+        state.wrapping_mul(0x2545_F491_4F6C_DD1D)
+    };
+    let mut errors = 0;
+    for base in &corpus {
+        for _ in 0..60 {
+            let mut b = base.clone();
+            match rand() % 3 {
+                0 => b.truncate((rand() as usize) % (b.len() + 1)),
+                1 => {
+                    for _ in 0..1 + rand() % 8 {
+                        let i = (rand() as usize) % b.len();
+                        b[i] ^= 1 << (rand() % 8);
+                    }
+                }
+                _ => {
+                    let i = (rand() as usize) % b.len();
+                    let v = (rand() % 256) as u8;
+                    let end = (i + 1 + (rand() as usize) % 16).min(b.len());
+                    b[i..end].fill(v);
+                }
+            }
+            if phong_lab::fuzz_gltf_bytes(&b).is_err() {
+                errors += 1;
+            }
+        }
+    }
+    // Most mutations break something; all of them returned.
+    assert!(errors > 0);
+}
+
+#[test]
+fn bunny_loads_and_its_bounds_frame_the_camera() {
+    let Some(dir) = models_dir() else { return };
+    let bunny = gltf_import::load_file(&dir.join("stanford-bunny.glb"), None).unwrap();
+    let scene = Scene::from_import(bunny);
+    let (lo, hi) = scene.mesh.bounds().unwrap();
+    let centre = (lo + hi) * 0.5;
+    assert!((scene.camera.target - centre).length() < 1e-4);
+    assert_eq!(
+        scene.lights.len(),
+        1,
+        "no lights in the file: one placed from the bounds"
+    );
+    let _ = metric::ErrorStats::default();
+}
