@@ -381,7 +381,21 @@ impl SceneArgs {
             s.lights.push(Light::point(p, c));
         }
         for &(d, c) in &self.dir_light {
+            if !direction_ok(d) {
+                return Err(format!(
+                    "--dir-light: the direction {d} has no length; give the direction towards the light"
+                ));
+            }
             s.lights.push(Light::directional(d, c));
+        }
+        if let Some(first) = s.lights.first()
+            && first.kind == LightKind::Directional
+            && !direction_ok(first.vector)
+        {
+            return Err(format!(
+                "--light-pos: a directional light needs a direction, and {} has no length",
+                first.vector
+            ));
         }
         s.attenuation = self.attenuation.unwrap_or(s.attenuation);
         s.terms = Terms {
@@ -392,6 +406,13 @@ impl SceneArgs {
         s.double_sided = self.double_sided;
         Ok(s)
     }
+}
+
+/// A usable light direction: its length squared is positive and finite in
+/// f32 (the shader normalizes it).
+fn direction_ok(d: Vec3) -> bool {
+    let l2 = d.length_squared();
+    l2.is_finite() && l2 > f32::MIN_POSITIVE
 }
 
 fn parse_vec3(s: &str) -> Result<Vec3, String> {

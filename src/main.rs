@@ -1,12 +1,25 @@
 //! phong-lab's entry point: the only native/web fork, and command-line dispatch.
 
+#[cfg(not(target_arch = "wasm32"))]
 use std::process::ExitCode;
 
+#[cfg(not(target_arch = "wasm32"))]
 use anyhow::Context as _;
+#[cfg(not(target_arch = "wasm32"))]
 use clap::Parser as _;
+#[cfg(not(target_arch = "wasm32"))]
 use phong_lab::cli::{Cli, Command, RenderArgs, SceneArgs};
+#[cfg(not(target_arch = "wasm32"))]
 use phong_lab::render::{GpuContext, OffscreenTarget, Renderer, target::DISPLAY_FORMAT};
 
+/// The browser: the viewer on the page's canvas (`index.html`).
+#[cfg(target_arch = "wasm32")]
+fn main() {
+    phong_lab::app::web::start();
+}
+
+/// The desktop: the viewer, or a subcommand.
+#[cfg(not(target_arch = "wasm32"))]
 fn main() -> ExitCode {
     env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).init();
     let cli = Cli::parse();
@@ -32,6 +45,7 @@ fn main() -> ExitCode {
 }
 
 /// `phong-lab render`: the scene through the shared renderer, to a PNG.
+#[cfg(not(target_arch = "wasm32"))]
 fn render(args: &RenderArgs) -> anyhow::Result<()> {
     let scene = SceneArgs::build(&args.scene).map_err(anyhow::Error::msg)?;
     let ctx = GpuContext::headless()?;

@@ -57,6 +57,29 @@ fn bad_flags_fail_with_a_message_naming_the_flag() {
         (&["--segments", "1"], "--segments"),
         (&["--segments", "99999"], "--segments"),
         (&["--shading", "toon"], "--shading"),
+        (&["--light-kind", "spot"], "--light-kind"),
+        (
+            &["--light-kind", "directional", "--light-pos", "0,0,0"],
+            "--light-pos",
+        ),
+        (&["--point-light", "1,2"], "--point-light"),
+        (&["--point-light", "0,0,nan"], "--point-light"),
+        (&["--point-light", "1,2,3@-1,0,0"], "--point-light"),
+        (&["--dir-light", "0,0,0"], "--dir-light"),
+        (&["--dir-light", "1,1,inf"], "--dir-light"),
+        (&["--attenuation", "1"], "--attenuation"),
+        (&["--attenuation=-1,0"], "--attenuation"),
+        (&["--attenuation", "nan,0"], "--attenuation"),
+        (&["--scene", "missing.glb"], "--scene"),
+        (
+            &["--scene", "tests/gltf_invalid/nan_position.gltf"],
+            "--scene",
+        ),
+        (
+            &["--gltf-scene", "3", "--scene", "assets/Box.glb"],
+            "--gltf-scene",
+        ),
+        (&["--out", "/tmp/a.png", "--out", "/tmp/b.png"], "--out"),
     ];
     for (args, flag) in cases {
         let mut all = vec!["render"];
@@ -65,6 +88,44 @@ fn bad_flags_fail_with_a_message_naming_the_flag() {
         let err = String::from_utf8_lossy(&o.stderr);
         assert!(!o.status.success(), "{args:?} succeeded");
         assert!(!err.contains("panicked"), "{args:?} panicked: {err}");
+        let first = err.lines().next().unwrap_or_default();
+        assert!(
+            first.starts_with("error:") && first.contains(flag),
+            "{args:?}: {first}"
+        );
+    }
+}
+
+#[test]
+fn sixteen_lights_render_and_seventeen_are_refused() {
+    let dir = std::env::temp_dir().join(format!("phong-lab-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("lights.png");
+    let out = out.to_str().unwrap();
+    // The seed's light plus 15 more is 16, the maximum.
+    let mut args = vec!["render", "--size", "64x48", "--out", out];
+    args.extend(std::iter::repeat_n(["--point-light", "1,1,1"], 15).flatten());
+    let o = phong_lab(&args);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    args.extend(["--dir-light", "0,1,0"]);
+    let o = phong_lab(&args);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success() && err.contains("17 lights"), "{err}");
+}
+
+#[test]
+fn bench_and_shader_flags_are_checked() {
+    for (args, flag) in [
+        (&["bench", "--budget", "0"][..], "--budget"),
+        (&["bench", "--budget", "nan"], "--budget"),
+        (&["bench", "--budget", "300"], "--budget"),
+        (&["bench", "--load", "missing.glb"], "missing.glb"),
+        (&["shader", "--emit", "bogus"], "--emit"),
+        (&["shader", "--ks", "inf,0,0"], "--ks"),
+    ] {
+        let o = phong_lab(args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(!o.status.success(), "{args:?} succeeded");
         let first = err.lines().next().unwrap_or_default();
         assert!(
             first.starts_with("error:") && first.contains(flag),

@@ -6,13 +6,17 @@
 
 pub mod accuracy;
 pub mod panel;
+#[cfg(target_arch = "wasm32")]
+pub mod web;
 
 use std::sync::Arc;
-use std::time::Instant;
+
+use web_time::Instant;
 
 use eframe::egui_wgpu;
 
 use crate::bench::analytic::{self, Surface};
+#[cfg(not(target_arch = "wasm32"))]
 use crate::cli::SceneArgs;
 use crate::metric::{self, CoverageImage};
 use crate::render::renderer::{PassOptions, RenderTarget};
@@ -96,6 +100,23 @@ pub struct PhongApp {
     reference: Option<(Vec<u8>, CoverageImage)>,
     timer: Option<PassTimer>,
     readout: Readout,
+    /// Where a double-click puts the camera: the scene's own framing.
+    home: Camera,
+    /// Paths the native file dialog picked, from its thread.
+    #[cfg(not(target_arch = "wasm32"))]
+    dialog: Option<std::sync::mpsc::Receiver<std::path::PathBuf>>,
+    /// The browser's picked and dropped files, and what the test reads.
+    #[cfg(target_arch = "wasm32")]
+    web: WebState,
+}
+
+/// The browser's side of the app state.
+#[cfg(target_arch = "wasm32")]
+#[derive(Default)]
+struct WebState {
+    picked: web::Picked,
+    frames: u64,
+    first_frame_ms: Option<f64>,
 }
 
 impl PhongApp {
@@ -131,7 +152,12 @@ impl PhongApp {
             overlay: None,
             reference: None,
             timer: PassTimer::new(&rs.device, &rs.queue),
+            home: scene.camera,
             scene,
+            #[cfg(not(target_arch = "wasm32"))]
+            dialog: None,
+            #[cfg(target_arch = "wasm32")]
+            web: WebState::default(),
         })
     }
 
@@ -209,6 +235,18 @@ impl PhongApp {
             self.readout.gpu_ms = t.history.iter().copied().collect();
         }
 
+        // The browser has no blocking read-back (a map resolves only after
+        // the frame returns to the event loop), so the two views that read
+        // pixels back each frame are desktop-only.
+        if cfg!(target_arch = "wasm32")
+            && (self.view.heatmap != HeatmapMode::Off || self.view.nan_overlay)
+        {
+            self.view.heatmap = HeatmapMode::Off;
+            self.view.nan_overlay = false;
+            self.readout.auto_message = Some(
+                "the heat-map and the NaN overlay read pixels back each frame: desktop only".into(),
+            );
+        }
         self.readout.heat = None;
         if self.view.heatmap != HeatmapMode::Off {
             let main = self.main.as_ref().expect("ensured above");
@@ -311,7 +349,7 @@ impl PhongApp {
             }
         }
         if response.double_clicked() {
-            self.orbit.camera = Camera::seed();
+            self.orbit.camera = self.home;
         }
         self.scene.camera = self.orbit.camera;
     }
@@ -319,6 +357,7 @@ impl PhongApp {
     fn load_scene(&mut self, scene: Scene) {
         self.scene = scene;
         self.orbit.camera = self.scene.camera;
+        self.home = self.scene.camera;
         self.panel = PanelState::from_scene(&self.scene);
         self.readout.error = None;
     }
@@ -372,7 +411,9 @@ impl PhongApp {
         }
     }
 
-    fn handle_drops(&mut self, ctx: &egui::Context) {
+    /// Files dropped on the window (or the page), opened dialogs, and on
+    /// the web the files read since the last frame.
+    fn handle_files(&mut self, ctx: &egui::Context) {
         let dropped = ctx.input(|i| i.raw.dropped_files.clone());
         for f in dropped {
             let path = f.path().to_path_buf();
@@ -380,7 +421,79 @@ impl PhongApp {
                 || path.display().to_string(),
                 |n| n.to_string_lossy().into_owned(),
             );
+            #[cfg(not(target_arch = "wasm32"))]
             self.open_loaded(gltf_import::load_file(&path, None), name);
+            #[cfg(target_arch = "wasm32")]
+            {
+                // The browser reads a dropped file asynchronously: it joins
+                // the picked files and loads on a later frame.
+                let picked = self.web.picked.clone();
+                let ctx = ctx.clone();
+                wasm_bindgen_futures::spawn_local(async move {
+                    let bytes = f.bytes_async().await;
+                    picked.borrow_mut().push((name, bytes));
+                    ctx.request_repaint();
+                });
+            }
+        }
+        #[cfg(not(target_arch = "wasm32"))]
+        if let Some(rx) = &self.dialog {
+            match rx.try_recv() {
+                Ok(path) => {
+                    self.dialog = None;
+                    let name = path.file_name().map_or_else(
+                        || path.display().to_string(),
+                        |n| n.to_string_lossy().into_owned(),
+                    );
+                    self.open_loaded(gltf_import::load_file(&path, None), name);
+                }
+                Err(std::sync::mpsc::TryRecvError::Disconnected) => self.dialog = None,
+                Err(std::sync::mpsc::TryRecvError::Empty) => {}
+            }
+        }
+        #[cfg(target_arch = "wasm32")]
+        {
+            let picked = std::mem::take(&mut *self.web.picked.borrow_mut());
+            for (name, bytes) in picked {
+                let result = bytes
+                    .map_err(|e| gltf_import::LoadError::Io {
+                        file: name.clone(),
+                        what: "the file".into(),
+                        reason: e,
+                    })
+                    .and_then(|b| {
+                        gltf_import::load_bytes(&b, &name, gltf_import::Resources::None, None)
+                    });
+                self.open_loaded(result, name);
+            }
+        }
+    }
+
+    /// The file dialog: the system's on the desktop (on its own thread, so
+    /// the viewer keeps drawing), the browser's on the web.
+    fn open_dialog(&mut self, ctx: &egui::Context) {
+        #[cfg(not(target_arch = "wasm32"))]
+        {
+            if self.dialog.is_some() {
+                return;
+            }
+            let (tx, rx) = std::sync::mpsc::channel();
+            let ctx = ctx.clone();
+            std::thread::spawn(move || {
+                let picked = rfd::FileDialog::new()
+                    .add_filter("glTF 2.0", &["glb", "gltf"])
+                    .pick_file();
+                if let Some(path) = picked {
+                    let _ = tx.send(path);
+                }
+                ctx.request_repaint();
+            });
+            self.dialog = Some(rx);
+        }
+        #[cfg(target_arch = "wasm32")]
+        {
+            let _ = ctx;
+            web::open_file_dialog(&self.web.picked);
         }
     }
 
@@ -445,7 +558,7 @@ fn set_texture(
 impl eframe::App for PhongApp {
     fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
         let started = Instant::now();
-        self.handle_drops(ui.ctx());
+        self.handle_files(ui.ctx());
         egui::Panel::left("parameters")
             .resizable(false)
             .show(ui, |ui| {
@@ -465,9 +578,36 @@ impl eframe::App for PhongApp {
                     if actions.auto {
                         self.auto();
                     }
+                    if let Some(i) = actions.open_model {
+                        self.current_model = Some(i);
+                        self.open_model(i);
+                    }
+                    if actions.smooth_changed
+                        && let Some(i) = self.current_model
+                    {
+                        // Keep the camera: only the normals change.
+                        let camera = self.orbit.camera;
+                        self.open_model(i);
+                        self.orbit.camera = camera;
+                        self.scene.camera = camera;
+                    }
+                    #[cfg(not(target_arch = "wasm32"))]
+                    if actions.open_path {
+                        let path = std::path::PathBuf::from(self.view.open_path.trim());
+                        let name = path.file_name().map_or_else(
+                            || path.display().to_string(),
+                            |n| n.to_string_lossy().into_owned(),
+                        );
+                        self.open_loaded(gltf_import::load_file(&path, None), name);
+                    }
+                    if actions.open_dialog {
+                        self.open_dialog(ui.ctx());
+                    }
                     self.panel.apply(&mut self.scene);
                 });
             });
+        #[allow(unused_mut, unused_variables)]
+        let mut drawn: Option<egui::Rect> = None;
         egui::CentralPanel::default()
             .frame(egui::Frame::NONE.fill(egui::Color32::BLACK))
             .show(ui, |ui| {
@@ -503,6 +643,7 @@ impl eframe::App for PhongApp {
                 }
                 let size = egui::vec2(width as f32, height as f32) / ppp;
                 let image_rect = egui::Rect::from_min_size(rect.min, size);
+                drawn = Some(image_rect);
                 let full = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
                 let painter = ui.painter();
                 if let (HeatmapMode::VsPhong | HeatmapMode::VsReference, Some(h)) =
@@ -569,6 +710,14 @@ impl eframe::App for PhongApp {
                 .collect();
         }
         self.readout.frame_ms = started.elapsed().as_secs_f32() * 1000.0;
+        #[cfg(target_arch = "wasm32")]
+        {
+            self.web.frames += 1;
+            if drawn.is_some() && self.web.first_frame_ms.is_none() {
+                self.web.first_frame_ms = Some(web::now_ms());
+            }
+            web::publish(self, ui.ctx(), drawn);
+        }
         if self.timer.is_some() {
             // Keep the GPU-time plot moving.
             ui.ctx().request_repaint();
@@ -576,11 +725,14 @@ impl eframe::App for PhongApp {
     }
 }
 
-/// The device the viewer asks eframe for: eframe's defaults plus timestamp
-/// queries where the adapter has them, and the adapter's buffer size limit
-/// (large tessellations need big vertex buffers).
-fn wgpu_setup() -> egui_wgpu::WgpuSetup {
-    let mut setup = egui_wgpu::WgpuSetupCreateNew::without_display_handle();
+/// The device the viewer asks eframe for: eframe's own instance and adapter
+/// choice (on the web: WebGPU where the browser gives an adapter, else
+/// WebGL2), plus timestamp queries where the adapter has them and the
+/// adapter's buffer size limit (large tessellations need big vertex buffers).
+pub fn configure_wgpu(setup: &mut egui_wgpu::WgpuSetup) {
+    let egui_wgpu::WgpuSetup::CreateNew(setup) = setup else {
+        return;
+    };
     setup.device_descriptor = Arc::new(|adapter| {
         let gl = adapter.get_info().backend == wgpu::Backend::Gl;
         let base = if gl {
@@ -599,10 +751,10 @@ fn wgpu_setup() -> egui_wgpu::WgpuSetup {
             ..Default::default()
         }
     });
-    egui_wgpu::WgpuSetup::CreateNew(setup)
 }
 
 /// Opens the desktop viewer, starting from `args`' scene (the seed if none).
+#[cfg(not(target_arch = "wasm32"))]
 pub fn run_native(args: Option<SceneArgs>) -> anyhow::Result<()> {
     let scene = match args {
         Some(a) => a.build().map_err(anyhow::Error::msg)?,
@@ -617,7 +769,7 @@ pub fn run_native(args: Option<SceneArgs>) -> anyhow::Result<()> {
         dithering: false,
         ..Default::default()
     };
-    options.wgpu_options.wgpu_setup = wgpu_setup();
+    configure_wgpu(&mut options.wgpu_options.wgpu_setup);
     eframe::run_native(
         "phong-lab",
         options,

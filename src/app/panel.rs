@@ -313,6 +313,8 @@ pub struct PanelActions {
     pub open_path: bool,
     /// The smooth-normals toggle changed.
     pub smooth_changed: bool,
+    /// "Open file…" was clicked: the system's (or the browser's) file dialog.
+    pub open_dialog: bool,
 }
 
 /// Read-only facts the panel displays.
@@ -551,9 +553,20 @@ pub fn panel_ui(
             }
         });
     ui.horizontal(|ui| {
+        if ui.button("Open file…").clicked() {
+            actions.open_dialog = true;
+        }
+        if cfg!(target_arch = "wasm32") {
+            ui.label("or drop a .glb / .gltf on the page");
+        } else {
+            ui.label("or drop a .glb / .gltf on the window");
+        }
+    });
+    #[cfg(not(target_arch = "wasm32"))]
+    ui.horizontal(|ui| {
         let field = ui.add(
             egui::TextEdit::singleline(&mut view.open_path)
-                .hint_text("path to .gltf / .glb")
+                .hint_text("or a path to .gltf / .glb")
                 .desired_width(150.0),
         );
         let enter = field.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
@@ -561,7 +574,6 @@ pub fn panel_ui(
             actions.open_path = true;
         }
     });
-    ui.label("or drop a .gltf / .glb file on the window");
     if state.model == ModelKind::Imported {
         ui.horizontal(|ui| {
             if ui

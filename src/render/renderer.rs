@@ -29,7 +29,7 @@ pub struct VariantInfo {
     /// Its key.
     pub key: PipelineKey,
     /// Wall time to specialize, compile and create it (cold).
-    pub created_in: std::time::Duration,
+    pub created_in: web_time::Duration,
 }
 
 /// The feature key a scene needs under `program`.
@@ -225,7 +225,7 @@ impl Renderer {
         if self.pipelines.contains_key(&key) {
             return Ok(false);
         }
-        let started = std::time::Instant::now();
+        let started = web_time::Instant::now();
         let source = shader::compose(&key.features, self.mode)
             .map_err(|e| RenderError::Gpu(e.to_string()))?;
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
@@ -454,11 +454,27 @@ impl Renderer {
         });
         let result = self.encode(device, queue, &mut encoder, scene, target, options);
         queue.submit([encoder.finish()]);
-        let oom = pollster::block_on(oom.pop());
-        let validation = pollster::block_on(scope.pop());
-        result?;
-        if let Some(e) = validation.or(oom) {
-            return Err(RenderError::Gpu(e.to_string()));
+        // Natively the scopes resolve at once and the error returns here.
+        #[cfg(not(target_arch = "wasm32"))]
+        {
+            let oom = pollster::block_on(oom.pop());
+            let validation = pollster::block_on(scope.pop());
+            result?;
+            if let Some(e) = validation.or(oom) {
+                return Err(RenderError::Gpu(e.to_string()));
+            }
+        }
+        // In the browser they resolve after the frame returns to the event
+        // loop: they are logged (the console shows them) instead.
+        #[cfg(target_arch = "wasm32")]
+        {
+            let (oom, validation) = (oom.pop(), scope.pop());
+            wasm_bindgen_futures::spawn_local(async move {
+                if let Some(e) = validation.await.or(oom.await) {
+                    log::error!("GPU error while rendering: {e}");
+                }
+            });
+            result?;
         }
         Ok(())
     }

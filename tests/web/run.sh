@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# The browser test: builds the viewer for wasm32 with the "web" profile,
+# binds it with wasm-bindgen, serves it on localhost, and drives it in
+# headless Chromium (tests/web/test.mjs). Needs: the wasm32 target,
+# wasm-bindgen-cli matching Cargo.lock, node, chromium (see .ci/run).
+# wasm-opt is left out here (8 min on 2 cores); the size build runs it.
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+
+dist=target/web-test/dist
+cargo build --profile web --target wasm32-unknown-unknown --bin phong-lab
+rm -rf "$dist" && mkdir -p "$dist"
+wasm-bindgen --target web --no-typescript --out-dir "$dist" --out-name phong-lab \
+  target/wasm32-unknown-unknown/web/phong-lab.wasm
+# index.html without trunk: its rust link becomes the module loader trunk would write.
+sed 's|<link data-trunk rel="rust"[^>]*>|<script type="module">import init from "./phong-lab.js"; init();</script>|' \
+  index.html >"$dist/index.html"
+
+# The native renderer the pixels are compared with (`cargo test` builds it too).
+cargo build --bin phong-lab
+native=target/debug/phong-lab
+
+(cd tests/web && { [ -d node_modules ] || npm ci --no-audit --no-fund; })
+
+port=${PHONG_LAB_WEB_PORT:-8765}
+python3 -m http.server --bind 127.0.0.1 "$port" --directory "$dist" >/dev/null 2>&1 &
+server=$!
+trap 'kill $server 2>/dev/null || true' EXIT
+for _ in $(seq 50); do
+  curl -fs "http://127.0.0.1:$port/" >/dev/null 2>&1 && break
+  sleep 0.1
+done
+node tests/web/test.mjs "http://127.0.0.1:$port" "$native"

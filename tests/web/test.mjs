@@ -1,0 +1,206 @@
+// The browser test: the WebAssembly viewer in Debian's headless Chromium,
+// driven by Playwright. `tests/web/run.sh` builds and serves the page and
+// passes its address; this file asserts, per backend:
+//   - the page loads with no console errors, and the panel names the backend;
+//   - the canvas shows the seed torus, matching the native `phong-lab render`
+//     of the same scene and size;
+//   - a real click on "Gouraud" and a real drag on k_s change the pixels the
+//     expected way (again checked against native renders);
+//   - time to first frame, printed, against the 3 s goal.
+import { chromium } from 'playwright-core';
+import { PNG } from 'pngjs';
+import { execFileSync } from 'node:child_process';
+import { mkdtempSync, readFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+
+const url = process.argv[2];
+const nativeBin = process.argv[3];
+if (!url || !nativeBin) {
+  console.error('usage: node test.mjs URL PATH-TO-NATIVE-phong-lab');
+  process.exit(2);
+}
+
+const BASE_FLAGS = [
+  '--headless', '--no-sandbox', '--disable-quic', '--no-first-run',
+  '--disable-background-networking', '--disable-component-update', '--disable-sync',
+];
+// The two flag sets ../shared/TOOLCHAIN.md measured: none extra gives WebGL2
+// (ANGLE on SwiftShader); the second gives WebGPU on SwiftShader.
+const RUNS = [
+  { name: 'WebGL2', backend: /\(Gl\)/, flags: [] },
+  {
+    name: 'WebGPU', backend: /\(BrowserWebGpu\)/, optional: true,
+    flags: ['--enable-unsafe-webgpu', '--enable-features=Vulkan', '--use-vulkan=swiftshader', '--use-angle=swiftshader'],
+  },
+];
+
+// Tolerances, from where the two images come from. Both are the same WGSL on
+// different rasterizers and compilers (lavapipe natively, SwiftShader in the
+// browser, through ANGLE's GLSL for WebGL2), so interior pixels differ by f32
+// rounding: at most a few 8-bit levels. Silhouette pixels whose centre lies on
+// an edge can differ entirely where the two rasterizers break the tie
+// differently. Measured here (2026-12-12, Chromium 156, both backends, seed
+// at 708x640): mean 0.006 levels, 0.005% of pixels (23) over 3 levels. The
+// bounds leave 10x room for other SwiftShader and Mesa versions.
+const PIXEL_LEVELS = 3;        // an "agreeing" pixel: every channel within 3 levels
+const MAX_DISAGREEING = 0.0005; // at most 0.05% of the viewport's pixels disagree
+const MAX_MEAN = 0.06;          // mean absolute channel difference, in levels
+
+let failures = 0;
+function check(ok, what) {
+  console.log(`${ok ? 'ok  ' : 'FAIL'} ${what}`);
+  if (!ok) failures += 1;
+}
+
+const work = mkdtempSync(join(tmpdir(), 'phong-lab-web-'));
+
+function nativeRender(w, h, extra) {
+  const out = join(work, `native-${w}x${h}-${extra.join('_').replace(/[^a-z0-9.]/gi, '')}.png`);
+  execFileSync(nativeBin, ['render', '--scene', 'seed', '--size', `${w}x${h}`, '--out', out, ...extra], { stdio: 'pipe' });
+  return PNG.sync.read(readFileSync(out));
+}
+
+function compare(a, b) {
+  let sum = 0, bad = 0, max = 0;
+  const n = a.width * a.height;
+  for (let i = 0; i < n; i++) {
+    let worst = 0;
+    for (let c = 0; c < 3; c++) {
+      const d = Math.abs(a.data[i * 4 + c] - b.data[i * 4 + c]);
+      sum += d;
+      worst = Math.max(worst, d);
+    }
+    if (worst > PIXEL_LEVELS) bad += 1;
+    max = Math.max(max, worst);
+  }
+  return { mean: sum / (3 * n), disagreeing: bad / n, max };
+}
+
+function describe(c) {
+  return `mean ${c.mean.toFixed(3)} levels, ${(100 * c.disagreeing).toFixed(3)}% of pixels over ${PIXEL_LEVELS} levels, max ${c.max}`;
+}
+
+// The brightest pixel's luminance: the specular highlight.
+function peak(img) {
+  let best = 0;
+  for (let i = 0; i < img.width * img.height; i++) {
+    best = Math.max(best, img.data[i * 4] + img.data[i * 4 + 1] + img.data[i * 4 + 2]);
+  }
+  return best / 3;
+}
+
+async function hook(page) {
+  return page.evaluate(() => window.phongLab && JSON.parse(JSON.stringify(window.phongLab)));
+}
+
+// Waits until `pred` holds and the picture is stable: either the app drew
+// `frames` more frames (it repaints continuously while it has GPU timestamps
+// to plot), or it went idle for half a second (egui repaints only on input,
+// so an idle app shows its last frame).
+async function settle(page, pred = () => true, frames = 3) {
+  const start = (await hook(page))?.frames ?? 0;
+  let last = -1, still = 0;
+  for (let i = 0; i < 400; i++) {
+    const h = await hook(page);
+    if (h && pred(h)) {
+      still = h.frames === last ? still + 1 : 0;
+      last = h.frames;
+      if (h.frames >= start + frames || still >= 10) return h;
+    }
+    await page.waitForTimeout(50);
+  }
+  throw new Error(`the app did not settle: ${JSON.stringify(await hook(page))}`);
+}
+
+async function shot(page, h) {
+  const [x, y, w, hgt] = h.viewport;
+  return PNG.sync.read(await page.screenshot({ clip: { x, y, width: w, height: hgt } }));
+}
+
+async function center(page, h, name) {
+  const r = h.widgets[name];
+  if (!r) throw new Error(`the panel did not report the "${name}" widget`);
+  return [r[0] + r[2] / 2, r[1] + r[3] / 2];
+}
+
+for (const run of RUNS) {
+  console.log(`\n== ${run.name} ==`);
+  const browser = await chromium.launch({
+    executablePath: process.env.CHROMIUM || '/usr/bin/chromium',
+    headless: true,
+    // Playwright gives every launch a fresh temporary profile, which is what
+    // TOOLCHAIN.md's --user-data-dir flag is for (Playwright refuses the flag).
+    args: [...BASE_FLAGS, ...run.flags],
+  });
+  const page = await browser.newPage({ viewport: { width: 1000, height: 640 }, deviceScaleFactor: 1 });
+  const errors = [];
+  page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
+  page.on('pageerror', (e) => errors.push(String(e)));
+  try {
+    if (run.optional) {
+      await page.goto(`${url}/blank-for-adapter-probe`, { waitUntil: 'commit' }).catch(() => {});
+      const adapter = await page.evaluate(async () =>
+        !!(navigator.gpu && await navigator.gpu.requestAdapter().catch(() => null)));
+      if (!adapter) {
+        console.log(`skip ${run.name}: this Chromium gives no WebGPU adapter with these flags`);
+        continue;
+      }
+      errors.length = 0;
+    }
+    await page.goto(url);
+    let first;
+    for (let i = 0; i < 600 && !first; i++) {
+      const h = await hook(page);
+      if (h && h.firstFrameMs && h.viewport) first = h;
+      else await page.waitForTimeout(50);
+    }
+    check(!!first, 'the viewer started and drew a frame within 30 s');
+    if (!first) continue;
+    console.log(`time to first frame (navigation start to the first frame with the torus): ${first.firstFrameMs.toFixed(0)} ms (goal 3000 ms)`);
+    check(run.backend.test(first.backend), `the panel reports the backend: "${first.backend}"`);
+
+    let h = await settle(page);
+    const [, , w, hgt] = h.viewport;
+    check(Number.isInteger(w) && Number.isInteger(hgt) && w > 100 && hgt > 100, `viewport ${w}x${hgt} px`);
+    const phongWeb = await shot(page, h);
+    const phongNative = nativeRender(w, hgt, ['--shading', 'phong']);
+    const cPhong = compare(phongWeb, phongNative);
+    check(cPhong.disagreeing <= MAX_DISAGREEING && cPhong.mean <= MAX_MEAN, `seed, Phong, matches native render: ${describe(cPhong)}`);
+    const covered = phongWeb.data.filter((v, i) => i % 4 === 2 && v > 20).length;
+    check(covered > w * hgt * 0.1, `the torus covers ${covered} of ${w * hgt} pixels`);
+
+    // A real click on the Gouraud button.
+    let [cx, cy] = await center(page, h, 'Gouraud');
+    await page.mouse.click(cx, cy);
+    h = await settle(page, (s) => s.shading === 'gouraud');
+    const gouraudWeb = await shot(page, h);
+    const cGouraud = compare(gouraudWeb, nativeRender(w, hgt, ['--shading', 'gouraud']));
+    check(cGouraud.disagreeing <= MAX_DISAGREEING && cGouraud.mean <= MAX_MEAN, `after clicking Gouraud, matches native Gouraud: ${describe(cGouraud)}`);
+    const changed = compare(gouraudWeb, phongWeb);
+    check(changed.disagreeing > 0.01, `the click changed the picture: ${describe(changed)} against Phong`);
+
+    // A real drag on k_s's scale, leftwards: k_s falls, the highlight dims.
+    [cx, cy] = await center(page, h, 'k_s scale');
+    await page.mouse.move(cx, cy);
+    await page.mouse.down();
+    for (let i = 1; i <= 10; i++) await page.mouse.move(cx - 6 * i, cy);
+    await page.mouse.up();
+    h = await settle(page, (s) => s.ks < 0.999);
+    const dimWeb = await shot(page, h);
+    const ks = h.ks.toFixed(6);
+    const cDim = compare(dimWeb, nativeRender(w, hgt, ['--shading', 'gouraud', '--ks', `${ks},${ks},${ks}`]));
+    check(cDim.disagreeing <= MAX_DISAGREEING && cDim.mean <= MAX_MEAN, `after dragging k_s to ${ks}, matches native: ${describe(cDim)}`);
+    check(peak(dimWeb) < peak(gouraudWeb) - 10, `the highlight dimmed: peak ${peak(gouraudWeb).toFixed(1)} -> ${peak(dimWeb).toFixed(1)} levels`);
+
+    check(!h.error, `no error in the panel (${h.error ?? 'none'})`);
+    check(errors.length === 0, `no console errors${errors.length ? ': ' + errors.join(' | ') : ''}`);
+  } catch (e) {
+    check(false, `${run.name}: ${e.message}`);
+  } finally {
+    await browser.close();
+  }
+}
+
+console.log(failures ? `\n${failures} check(s) failed` : '\nall browser checks passed');
+process.exit(failures ? 1 : 0);
