@@ -102,6 +102,8 @@ pub struct PhongApp {
     readout: Readout,
     /// Where a double-click puts the camera: the scene's own framing.
     home: Camera,
+    /// The key whose neighbours were last handed to `Renderer::prebuild`.
+    prebuilt_for: Option<crate::render::renderer::PipelineKey>,
     /// Paths the native file dialog picked, from its thread.
     #[cfg(not(target_arch = "wasm32"))]
     dialog: Option<std::sync::mpsc::Receiver<std::path::PathBuf>>,
@@ -153,6 +155,7 @@ impl PhongApp {
             reference: None,
             timer: PassTimer::new(&rs.device, &rs.queue),
             home: scene.camera,
+            prebuilt_for: None,
             scene,
             #[cfg(not(target_arch = "wasm32"))]
             dialog: None,
@@ -696,6 +699,15 @@ impl eframe::App for PhongApp {
             DISPLAY_FORMAT,
         );
         self.readout.key = key.features.describe();
+        // Build the variants one panel edit away while the user looks at this
+        // one, so that the edit finds its pipeline ready (no hitch).
+        if self.prebuilt_for != Some(key)
+            && let Some(rs) = frame.wgpu_render_state()
+        {
+            let ahead = crate::render::renderer::neighbours(key, self.renderer.specialization());
+            self.renderer.prebuild(&rs.device, &rs.queue, &ahead);
+            self.prebuilt_for = Some(key);
+        }
         if self.readout.variants.len() != self.renderer.variants().len() {
             self.readout.variants = self
                 .renderer

@@ -86,10 +86,14 @@ fn run_variants(ctx: &GpuContext, args: &BenchArgs) -> Result<(), String> {
         (&[(1280, 720), (1920, 1080)], 15, 3)
     };
     let creation = variants::creation_times(ctx).map_err(|e| e.to_string())?;
-    let hitches = variants::hitches(ctx, sizes[0]).map_err(|e| e.to_string())?;
+    let hitches = variants::hitches(ctx, sizes[0], None).map_err(|e| e.to_string())?;
+    // The viewer's way: neighbours built ahead, changes 300 ms apart (a hand
+    // on the panel is slower than that).
+    let ahead = variants::hitches(ctx, sizes[0], Some(std::time::Duration::from_millis(300)))
+        .map_err(|e| e.to_string())?;
     let rows = variants::compare(ctx, sizes, frames, rounds, |m| eprintln!("  {m}"))
         .map_err(|e| e.to_string())?;
-    let report = variants::report(&rows, &creation, &hitches);
+    let report = variants::report(&rows, &creation, &hitches, &ahead);
     println!("{report}");
     let path = args.out.join("variants.md");
     std::fs::write(&path, &report).map_err(|e| format!("{}: {e}", path.display()))?;

@@ -119,7 +119,15 @@ pub fn creation_times(ctx: &GpuContext) -> Result<Vec<(String, f64)>, RenderErro
 
 /// Frame wall times (encode, submit, wait) through a sequence of panel
 /// changes, each needing a new variant: the worst is the hitch a user feels.
-pub fn hitches(ctx: &GpuContext, size: (u32, u32)) -> Result<Vec<(String, f64)>, RenderError> {
+///
+/// With `lookahead` the renderer builds each frame's neighbours on worker
+/// threads, as the viewer does, and the changes come `pause` apart (a hand
+/// on the panel); without it every variant is built on the frame that needs it.
+pub fn hitches(
+    ctx: &GpuContext,
+    size: (u32, u32),
+    lookahead: Option<std::time::Duration>,
+) -> Result<Vec<(String, f64)>, RenderError> {
     let target = OffscreenTarget::new(&ctx.device, size.0, size.1, DISPLAY_FORMAT)?;
     let mut r = Renderer::new(&ctx.device);
     let mut scene = Scene::seed();
@@ -148,6 +156,12 @@ pub fn hitches(ctx: &GpuContext, size: (u32, u32)) -> Result<Vec<(String, f64)>,
             })
             .map_err(|e| RenderError::Readback(e.to_string()))?;
         out.push((name.to_string(), started.elapsed().as_secs_f64() * 1e3));
+        if let Some(pause) = lookahead {
+            let key = r.pipeline_key(&scene, Program::Shaded(scene.shading), DISPLAY_FORMAT);
+            let ahead = crate::render::renderer::neighbours(key, r.specialization());
+            r.prebuild(&ctx.device, &ctx.queue, &ahead);
+            std::thread::sleep(pause);
+        }
     }
     Ok(out)
 }
@@ -157,6 +171,7 @@ pub fn report(
     rows: &[VariantRow],
     creation: &[(String, f64)],
     hitches: &[(String, f64)],
+    ahead: &[(String, f64)],
 ) -> String {
     let mut s = String::from(
         "| scene | size | specialized ms | uber ms | specialized / uber |\n|---|---|---:|---:|---:|\n",
@@ -179,11 +194,26 @@ pub fn report(
     for (name, ms) in creation {
         let _ = writeln!(s, "| {name} | {ms:.1} |");
     }
-    s.push_str("\nFrame wall time through panel changes that each need a new variant:\n\n| change | frame ms |\n|---|---:|\n");
-    for (name, ms) in hitches {
-        let _ = writeln!(s, "| {name} | {ms:.1} |");
+    s.push_str(
+        "\nFrame wall time (encode, submit, wait) through panel changes that each need a new \
+         variant: built on the frame that needs it, and built ahead as the viewer does \
+         (neighbours on worker threads, changes 300 ms apart):\n\n\
+         | change | on demand, frame ms | built ahead, frame ms |\n|---|---:|---:|\n",
+    );
+    for ((name, ms), (_, ahead_ms)) in hitches.iter().zip(ahead) {
+        let _ = writeln!(s, "| {name} | {ms:.1} | {ahead_ms:.1} |");
     }
-    let worst = hitches.iter().map(|h| h.1).fold(0.0, f64::max);
-    let _ = writeln!(s, "\nWorst frame: {worst:.1} ms");
+    let worst = |h: &[(String, f64)]| h.iter().map(|h| h.1).fold(0.0, f64::max);
+    // The first frame builds the first variant and uploads the mesh: no
+    // lookahead can help it, so it is reported apart.
+    let worst_change = |h: &[(String, f64)]| h.iter().skip(1).map(|h| h.1).fold(0.0, f64::max);
+    let _ = writeln!(
+        s,
+        "\nWorst frame: {:.1} ms on demand, {:.1} ms built ahead; worst panel change: {:.1} ms on demand, {:.1} ms built ahead",
+        worst(hitches),
+        worst(ahead),
+        worst_change(hitches),
+        worst_change(ahead)
+    );
     s
 }

@@ -132,6 +132,58 @@ pub struct Renderer {
     pipelines: HashMap<PipelineKey, wgpu::RenderPipeline>,
     variants: Vec<VariantInfo>,
     meshes: Vec<GpuMesh>,
+    /// Pipelines being built ahead on worker threads (`prebuild`).
+    #[cfg(not(target_arch = "wasm32"))]
+    pending: HashMap<PipelineKey, std::sync::mpsc::Receiver<Built>>,
+}
+
+/// A pipeline built on a worker thread, with its build time.
+#[cfg(not(target_arch = "wasm32"))]
+type Built = Result<(wgpu::RenderPipeline, web_time::Duration), RenderError>;
+
+/// The keys one panel edit away from `key`: k_s switched on or off, the two
+/// other schemes, one point light more, attenuation switched. The viewer
+/// builds these ahead so that such an edit finds its pipeline ready.
+pub fn neighbours(key: PipelineKey, mode: Specialization) -> Vec<PipelineKey> {
+    let f = key.features;
+    let Program::Shaded(shading) = f.program else {
+        return Vec::new();
+    };
+    let mut out = Vec::new();
+    let mut push = |g: FeatureKey| {
+        let k = PipelineKey {
+            features: cache_key(g, mode),
+            format: key.format,
+        };
+        if k != key && !out.contains(&k) {
+            out.push(k);
+        }
+    };
+    push(FeatureKey {
+        specular: !f.specular,
+        ..f
+    });
+    for s in Shading::ALL {
+        if s != shading {
+            push(FeatureKey {
+                program: Program::Shaded(s),
+                ..f
+            });
+        }
+    }
+    if usize::from(f.point_lights) + usize::from(f.directional_lights) < MAX_LIGHTS {
+        push(FeatureKey {
+            point_lights: f.point_lights + 1,
+            ..f
+        });
+    }
+    if f.point_lights > 0 {
+        push(FeatureKey {
+            attenuation: !f.attenuation,
+            ..f
+        });
+    }
+    out
 }
 
 impl Renderer {
@@ -185,6 +237,71 @@ impl Renderer {
             pipelines: HashMap::new(),
             variants: Vec::new(),
             meshes: Vec::new(),
+            #[cfg(not(target_arch = "wasm32"))]
+            pending: HashMap::new(),
+        }
+    }
+
+    /// Starts building `keys` on worker threads, each unless it exists or is
+    /// under way; `ensure_pipeline` takes them when they are needed. In the
+    /// browser (no threads) this does nothing.
+    ///
+    /// Each worker also draws one triangle with its pipeline into a 1×1
+    /// target: drivers that compile at first draw (lavapipe does) pay that
+    /// there too, not on the frame that needs the variant.
+    pub fn prebuild(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, keys: &[PipelineKey]) {
+        #[cfg(not(target_arch = "wasm32"))]
+        for &key in keys {
+            if self.pipelines.contains_key(&key) || self.pending.contains_key(&key) {
+                continue;
+            }
+            let (tx, rx) = std::sync::mpsc::channel();
+            let (device, queue) = (device.clone(), queue.clone());
+            let (layout, bind_group, mode) = (
+                self.pipeline_layout.clone(),
+                self.bind_group.clone(),
+                self.mode,
+            );
+            let spawned = std::thread::Builder::new()
+                .name("phong-lab pipeline".into())
+                .spawn(move || {
+                    let built = build_pipeline(&device, &layout, mode, key);
+                    if let Ok((pipeline, _)) = &built {
+                        warm_up(&device, &queue, pipeline, &bind_group, key);
+                    }
+                    let _ = tx.send(built);
+                });
+            if spawned.is_ok() {
+                self.pending.insert(key, rx);
+            }
+        }
+        #[cfg(target_arch = "wasm32")]
+        let _ = (device, queue, keys);
+    }
+
+    /// Moves finished background builds into the cache.
+    #[cfg(not(target_arch = "wasm32"))]
+    fn collect_built(&mut self) {
+        let done: Vec<PipelineKey> = self
+            .pending
+            .iter()
+            .filter_map(|(k, rx)| match rx.try_recv() {
+                Ok(built) => {
+                    if let Ok((pipeline, took)) = built {
+                        self.pipelines.insert(*k, pipeline);
+                        self.variants.push(VariantInfo {
+                            key: *k,
+                            created_in: took,
+                        });
+                    }
+                    Some(*k)
+                }
+                Err(std::sync::mpsc::TryRecvError::Empty) => None,
+                Err(std::sync::mpsc::TryRecvError::Disconnected) => Some(*k),
+            })
+            .collect();
+        for k in done {
+            self.pending.remove(&k);
         }
     }
 
@@ -225,68 +342,30 @@ impl Renderer {
         if self.pipelines.contains_key(&key) {
             return Ok(false);
         }
-        let started = web_time::Instant::now();
-        let source = shader::compose(&key.features, self.mode)
-            .map_err(|e| RenderError::Gpu(e.to_string()))?;
-        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("Renderer::module"),
-            source: wgpu::ShaderSource::Wgsl(source.into()),
-        });
-        let (vs, fs) = key.features.program.entry_points();
-        let f = &key.features;
-        let buffers = [
-            Some(Vertex::LAYOUT),
-            f.vertex_colors.then_some(COLOR_LAYOUT),
-        ];
-        let buffers = if f.vertex_colors {
-            &buffers[..]
-        } else {
-            &buffers[..1]
-        };
-        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("Renderer::pipeline"),
-            layout: Some(&self.pipeline_layout),
-            vertex: wgpu::VertexState {
-                module: &module,
-                entry_point: Some(vs),
-                compilation_options: Default::default(),
-                buffers,
-            },
-            primitive: wgpu::PrimitiveState {
-                topology: wgpu::PrimitiveTopology::TriangleList,
-                front_face: if f.mirrored {
-                    wgpu::FrontFace::Cw
-                } else {
-                    wgpu::FrontFace::Ccw
-                },
-                cull_mode: if f.double_sided {
-                    None
-                } else {
-                    Some(wgpu::Face::Back)
-                },
-                ..Default::default()
-            },
-            depth_stencil: Some(wgpu::DepthStencilState {
-                format: DEPTH_FORMAT,
-                depth_write_enabled: Some(true),
-                depth_compare: Some(wgpu::CompareFunction::Less),
-                stencil: Default::default(),
-                bias: Default::default(),
-            }),
-            multisample: Default::default(),
-            fragment: Some(wgpu::FragmentState {
-                module: &module,
-                entry_point: Some(fs),
-                compilation_options: Default::default(),
-                targets: &[Some(key.format.into())],
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
+        #[cfg(not(target_arch = "wasm32"))]
+        {
+            self.collect_built();
+            if self.pipelines.contains_key(&key) {
+                return Ok(false);
+            }
+            // Under way on a worker: waiting for it is never longer than
+            // building it again here.
+            if let Some(rx) = self.pending.remove(&key)
+                && let Ok(Ok((pipeline, took))) = rx.recv()
+            {
+                self.pipelines.insert(key, pipeline);
+                self.variants.push(VariantInfo {
+                    key,
+                    created_in: took,
+                });
+                return Ok(true);
+            }
+        }
+        let (pipeline, took) = build_pipeline(device, &self.pipeline_layout, self.mode, key)?;
         self.pipelines.insert(key, pipeline);
         self.variants.push(VariantInfo {
             key,
-            created_in: started.elapsed(),
+            created_in: took,
         });
         Ok(true)
     }
@@ -478,4 +557,147 @@ impl Renderer {
         }
         Ok(())
     }
+}
+
+/// Specializes, compiles and creates the pipeline for `key`: on the render
+/// thread, or on a worker for `Renderer::prebuild`.
+fn build_pipeline(
+    device: &wgpu::Device,
+    layout: &wgpu::PipelineLayout,
+    mode: Specialization,
+    key: PipelineKey,
+) -> Result<(wgpu::RenderPipeline, web_time::Duration), RenderError> {
+    let started = web_time::Instant::now();
+    let source =
+        shader::compose(&key.features, mode).map_err(|e| RenderError::Gpu(e.to_string()))?;
+    let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+        label: Some("Renderer::module"),
+        source: wgpu::ShaderSource::Wgsl(source.into()),
+    });
+    let (vs, fs) = key.features.program.entry_points();
+    let f = &key.features;
+    let buffers = [
+        Some(Vertex::LAYOUT),
+        f.vertex_colors.then_some(COLOR_LAYOUT),
+    ];
+    let buffers = if f.vertex_colors {
+        &buffers[..]
+    } else {
+        &buffers[..1]
+    };
+    let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some("Renderer::pipeline"),
+        layout: Some(layout),
+        vertex: wgpu::VertexState {
+            module: &module,
+            entry_point: Some(vs),
+            compilation_options: Default::default(),
+            buffers,
+        },
+        primitive: wgpu::PrimitiveState {
+            topology: wgpu::PrimitiveTopology::TriangleList,
+            front_face: if f.mirrored {
+                wgpu::FrontFace::Cw
+            } else {
+                wgpu::FrontFace::Ccw
+            },
+            cull_mode: if f.double_sided {
+                None
+            } else {
+                Some(wgpu::Face::Back)
+            },
+            ..Default::default()
+        },
+        depth_stencil: Some(wgpu::DepthStencilState {
+            format: DEPTH_FORMAT,
+            depth_write_enabled: Some(true),
+            depth_compare: Some(wgpu::CompareFunction::Less),
+            stencil: Default::default(),
+            bias: Default::default(),
+        }),
+        multisample: Default::default(),
+        fragment: Some(wgpu::FragmentState {
+            module: &module,
+            entry_point: Some(fs),
+            compilation_options: Default::default(),
+            targets: &[Some(key.format.into())],
+        }),
+        multiview_mask: None,
+        cache: None,
+    });
+    Ok((pipeline, started.elapsed()))
+}
+
+/// One degenerate triangle drawn with `pipeline` into a 1×1 target of its
+/// format, so a driver that compiles at first draw does so now.
+#[cfg(not(target_arch = "wasm32"))]
+fn warm_up(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    pipeline: &wgpu::RenderPipeline,
+    bind_group: &wgpu::BindGroup,
+    key: PipelineKey,
+) {
+    let size = wgpu::Extent3d {
+        width: 1,
+        height: 1,
+        depth_or_array_layers: 1,
+    };
+    let texture = |format, label| {
+        device
+            .create_texture(&wgpu::TextureDescriptor {
+                label: Some(label),
+                size,
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format,
+                usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+                view_formats: &[],
+            })
+            .create_view(&Default::default())
+    };
+    let color = texture(key.format, "warm-up colour");
+    let depth = texture(DEPTH_FORMAT, "warm-up depth");
+    let zeros = vec![0u8; 3 * std::mem::size_of::<Vertex>()];
+    let vertices = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+        label: Some("warm-up vertices"),
+        contents: &zeros,
+        usage: wgpu::BufferUsages::VERTEX,
+    });
+    let mut encoder = device.create_command_encoder(&Default::default());
+    {
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("warm-up"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: &color,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                    store: wgpu::StoreOp::Discard,
+                },
+            })],
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: &depth,
+                depth_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(1.0),
+                    store: wgpu::StoreOp::Discard,
+                }),
+                stencil_ops: None,
+            }),
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        pass.set_pipeline(pipeline);
+        pass.set_bind_group(0, bind_group, &[]);
+        pass.set_vertex_buffer(0, vertices.slice(..));
+        if key.features.vertex_colors {
+            // Colours are 12 bytes a vertex: the zeros serve for both.
+            pass.set_vertex_buffer(1, vertices.slice(..));
+        }
+        pass.draw(0..3, 0..1);
+    }
+    queue.submit([encoder.finish()]);
 }
