@@ -151,10 +151,22 @@ fn load_inner(
         file: file.to_string(),
         reason,
     };
-    let gltf = gltf::Gltf::from_slice(bytes).map_err(|e| LoadError::Parse {
+    let parse = |e: gltf::Error| LoadError::Parse {
         file: file.to_string(),
         reason: e.to_string(),
-    })?;
+    };
+    let unvalidated = gltf::Gltf::from_slice_without_validation(bytes).map_err(parse)?;
+    let blob = unvalidated.blob;
+    let json = unvalidated.document.into_json();
+    // gltf-json's validation indexes a primitive's POSITION accessor without
+    // a bounds check (gltf-json 1.4.1, mesh.rs:151) and panics on a dangling
+    // index, which the fuzzer found; and in the browser's build (panic =
+    // abort) no panic can be caught. So check those indices first.
+    check_attribute_indices(&json).map_err(&invalid)?;
+    let gltf = gltf::Gltf {
+        document: gltf::Document::from_json(json).map_err(parse)?,
+        blob,
+    };
     let doc = &gltf.document;
     for ext in doc.extensions_required() {
         if !SUPPORTED_REQUIRED_EXTENSIONS.contains(&ext) {
@@ -322,6 +334,42 @@ fn load_inner(
         })
         .collect();
     Ok(out)
+}
+
+/// Every primitive's attribute (and morph target) accessor index names an
+/// accessor that exists.
+fn check_attribute_indices(json: &gltf::json::Root) -> Result<(), String> {
+    let n = json.accessors.len();
+    for (m, mesh) in json.meshes.iter().enumerate() {
+        for (p, prim) in mesh.primitives.iter().enumerate() {
+            let targets = prim.targets.iter().flatten().flat_map(|t| {
+                [&t.positions, &t.normals, &t.tangents]
+                    .into_iter()
+                    .flatten()
+                    .map(|i| ("a morph target", i.value()))
+            });
+            for (semantic, i) in &prim.attributes {
+                let i = i.value();
+                if i >= n {
+                    let name = match semantic {
+                        gltf::json::validation::Checked::Valid(s) => s.to_string(),
+                        gltf::json::validation::Checked::Invalid => "an unknown attribute".into(),
+                    };
+                    return Err(format!(
+                        "mesh {m}, primitive {p}: {name} refers to accessor {i}, but there are only {n} accessors"
+                    ));
+                }
+            }
+            for (what, i) in targets {
+                if i >= n {
+                    return Err(format!(
+                        "mesh {m}, primitive {p}: {what} refers to accessor {i}, but there are only {n} accessors"
+                    ));
+                }
+            }
+        }
+    }
+    Ok(())
 }
 
 fn load_buffers(
