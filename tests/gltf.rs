@@ -186,9 +186,18 @@ fn every_invalid_file_is_rejected_with_its_exact_error() {
 
 /// The fuzz target's code path (`fuzz/fuzz_targets/gltf_bytes.rs`), run on
 /// deterministic mutations of the valid files: truncations, bit flips and
-/// byte overwrites. Every outcome is Ok or Err; none panics or hangs.
+/// byte overwrites. Every outcome is Ok or Err; none panics or hangs. The
+/// loader catches the gltf crate's panics natively, but the browser build
+/// aborts on a panic, so a panic hook counts even the caught ones.
 #[test]
 fn mutated_files_never_panic() {
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    static PANICS: AtomicUsize = AtomicUsize::new(0);
+    let previous = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        PANICS.fetch_add(1, Ordering::SeqCst);
+        previous(info);
+    }));
     let mut corpus: Vec<Vec<u8>> = assets::BUILTIN.iter().map(|(_, b)| b.to_vec()).collect();
     if let Some(dir) = models_dir() {
         for f in [
@@ -233,8 +242,13 @@ fn mutated_files_never_panic() {
             }
         }
     }
-    // Most mutations break something; all of them returned.
+    // Most mutations break something; all of them returned, without a panic.
     assert!(errors > 0);
+    assert_eq!(
+        PANICS.load(Ordering::SeqCst),
+        0,
+        "the loader panicked (caught) on a mutated file"
+    );
 }
 
 #[test]

@@ -557,6 +557,52 @@ fn check_views_and_accessors(
     Ok(())
 }
 
+/// The component types and shapes the readers handle: the gltf crate
+/// reaches `unreachable!()` on others (found by the fuzzer), so they are
+/// refused here with what was expected.
+fn check_attribute_types(prim: &gltf::Primitive) -> Result<(), String> {
+    use gltf::accessor::{DataType as T, Dimensions as D};
+    let describe = |a: &gltf::Accessor| {
+        format!(
+            "accessor {} is {:?} {:?}",
+            a.index(),
+            a.data_type(),
+            a.dimensions()
+        )
+    };
+    if let Some(a) = prim.get(&gltf::Semantic::Positions)
+        && (a.data_type(), a.dimensions()) != (T::F32, D::Vec3)
+    {
+        return Err(format!(
+            "POSITION {}; expected F32 Vec3 (quantized positions are not supported)",
+            describe(&a)
+        ));
+    }
+    if let Some(a) = prim.get(&gltf::Semantic::Normals)
+        && (a.data_type(), a.dimensions()) != (T::F32, D::Vec3)
+    {
+        return Err(format!("NORMAL {}; expected F32 Vec3", describe(&a)));
+    }
+    if let Some(a) = prim.get(&gltf::Semantic::Colors(0))
+        && !(matches!(a.data_type(), T::U8 | T::U16 | T::F32)
+            && matches!(a.dimensions(), D::Vec3 | D::Vec4))
+    {
+        return Err(format!(
+            "COLOR_0 {}; expected U8, U16 or F32 in Vec3 or Vec4",
+            describe(&a)
+        ));
+    }
+    if let Some(a) = prim.indices()
+        && !(matches!(a.data_type(), T::U8 | T::U16 | T::U32) && a.dimensions() == D::Scalar)
+    {
+        return Err(format!(
+            "indices {}; expected U8, U16 or U32 Scalar",
+            describe(&a)
+        ));
+    }
+    Ok(())
+}
+
 fn add_primitive(
     out: &mut Imported,
     prim: &gltf::Primitive,
@@ -580,6 +626,7 @@ fn add_primitive(
         out.skipped_primitives += 1;
         return Ok(());
     }
+    check_attribute_types(prim).map_err(&invalid)?;
     let reader = prim.reader(|b| buffers.get(b.index()).map(|v| &v[..]));
     let positions: Vec<Vec3> = reader
         .read_positions()
