@@ -513,6 +513,20 @@ fn check_views_and_accessors(
             .is_some_and(|end| end <= view.length())
     };
     for a in doc.accessors() {
+        // Elements may not overlap: the gltf crate asserts each one's bytes
+        // fit in its stride (a stride of 11 for a 12-byte Vec3 panicked in
+        // the fuzzer).
+        if let Some(view) = a.view()
+            && let Some(stride) = view.stride()
+            && stride < a.size()
+        {
+            return Err(invalid(format!(
+                "buffer view {} has byteStride {stride}, less than the {} bytes of accessor {}'s elements",
+                view.index(),
+                a.size(),
+                a.index()
+            )));
+        }
         if let Some(view) = a.view()
             && !fits(&view, a.offset(), a.count(), a.size())
         {
