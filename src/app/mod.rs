@@ -495,8 +495,7 @@ impl PhongApp {
         }
         #[cfg(target_arch = "wasm32")]
         {
-            let _ = ctx;
-            web::open_file_dialog(&self.web.picked);
+            web::open_file_dialog(&self.web.picked, ctx);
         }
     }
 

@@ -375,6 +375,7 @@ pub const TRACKED_WIDGETS: &[&str] = &[
     "k_a scale",
     "k_d scale",
     "k_s scale",
+    "Open file",
 ];
 
 fn track(ui: &Ui, name: &str, rect: egui::Rect) {
@@ -553,7 +554,9 @@ pub fn panel_ui(
             }
         });
     ui.horizontal(|ui| {
-        if ui.button("Open file…").clicked() {
+        let open = ui.button("Open file…");
+        track(ui, "Open file", open.rect);
+        if open.clicked() {
             actions.open_dialog = true;
         }
         if cfg!(target_arch = "wasm32") {

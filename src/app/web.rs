@@ -66,8 +66,9 @@ pub fn start() {
     });
 }
 
-/// Opens the browser's file dialog; the chosen files arrive in `picked`.
-pub fn open_file_dialog(picked: &Picked) {
+/// Opens the browser's file dialog; the chosen files arrive in `picked`,
+/// and a repaint is requested so an idle viewer loads them at once.
+pub fn open_file_dialog(picked: &Picked, ctx: &egui::Context) {
     let Some(document) = web_sys::window().and_then(|w| w.document()) else {
         return;
     };
@@ -80,12 +81,14 @@ pub fn open_file_dialog(picked: &Picked) {
     input.set_type("file");
     input.set_accept(".glb,.gltf");
     let picked = picked.clone();
+    let ctx = ctx.clone();
     let target = input.clone();
     let on_change = Closure::<dyn FnMut()>::new(move || {
         let Some(files) = target.files() else { return };
         for i in 0..files.length() {
             let Some(file) = files.get(i) else { continue };
             let picked = picked.clone();
+            let ctx = ctx.clone();
             wasm_bindgen_futures::spawn_local(async move {
                 let name = file.name();
                 let bytes = wasm_bindgen_futures::JsFuture::from(file.array_buffer())
@@ -93,6 +96,7 @@ pub fn open_file_dialog(picked: &Picked) {
                     .map(|buffer| js_sys::Uint8Array::new(&buffer).to_vec())
                     .map_err(|e| format!("{name}: the browser could not read the file: {e:?}"));
                 picked.borrow_mut().push((name, bytes));
+                ctx.request_repaint();
             });
         }
     });

@@ -120,7 +120,7 @@ async function shot(page, h) {
 
 async function center(page, h, name) {
   const r = h.widgets[name];
-  if (!r) throw new Error(`the panel did not report the "${name}" widget`);
+  if (!r) throw new Error(`the panel did not report the "${name}" widget (it reported ${JSON.stringify(h.widgets)})`);
   return [r[0] + r[2] / 2, r[1] + r[3] / 2];
 }
 
@@ -194,6 +194,37 @@ for (const run of RUNS) {
     check(peak(dimWeb) < peak(gouraudWeb) - 10, `the highlight dimmed: peak ${peak(gouraudWeb).toFixed(1)} -> ${peak(dimWeb).toFixed(1)} levels`);
 
     check(!h.error, `no error in the panel (${h.error ?? 'none'})`);
+
+    // A real click on "Open file…" and the browser's file chooser: a bad file
+    // shows its error and the scene stays; a good one loads.
+    const pick = async (file) => {
+      const [x, y] = await center(page, h, 'Open file');
+      const [chooser] = await Promise.all([page.waitForEvent('filechooser'), page.mouse.click(x, y)]);
+      await chooser.setFiles(file);
+    };
+    await pick('tests/gltf_invalid/nan_position.gltf');
+    h = await settle(page, (s) => !!s.error);
+    check(/nan_position\.gltf/.test(h.error) && /NaN or Inf/.test(h.error), `a bad file's error shows in the panel: "${h.error}"`);
+    const afterBad = await shot(page, h);
+    const cStay = compare(afterBad, dimWeb);
+    check(h.triangles === 800 && cStay.max === 0, `and the previous scene stays (800 triangles, ${describe(cStay)})`);
+    await pick('assets/suzanne.glb');
+    h = await settle(page, (s) => s.triangles === 968);
+    check(!h.error, `a good file from the picker loads: ${h.triangles} triangles (Suzanne has 968)`);
+
+    // A file dropped on the page goes to the same loader.
+    const box = readFileSync('assets/Box.glb').toString('base64');
+    await page.evaluate((b64) => {
+      const bytes = Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));
+      const dt = new DataTransfer();
+      dt.items.add(new File([bytes], 'Box.glb', { type: 'model/gltf-binary' }));
+      const canvas = document.getElementById('phong_lab_canvas');
+      for (const type of ['dragenter', 'dragover', 'drop']) {
+        canvas.dispatchEvent(new DragEvent(type, { dataTransfer: dt, bubbles: true, cancelable: true }));
+      }
+    }, box);
+    h = await settle(page, (s) => s.triangles === 12);
+    check(!h.error, `a dropped .glb loads: ${h.triangles} triangles (Box has 12)`);
     check(errors.length === 0, `no console errors${errors.length ? ': ' + errors.join(' | ') : ''}`);
   } catch (e) {
     check(false, `${run.name}: ${e.message}`);
