@@ -286,6 +286,9 @@ pub struct SceneArgs {
     /// Light back faces (with the normal negated) instead of culling them.
     #[arg(long)]
     pub double_sided: bool,
+    /// Ignore a glTF file's vertex colours (the panel's "file colours" off).
+    #[arg(long)]
+    pub no_vertex_colors: bool,
 }
 
 /// A light kind, as a flag value.
@@ -404,6 +407,7 @@ impl SceneArgs {
             specular: !self.no_specular,
         };
         s.double_sided = self.double_sided;
+        s.vertex_colors = !self.no_vertex_colors;
         Ok(s)
     }
 }

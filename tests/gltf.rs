@@ -13,8 +13,8 @@ use phong_lab::scene::gltf_import::{self, Resources};
 use phong_lab::scene::{Scene, Shading, assets};
 
 /// The real models: `PHONG_LAB_MODELS`, else `../shared/models` beside the
-/// checkout. CI sets the variable, so there a missing folder fails; a fresh
-/// clone without the folder skips these checks with a message.
+/// checkout. `.ci/run` sets the variable where that folder exists, and then a
+/// missing folder fails; without either, these checks skip with a message.
 fn models_dir() -> Option<PathBuf> {
     if let Some(dir) = std::env::var_os("PHONG_LAB_MODELS") {
         let dir = PathBuf::from(dir);
@@ -165,7 +165,10 @@ fn smooth_normals_weld_and_average() {
 #[test]
 fn every_invalid_file_is_rejected_with_its_exact_error() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/gltf_invalid");
-    let expected = std::fs::read_to_string(dir.join("expected.txt")).unwrap();
+    // expected.txt is written by make.py with its files; fuzz_expected.txt
+    // lists the fuzzer's finds (kept by hand, so make.py can't drop them).
+    let expected = std::fs::read_to_string(dir.join("expected.txt")).unwrap()
+        + &std::fs::read_to_string(dir.join("fuzz_expected.txt")).unwrap();
     let mut n = 0;
     for line in expected.lines() {
         let (file, want) = line.split_once('\t').unwrap();
@@ -181,7 +184,7 @@ fn every_invalid_file_is_rejected_with_its_exact_error() {
         );
         n += 1;
     }
-    assert!(n >= 15);
+    assert!(n >= 20);
 }
 
 /// The fuzz target's code path (`fuzz/fuzz_targets/gltf_bytes.rs`), run on

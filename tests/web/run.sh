@@ -3,7 +3,7 @@
 # binds it with wasm-bindgen, serves it on localhost, and drives it in
 # headless Chromium (tests/web/test.mjs). Needs: the wasm32 target,
 # wasm-bindgen-cli matching Cargo.lock, node, chromium (see .ci/run).
-# wasm-opt is left out here (8 min on 2 cores); the size build runs it.
+# wasm-opt is left out here (8 to 12 min on 2 cores); the size build runs it.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 

@@ -197,10 +197,23 @@ for (const run of RUNS) {
 
     // A real click on "Open file…" and the browser's file chooser: a bad file
     // shows its error and the scene stays; a good one loads.
+    // A click that lands while egui is still settling the previous drag was
+    // seen (once in five runs, on WebGL2 with a debug build) not to open the
+    // chooser; a user would click again, and so does the test, saying so.
     const pick = async (file) => {
       const [x, y] = await center(page, h, 'Open file');
-      const [chooser] = await Promise.all([page.waitForEvent('filechooser'), page.mouse.click(x, y)]);
-      await chooser.setFiles(file);
+      for (let attempt = 1; ; attempt++) {
+        const opened = page.waitForEvent('filechooser', { timeout: 5000 });
+        await page.mouse.click(x, y);
+        try {
+          const chooser = await opened;
+          if (attempt > 1) console.log(`note: the file chooser opened on click ${attempt}`);
+          await chooser.setFiles(file);
+          return;
+        } catch (e) {
+          if (attempt === 3) throw e;
+        }
+      }
     };
     await pick('tests/gltf_invalid/nan_position.gltf');
     h = await settle(page, (s) => !!s.error);
