@@ -7,8 +7,6 @@ mod common;
 use std::path::{Path, PathBuf};
 
 use phong_lab::metric;
-use phong_lab::render::renderer::PassOptions;
-use phong_lab::render::{OffscreenTarget, Renderer};
 use phong_lab::scene::gltf_import::{self, Resources};
 use phong_lab::scene::{Scene, Shading, assets};
 
@@ -49,18 +47,6 @@ const MODELS: &[(&str, usize)] = &[
     ("SimpleMeshes.gltf", 2),
 ];
 
-fn render_raw(ctx: &phong_lab::render::GpuContext, scene: &Scene, w: u32, h: u32) -> Vec<[f32; 4]> {
-    let target = OffscreenTarget::new(&ctx.device, w, h, wgpu::TextureFormat::Rgba32Float).unwrap();
-    let mut r = Renderer::new(&ctx.device);
-    let options = PassOptions {
-        raw_intensities: true,
-        ..Default::default()
-    };
-    r.render_with(&ctx.device, &ctx.queue, scene, &(&target).into(), options)
-        .unwrap();
-    target.read_rgba32f(&ctx.device, &ctx.queue).unwrap()
-}
-
 #[test]
 fn every_real_model_loads_with_its_triangle_count_and_renders_without_nan() {
     let Some(dir) = models_dir() else { return };
@@ -78,7 +64,7 @@ fn every_real_model_loads_with_its_triangle_count_and_renders_without_nan() {
         for shading in Shading::ALL {
             let mut s = scene.clone();
             s.shading = shading;
-            let px = render_raw(&ctx, &s, 96, 72);
+            let px = common::render_raw_f32(&ctx, &s, 96, 72);
             assert!(
                 px.iter()
                     .all(|p| p.iter().all(|v| v.is_finite() && *v >= 0.0)),

@@ -9,8 +9,7 @@ use glam::{DVec3, Vec3};
 use phong_lab::bench::analytic::{self, Surface};
 use phong_lab::metric::{self, CoverageImage, compare};
 use phong_lab::model::{NormalHandling, raycast};
-use phong_lab::render::renderer::PassOptions;
-use phong_lab::render::{GpuContext, OffscreenTarget, Renderer};
+use phong_lab::render::GpuContext;
 use phong_lab::scene::hard_cases::{self, HardCase};
 use phong_lab::scene::{Scene, Shading};
 
@@ -36,15 +35,7 @@ fn case(name: &str) -> HardCase {
 }
 
 fn raw(ctx: &GpuContext, scene: &Scene) -> CoverageImage {
-    let target = OffscreenTarget::new(&ctx.device, W, H, wgpu::TextureFormat::Rgba32Float).unwrap();
-    let mut r = Renderer::new(&ctx.device);
-    let options = PassOptions {
-        raw_intensities: true,
-        ..Default::default()
-    };
-    r.render_with(&ctx.device, &ctx.queue, scene, &(&target).into(), options)
-        .unwrap();
-    let pixels = target.read_rgba32f(&ctx.device, &ctx.queue).unwrap();
+    let pixels = common::render_raw_f32(ctx, scene, W, H);
     // The float check: every value written must be finite and not negative.
     for (i, p) in pixels.iter().enumerate() {
         assert!(

@@ -45,6 +45,21 @@ pub fn render_f32(ctx: &GpuContext, scene: &Scene, width: u32, height: u32) -> V
     target.read_rgba32f(&ctx.device, &ctx.queue).unwrap()
 }
 
+/// Renders `scene`'s raw intensities, unclamped (the UNCLAMPED variant), into
+/// an `Rgba32Float` target: what the hard cases and the NaN checks read.
+pub fn render_raw_f32(ctx: &GpuContext, scene: &Scene, width: u32, height: u32) -> Vec<[f32; 4]> {
+    let target =
+        OffscreenTarget::new(&ctx.device, width, height, wgpu::TextureFormat::Rgba32Float).unwrap();
+    let mut r = Renderer::new(&ctx.device);
+    let options = phong_lab::render::renderer::PassOptions {
+        raw_intensities: true,
+        ..Default::default()
+    };
+    r.render_with(&ctx.device, &ctx.queue, scene, &(&target).into(), options)
+        .unwrap();
+    target.read_rgba32f(&ctx.device, &ctx.queue).unwrap()
+}
+
 /// Renders and converts to a coverage image.
 pub fn render_coverage(ctx: &GpuContext, scene: &Scene, width: u32, height: u32) -> CoverageImage {
     metric::from_rgba32f(&render_f32(ctx, scene, width, height))
