@@ -414,20 +414,22 @@ impl PhongApp {
         }
     }
 
+    /// Loads a file from disk (a drop, the dialog or the path field) into the list.
+    #[cfg(not(target_arch = "wasm32"))]
+    fn open_file(&mut self, path: &std::path::Path) {
+        self.open_loaded(gltf_import::load_file(path, None), file_label(path));
+    }
+
     /// Files dropped on the window (or the page), opened dialogs, and on
     /// the web the files read since the last frame.
     fn handle_files(&mut self, ctx: &egui::Context) {
         let dropped = ctx.input(|i| i.raw.dropped_files.clone());
         for f in dropped {
-            let path = f.path().to_path_buf();
-            let name = path.file_name().map_or_else(
-                || path.display().to_string(),
-                |n| n.to_string_lossy().into_owned(),
-            );
             #[cfg(not(target_arch = "wasm32"))]
-            self.open_loaded(gltf_import::load_file(&path, None), name);
+            self.open_file(f.path());
             #[cfg(target_arch = "wasm32")]
             {
+                let name = file_label(f.path());
                 // The browser reads a dropped file asynchronously: it joins
                 // the picked files and loads on a later frame.
                 let picked = self.web.picked.clone();
@@ -444,11 +446,7 @@ impl PhongApp {
             match rx.try_recv() {
                 Ok(path) => {
                     self.dialog = None;
-                    let name = path.file_name().map_or_else(
-                        || path.display().to_string(),
-                        |n| n.to_string_lossy().into_owned(),
-                    );
-                    self.open_loaded(gltf_import::load_file(&path, None), name);
+                    self.open_file(&path);
                 }
                 Err(std::sync::mpsc::TryRecvError::Disconnected) => self.dialog = None,
                 Err(std::sync::mpsc::TryRecvError::Empty) => {}
@@ -539,6 +537,14 @@ impl PhongApp {
     }
 }
 
+/// A file's name for the model list: its last component, else the whole path.
+fn file_label(path: &std::path::Path) -> String {
+    path.file_name().map_or_else(
+        || path.display().to_string(),
+        |n| n.to_string_lossy().into_owned(),
+    )
+}
+
 #[derive(Clone, Copy)]
 enum Which {
     Main,
@@ -596,11 +602,7 @@ impl eframe::App for PhongApp {
                     #[cfg(not(target_arch = "wasm32"))]
                     if actions.open_path {
                         let path = std::path::PathBuf::from(self.view.open_path.trim());
-                        let name = path.file_name().map_or_else(
-                            || path.display().to_string(),
-                            |n| n.to_string_lossy().into_owned(),
-                        );
-                        self.open_loaded(gltf_import::load_file(&path, None), name);
+                        self.open_file(&path);
                     }
                     if actions.open_dialog {
                         self.open_dialog(ui.ctx());

@@ -282,27 +282,34 @@ impl Renderer {
     /// Moves finished background builds into the cache.
     #[cfg(not(target_arch = "wasm32"))]
     fn collect_built(&mut self) {
-        let done: Vec<PipelineKey> = self
-            .pending
-            .iter()
-            .filter_map(|(k, rx)| match rx.try_recv() {
-                Ok(built) => {
-                    if let Ok((pipeline, took)) = built {
-                        self.pipelines.insert(*k, pipeline);
-                        self.variants.push(VariantInfo {
-                            key: *k,
-                            created_in: took,
-                        });
-                    }
-                    Some(*k)
-                }
-                Err(std::sync::mpsc::TryRecvError::Empty) => None,
-                Err(std::sync::mpsc::TryRecvError::Disconnected) => Some(*k),
-            })
-            .collect();
-        for k in done {
-            self.pending.remove(&k);
+        let mut done = Vec::new();
+        for (k, rx) in &self.pending {
+            match rx.try_recv() {
+                Ok(built) => done.push((*k, built.ok())),
+                Err(std::sync::mpsc::TryRecvError::Empty) => {}
+                Err(std::sync::mpsc::TryRecvError::Disconnected) => done.push((*k, None)),
+            }
         }
+        for (k, built) in done {
+            self.pending.remove(&k);
+            if let Some((pipeline, took)) = built {
+                self.adopt(k, pipeline, took);
+            }
+        }
+    }
+
+    /// Caches a created pipeline and records it for the variant inspector.
+    fn adopt(
+        &mut self,
+        key: PipelineKey,
+        pipeline: wgpu::RenderPipeline,
+        took: web_time::Duration,
+    ) {
+        self.pipelines.insert(key, pipeline);
+        self.variants.push(VariantInfo {
+            key,
+            created_in: took,
+        });
     }
 
     /// Number of pipelines created so far.
@@ -353,20 +360,12 @@ impl Renderer {
             if let Some(rx) = self.pending.remove(&key)
                 && let Ok(Ok((pipeline, took))) = rx.recv()
             {
-                self.pipelines.insert(key, pipeline);
-                self.variants.push(VariantInfo {
-                    key,
-                    created_in: took,
-                });
+                self.adopt(key, pipeline, took);
                 return Ok(true);
             }
         }
         let (pipeline, took) = build_pipeline(device, &self.pipeline_layout, self.mode, key)?;
-        self.pipelines.insert(key, pipeline);
-        self.variants.push(VariantInfo {
-            key,
-            created_in: took,
-        });
+        self.adopt(key, pipeline, took);
         Ok(true)
     }
 

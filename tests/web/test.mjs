@@ -197,9 +197,10 @@ for (const run of RUNS) {
 
     // A real click on "Open file…" and the browser's file chooser: a bad file
     // shows its error and the scene stays; a good one loads.
-    // A click that lands while egui is still settling the previous drag was
-    // seen (once in five runs, on WebGL2 with a debug build) not to open the
-    // chooser; a user would click again, and so does the test, saying so.
+    // Known bug, not fixed: after one file chooser has closed, the next click
+    // on "Open file…" often does not open a chooser (seen on both backends;
+    // the second pick below needs a second click in most runs). A user would
+    // click again, and so does the test, printing a note when it had to.
     const pick = async (file) => {
       const [x, y] = await center(page, h, 'Open file');
       for (let attempt = 1; ; attempt++) {
@@ -207,7 +208,7 @@ for (const run of RUNS) {
         await page.mouse.click(x, y);
         try {
           const chooser = await opened;
-          if (attempt > 1) console.log(`note: the file chooser opened on click ${attempt}`);
+          if (attempt > 1) console.log(`note: the file chooser for ${file} opened on click ${attempt}`);
           await chooser.setFiles(file);
           return;
         } catch (e) {
