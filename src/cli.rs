@@ -1,29 +1,84 @@
 //! The command line: `phong-lab [view]` opens the viewer, `phong-lab render` writes a PNG.
 //!
-//! Every flag is validated while parsing, so a bad value gives a one-line
-//! error naming the flag and a non-zero exit, never a panic.
+//! Every flag is checked while parsing against the scene's own limits
+//! ([`crate::scene::limits`]), so a bad value gives a one-line error naming
+//! the flag and a non-zero exit, never a panic. This is the top floor: no
+//! other module imports it.
 
 use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use glam::Vec3;
 
+use crate::bench::BenchOptions;
 use crate::model::Terms;
-use crate::render::shader::MAX_LIGHTS;
+use crate::render::shader::ShaderError;
+use crate::scene::limits::{self, LimitError};
 use crate::scene::{
-    Light, LightKind, MAX_SEGMENTS, MIN_SEGMENTS, ModelChoice, Scene, Shading, gltf_import,
+    Attenuation, Field, Light, LightKind, ModelChoice, Scene, SceneError, Shading, gltf_import,
 };
 
-/// Largest coefficient or intensity accepted. Larger values only saturate the
-/// image further; they are refused so that a typo (1e9 for 1.9) is noticed.
-pub const MAX_COEFFICIENT: f32 = 1000.0;
-/// Largest shininess exponent, the same bound as the panel's slider.
-pub const MAX_SHININESS: f32 = 10_000.0;
-/// Largest light coordinate magnitude: far beyond where d² overflows f32 (1.8e19),
-/// which the shader guards against, but finite.
-pub const MAX_COORDINATE: f32 = 1e30;
-/// Largest image side `render` accepts (the device's limit may be lower).
-pub const MAX_SIDE: u32 = 16_384;
+/// A command line that names something phong-lab can't do.
+#[derive(Debug, thiserror::Error)]
+pub enum CliError {
+    /// The file given to `--scene` or as FILE.
+    #[error("--scene: {0}")]
+    Load(#[from] gltf_import::LoadError),
+    /// A value outside the scene's limits, named by its flag.
+    #[error("{flag}: {source}")]
+    Scene {
+        /// The flag that set it.
+        flag: &'static str,
+        /// What is wrong.
+        source: SceneError,
+    },
+    /// FILE is not a scene phong-lab reads.
+    #[error("FILE: {0}")]
+    File(String),
+    /// `phong-lab shader` could not compose, validate or translate.
+    #[error(transparent)]
+    Shader(#[from] ShaderError),
+    /// The SPIR-V disassembler refused the module.
+    #[error("SPIR-V disassembly failed: {0}")]
+    Disassembly(String),
+}
+
+/// A flag's value that can't be read or is outside its limit.
+#[derive(Debug, thiserror::Error)]
+pub enum ValueError {
+    /// Not the shape the flag takes (not a number, the wrong count, …).
+    #[error("{0}")]
+    Malformed(String),
+    /// Outside the scene's limits.
+    #[error(transparent)]
+    Limit(#[from] LimitError),
+}
+
+/// The flag that sets a scene value.
+fn flag_of(field: Field) -> &'static str {
+    match field {
+        Field::Ka => "--ka",
+        Field::Kd => "--kd",
+        Field::Ks => "--ks",
+        Field::Shininess => "--n",
+        Field::Ambient => "--ia",
+        Field::Lights => "--point-light/--dir-light",
+        Field::LightVector(0) => "--light-pos",
+        Field::LightColor(0) => "--light-color",
+        Field::LightVector(_) | Field::LightColor(_) => "--point-light/--dir-light",
+        Field::Attenuation => "--attenuation",
+        Field::Segments => "--segments",
+    }
+}
+
+impl From<SceneError> for CliError {
+    fn from(source: SceneError) -> Self {
+        CliError::Scene {
+            flag: flag_of(source.field),
+            source,
+        }
+    }
+}
 
 /// See, measure and test the Phong reflection model on the GPU.
 #[derive(Parser, Debug)]
@@ -58,7 +113,7 @@ pub struct BenchArgs {
     #[arg(long)]
     pub quick: bool,
     /// Error budget for the "auto" pick, in 8-bit levels ("2" or "2/255").
-    #[arg(long, value_name = "LEVELS", default_value = "2/255", value_parser = parse_budget)]
+    #[arg(long, value_name = "LEVELS", default_value = "2/255", value_parser = parse_budget, allow_hyphen_values = true)]
     pub budget: f64,
     /// Compare specialized pipelines with the uber-shader instead of sweeping.
     #[arg(long)]
@@ -68,18 +123,36 @@ pub struct BenchArgs {
     pub load: Option<PathBuf>,
 }
 
+impl BenchArgs {
+    /// What the bench runs.
+    pub fn options(&self) -> BenchOptions {
+        BenchOptions {
+            out: self.out.clone(),
+            quick: self.quick,
+            budget: self.budget,
+            variants: self.variants,
+            load: self.load.clone(),
+            lookahead: crate::app::prefetch::neighbours,
+        }
+    }
+}
+
 /// An error budget in 8-bit levels: "2", "2.5" or "2/255"; finite, in (0, 255].
-pub fn parse_budget(s: &str) -> Result<f64, String> {
+pub fn parse_budget(s: &str) -> Result<f64, ValueError> {
     let t = s.trim();
     let v: f64 = match t.strip_suffix("/255") {
         Some(n) => n.trim().parse(),
         None => t.parse(),
     }
-    .map_err(|_| format!("'{s}' is not a number of levels such as 2 or 2/255"))?;
+    .map_err(|_| {
+        ValueError::Malformed(format!(
+            "'{s}' is not a number of levels such as 2 or 2/255"
+        ))
+    })?;
     if !v.is_finite() || v <= 0.0 || v > 255.0 {
-        return Err(format!(
+        return Err(ValueError::Malformed(format!(
             "must be more than 0 and at most 255 levels, got '{s}'"
-        ));
+        )));
     }
     Ok(v)
 }
@@ -124,8 +197,8 @@ pub enum StageArg {
 }
 
 /// `phong-lab shader`: the specialized shader of a scene, as text.
-pub fn shader_text(args: &ShaderArgs) -> Result<String, String> {
-    use crate::render::renderer::feature_key;
+pub fn shader_text(args: &ShaderArgs) -> Result<String, CliError> {
+    use crate::render::feature_key;
     use crate::render::shader::{self, Program, Specialization};
     use rspirv::binary::Disassemble as _;
     let scene = args.scene.build()?;
@@ -135,8 +208,8 @@ pub fn shader_text(args: &ShaderArgs) -> Result<String, String> {
     } else {
         Specialization::Specialized
     };
-    let src = shader::compose(&key, mode).map_err(|e| e.to_string())?;
-    let v = shader::validate(&src).map_err(|e| e.to_string())?;
+    let src = shader::compose(&key, mode)?;
+    let v = shader::validate(&src)?;
     let (vs, fs) = key.program.entry_points();
     let mut out = format!(
         "// phong-lab shader: {mode:?} variant\n// key: {}\n// defines: {}\n// entry points: {vs}, {fs}\n",
@@ -156,13 +229,13 @@ pub fn shader_text(args: &ShaderArgs) -> Result<String, String> {
             };
             for (entry, stage) in stages {
                 out.push_str(&format!("// ---- {entry} ({stage:?}) ----\n"));
-                out.push_str(&v.to_glsl_es300(entry, stage).map_err(|e| e.to_string())?);
+                out.push_str(&v.to_glsl_es300(entry, stage)?);
             }
         }
         Emit::SpirvAsm => {
-            let words = v.to_spirv().map_err(|e| e.to_string())?;
-            let module = rspirv::dr::load_words(&words)
-                .map_err(|e| format!("SPIR-V disassembly failed: {e}"))?;
+            let words = v.to_spirv()?;
+            let module =
+                rspirv::dr::load_words(&words).map_err(|e| CliError::Disassembly(e.to_string()))?;
             out.push_str(&module.disassemble());
             out.push('\n');
         }
@@ -184,7 +257,7 @@ pub enum SceneName {
 }
 
 /// `seed`, `sphere`, `torus`, or a path ending in .gltf or .glb.
-pub fn parse_scene(s: &str) -> Result<SceneName, String> {
+pub fn parse_scene(s: &str) -> Result<SceneName, ValueError> {
     match s {
         "seed" => Ok(SceneName::Seed),
         "sphere" => Ok(SceneName::Sphere),
@@ -194,9 +267,9 @@ pub fn parse_scene(s: &str) -> Result<SceneName, String> {
             if lower.ends_with(".gltf") || lower.ends_with(".glb") {
                 Ok(SceneName::File(PathBuf::from(s)))
             } else {
-                Err(format!(
+                Err(ValueError::Malformed(format!(
                     "expected seed, sphere, torus or a .gltf/.glb file, got '{s}'"
-                ))
+                )))
             }
         }
     }
@@ -230,13 +303,13 @@ pub struct SceneArgs {
     #[arg(long, value_name = "SCENE", default_value = "seed", value_parser = parse_scene)]
     pub scene: SceneName,
     /// Which scene of a glTF file (default: its default scene).
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", allow_hyphen_values = true)]
     pub gltf_scene: Option<usize>,
     /// Weld a glTF mesh's vertices and give them area-weighted normals.
     #[arg(long)]
     pub smooth_normals: bool,
     /// Tessellation of the procedural models (sphere, torus), 3 to 2048.
-    #[arg(long, default_value_t = 64, value_parser = clap::value_parser!(u32).range(MIN_SEGMENTS as i64..=MAX_SEGMENTS as i64))]
+    #[arg(long, default_value_t = 64, value_parser = parse_segments, allow_hyphen_values = true)]
     pub segments: u32,
     /// The interpolation scheme.
     #[arg(long, value_enum, default_value_t = ShadingArg::Phong)]
@@ -272,7 +345,7 @@ pub struct SceneArgs {
     #[arg(long, value_name = "X,Y,Z[@R,G,B]", value_parser = parse_light, allow_hyphen_values = true)]
     pub dir_light: Vec<(Vec3, Vec3)>,
     /// Distance attenuation of point lights, 1/(1 + kl·d + kq·d²), as kl,kq [seed: off].
-    #[arg(long, value_name = "KL,KQ", value_parser = parse_attenuation)]
+    #[arg(long, value_name = "KL,KQ", value_parser = parse_attenuation, allow_hyphen_values = true)]
     pub attenuation: Option<[f32; 2]>,
     /// Switch the ambient term off.
     #[arg(long)]
@@ -313,10 +386,11 @@ pub struct ViewArgs {
 
 impl ViewArgs {
     /// The scene arguments, with FILE taking the place of --scene.
-    pub fn scene_args(&self) -> Result<SceneArgs, String> {
+    pub fn scene_args(&self) -> Result<SceneArgs, CliError> {
         let mut a = self.scene.clone();
         if let Some(f) = &self.file {
-            a.scene = parse_scene(&f.to_string_lossy()).map_err(|e| format!("FILE: {e}"))?;
+            a.scene =
+                parse_scene(&f.to_string_lossy()).map_err(|e| CliError::File(e.to_string()))?;
         }
         Ok(a)
     }
@@ -329,7 +403,7 @@ pub struct RenderArgs {
     #[command(flatten)]
     pub scene: SceneArgs,
     /// Image size as WIDTHxHEIGHT, each side 1 to 16384.
-    #[arg(long, value_name = "WxH", default_value = "640x480", value_parser = parse_size)]
+    #[arg(long, value_name = "WxH", default_value = "640x480", value_parser = parse_size, allow_hyphen_values = true)]
     pub size: (u32, u32),
     /// The PNG to write.
     #[arg(long, value_name = "FILE", default_value = "phong-lab.png")]
@@ -338,7 +412,32 @@ pub struct RenderArgs {
 
 impl SceneArgs {
     /// The scene these flags describe, or an error naming the flag at fault.
-    pub fn build(&self) -> Result<Scene, String> {
+    pub fn build(&self) -> Result<Scene, CliError> {
+        let mut s = self.base()?;
+        s.shading = self.shading.into();
+        let m = &mut s.material;
+        m.ka = self.ka.unwrap_or(m.ka);
+        m.kd = self.kd.unwrap_or(m.kd);
+        m.ks = self.ks.unwrap_or(m.ks);
+        m.shininess = self.n.unwrap_or(m.shininess);
+        s.ambient = self.ia.unwrap_or(s.ambient);
+        self.add_lights(&mut s)?;
+        if let Some(k) = self.attenuation {
+            s.attenuation = Attenuation::from_coefficients(k);
+        }
+        s.terms = Terms {
+            ambient: !self.no_ambient,
+            diffuse: !self.no_diffuse,
+            specular: !self.no_specular,
+        };
+        s.double_sided = self.double_sided;
+        s.vertex_colors = !self.no_vertex_colors;
+        s.validate()?;
+        Ok(s)
+    }
+
+    /// The model with the seed's (or the file's) material, lights and camera.
+    fn base(&self) -> Result<Scene, CliError> {
         let model = match &self.scene {
             SceneName::Seed => ModelChoice::SeedTorus,
             SceneName::Sphere => ModelChoice::Sphere {
@@ -347,35 +446,28 @@ impl SceneArgs {
             SceneName::Torus => ModelChoice::Torus {
                 segments: self.segments,
             },
-            SceneName::File(_) => ModelChoice::Imported,
-        };
-        let mut s = match &self.scene {
             SceneName::File(path) => {
-                let mut imported = gltf_import::load_file(path, self.gltf_scene)
-                    .map_err(|e| format!("--scene: {e}"))?;
+                let mut imported = gltf_import::load_file(path, self.gltf_scene)?;
                 if self.smooth_normals {
                     imported.mesh = gltf_import::smooth_normals(&imported.mesh);
                 }
-                Scene::from_import(imported)
+                return Ok(Scene::from_import(imported));
             }
-            _ => Scene::with_model(model),
         };
-        let lights = s.lights.len() + self.point_light.len() + self.dir_light.len();
-        if lights > MAX_LIGHTS {
-            return Err(format!(
-                "--point-light/--dir-light: {lights} lights in all, at most {MAX_LIGHTS} are supported"
-            ));
-        }
-        s.shading = self.shading.into();
-        let m = &mut s.material;
-        m.ka = self.ka.unwrap_or(m.ka);
-        m.kd = self.kd.unwrap_or(m.kd);
-        m.ks = self.ks.unwrap_or(m.ks);
-        m.shininess = self.n.unwrap_or(m.shininess);
-        s.ambient = self.ia.unwrap_or(s.ambient);
+        Ok(Scene::with_model(model)?)
+    }
+
+    /// The first light's flags, then the added lights.
+    fn add_lights(&self, s: &mut Scene) -> Result<(), CliError> {
+        let count = s.lights.len() + self.point_light.len() + self.dir_light.len();
+        limits::light_count(count)
+            .map_err(|e| flag_error("--point-light/--dir-light", Field::Lights, e))?;
         if let Some(first) = s.lights.first_mut() {
             first.vector = self.light_pos.unwrap_or(first.vector);
-            first.color = self.light_color.unwrap_or(first.color);
+            if let Some(c) = self.light_color {
+                first.color = c;
+                first.intensity = 1.0;
+            }
             if self.light_kind == LightKindArg::Directional {
                 first.kind = LightKind::Directional;
             }
@@ -384,85 +476,63 @@ impl SceneArgs {
             s.lights.push(Light::point(p, c));
         }
         for &(d, c) in &self.dir_light {
-            if !direction_ok(d) {
-                return Err(format!(
-                    "--dir-light: the direction {d} has no length; give the direction towards the light"
-                ));
-            }
+            let d =
+                limits::direction(d).map_err(|e| flag_error("--dir-light", Field::Lights, e))?;
             s.lights.push(Light::directional(d, c));
         }
-        if let Some(first) = s.lights.first()
-            && first.kind == LightKind::Directional
-            && !direction_ok(first.vector)
-        {
-            return Err(format!(
-                "--light-pos: a directional light needs a direction, and {} has no length",
-                first.vector
-            ));
-        }
-        s.attenuation = self.attenuation.unwrap_or(s.attenuation);
-        s.terms = Terms {
-            ambient: !self.no_ambient,
-            diffuse: !self.no_diffuse,
-            specular: !self.no_specular,
-        };
-        s.double_sided = self.double_sided;
-        s.vertex_colors = !self.no_vertex_colors;
-        Ok(s)
+        Ok(())
     }
 }
 
-/// A usable light direction: its length squared is positive and finite in
-/// f32 (the shader normalizes it).
-fn direction_ok(d: Vec3) -> bool {
-    let l2 = d.length_squared();
-    l2.is_finite() && l2 > f32::MIN_POSITIVE
+fn flag_error(flag: &'static str, field: Field, source: LimitError) -> CliError {
+    CliError::Scene {
+        flag,
+        source: SceneError { field, source },
+    }
 }
 
-fn parse_vec3(s: &str) -> Result<Vec3, String> {
+fn parse_vec3(s: &str) -> Result<Vec3, ValueError> {
     let parts: Vec<&str> = s.split(',').map(str::trim).collect();
     if parts.len() != 3 {
-        return Err(format!(
+        return Err(ValueError::Malformed(format!(
             "expected three comma-separated numbers, got {} value(s)",
             parts.len()
-        ));
+        )));
     }
     let mut v = [0.0f32; 3];
     for (slot, p) in v.iter_mut().zip(&parts) {
-        let x: f32 = p.parse().map_err(|_| format!("'{p}' is not a number"))?;
+        let x: f32 = p
+            .parse()
+            .map_err(|_| ValueError::Malformed(format!("'{p}' is not a number")))?;
         if !x.is_finite() {
-            return Err(format!("'{p}' is not finite"));
+            return Err(ValueError::Malformed(format!("'{p}' is not finite")));
         }
         *slot = x;
     }
     Ok(Vec3::from_array(v))
 }
 
-/// r,g,b with each component finite and in [0, MAX_COEFFICIENT].
-pub fn parse_coefficient(s: &str) -> Result<Vec3, String> {
-    let v = parse_vec3(s)?;
-    if v.min_element() < 0.0 {
-        return Err("components must not be negative".into());
-    }
-    if v.max_element() > MAX_COEFFICIENT {
-        return Err(format!("components must be at most {MAX_COEFFICIENT}"));
-    }
-    Ok(v)
+/// r,g,b with each component finite and in `[0, limits::MAX_COEFFICIENT]`.
+pub fn parse_coefficient(s: &str) -> Result<Vec3, ValueError> {
+    limits::coefficient(parse_vec3(s)?).map_err(ValueError::from)
 }
 
-/// x,y,z with each component finite and at most MAX_COORDINATE in magnitude.
-pub fn parse_position(s: &str) -> Result<Vec3, String> {
-    let v = parse_vec3(s)?;
-    if v.abs().max_element() > MAX_COORDINATE {
-        return Err(format!(
-            "coordinates must be at most {MAX_COORDINATE:e} in magnitude"
-        ));
-    }
-    Ok(v)
+/// x,y,z with each component finite and at most `limits::MAX_COORDINATE` in magnitude.
+pub fn parse_position(s: &str) -> Result<Vec3, ValueError> {
+    limits::position(parse_vec3(s)?).map_err(ValueError::from)
+}
+
+/// A whole number of segments in `limits::MIN_SEGMENTS..=limits::MAX_SEGMENTS`.
+pub fn parse_segments(s: &str) -> Result<u32, ValueError> {
+    let n: u32 = s
+        .trim()
+        .parse()
+        .map_err(|_| ValueError::Malformed(format!("'{s}' is not a whole number of segments")))?;
+    limits::segments(n).map_err(ValueError::from)
 }
 
 /// x,y,z[@r,g,b]: a light's position or direction and its colour (default 0.7 grey).
-pub fn parse_light(s: &str) -> Result<(Vec3, Vec3), String> {
+pub fn parse_light(s: &str) -> Result<(Vec3, Vec3), ValueError> {
     let (v, c) = match s.split_once('@') {
         Some((v, c)) => (v, Some(c)),
         None => (s, None),
@@ -476,58 +546,44 @@ pub fn parse_light(s: &str) -> Result<(Vec3, Vec3), String> {
 }
 
 /// kl,kq: two finite, non-negative attenuation coefficients.
-pub fn parse_attenuation(s: &str) -> Result<[f32; 2], String> {
+pub fn parse_attenuation(s: &str) -> Result<[f32; 2], ValueError> {
     let parts: Vec<&str> = s.split(',').map(str::trim).collect();
     let [kl, kq] = parts.as_slice() else {
-        return Err(format!(
+        return Err(ValueError::Malformed(format!(
             "expected two comma-separated numbers kl,kq, got {} value(s)",
             parts.len()
-        ));
+        )));
     };
     let mut out = [0.0f32; 2];
     for (slot, p) in out.iter_mut().zip([kl, kq]) {
-        let x: f32 = p.parse().map_err(|_| format!("'{p}' is not a number"))?;
-        if !x.is_finite() || !(0.0..=MAX_COEFFICIENT).contains(&x) {
-            return Err(format!(
-                "'{p}' must be finite and between 0 and {MAX_COEFFICIENT}"
-            ));
-        }
-        *slot = x;
+        let x: f32 = p
+            .parse()
+            .map_err(|_| ValueError::Malformed(format!("'{p}' is not a number")))?;
+        *slot = limits::scalar_coefficient(x).map_err(ValueError::from)?;
     }
     Ok(out)
 }
 
-/// A finite shininess in [0, MAX_SHININESS].
-pub fn parse_shininess(s: &str) -> Result<f32, String> {
+/// A finite shininess in `[0, limits::MAX_SHININESS]`.
+pub fn parse_shininess(s: &str) -> Result<f32, ValueError> {
     let n: f32 = s
         .trim()
         .parse()
-        .map_err(|_| format!("'{s}' is not a number"))?;
-    if !n.is_finite() {
-        return Err(format!("'{s}' is not finite"));
-    }
-    if !(0.0..=MAX_SHININESS).contains(&n) {
-        return Err(format!("must be between 0 and {MAX_SHININESS}"));
-    }
-    Ok(n)
+        .map_err(|_| ValueError::Malformed(format!("'{s}' is not a number")))?;
+    limits::shininess(n).map_err(ValueError::from)
 }
 
-/// WIDTHxHEIGHT with each side in [1, MAX_SIDE].
-pub fn parse_size(s: &str) -> Result<(u32, u32), String> {
-    let (w, h) = s
-        .split_once(['x', 'X'])
-        .ok_or_else(|| format!("expected WIDTHxHEIGHT such as 640x480, got '{s}'"))?;
-    let side = |t: &str| -> Result<u32, String> {
+/// WIDTHxHEIGHT with each side in `[1, limits::MAX_SIDE]`.
+pub fn parse_size(s: &str) -> Result<(u32, u32), ValueError> {
+    let (w, h) = s.split_once(['x', 'X']).ok_or_else(|| {
+        ValueError::Malformed(format!("expected WIDTHxHEIGHT such as 640x480, got '{s}'"))
+    })?;
+    let side = |t: &str| -> Result<u32, ValueError> {
         let v: u32 = t
             .trim()
             .parse()
-            .map_err(|_| format!("'{t}' is not a whole number"))?;
-        if !(1..=MAX_SIDE).contains(&v) {
-            return Err(format!(
-                "each side must be between 1 and {MAX_SIDE}, got {v}"
-            ));
-        }
-        Ok(v)
+            .map_err(|_| ValueError::Malformed(format!("'{t}' is not a whole number")))?;
+        limits::side(v).map_err(ValueError::from)
     };
     Ok((side(w)?, side(h)?))
 }
@@ -538,19 +594,22 @@ mod tests {
 
     #[test]
     fn parsers_accept_good_and_refuse_bad_values() {
-        assert_eq!(parse_size("640x480"), Ok((640, 480)));
+        assert_eq!(parse_size("640x480").ok(), Some((640, 480)));
         assert!(parse_size("0x480").is_err());
         assert!(parse_size("100000x100000").is_err());
         assert!(parse_size("640").is_err());
-        assert_eq!(parse_coefficient("1, 0.5,0"), Ok(Vec3::new(1.0, 0.5, 0.0)));
+        assert_eq!(
+            parse_coefficient("1, 0.5,0").ok(),
+            Some(Vec3::new(1.0, 0.5, 0.0))
+        );
         for bad in [
             "nan,0,0", "inf,0,0", "-1,0,0", "1,2", "1,2,3,4", "a,b,c", "1e9,0,0",
         ] {
             assert!(parse_coefficient(bad).is_err(), "{bad}");
         }
         assert_eq!(
-            parse_position("-20,10,10"),
-            Ok(Vec3::new(-20.0, 10.0, 10.0))
+            parse_position("-20,10,10").ok(),
+            Some(Vec3::new(-20.0, 10.0, 10.0))
         );
         assert!(parse_position("1e38,0,0").is_err());
         for bad in ["nan", "inf", "-1", "10001", "x"] {

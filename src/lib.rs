@@ -1,16 +1,24 @@
 //! phong-lab: see, measure and test the Phong reflection model on the GPU.
 //!
-//! - [`model`]: the reflection model in f64, the reference every test trusts.
-//! - [`scene`]: meshes, material, light and camera, with no GPU types.
-//! - [`render`]: the one wgpu renderer every front end draws through.
-//! - [`app`]: the egui viewer.
-//! - [`cli`]: the command line (`render`, and the viewer's flags).
+//! The modules stand in floors; each imports only from the floors below it
+//! (`tests/layout.rs` checks this), bottom to top:
+//!
+//! 1. [`model`]: the reflection model in f64, the math every test trusts;
+//!    [`metric`]: error metrics between images.
+//! 2. [`scene`]: the one `Scene` (mesh, optional analytic surface, material,
+//!    lights, camera), its limits, the seed, the glTF loader, the hard cases.
+//! 3. [`reference`]: the f64 reference images (mesh ray-cast, analytic surfaces).
+//! 4. [`render`]: feature key → shader variant → pipeline → pass.
+//! 5. [`bench`]: the accuracy-versus-time sweep and the variant comparison.
+//! 6. [`app`]: the egui viewer, desktop and web.
+//! 7. [`cli`]: the command line, used by nobody but `main.rs`.
 
 pub mod app;
 pub mod bench;
 pub mod cli;
 pub mod metric;
 pub mod model;
+pub mod reference;
 pub mod render;
 pub mod scene;
 

@@ -24,16 +24,13 @@ fn main() -> ExitCode {
     env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).init();
     let cli = Cli::parse();
     let result = match cli.command {
-        None => phong_lab::app::run_native(None),
-        Some(Command::View(args)) => args
-            .scene_args()
-            .map_err(anyhow::Error::msg)
-            .and_then(|a| phong_lab::app::run_native(Some(a))),
+        None => phong_lab::app::run_native(phong_lab::scene::Scene::seed()),
+        Some(Command::View(args)) => view(&args),
         Some(Command::Render(args)) => render(&args),
-        Some(Command::Bench(args)) => phong_lab::bench::run_cli(&args).map_err(anyhow::Error::msg),
+        Some(Command::Bench(args)) => bench(&args),
         Some(Command::Shader(args)) => phong_lab::cli::shader_text(&args)
             .map(|text| print!("{text}"))
-            .map_err(anyhow::Error::msg),
+            .map_err(anyhow::Error::from),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -44,10 +41,31 @@ fn main() -> ExitCode {
     }
 }
 
+/// `phong-lab view`: the viewer on the flags' scene.
+#[cfg(not(target_arch = "wasm32"))]
+fn view(args: &phong_lab::cli::ViewArgs) -> anyhow::Result<()> {
+    let scene = args.scene_args()?.build()?;
+    phong_lab::app::run_native(scene)
+}
+
+/// `phong-lab bench`, with the drivers' on-disk shader caches off so that
+/// pipeline creation is timed cold.
+#[cfg(not(target_arch = "wasm32"))]
+fn bench(args: &phong_lab::cli::BenchArgs) -> anyhow::Result<()> {
+    // SAFETY: set at the edge, before any other thread exists or a driver is loaded.
+    unsafe {
+        // Mesa keeps a shader cache on disk.
+        std::env::set_var("MESA_SHADER_CACHE_DISABLE", "true");
+        // NVIDIA's driver keeps its own.
+        std::env::set_var("__GL_SHADER_DISK_CACHE", "0");
+    }
+    Ok(phong_lab::bench::run_cli(&args.options())?)
+}
+
 /// `phong-lab render`: the scene through the shared renderer, to a PNG.
 #[cfg(not(target_arch = "wasm32"))]
 fn render(args: &RenderArgs) -> anyhow::Result<()> {
-    let scene = SceneArgs::build(&args.scene).map_err(anyhow::Error::msg)?;
+    let scene = SceneArgs::build(&args.scene)?;
     let ctx = GpuContext::headless()?;
     let (width, height) = args.size;
     let target = OffscreenTarget::new(&ctx.device, width, height, DISPLAY_FORMAT)?;
@@ -62,7 +80,7 @@ fn render(args: &RenderArgs) -> anyhow::Result<()> {
         "wrote {} ({width}x{height}, {} shading, {} triangles, {})",
         args.out.display(),
         scene.shading.name(),
-        scene.mesh.triangle_count(),
+        scene.mesh().triangle_count(),
         ctx.adapter_label()
     );
     Ok(())

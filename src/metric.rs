@@ -94,16 +94,6 @@ pub fn from_rgba32f(pixels: &[[f32; 4]]) -> CoverageImage {
         .collect()
 }
 
-/// A reference quantized as an 8-bit UNORM target would store it
-/// (round to nearest), so that comparing with an RGBA8 image measures the
-/// shader, not the quantization.
-pub fn quantize(image: &[Option<DVec3>]) -> CoverageImage {
-    image
-        .iter()
-        .map(|c| c.map(|c| (c.clamp(DVec3::ZERO, DVec3::ONE) * 255.0).round() / 255.0))
-        .collect()
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -1,4 +1,4 @@
-//! glTF import: the real models of the workplace's `models/` folder, the
+//! glTF import: the real models of the folder `PHONG_LAB_MODELS` names, the
 //! shipped assets, hand-made invalid files with their exact errors, and the
 //! fuzz target's code path.
 
@@ -10,26 +10,20 @@ use phong_lab::metric;
 use phong_lab::scene::gltf_import::{self, Resources};
 use phong_lab::scene::{Scene, Shading, assets};
 
-/// The real models: `PHONG_LAB_MODELS`, else `../shared/models` beside the
-/// checkout. `.ci/run` sets the variable where that folder exists, and then a
-/// missing folder fails; without either, these checks skip with a message.
+/// The real models: the folder `PHONG_LAB_MODELS` names. Set, it must be a
+/// folder (a wrong path fails); unset, these checks skip with a message.
 fn models_dir() -> Option<PathBuf> {
-    if let Some(dir) = std::env::var_os("PHONG_LAB_MODELS") {
-        let dir = PathBuf::from(dir);
-        assert!(
-            dir.is_dir(),
-            "PHONG_LAB_MODELS={} is not a folder",
-            dir.display()
-        );
-        return Some(dir);
-    }
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/models");
-    if dir.is_dir() {
-        Some(dir)
-    } else {
-        eprintln!("skipped: no models folder (set PHONG_LAB_MODELS)");
-        None
-    }
+    let Some(dir) = std::env::var_os("PHONG_LAB_MODELS") else {
+        eprintln!("skipped: set PHONG_LAB_MODELS to the real models' folder");
+        return None;
+    };
+    let dir = PathBuf::from(dir);
+    assert!(
+        dir.is_dir(),
+        "PHONG_LAB_MODELS={} is not a folder",
+        dir.display()
+    );
+    Some(dir)
 }
 
 /// Triangle counts from the models folder's README.
@@ -64,7 +58,7 @@ fn every_real_model_loads_with_its_triangle_count_and_renders_without_nan() {
         for shading in Shading::ALL {
             let mut s = scene.clone();
             s.shading = shading;
-            let px = common::render_raw_f32(&ctx, &s, 96, 72);
+            let px = common::render_raw_f32(ctx, &s, 96, 72);
             assert!(
                 px.iter()
                     .all(|p| p.iter().all(|v| v.is_finite() && *v >= 0.0)),
@@ -127,7 +121,7 @@ fn framed_assets_match_their_snapshots() {
         let imported = gltf_import::load_bytes(bytes, file, Resources::None, None).unwrap();
         let mut scene = Scene::from_import(imported);
         scene.shading = Shading::Phong;
-        let image = common::render_rgba8(&ctx, &scene, 320, 240);
+        let image = common::render_rgba8(ctx, &scene, 320, 240);
         common::assert_snapshot(&format!("gltf_{file}"), &image);
     }
 }
@@ -245,7 +239,7 @@ fn bunny_loads_and_its_bounds_frame_the_camera() {
     let Some(dir) = models_dir() else { return };
     let bunny = gltf_import::load_file(&dir.join("stanford-bunny.glb"), None).unwrap();
     let scene = Scene::from_import(bunny);
-    let (lo, hi) = scene.mesh.bounds().unwrap();
+    let (lo, hi) = scene.mesh().bounds().unwrap();
     let centre = (lo + hi) * 0.5;
     assert!((scene.camera.target - centre).length() < 1e-4);
     assert_eq!(

@@ -6,12 +6,12 @@
 mod common;
 
 use glam::{DVec3, Vec3};
-use phong_lab::bench::analytic::{self, Surface};
 use phong_lab::metric::{self, CoverageImage, compare};
-use phong_lab::model::{NormalHandling, raycast};
+use phong_lab::model::NormalHandling;
+use phong_lab::reference::{analytic, raycast};
 use phong_lab::render::GpuContext;
 use phong_lab::scene::hard_cases::{self, HardCase};
-use phong_lab::scene::{Scene, Shading};
+use phong_lab::scene::{Scene, Shading, Surface};
 
 const W: u32 = 256;
 const H: u32 = 192;
@@ -72,9 +72,9 @@ fn each_scheme(name: &str, mut f: impl FnMut(Shading, &Scene, &CoverageImage)) {
     let c = case(name);
     let ctx = common::gpu();
     for shading in Shading::ALL {
-        let mut scene = (c.build)();
+        let mut scene = (c.build)().unwrap();
         scene.shading = shading;
-        let img = raw(&ctx, &scene);
+        let img = raw(ctx, &scene);
         assert!(
             covered(&img) > 0,
             "{name} ({}): nothing drawn",
@@ -118,10 +118,10 @@ fn every_case_in_every_scheme_is_finite_and_non_negative() {
     let ctx = common::gpu();
     for c in hard_cases::all() {
         for shading in Shading::ALL {
-            let mut scene = (c.build)();
+            let mut scene = (c.build)().unwrap();
             scene.shading = shading;
             // raw() asserts finiteness and sign of every pixel.
-            let img = raw(&ctx, &scene);
+            let img = raw(ctx, &scene);
             assert!(
                 covered(&img) > 0,
                 "{} ({}): nothing drawn",
@@ -140,7 +140,7 @@ fn shininess_0_gives_full_specular_where_lit_and_facing() {
         spec_only.terms.ambient = false;
         spec_only.terms.diffuse = false;
         let ctx = common::gpu();
-        let s = raw(&ctx, &spec_only);
+        let s = raw(ctx, &spec_only);
         let full = (scene.lights[0].radiance() * scene.material.ks).x as f64;
         let values: Vec<f64> = s.iter().flatten().map(|c| c.x).collect();
         let at_full = values
@@ -245,7 +245,7 @@ fn grazing_light_sweeps_through_the_horizon_without_pops() {
         // Light from the eye's side: R points away from the eye near the
         // horizon, so only diffuse changes, by k_d·I_p·Δ(sin θ) = 0.85·0.7·0.00175
         // ≈ 1e-3 per 0.1° step. A pop (a term switching on or off) would be larger.
-        let s = sweep(&ctx, shading, true);
+        let s = sweep(ctx, shading, true);
         let worst = s
             .windows(2)
             .map(|w| (w[1].0 - w[0].0).abs())
@@ -256,7 +256,7 @@ fn grazing_light_sweeps_through_the_horizon_without_pops() {
         // the eye, so the model itself cuts a visible highlight off where N·L
         // reaches 0 (its terminator discontinuity, in the reference too). The
         // GPU must follow the reference step for step: no extra pops.
-        let s = sweep(&ctx, shading, false);
+        let s = sweep(ctx, shading, false);
         for (i, w) in s.windows(2).enumerate() {
             let (gpu, reference) = (w[1].0 - w[0].0, w[1].1 - w[0].1);
             assert!(
@@ -296,7 +296,7 @@ fn a_light_1e20_away_lights_like_a_directional_light() {
             scene.lights[0].vector / 1e20,
             scene.lights[0].color,
         );
-        let d = raw(&ctx, &dir);
+        let d = raw(ctx, &dir);
         let e = p99_error(img, &d);
         assert!(e <= RAW_TOLERANCE, "{}: {e}", shading.name());
         assert!(p99_error(img, &reference(scene)) <= RAW_TOLERANCE);
@@ -328,9 +328,10 @@ fn cancelling_normals_match_the_reference() {
 fn non_unit_normals_light_as_unit_normals() {
     let ctx = common::gpu();
     each_scheme("non-unit normals", |shading, _, img| {
-        let mut unit = Scene::with_model(phong_lab::scene::ModelChoice::Sphere { segments: 64 });
+        let mut unit =
+            Scene::with_model(phong_lab::scene::ModelChoice::Sphere { segments: 64 }).unwrap();
         unit.shading = shading;
-        let u = raw(&ctx, &unit);
+        let u = raw(ctx, &unit);
         // Renormalizing a √3-long vector differs from the unit one by ulps.
         assert!(
             compare(img, &u).shading.max / 255.0 < 1e-5,
@@ -343,18 +344,34 @@ fn non_unit_normals_light_as_unit_normals() {
 #[test]
 fn non_uniform_scale_lights_like_the_analytic_ellipsoid() {
     let ctx = common::gpu();
-    let mut scene = (case("non-uniform scale").build)();
+    let mut scene = (case("non-uniform scale").build)().unwrap();
     scene.shading = Shading::Phong;
-    let gpu = metric::from_rgba8(&common::render_rgba8(&ctx, &scene, W, H));
+    let gpu = metric::from_rgba8(&common::render_rgba8(ctx, &scene, W, H));
+    // The ellipsoid in closed form, with no object transform...
+    let mut untransformed = scene.clone();
+    untransformed.world_from_local = glam::Mat4::IDENTITY;
     let hits = analytic::cast(
         Surface::Ellipsoid {
             radii: DVec3::new(20.0, 10.0, 10.0),
         },
-        &scene,
+        &untransformed,
         W,
         H,
+    )
+    .unwrap();
+    let ellipsoid = hits.shade(&scene);
+    // ...is the scene's own sphere seen through its transform.
+    let through_transform = analytic::reference_image(&scene, W, H).unwrap();
+    // Both are exact (the closed-form ellipsoid, and the exact sphere in
+    // object space): they differ by f64 rounding only, far below one level.
+    // A silhouette pixel centre within rounding of the surface may flip
+    // coverage, so a handful of coverage differences are allowed.
+    let same = compare(&through_transform, &ellipsoid);
+    assert!(
+        same.shading.max <= 1.0 && same.geometric_pixels() <= 8,
+        "{same:?}"
     );
-    let c = compare(&gpu, &hits.shade(&scene));
+    let c = compare(&gpu, &ellipsoid);
     eprintln!("ellipsoid: {c:?}");
     // The 256-segment mesh is within a fraction of a level of the true
     // surface (the benchmark's sphere rows), so the seed bounds apply.
@@ -390,10 +407,10 @@ fn non_uniform_scale_lights_like_the_analytic_ellipsoid() {
 fn mirrored_scale_draws_and_lights_front_faces() {
     assert_matches_reference("mirrored", RAW_TOLERANCE);
     let ctx = common::gpu();
-    let mirrored = raw(&ctx, &(case("mirrored").build)());
-    let mut plain = (case("mirrored").build)();
+    let mirrored = raw(ctx, &(case("mirrored").build)().unwrap());
+    let mut plain = (case("mirrored").build)().unwrap();
     plain.world_from_local = glam::Mat4::IDENTITY;
-    let plain = raw(&ctx, &plain);
+    let plain = raw(ctx, &plain);
     // A sphere mirrored is the same sphere: the same pixels are covered.
     assert_eq!(covered(&mirrored), covered(&plain));
 }
@@ -417,18 +434,19 @@ fn singular_scale_lights_the_disc_with_its_normal() {
 fn degenerate_triangles_change_nothing() {
     let ctx = common::gpu();
     each_scheme("degenerate triangles", |shading, _, img| {
-        let mut clean = Scene::with_model(phong_lab::scene::ModelChoice::Sphere { segments: 32 });
+        let mut clean =
+            Scene::with_model(phong_lab::scene::ModelChoice::Sphere { segments: 32 }).unwrap();
         clean.shading = shading;
-        assert_eq!(img, &raw(&ctx, &clean), "{}", shading.name());
+        assert_eq!(img, &raw(ctx, &clean), "{}", shading.name());
     });
 }
 
 fn assert_same_as_unit_scale(name: &str) {
     let ctx = common::gpu();
     each_scheme(name, |shading, _, img| {
-        let mut unit = hard_cases::scaled_scene(1.0);
+        let mut unit = hard_cases::scaled_scene(1.0).unwrap();
         unit.shading = shading;
-        let c = compare(img, &raw(&ctx, &unit));
+        let c = compare(img, &raw(ctx, &unit));
         // Scale changes only f32 rounding: a 1e-6-relative error in positions
         // moves no pixel's coverage except at exact edge ties.
         assert!(
@@ -458,7 +476,7 @@ fn tiny_coordinates_render_as_unit_scale() {
 fn k_above_1_saturates_and_never_wraps() {
     let ctx = common::gpu();
     each_scheme("k above 1", |shading, scene, img| {
-        let display = metric::from_rgba8(&common::render_rgba8(&ctx, scene, W, H));
+        let display = metric::from_rgba8(&common::render_rgba8(ctx, scene, W, H));
         let mut saturated = 0;
         for (r, d) in img.iter().zip(&display) {
             let (Some(r), Some(d)) = (r, d) else { continue };
@@ -483,9 +501,9 @@ fn k_above_1_saturates_and_never_wraps() {
 #[test]
 fn gouraud_pixels_stay_within_their_vertex_intensities() {
     let ctx = common::gpu();
-    let mut scene = (case("Gouraud convexity").build)();
+    let mut scene = (case("Gouraud convexity").build)().unwrap();
     scene.shading = Shading::Gouraud;
-    let img = raw(&ctx, &scene);
+    let img = raw(ctx, &scene);
     let hits = raycast::cast(&scene, W, H);
     let (m, l) = (scene.reference_material(), scene.reference_lighting());
     let mut checked = 0;
@@ -513,30 +531,53 @@ fn gouraud_pixels_stay_within_their_vertex_intensities() {
 
 #[test]
 fn k_values_and_terms_never_make_negative_light() {
-    // A sanity check of the guard order across the other extremes at once:
-    // zero light, zero coefficients, n = 0 on a grazing plane.
+    // The guard order across the other extremes at once: zero diffuse and
+    // n = 0 on a plane, lit from just below its horizon (N·L < 0) and from
+    // exactly on it (N·L = 0). With n = 0 the specular term is all of
+    // k_s·I_p wherever N·L > 0: an ungated term would add 0.7 below the horizon.
     let ctx = common::gpu();
-    let mut scene = hard_cases::grazing(0.0);
-    scene.material.shininess = 0.0;
-    scene.material.kd = Vec3::ZERO;
-    for shading in Shading::ALL {
-        scene.shading = shading;
-        raw(&ctx, &scene);
+    for elevation in [-1.0, 0.0] {
+        let mut scene = hard_cases::grazing(elevation);
+        scene.material.shininess = 0.0;
+        scene.material.kd = Vec3::ZERO;
+        let ambient = (scene.ambient * scene.material.ka).as_dvec3();
+        let lit = ambient + (scene.material.ks * scene.lights[0].radiance()).as_dvec3();
+        for shading in Shading::ALL {
+            scene.shading = shading;
+            let img = raw(ctx, &scene);
+            assert!(
+                covered(&img) > 0,
+                "{}: the plane is in view",
+                shading.name()
+            );
+            for p in img.iter().flatten() {
+                let is = |v: DVec3| (*p - v).abs().max_element() <= EXACT_TOLERANCE;
+                // On the horizon, f32 rounding of the normal and light
+                // transforms leaves N·L = ±1e-8 or so per pixel: n = 0 then
+                // gives all of k_s·I_p or none, never a value in between.
+                let ok = is(ambient) || (elevation == 0.0 && is(lit));
+                assert!(
+                    ok,
+                    "{} at {elevation}°: {p} is neither the ambient term {ambient} nor {lit}",
+                    shading.name()
+                );
+            }
+        }
     }
 }
 
 #[test]
 fn the_light_on_the_surface_case_puts_it_exactly_on_a_vertex() {
-    let s = (case("light on the surface").build)();
+    let s = (case("light on the surface").build)().unwrap();
     let light = s.lights[0].vector;
-    assert!(s.mesh.positions.contains(&light), "{light}");
+    assert!(s.mesh().positions.contains(&light), "{light}");
     assert!(
         (light - Vec3::new(7.0, 0.0, 0.0)).length() < 1e-5,
         "the inner equator: {light}"
     );
     // Something is lit beyond ambient: across the hole faces the light.
     let ctx = common::gpu();
-    let img = raw(&ctx, &s);
+    let img = raw(ctx, &s);
     let ambient = (s.ambient * s.material.ka).as_dvec3();
     assert!(img.iter().flatten().any(|p| p.x > ambient.x + 0.05));
 }

@@ -5,7 +5,8 @@ mod common;
 
 use glam::Vec3;
 use phong_lab::metric::{self, compare};
-use phong_lab::model::{NormalHandling, raycast};
+use phong_lab::model::NormalHandling;
+use phong_lab::reference::raycast;
 use phong_lab::render::shader::Program;
 use phong_lab::render::{OffscreenTarget, Renderer};
 use phong_lab::scene::{Light, ModelChoice, Scene, Shading};
@@ -17,7 +18,7 @@ const H: u32 = 240;
 /// p99 ≤ 3; half a level of each is the 8-bit quantization.
 fn assert_matches_reference(scene: &Scene, what: &str) {
     let ctx = common::gpu();
-    let gpu = metric::from_rgba8(&common::render_rgba8(&ctx, scene, W, H));
+    let gpu = metric::from_rgba8(&common::render_rgba8(ctx, scene, W, H));
     let hits = raycast::cast(scene, W, H);
     let reference = hits.shade(
         scene.shading,
@@ -66,7 +67,10 @@ fn sixteen_mixed_lights_match_the_reference_in_every_scheme() {
 fn attenuation_and_term_switches_match_the_reference() {
     let mut scene = Scene::seed();
     scene.lights[0].intensity = 4.0;
-    scene.attenuation = [0.01, 0.002];
+    scene.attenuation = phong_lab::scene::Attenuation::Distance {
+        linear: 0.01,
+        quadratic: 0.002,
+    };
     assert_matches_reference(&scene, "attenuated");
     let mut scene = Scene::seed();
     scene.material.ks = Vec3::ZERO;
@@ -82,10 +86,10 @@ fn attenuation_and_term_switches_match_the_reference() {
 
 #[test]
 fn vertex_colours_tint_ambient_and_diffuse() {
-    let mut scene = Scene::with_model(ModelChoice::Sphere { segments: 48 });
-    let mut mesh = (*scene.mesh).clone();
+    let mut scene = Scene::with_model(ModelChoice::Sphere { segments: 48 }).unwrap();
+    let mut mesh = (**scene.mesh()).clone();
     mesh.colors = Some(mesh.normals.iter().map(|n| n.abs()).collect());
-    scene.mesh = std::sync::Arc::new(mesh);
+    scene.set_mesh(mesh, None);
     for shading in Shading::ALL {
         scene.shading = shading;
         assert_matches_reference(&scene, &format!("vertex colours, {}", shading.name()));

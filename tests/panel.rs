@@ -1,9 +1,11 @@
-//! The side panel rendered headless (egui_kittest on wgpu) and driven by real clicks.
+//! The side panel rendered headless (egui_kittest on wgpu) and driven by real
+//! clicks. The panel edits the `Scene` itself: there is no second copy.
 
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
-use phong_lab::app::panel::{PanelState, Readout, panel_ui};
-use phong_lab::scene::{Scene, Shading};
+use glam::Vec3;
+use phong_lab::app::panel::{Readout, ViewOptions, keep_valid, panel_ui};
+use phong_lab::scene::{ModelChoice, Scene, Shading, hard_cases, limits};
 
 fn readout() -> Readout {
     Readout {
@@ -17,21 +19,25 @@ fn readout() -> Readout {
     }
 }
 
+fn harness(scene: Scene) -> Harness<'static, Scene> {
+    Harness::builder().build_ui_state(
+        |ui, scene: &mut Scene| {
+            panel_ui(ui, scene, &mut ViewOptions::default(), &readout());
+        },
+        scene,
+    )
+}
+
 #[test]
 fn panel_matches_its_snapshot() {
     let mut harness = Harness::builder()
         .with_size(egui::vec2(340.0, 700.0))
         .wgpu()
         .build_ui_state(
-            |ui, state: &mut PanelState| {
-                panel_ui(
-                    ui,
-                    state,
-                    &mut phong_lab::app::panel::ViewOptions::default(),
-                    &readout(),
-                );
+            |ui, scene: &mut Scene| {
+                panel_ui(ui, scene, &mut ViewOptions::default(), &readout());
             },
-            PanelState::from_scene(&Scene::seed()),
+            Scene::seed(),
         );
     harness.run();
     // kittest's own comparison; a missing reference fails, UPDATE_SNAPSHOTS=1 writes it.
@@ -40,43 +46,68 @@ fn panel_matches_its_snapshot() {
 
 #[test]
 fn clicking_a_scheme_changes_the_scene() {
-    let mut harness = Harness::builder().build_ui_state(
-        |ui, state: &mut PanelState| {
-            panel_ui(
-                ui,
-                state,
-                &mut phong_lab::app::panel::ViewOptions::default(),
-                &readout(),
-            );
-        },
-        PanelState::from_scene(&Scene::seed()),
-    );
+    let mut harness = harness(Scene::seed());
     harness.run();
     assert_eq!(harness.state().shading, Shading::Phong);
     harness.get_by_label("Gouraud").click();
     harness.run();
     assert_eq!(harness.state().shading, Shading::Gouraud);
+}
+
+/// Regression: `view --ka 50,0,0` showed k_a = 10 on the first frame, because
+/// the panel's own copy capped coefficients at 10 and wrote them back.
+#[test]
+fn values_the_command_line_accepts_pass_through_the_panel_unchanged() {
     let mut scene = Scene::seed();
-    harness.state().apply(&mut scene);
-    assert_eq!(scene.shading, Shading::Gouraud);
+    scene.material.ka = Vec3::new(50.0, 0.0, 0.0);
+    scene.material.ks = Vec3::splat(limits::MAX_COEFFICIENT);
+    scene.material.shininess = limits::MAX_SHININESS;
+    scene.ambient = Vec3::new(0.0, 0.0, 700.0);
+    scene.lights[0].color = Vec3::splat(999.0);
+    let before = scene.clone();
+    let mut harness = harness(scene);
+    for _ in 0..3 {
+        harness.run();
+    }
+    let after = harness.state();
+    assert_eq!(after.material, before.material);
+    assert_eq!(after.ambient, before.ambient);
+    assert_eq!(after.lights, before.lights);
 }
 
 #[test]
-fn sanitize_refuses_non_finite_and_clamps_absurd_values() {
-    let seed = PanelState::from_scene(&Scene::seed());
-    let mut s = seed.clone();
-    s.shininess = f32::NAN;
-    s.ka.scale = f32::INFINITY;
-    s.kd.color[0] = -3.0;
-    s.lights[0].vector[1] = f32::NEG_INFINITY;
-    s.segments = 0;
-    s.sanitize(&seed);
-    assert_eq!(s.shininess, seed.shininess);
-    assert_eq!(s.ka.scale, seed.ka.scale);
-    assert_eq!(s.kd.color[0], 0.0);
-    assert_eq!(s.lights[0].vector[1], seed.lights[0].vector[1]);
-    assert_eq!(s.segments, phong_lab::scene::MIN_SEGMENTS);
-    s.shininess = 1e9;
-    s.sanitize(&seed);
-    assert_eq!(s.shininess, phong_lab::cli::MAX_SHININESS);
+fn an_invalid_edit_is_undone_and_the_scene_stays_valid() {
+    // What a typed "nan" or "1e40" in a number field would leave behind.
+    for edit in [
+        |s: &mut Scene| s.material.shininess = f32::NAN,
+        |s: &mut Scene| s.material.kd.y = 2.0e3,
+        |s: &mut Scene| s.lights[0].vector.x = f32::NEG_INFINITY,
+    ] {
+        let previous = Scene::seed();
+        let mut scene = previous.clone();
+        edit(&mut scene);
+        assert!(scene.validate().is_err());
+        keep_valid(&mut scene, previous);
+        assert!(scene.validate().is_ok(), "{:?}", scene.validate());
+        assert_eq!(scene.material, Scene::seed().material);
+        assert_eq!(scene.lights, Scene::seed().lights);
+    }
+}
+
+/// Regression: a hard case on a plane kept `Scene::model` = seed torus, so
+/// "vs f64" compared the plane with the analytic torus.
+#[test]
+fn a_plane_hard_case_has_no_analytic_surface() {
+    let plane = hard_cases::plane_scene();
+    assert_eq!(plane.model(), ModelChoice::Imported);
+    assert_eq!(plane.surface(), None);
+    let err = phong_lab::reference::analytic::reference_image(&plane, 32, 24).unwrap_err();
+    assert_eq!(err, phong_lab::reference::analytic::Unavailable::NoSurface);
+    // Every case built on an edited mesh says the same; the untouched
+    // procedural ones keep their surface.
+    for c in hard_cases::all() {
+        let s = (c.build)().unwrap();
+        let procedural = s.model() != ModelChoice::Imported;
+        assert_eq!(s.surface().is_some(), procedural, "{}", c.name);
+    }
 }

@@ -4,7 +4,8 @@ mod common;
 
 use glam::{DVec3, DVec4};
 use phong_lab::metric::{self, compare};
-use phong_lab::model::{self, NormalHandling, raycast};
+use phong_lab::model::{self, NormalHandling};
+use phong_lab::reference::raycast;
 use phong_lab::scene::{ModelChoice, Scene, Shading};
 
 const W: u32 = 640;
@@ -19,7 +20,7 @@ fn gpu_vs_reference(shading: Shading) -> metric::Comparison {
     let ctx = common::gpu();
     let mut scene = Scene::seed();
     scene.shading = shading;
-    let gpu = metric::from_rgba8(&common::render_rgba8(&ctx, &scene, W, H));
+    let gpu = metric::from_rgba8(&common::render_rgba8(ctx, &scene, W, H));
     let hits = raycast::cast(&scene, W, H);
     let reference = hits.shade(
         shading,
@@ -106,7 +107,7 @@ fn distance(index: usize, (x, y): (f64, f64)) -> f64 {
 #[test]
 fn specular_peak_sits_at_the_analytic_mirror_point() {
     let ctx = common::gpu();
-    let mut scene = Scene::with_model(ModelChoice::Sphere { segments: 256 });
+    let mut scene = Scene::with_model(ModelChoice::Sphere { segments: 256 }).unwrap();
     scene.shading = Shading::Phong;
     // Specular only, sharp lobe, no saturation (Ip·ks = 0.7 < 1).
     scene.material.ka = glam::Vec3::ZERO;
@@ -116,7 +117,7 @@ fn specular_peak_sits_at_the_analytic_mirror_point() {
     let light_pos = scene.lights[0].vector.as_dvec3();
     let expected = project(&scene, mirror_point(DVec3::ZERO, 10.0, light_pos, l.eye));
 
-    let image = common::render_f32(&ctx, &scene, W, H);
+    let image = common::render_f32(ctx, &scene, W, H, false);
     let (peak, _) = argmax(image.iter().map(|p| p[0] as f64)).expect("a highlight");
     let d = distance(peak, expected);
     eprintln!("GPU peak at pixel {peak}, {d:.2} px from the analytic mirror point {expected:?}");
@@ -149,9 +150,9 @@ fn specular_peak_sits_at_the_analytic_mirror_point() {
 #[test]
 fn phong_renormalizes_interpolated_normals() {
     let ctx = common::gpu();
-    let mut scene = Scene::with_model(ModelChoice::Sphere { segments: 8 });
+    let mut scene = Scene::with_model(ModelChoice::Sphere { segments: 8 }).unwrap();
     scene.shading = Shading::Phong;
-    let gpu = common::render_coverage(&ctx, &scene, W, H);
+    let gpu = common::render_coverage(ctx, &scene, W, H);
     let hits = raycast::cast(&scene, W, H);
     let (m, l) = (scene.reference_material(), scene.reference_lighting());
     let good = compare(

@@ -3,9 +3,10 @@
 
 use std::mem::{offset_of, size_of};
 
+use phong_lab::render::feature_key;
 use phong_lab::render::shader::{self, FeatureKey, Program, Specialization};
 use phong_lab::render::uniforms::{FrameUniforms, GpuLight, Vertex};
-use phong_lab::scene::Shading;
+use phong_lab::scene::{Scene, Shading};
 
 /// Every key a scene can reach, up to light counts: each program, each
 /// combination of the boolean features, and light counts 0, 1, 2 and 16.
@@ -98,8 +99,15 @@ fn fragment_glsl(key: &FeatureKey) -> String {
 
 #[test]
 fn a_diffuse_only_variant_has_no_specular_math() {
-    let mut key = FeatureKey::seed(Program::Shaded(Shading::Phong));
-    key.specular = false;
+    // The key comes the public way: from a scene with k_s = 0, through
+    // feature_key, as the renderer derives it.
+    let mut scene = Scene::seed();
+    scene.material.ks = glam::Vec3::ZERO;
+    let key = feature_key(&scene, Program::Shaded(Shading::Phong));
+    assert!(
+        !key.specular,
+        "k_s = 0 must switch the specular term off in the key"
+    );
     let src = code(&shader::compose(&key, Specialization::Specialized).unwrap());
     assert!(!src.contains("pow("), "pow( in the specialized WGSL");
     assert!(!src.contains("specular_power") && !src.contains("reflect("));

@@ -6,6 +6,7 @@
 
 pub mod accuracy;
 pub mod panel;
+pub mod prefetch;
 #[cfg(target_arch = "wasm32")]
 pub mod web;
 
@@ -15,20 +16,18 @@ use web_time::Instant;
 
 use eframe::egui_wgpu;
 
-use crate::bench::analytic::{self, Surface};
-#[cfg(not(target_arch = "wasm32"))]
-use crate::cli::SceneArgs;
 use crate::metric::{self, CoverageImage};
+use crate::reference::analytic;
 use crate::render::renderer::{PassOptions, RenderTarget};
 use crate::render::shader::Program;
 use crate::render::target::DISPLAY_FORMAT;
+use crate::render::timer::GpuTimer;
 use crate::render::uniforms::FrameUniforms;
 use crate::render::{OffscreenTarget, RenderError, Renderer, context};
 use crate::scene::{
     Camera, ModelChoice, OrbitCamera, Scene, Shading, assets, gltf_import, hard_cases,
 };
-use accuracy::PassTimer;
-use panel::{HeatmapMode, PanelState, Readout, ViewOptions};
+use panel::{HeatmapMode, Readout, ViewOptions};
 
 /// An offscreen target shown by egui.
 struct Viewport {
@@ -87,7 +86,6 @@ pub struct PhongApp {
     /// Which entry of `models` is shown, if one is.
     current_model: Option<usize>,
     scene: Scene,
-    panel: PanelState,
     view: ViewOptions,
     orbit: OrbitCamera,
     renderer: Renderer,
@@ -98,12 +96,14 @@ pub struct PhongApp {
     overlay: Option<egui::TextureHandle>,
     /// The analytic reference and the uniforms, size and model it was computed for.
     reference: Option<(Vec<u8>, CoverageImage)>,
-    timer: Option<PassTimer>,
+    timer: Option<GpuTimer>,
+    /// Recent GPU times of the viewport pass in ms, oldest first.
+    gpu_history: std::collections::VecDeque<f64>,
     readout: Readout,
     /// Where a double-click puts the camera: the scene's own framing.
     home: Camera,
     /// The key whose neighbours were last handed to `Renderer::prebuild`.
-    prebuilt_for: Option<crate::render::renderer::PipelineKey>,
+    prebuilt_for: Option<crate::render::PipelineKey>,
     /// Paths the native file dialog picked, from its thread.
     #[cfg(not(target_arch = "wasm32"))]
     dialog: Option<std::sync::mpsc::Receiver<std::path::PathBuf>>,
@@ -141,19 +141,26 @@ impl PhongApp {
             },
             models,
             current_model: None,
-            panel: PanelState::from_scene(&scene),
             view: ViewOptions::default(),
             orbit: OrbitCamera {
                 camera: scene.camera,
             },
-            renderer: Renderer::new(&rs.device),
+            renderer: {
+                let mut r = Renderer::new(&rs.device);
+                // A variant built ahead wakes the UI once, so the frame that
+                // needs it finds it (and the variant list updates).
+                let ctx = cc.egui_ctx.clone();
+                r.set_wake(Arc::new(move || ctx.request_repaint()));
+                r
+            },
             main: None,
             second: None,
             raw: None,
             heat: None,
             overlay: None,
             reference: None,
-            timer: PassTimer::new(&rs.device, &rs.queue),
+            timer: GpuTimer::new(&rs.device, &rs.queue, 1),
+            gpu_history: Default::default(),
             home: scene.camera,
             prebuilt_for: None,
             scene,
@@ -183,7 +190,7 @@ impl PhongApp {
                 label: Some("PhongApp::viewport"),
             });
         let writes = if timed {
-            self.timer.as_ref().and_then(|t| t.writes())
+            self.timer.as_ref().and_then(|t| t.writes(0))
         } else {
             None
         };
@@ -201,12 +208,12 @@ impl PhongApp {
             &RenderTarget::from(&v.target),
             options,
         )?;
-        if used_timer && let Some(t) = &self.timer {
-            t.resolve(&mut encoder);
+        if used_timer && let Some(t) = &mut self.timer {
+            t.resolve(&mut encoder, 1);
         }
         rs.queue.submit([encoder.finish()]);
         if used_timer && let Some(t) = &self.timer {
-            t.start_map();
+            t.start_read();
         }
         Ok(())
     }
@@ -233,9 +240,12 @@ impl PhongApp {
         } else {
             self.draw(rs, &scene, Which::Main, true)?;
         }
-        if let Some(t) = &mut self.timer {
-            t.collect(&rs.device);
-            self.readout.gpu_ms = t.history.iter().copied().collect();
+        if let Some(ms) = self.timer.as_ref().and_then(|t| t.collect(&rs.device)) {
+            self.gpu_history.extend(ms);
+            while self.gpu_history.len() > accuracy::HISTORY {
+                self.gpu_history.pop_front();
+            }
+            self.readout.gpu_ms = self.gpu_history.iter().copied().collect();
         }
 
         // The browser has no blocking read-back (a map resolves only after
@@ -260,20 +270,19 @@ impl PhongApp {
                     Viewport::ensure(&mut self.second, rs, width, height)?;
                     self.draw(rs, &with(Shading::Phong), Which::Second, false)?;
                     let second = self.second.as_ref().expect("ensured above");
-                    Some(metric::from_rgba8(
+                    Ok(metric::from_rgba8(
                         &second.target.read_rgba8(&rs.device, &rs.queue)?,
                     ))
                 }
             };
             match reference {
-                Some(reference) => {
+                Ok(reference) => {
                     let (img, mean, max) = accuracy::heatmap(&image, &reference, width as usize);
                     self.readout.heat = Some((mean, max));
                     set_texture(ctx, &mut self.heat, "heatmap", img);
                 }
-                None => {
-                    self.readout.auto_message =
-                        Some("the f64 reference exists for the sphere and torus models".into());
+                Err(why) => {
+                    self.readout.auto_message = Some(format!("no f64 reference: {why}"));
                     self.view.heatmap = HeatmapMode::Off;
                 }
             }
@@ -308,13 +317,14 @@ impl PhongApp {
         Ok(())
     }
 
-    /// The analytic f64 reference at this size, recomputed only when the
-    /// scene's uniforms, model or size change.
-    fn analytic_reference(&mut self, width: u32, height: u32) -> Option<CoverageImage> {
-        // The analytic surfaces are the untransformed built-in models.
-        if self.scene.world_from_local != glam::Mat4::IDENTITY {
-            return None;
-        }
+    /// The analytic f64 reference at this size (of the scene's own
+    /// surface, if it has one), recomputed only when the scene's uniforms,
+    /// surface or size change.
+    fn analytic_reference(
+        &mut self,
+        width: u32,
+        height: u32,
+    ) -> Result<CoverageImage, analytic::Unavailable> {
         let mut key = bytemuck::bytes_of(&FrameUniforms::new(
             &self.scene,
             width as f32 / height as f32,
@@ -322,16 +332,15 @@ impl PhongApp {
         .to_vec();
         key.extend_from_slice(&width.to_le_bytes());
         key.extend_from_slice(&height.to_le_bytes());
-        key.extend_from_slice(format!("{:?}", self.scene.model).as_bytes());
+        key.extend_from_slice(format!("{:?}", self.scene.surface()).as_bytes());
         if let Some((k, img)) = &self.reference
             && *k == key
         {
-            return Some(img.clone());
+            return Ok(img.clone());
         }
-        let surface = Surface::of(self.scene.model)?;
-        let img = analytic::cast(surface, &self.scene, width, height).shade(&self.scene);
+        let img = analytic::reference_image(&self.scene, width, height)?;
         self.reference = Some((key, img.clone()));
-        Some(img)
+        Ok(img)
     }
 
     fn handle_orbit(&mut self, ui: &egui::Ui, response: &egui::Response) {
@@ -361,7 +370,6 @@ impl PhongApp {
         self.scene = scene;
         self.orbit.camera = self.scene.camera;
         self.home = self.scene.camera;
-        self.panel = PanelState::from_scene(&self.scene);
         self.readout.error = None;
     }
 
@@ -498,41 +506,30 @@ impl PhongApp {
     }
 
     fn auto(&mut self) {
-        let model = match self.scene.model {
-            ModelChoice::Sphere { .. } => "sphere",
-            _ => "torus",
+        let model = match self.scene.model() {
+            ModelChoice::Sphere { .. } => ModelChoice::Sphere { segments: 64 },
+            _ => ModelChoice::Torus { segments: 64 },
         };
         let size = self
             .main
             .as_ref()
             .map_or((1280, 720), |v| (v.target.width, v.target.height));
-        let result = std::fs::read_to_string(&self.view.bench_csv)
-            .map_err(|e| format!("{}: {e}; run `phong-lab bench` first", self.view.bench_csv))
-            .and_then(|csv| {
-                accuracy::auto_pick(
-                    &csv,
-                    model,
-                    self.scene.material.shininess,
-                    size,
-                    self.view.budget,
-                )
-            });
-        self.readout.auto_message = Some(match result {
-            Ok((scheme, segments)) => {
-                self.panel.shading = match scheme.as_str() {
-                    "flat" => Shading::Flat,
-                    "gouraud" => Shading::Gouraud,
-                    _ => Shading::Phong,
-                };
-                self.panel.model = if model == "sphere" {
-                    panel::ModelKind::Sphere
-                } else {
-                    panel::ModelKind::Torus
-                };
-                self.panel.segments = segments;
-                format!("auto: {scheme} with {segments} segments")
-            }
-            Err(e) => e,
+        let picked = accuracy::auto_pick(
+            std::path::Path::new(&self.view.bench_csv),
+            model,
+            self.scene.material.shininess,
+            size,
+            self.view.budget,
+        );
+        self.readout.auto_message = Some(match picked {
+            Ok((shading, segments)) => match self.scene.set_model(model.with_segments(segments)) {
+                Ok(()) => {
+                    self.scene.shading = shading;
+                    format!("auto: {} with {segments} segments", shading.name())
+                }
+                Err(e) => format!("auto: {e}"),
+            },
+            Err(e) => e.to_string(),
         });
     }
 }
@@ -563,137 +560,127 @@ fn set_texture(
     }
 }
 
-impl eframe::App for PhongApp {
-    fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
-        let started = Instant::now();
-        self.handle_files(ui.ctx());
-        egui::Panel::left("parameters")
-            .resizable(false)
-            .show(ui, |ui| {
-                egui::ScrollArea::vertical().show(ui, |ui| {
-                    let actions =
-                        panel::panel_ui(ui, &mut self.panel, &mut self.view, &self.readout);
-                    if actions.reset {
-                        self.load_scene(Scene::seed());
-                        self.readout.hard_case = None;
-                    }
-                    if let Some(i) = actions.hard_case
-                        && let Some(c) = hard_cases::all().into_iter().nth(i)
-                    {
-                        self.load_scene((c.build)());
-                        self.readout.hard_case = Some((c.name.to_string(), c.expect.to_string()));
-                    }
-                    if actions.auto {
-                        self.auto();
-                    }
-                    if let Some(i) = actions.open_model {
-                        self.current_model = Some(i);
-                        self.open_model(i);
-                    }
-                    if actions.smooth_changed
-                        && let Some(i) = self.current_model
-                    {
-                        // Keep the camera: only the normals change.
-                        let camera = self.orbit.camera;
-                        self.open_model(i);
-                        self.orbit.camera = camera;
-                        self.scene.camera = camera;
-                    }
-                    #[cfg(not(target_arch = "wasm32"))]
-                    if actions.open_path {
-                        let path = std::path::PathBuf::from(self.view.open_path.trim());
-                        self.open_file(&path);
-                    }
-                    if actions.open_dialog {
-                        self.open_dialog(ui.ctx());
-                    }
-                    self.panel.apply(&mut self.scene);
-                });
-            });
-        #[allow(unused_mut, unused_variables)]
-        let mut drawn: Option<egui::Rect> = None;
-        egui::CentralPanel::default()
-            .frame(egui::Frame::NONE.fill(egui::Color32::BLACK))
-            .show(ui, |ui| {
-                let rect = ui.available_rect_before_wrap();
-                let ppp = ui.ctx().pixels_per_point();
-                let width = (rect.width() * ppp).floor() as u32;
-                let height = (rect.height() * ppp).floor() as u32;
-                let response = ui.allocate_rect(rect, egui::Sense::click_and_drag());
-                // The divider sits on top of the viewport and takes its own drags.
-                let divider_x = rect.min.x + self.view.split_at * rect.width();
-                let divider =
-                    egui::Rect::from_x_y_ranges(divider_x - 4.0..=divider_x + 4.0, rect.y_range());
-                let divider_response = self.view.split.then(|| {
-                    ui.interact(divider, ui.scope_id().with("divider"), egui::Sense::drag())
-                });
-                if let Some(d) = &divider_response
-                    && d.dragged()
-                {
-                    self.view.split_at =
-                        (self.view.split_at + d.drag_delta().x / rect.width()).clamp(0.0, 1.0);
-                } else {
-                    self.handle_orbit(ui, &response);
-                }
-                // A minimized or 0×0 window has nothing to draw into: skip the frame.
-                if width == 0 || height == 0 {
-                    return;
-                }
-                let Some(rs) = frame.wgpu_render_state() else {
-                    return;
-                };
-                if let Err(e) = self.draw_all(ui.ctx(), rs, width, height) {
-                    self.readout.error = Some(e.to_string());
-                }
-                let size = egui::vec2(width as f32, height as f32) / ppp;
-                let image_rect = egui::Rect::from_min_size(rect.min, size);
-                drawn = Some(image_rect);
-                let full = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
-                let painter = ui.painter();
-                if let (HeatmapMode::VsPhong | HeatmapMode::VsReference, Some(h)) =
-                    (self.view.heatmap, &self.heat)
-                {
-                    painter.image(h.id(), image_rect, full, egui::Color32::WHITE);
-                } else if let Some(main) = &self.main {
-                    painter.image(main.id, image_rect, full, egui::Color32::WHITE);
-                    if self.view.split
-                        && let Some(second) = &self.second
-                    {
-                        let s = self.view.split_at;
-                        let right = egui::Rect::from_min_max(
-                            egui::pos2(image_rect.min.x + s * image_rect.width(), image_rect.min.y),
-                            image_rect.max,
-                        );
-                        let uv = egui::Rect::from_min_max(egui::pos2(s, 0.0), egui::pos2(1.0, 1.0));
-                        painter.image(second.id, right, uv, egui::Color32::WHITE);
-                        painter.vline(
-                            right.min.x,
-                            image_rect.y_range(),
-                            egui::Stroke::new(1.0, egui::Color32::WHITE),
-                        );
-                        painter.text(
-                            image_rect.min + egui::vec2(8.0, 8.0),
-                            egui::Align2::LEFT_TOP,
-                            "Gouraud",
-                            egui::FontId::default(),
-                            egui::Color32::WHITE,
-                        );
-                        painter.text(
-                            egui::pos2(image_rect.max.x - 8.0, image_rect.min.y + 8.0),
-                            egui::Align2::RIGHT_TOP,
-                            "Phong",
-                            egui::FontId::default(),
-                            egui::Color32::WHITE,
-                        );
-                    }
-                }
-                if self.view.nan_overlay
-                    && let Some(o) = &self.overlay
-                {
-                    painter.image(o.id(), image_rect, full, egui::Color32::WHITE);
-                }
-            });
-        self.readout.triangles = self.scene.mesh.triangle_count();
+impl PhongApp {
+    /// Acts on what the panel asked for beyond its own edits.
+    fn handle_actions(&mut self, ctx: &egui::Context, actions: panel::PanelActions) {
+        if let Some(e) = &actions.error {
+            self.readout.error = Some(e.to_string());
+        }
+        if actions.reset {
+            self.load_scene(Scene::seed());
+            self.readout.hard_case = None;
+        }
+        if let Some(i) = actions.hard_case {
+            self.open_hard_case(i);
+        }
+        if actions.auto {
+            self.auto();
+        }
+        if let Some(i) = actions.open_model {
+            self.current_model = Some(i);
+            self.open_model(i);
+        }
+        if actions.smooth_changed
+            && let Some(i) = self.current_model
+        {
+            // Keep the camera: only the normals change.
+            let camera = self.orbit.camera;
+            self.open_model(i);
+            self.orbit.camera = camera;
+            self.scene.camera = camera;
+        }
+        #[cfg(not(target_arch = "wasm32"))]
+        if actions.open_path {
+            let path = std::path::PathBuf::from(self.view.open_path.trim());
+            self.open_file(&path);
+        }
+        if actions.open_dialog {
+            self.open_dialog(ctx);
+        }
+    }
+
+    fn open_hard_case(&mut self, i: usize) {
+        let Some(c) = hard_cases::all().into_iter().nth(i) else {
+            return;
+        };
+        match (c.build)() {
+            Ok(scene) => {
+                self.load_scene(scene);
+                self.readout.model_name = format!("hard case: {}", c.name);
+                self.readout.hard_case = Some((c.name.to_string(), c.expect.to_string()));
+            }
+            Err(e) => self.readout.error = Some(e.to_string()),
+        }
+    }
+
+    /// The viewport: orbit and divider input, the frame, and its picture.
+    /// Returns where the picture was drawn.
+    fn viewport(&mut self, ui: &mut egui::Ui, frame: &eframe::Frame) -> Option<egui::Rect> {
+        let rect = ui.available_rect_before_wrap();
+        let ppp = ui.ctx().pixels_per_point();
+        let width = (rect.width() * ppp).floor() as u32;
+        let height = (rect.height() * ppp).floor() as u32;
+        let response = ui.allocate_rect(rect, egui::Sense::click_and_drag());
+        self.viewport_input(ui, &response, rect);
+        // A minimized or 0×0 window has nothing to draw into: skip the frame.
+        if width == 0 || height == 0 {
+            return None;
+        }
+        let rs = frame.wgpu_render_state()?;
+        if let Err(e) = self.draw_all(ui.ctx(), rs, width, height) {
+            self.readout.error = Some(e.to_string());
+        }
+        let image_rect =
+            egui::Rect::from_min_size(rect.min, egui::vec2(width as f32, height as f32) / ppp);
+        self.paint(ui.painter(), image_rect);
+        Some(image_rect)
+    }
+
+    /// The divider takes its own drags; everything else orbits the camera.
+    fn viewport_input(&mut self, ui: &egui::Ui, response: &egui::Response, rect: egui::Rect) {
+        let divider_x = rect.min.x + self.view.split_at * rect.width();
+        let divider =
+            egui::Rect::from_x_y_ranges(divider_x - 4.0..=divider_x + 4.0, rect.y_range());
+        let divider_response = self
+            .view
+            .split
+            .then(|| ui.interact(divider, ui.scope_id().with("divider"), egui::Sense::drag()));
+        if let Some(d) = &divider_response
+            && d.dragged()
+        {
+            self.view.split_at =
+                (self.view.split_at + d.drag_delta().x / rect.width()).clamp(0.0, 1.0);
+        } else {
+            self.handle_orbit(ui, response);
+        }
+    }
+
+    /// Paints this frame's images into `image_rect`: the heat-map, or the
+    /// main view (with the split's right half), then the NaN overlay.
+    fn paint(&self, painter: &egui::Painter, image_rect: egui::Rect) {
+        let full = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
+        if let (HeatmapMode::VsPhong | HeatmapMode::VsReference, Some(h)) =
+            (self.view.heatmap, &self.heat)
+        {
+            painter.image(h.id(), image_rect, full, egui::Color32::WHITE);
+        } else if let Some(main) = &self.main {
+            painter.image(main.id, image_rect, full, egui::Color32::WHITE);
+            if self.view.split
+                && let Some(second) = &self.second
+            {
+                paint_split(painter, image_rect, second.id, self.view.split_at);
+            }
+        }
+        if self.view.nan_overlay
+            && let Some(o) = &self.overlay
+        {
+            painter.image(o.id(), image_rect, full, egui::Color32::WHITE);
+        }
+    }
+
+    /// After the frame: the readout, and the variants to build ahead.
+    fn after_frame(&mut self, frame: &eframe::Frame) {
+        self.readout.triangles = self.scene.mesh().triangle_count();
         let key = self.renderer.pipeline_key(
             &self.scene,
             Program::Shaded(self.scene.shading),
@@ -705,7 +692,7 @@ impl eframe::App for PhongApp {
         if self.prebuilt_for != Some(key)
             && let Some(rs) = frame.wgpu_render_state()
         {
-            let ahead = crate::render::renderer::neighbours(key, self.renderer.specialization());
+            let ahead = prefetch::neighbours(key, self.renderer.specialization());
             self.renderer.prebuild(&rs.device, &rs.queue, &ahead);
             self.prebuilt_for = Some(key);
         }
@@ -722,6 +709,58 @@ impl eframe::App for PhongApp {
                 })
                 .collect();
         }
+    }
+}
+
+/// The split view's right half (the second image from `split_at` on), the
+/// divider line and the two labels.
+fn paint_split(painter: &egui::Painter, image_rect: egui::Rect, second: egui::TextureId, s: f32) {
+    let right = egui::Rect::from_min_max(
+        egui::pos2(image_rect.min.x + s * image_rect.width(), image_rect.min.y),
+        image_rect.max,
+    );
+    let uv = egui::Rect::from_min_max(egui::pos2(s, 0.0), egui::pos2(1.0, 1.0));
+    painter.image(second, right, uv, egui::Color32::WHITE);
+    painter.vline(
+        right.min.x,
+        image_rect.y_range(),
+        egui::Stroke::new(1.0, egui::Color32::WHITE),
+    );
+    painter.text(
+        image_rect.min + egui::vec2(8.0, 8.0),
+        egui::Align2::LEFT_TOP,
+        "Gouraud",
+        egui::FontId::default(),
+        egui::Color32::WHITE,
+    );
+    painter.text(
+        egui::pos2(image_rect.max.x - 8.0, image_rect.min.y + 8.0),
+        egui::Align2::RIGHT_TOP,
+        "Phong",
+        egui::FontId::default(),
+        egui::Color32::WHITE,
+    );
+}
+
+impl eframe::App for PhongApp {
+    fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
+        let started = Instant::now();
+        self.handle_files(ui.ctx());
+        egui::Panel::left("parameters")
+            .resizable(false)
+            .show(ui, |ui| {
+                egui::ScrollArea::vertical().show(ui, |ui| {
+                    let actions =
+                        panel::panel_ui(ui, &mut self.scene, &mut self.view, &self.readout);
+                    self.handle_actions(ui.ctx(), actions);
+                });
+            });
+        #[allow(unused_variables)]
+        let drawn = egui::CentralPanel::default()
+            .frame(egui::Frame::NONE.fill(egui::Color32::BLACK))
+            .show(ui, |ui| self.viewport(ui, frame))
+            .inner;
+        self.after_frame(frame);
         self.readout.frame_ms = started.elapsed().as_secs_f32() * 1000.0;
         #[cfg(target_arch = "wasm32")]
         {
@@ -731,48 +770,38 @@ impl eframe::App for PhongApp {
             }
             web::publish(self, ui.ctx(), drawn);
         }
-        if self.timer.is_some() {
-            // Keep the GPU-time plot moving.
-            ui.ctx().request_repaint();
+        // Reactive: a frame comes only with input, a finished load or build
+        // (each wakes the UI once), or the GPU-time plot while it is shown,
+        // which samples the frame it draws at a bounded rate.
+        if let Some(interval) = repaint_interval(&self.view, self.timer.is_some()) {
+            ui.ctx().request_repaint_after(interval);
         }
     }
 }
 
+/// How often the GPU-time plot samples a frame while the Accuracy section is open.
+pub const PLOT_INTERVAL: std::time::Duration = std::time::Duration::from_millis(250);
+
+/// The repaint the viewer asks for beyond input: the plot's, while it is
+/// shown on an adapter that has timestamps; otherwise none.
+pub fn repaint_interval(view: &ViewOptions, timestamps: bool) -> Option<std::time::Duration> {
+    (view.accuracy_open && timestamps).then_some(PLOT_INTERVAL)
+}
+
 /// The device the viewer asks eframe for: eframe's own instance and adapter
 /// choice (on the web: WebGPU where the browser gives an adapter, else
-/// WebGL2), plus timestamp queries where the adapter has them and the
-/// adapter's buffer size limit (large tessellations need big vertex buffers).
+/// WebGL2), with the one device description the headless tools use too
+/// ([`context::device_descriptor`]).
 pub fn configure_wgpu(setup: &mut egui_wgpu::WgpuSetup) {
     let egui_wgpu::WgpuSetup::CreateNew(setup) = setup else {
         return;
     };
-    setup.device_descriptor = Arc::new(|adapter| {
-        let gl = adapter.get_info().backend == wgpu::Backend::Gl;
-        let base = if gl {
-            wgpu::Limits::downlevel_webgl2_defaults()
-        } else {
-            wgpu::Limits::default()
-        };
-        wgpu::DeviceDescriptor {
-            label: Some("phong-lab viewer device"),
-            required_features: adapter.features() & wgpu::Features::TIMESTAMP_QUERY,
-            required_limits: wgpu::Limits {
-                max_texture_dimension_2d: 8192.min(adapter.limits().max_texture_dimension_2d),
-                max_buffer_size: adapter.limits().max_buffer_size,
-                ..base
-            },
-            ..Default::default()
-        }
-    });
+    setup.device_descriptor = Arc::new(context::device_descriptor);
 }
 
-/// Opens the desktop viewer, starting from `args`' scene (the seed if none).
+/// Opens the desktop viewer on `scene`.
 #[cfg(not(target_arch = "wasm32"))]
-pub fn run_native(args: Option<SceneArgs>) -> anyhow::Result<()> {
-    let scene = match args {
-        Some(a) => a.build().map_err(anyhow::Error::msg)?,
-        None => Scene::seed(),
-    };
+pub fn run_native(scene: Scene) -> anyhow::Result<()> {
     let mut options = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default()
             .with_inner_size([1280.0, 800.0])

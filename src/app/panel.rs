@@ -1,253 +1,27 @@
 //! The side panel: every parameter of the scene, edited in place.
 //!
-//! Kept apart from the viewport so it can be tested headless on its own.
+//! The panel holds no copy of the scene: each widget edits the [`Scene`]
+//! directly, within the bounds in [`crate::scene::limits`], and an edit that
+//! leaves the scene invalid (a typed "nan", say) is undone. Kept apart from
+//! the viewport so it can be tested headless on its own.
 
 use egui::Ui;
 use glam::Vec3;
 
-use crate::cli::{MAX_COEFFICIENT, MAX_COORDINATE, MAX_SHININESS};
-use crate::model::Terms;
-use crate::render::shader::MAX_LIGHTS;
-use crate::scene::{Light, LightKind, MAX_SEGMENTS, MIN_SEGMENTS, ModelChoice, Scene, Shading};
+use crate::scene::limits::{MAX_COEFFICIENT, MAX_LIGHTS, MAX_SHININESS, MIN_SEGMENTS};
+use crate::scene::{
+    Attenuation, Light, LightKind, ModelChoice, Scene, SceneError, Shading, hard_cases, seed,
+};
 
-/// A colour and a scalar: what the panel edits for each coefficient.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ScaledColor {
-    /// Colour, each channel in [0, 1].
-    pub color: [f32; 3],
-    /// Scalar multiplier, in [0, 10].
-    pub scale: f32,
-}
-
-/// Largest scalar on a coefficient's colour.
-pub const MAX_SCALE: f32 = 10.0;
-
-impl ScaledColor {
-    /// Splits a coefficient into a colour with its largest channel at 1 (or
-    /// the value itself when it is already within [0, 1]) and a scalar.
-    pub fn from_vec3(v: Vec3) -> Self {
-        let m = v.max_element();
-        if m <= 1.0 {
-            ScaledColor {
-                color: v.to_array(),
-                scale: 1.0,
-            }
-        } else {
-            ScaledColor {
-                color: (v / m).to_array(),
-                scale: m.min(MAX_SCALE),
-            }
-        }
-    }
-
-    /// The coefficient.
-    pub fn value(&self) -> Vec3 {
-        Vec3::from_array(self.color) * self.scale
-    }
-}
-
-/// One light as the panel edits it.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct LightState {
-    /// Point or directional.
-    pub kind: LightKind,
-    /// Position, or direction towards the light.
-    pub vector: [f32; 3],
-    /// Colour and intensity.
-    pub color: ScaledColor,
-}
-
-/// Which kind of model the picker has selected.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum ModelKind {
-    /// The seed torus.
-    Seed,
-    /// The UV sphere.
-    Sphere,
-    /// The tessellated torus.
-    Torus,
-    /// The scene's own mesh (a file or a hard case): kept as it is.
-    Imported,
-}
-
-/// The panel's own state: what it edits, in the form it edits it.
-#[derive(Clone, Debug, PartialEq)]
-pub struct PanelState {
-    /// Interpolation scheme.
-    pub shading: Shading,
-    /// k_a.
-    pub ka: ScaledColor,
-    /// k_d.
-    pub kd: ScaledColor,
-    /// k_s.
-    pub ks: ScaledColor,
-    /// Shininess n.
-    pub shininess: f32,
-    /// I_a.
-    pub ambient: ScaledColor,
-    /// The lights.
-    pub lights: Vec<LightState>,
-    /// Distance attenuation on.
-    pub attenuation_on: bool,
-    /// Linear and quadratic attenuation coefficients.
-    pub attenuation: [f32; 2],
-    /// Term switches.
-    pub terms: Terms,
-    /// Light back faces instead of culling them.
-    pub double_sided: bool,
-    /// Use the file's vertex colours.
-    pub vertex_colors: bool,
-    /// The model kind.
-    pub model: ModelKind,
-    /// Tessellation for the procedural models.
-    pub segments: u32,
-}
-
-impl PanelState {
-    /// The panel's view of a scene.
-    pub fn from_scene(scene: &Scene) -> Self {
-        let (model, segments) = match scene.model {
-            ModelChoice::SeedTorus => (ModelKind::Seed, 64),
-            ModelChoice::Sphere { segments } => (ModelKind::Sphere, segments),
-            ModelChoice::Torus { segments } => (ModelKind::Torus, segments),
-            ModelChoice::Imported => (ModelKind::Imported, 64),
-        };
-        PanelState {
-            shading: scene.shading,
-            ka: ScaledColor::from_vec3(scene.material.ka),
-            kd: ScaledColor::from_vec3(scene.material.kd),
-            ks: ScaledColor::from_vec3(scene.material.ks),
-            shininess: scene.material.shininess,
-            ambient: ScaledColor::from_vec3(scene.ambient),
-            lights: scene
-                .lights
-                .iter()
-                .map(|l| LightState {
-                    kind: l.kind,
-                    vector: l.vector.to_array(),
-                    color: ScaledColor::from_vec3(l.radiance()),
-                })
-                .collect(),
-            attenuation_on: scene.attenuation != [0.0, 0.0],
-            attenuation: if scene.attenuation == [0.0, 0.0] {
-                // A gentle default for when the user switches it on.
-                [0.0, 0.002]
-            } else {
-                scene.attenuation
-            },
-            terms: scene.terms,
-            double_sided: scene.double_sided,
-            vertex_colors: scene.vertex_colors,
-            model,
-            segments,
-        }
-    }
-
-    /// The model this state selects.
-    pub fn model_choice(&self) -> ModelChoice {
-        match self.model {
-            ModelKind::Seed => ModelChoice::SeedTorus,
-            ModelKind::Sphere => ModelChoice::Sphere {
-                segments: self.segments,
-            },
-            ModelKind::Torus => ModelChoice::Torus {
-                segments: self.segments,
-            },
-            ModelKind::Imported => ModelChoice::Imported,
-        }
-    }
-
-    /// Replaces any non-finite or out-of-range value with `previous`'s (or
-    /// clamps it), so the scene never receives a value the CLI would refuse.
-    /// egui's number fields accept typed text such as "nan" or "1e40".
-    pub fn sanitize(&mut self, previous: &PanelState) {
-        fn fix(x: &mut f32, prev: f32, lo: f32, hi: f32) {
-            if !x.is_finite() {
-                *x = prev;
-            }
-            *x = x.clamp(lo, hi);
-        }
-        let fallback = LightState {
-            kind: LightKind::Point,
-            vector: [0.0; 3],
-            color: ScaledColor::from_vec3(Vec3::splat(0.7)),
-        };
-        self.lights.truncate(MAX_LIGHTS);
-        let previous_lights =
-            (0..self.lights.len()).map(|i| previous.lights.get(i).copied().unwrap_or(fallback));
-        let previous_lights: Vec<LightState> = previous_lights.collect();
-        for (l, p) in self.lights.iter_mut().zip(&previous_lights) {
-            for i in 0..3 {
-                fix(
-                    &mut l.vector[i],
-                    p.vector[i],
-                    -MAX_COORDINATE,
-                    MAX_COORDINATE,
-                );
-            }
-        }
-        for i in 0..2 {
-            fix(
-                &mut self.attenuation[i],
-                previous.attenuation[i],
-                0.0,
-                MAX_COEFFICIENT,
-            );
-        }
-        let mut colors: Vec<(&mut ScaledColor, &ScaledColor)> = vec![
-            (&mut self.ka, &previous.ka),
-            (&mut self.kd, &previous.kd),
-            (&mut self.ks, &previous.ks),
-            (&mut self.ambient, &previous.ambient),
-        ];
-        colors.extend(
-            self.lights
-                .iter_mut()
-                .zip(&previous_lights)
-                .map(|(l, p)| (&mut l.color, &p.color)),
-        );
-        for (c, p) in colors {
-            for i in 0..3 {
-                fix(&mut c.color[i], p.color[i], 0.0, 1.0);
-            }
-            fix(&mut c.scale, p.scale, 0.0, MAX_SCALE.min(MAX_COEFFICIENT));
-        }
-        fix(&mut self.shininess, previous.shininess, 0.0, MAX_SHININESS);
-        self.segments = self.segments.clamp(MIN_SEGMENTS, MAX_SEGMENTS);
-    }
-
-    /// Writes the state into the scene, rebuilding the mesh only when the model changed.
-    pub fn apply(&self, scene: &mut Scene) {
-        scene.shading = self.shading;
-        scene.material.ka = self.ka.value();
-        scene.material.kd = self.kd.value();
-        scene.material.ks = self.ks.value();
-        scene.material.shininess = self.shininess;
-        scene.ambient = self.ambient.value();
-        scene.lights = self
-            .lights
-            .iter()
-            .map(|l| Light {
-                kind: l.kind,
-                vector: Vec3::from_array(l.vector),
-                color: l.color.value(),
-                intensity: 1.0,
-            })
-            .collect();
-        scene.attenuation = if self.attenuation_on {
-            self.attenuation
-        } else {
-            [0.0, 0.0]
-        };
-        scene.terms = self.terms;
-        scene.double_sided = self.double_sided;
-        scene.vertex_colors = self.vertex_colors;
-        let model = self.model_choice();
-        if model != scene.model {
-            scene.set_model(model);
-        }
-    }
-}
+/// The tessellation a procedural model gets when picked from the seed or a file.
+pub const DEFAULT_SEGMENTS: u32 = 64;
+/// The segment slider's top: finer tessellations come from `--segments`.
+pub const SLIDER_SEGMENTS: u32 = 512;
+/// The attenuation switched on from the panel: gentle at the seed's distances.
+pub const DEFAULT_ATTENUATION: Attenuation = Attenuation::Distance {
+    linear: 0.0,
+    quadratic: 0.002,
+};
 
 /// What the heat-map compares the current image with.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -280,6 +54,9 @@ pub struct ViewOptions {
     pub open_path: String,
     /// Weld and smooth imported meshes.
     pub smooth_normals: bool,
+    /// Whether the Accuracy section was open on the last frame (its plot
+    /// needs frames; nothing else does).
+    pub accuracy_open: bool,
 }
 
 impl Default for ViewOptions {
@@ -293,14 +70,17 @@ impl Default for ViewOptions {
             bench_csv: "bench-out/accuracy.csv".into(),
             open_path: String::new(),
             smooth_normals: false,
+            accuracy_open: false,
         }
     }
 }
 
 /// What the panel asks of the viewer beyond parameter edits.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Debug, Default, PartialEq)]
 #[allow(clippy::struct_excessive_bools)]
 pub struct PanelActions {
+    /// A model change the scene refused.
+    pub error: Option<SceneError>,
     /// "Reset to seed" was clicked.
     pub reset: bool,
     /// A hard case was picked (its index in `hard_cases::all()`).
@@ -388,37 +168,53 @@ pub fn widget_rect(ctx: &egui::Context, name: &str) -> Option<egui::Rect> {
     ctx.data(|d| d.get_temp(egui::Id::unique(("phong-lab widget", name))))
 }
 
-fn scaled_color(ui: &mut Ui, label: &str, c: &mut ScaledColor) {
+/// A coefficient split into a colour in [0, 1] and a scalar: what the panel
+/// shows for k_a, k_d, k_s, I_a and I_p.
+fn split(v: Vec3) -> ([f32; 3], f32) {
+    let m = v.max_element();
+    if m <= 1.0 {
+        (v.to_array(), 1.0)
+    } else {
+        ((v / m).to_array(), m)
+    }
+}
+
+/// Edits a coefficient in place as a colour swatch and a scalar (0 to
+/// `MAX_COEFFICIENT`). The split is presentation only: it is remembered
+/// while the value is the one this widget wrote, so a drag on the scalar
+/// doesn't re-split under the pointer.
+fn coefficient(ui: &mut Ui, label: &str, v: &mut Vec3) {
+    let id = ui.scope_id().with(("coefficient", label));
+    let remembered: Option<(Vec3, [f32; 3], f32)> = ui.data(|d| d.get_temp(id));
+    let (mut color, mut scale) = match remembered {
+        Some((written, c, s)) if written == *v => (c, s),
+        _ => split(*v),
+    };
     ui.horizontal(|ui| {
         ui.label(label);
         // The model's values are display values (no sRGB encoding), while
         // egui's picker edits linear RGB: convert so the swatch shows the
         // colour the renderer draws, and write back only on an edit.
-        let mut linear = c.color.map(linear_from_display);
-        if ui.color_edit_button_rgb(&mut linear).changed() {
-            c.color = linear.map(display_from_linear);
+        let mut linear = color.map(linear_from_display);
+        let picked = ui.color_edit_button_rgb(&mut linear).changed();
+        if picked {
+            color = linear.map(display_from_linear);
         }
-        let scale = ui.add(
-            egui::DragValue::new(&mut c.scale)
+        let scaled = ui.add(
+            egui::DragValue::new(&mut scale)
                 .speed(0.01)
-                .range(0.0..=MAX_SCALE)
+                .range(0.0..=MAX_COEFFICIENT)
                 .prefix("× "),
         );
-        track(ui, &format!("{label} scale"), scale.rect);
+        track(ui, &format!("{label} scale"), scaled.rect);
+        if picked || scaled.changed() {
+            *v = Vec3::from_array(color) * scale;
+        }
     });
+    ui.data_mut(|d| d.insert_temp(id, (*v, color, scale)));
 }
 
-/// Draws the panel's contents into `ui`.
-pub fn panel_ui(
-    ui: &mut Ui,
-    state: &mut PanelState,
-    view: &mut ViewOptions,
-    readout: &Readout,
-) -> PanelActions {
-    let previous = state.clone();
-    let mut actions = PanelActions::default();
-    ui.heading("phong-lab");
-
+fn shading_section(ui: &mut Ui, scene: &mut Scene) {
     ui.separator();
     ui.label("Interpolation");
     ui.horizontal(|ui| {
@@ -428,137 +224,176 @@ pub fn panel_ui(
                 Shading::Gouraud => "Gouraud",
                 Shading::Phong => "Phong",
             };
-            let r = ui.selectable_value(&mut state.shading, s, name);
+            let r = ui.selectable_value(&mut scene.shading, s, name);
             track(ui, name, r.rect);
         }
     });
+}
 
+fn material_section(ui: &mut Ui, scene: &mut Scene) {
     ui.separator();
     ui.label("Material");
-    scaled_color(ui, "k_a", &mut state.ka);
-    scaled_color(ui, "k_d", &mut state.kd);
-    scaled_color(ui, "k_s", &mut state.ks);
+    let m = &mut scene.material;
+    coefficient(ui, "k_a", &mut m.ka);
+    coefficient(ui, "k_d", &mut m.kd);
+    coefficient(ui, "k_s", &mut m.ks);
     ui.horizontal(|ui| {
         ui.add(
-            egui::Slider::new(&mut state.shininess, 0.0..=MAX_SHININESS)
+            egui::Slider::new(&mut m.shininess, 0.0..=MAX_SHININESS)
                 .logarithmic(true)
                 .smallest_positive(0.1)
                 .show_value(false)
                 .text("n"),
         );
         ui.add(
-            egui::DragValue::new(&mut state.shininess)
+            egui::DragValue::new(&mut m.shininess)
                 .range(0.0..=MAX_SHININESS)
                 .speed(0.1)
                 .prefix("n = "),
         );
     });
-
     ui.horizontal(|ui| {
-        ui.checkbox(&mut state.terms.ambient, "ambient");
-        ui.checkbox(&mut state.terms.diffuse, "diffuse");
-        ui.checkbox(&mut state.terms.specular, "specular");
+        ui.checkbox(&mut scene.terms.ambient, "ambient");
+        ui.checkbox(&mut scene.terms.diffuse, "diffuse");
+        ui.checkbox(&mut scene.terms.specular, "specular");
     });
-    ui.checkbox(&mut state.double_sided, "double-sided");
+    ui.checkbox(&mut scene.double_sided, "double-sided");
+}
 
+/// One light's kind, colour and vector; returns whether "remove" was clicked.
+fn light_row(ui: &mut Ui, i: usize, light: &mut Light) -> bool {
+    let mut remove = false;
+    ui.push_id(i, |ui| {
+        ui.horizontal(|ui| {
+            egui::ComboBox::from_label(format!("light {i}"))
+                .selected_text(match light.kind {
+                    LightKind::Point => "point",
+                    LightKind::Directional => "directional",
+                })
+                .show_ui(ui, |ui| {
+                    ui.selectable_value(&mut light.kind, LightKind::Point, "point");
+                    ui.selectable_value(&mut light.kind, LightKind::Directional, "directional");
+                });
+            remove = ui.small_button("remove").clicked();
+        });
+        let mut radiance = light.radiance();
+        coefficient(ui, "I_p", &mut radiance);
+        if radiance != light.radiance() {
+            light.color = radiance;
+            light.intensity = 1.0;
+        }
+        ui.horizontal(|ui| {
+            let label = ui.label(match light.kind {
+                LightKind::Point => "position",
+                LightKind::Directional => "towards",
+            });
+            for v in light.vector.as_mut() {
+                ui.add(egui::DragValue::new(v).speed(0.1))
+                    .labelled_by(label.id);
+            }
+        });
+    });
+    remove
+}
+
+fn lights_section(ui: &mut Ui, scene: &mut Scene) {
     ui.separator();
     ui.label("Lights");
-    scaled_color(ui, "I_a", &mut state.ambient);
+    coefficient(ui, "I_a", &mut scene.ambient);
     let mut remove = None;
-    for (i, light) in state.lights.iter_mut().enumerate() {
-        ui.push_id(i, |ui| {
-            ui.horizontal(|ui| {
-                egui::ComboBox::from_label(format!("light {i}"))
-                    .selected_text(match light.kind {
-                        LightKind::Point => "point",
-                        LightKind::Directional => "directional",
-                    })
-                    .show_ui(ui, |ui| {
-                        ui.selectable_value(&mut light.kind, LightKind::Point, "point");
-                        ui.selectable_value(&mut light.kind, LightKind::Directional, "directional");
-                    });
-                if ui.small_button("remove").clicked() {
-                    remove = Some(i);
-                }
-            });
-            scaled_color(ui, "I_p", &mut light.color);
-            ui.horizontal(|ui| {
-                let label = ui.label(match light.kind {
-                    LightKind::Point => "position",
-                    LightKind::Directional => "towards",
-                });
-                for v in &mut light.vector {
-                    ui.add(egui::DragValue::new(v).speed(0.1))
-                        .labelled_by(label.id);
-                }
-            });
-        });
+    for (i, light) in scene.lights.iter_mut().enumerate() {
+        if light_row(ui, i, light) {
+            remove = Some(i);
+        }
     }
     if let Some(i) = remove {
-        state.lights.remove(i);
+        scene.lights.remove(i);
     }
     ui.horizontal(|ui| {
-        let room = state.lights.len() < MAX_LIGHTS;
-        let grey = ScaledColor::from_vec3(Vec3::splat(0.7));
+        let room = scene.lights.len() < MAX_LIGHTS;
+        let grey = seed::light_color();
         if ui.add_enabled(room, egui::Button::new("+ point")).clicked() {
-            state.lights.push(LightState {
-                kind: LightKind::Point,
-                vector: [20.0, 10.0, 10.0],
-                color: grey,
-            });
+            scene
+                .lights
+                .push(Light::point(Vec3::new(20.0, 10.0, 10.0), grey));
         }
         if ui
             .add_enabled(room, egui::Button::new("+ directional"))
             .clicked()
         {
-            state.lights.push(LightState {
-                kind: LightKind::Directional,
-                vector: [0.0, 1.0, 1.0],
-                color: grey,
-            });
+            scene
+                .lights
+                .push(Light::directional(Vec3::new(0.0, 1.0, 1.0), grey));
         }
     });
+    attenuation_row(ui, &mut scene.attenuation);
+}
+
+fn attenuation_row(ui: &mut Ui, attenuation: &mut Attenuation) {
     ui.horizontal(|ui| {
-        ui.checkbox(&mut state.attenuation_on, "attenuation");
-        if state.attenuation_on {
+        let mut on = attenuation.coefficients().is_some();
+        if ui.checkbox(&mut on, "attenuation").changed() {
+            *attenuation = if on {
+                DEFAULT_ATTENUATION
+            } else {
+                Attenuation::Off
+            };
+        }
+        if let Attenuation::Distance { linear, quadratic } = attenuation {
             ui.add(
-                egui::DragValue::new(&mut state.attenuation[0])
+                egui::DragValue::new(linear)
                     .speed(0.001)
+                    .range(0.0..=MAX_COEFFICIENT)
                     .prefix("kl "),
             );
             ui.add(
-                egui::DragValue::new(&mut state.attenuation[1])
+                egui::DragValue::new(quadratic)
                     .speed(0.0001)
+                    .range(0.0..=MAX_COEFFICIENT)
                     .prefix("kq "),
             );
         }
     });
+}
 
-    ui.separator();
-    ui.label("Model");
+/// The model picker: the procedural models, then the viewer's list of files.
+fn model_picker(ui: &mut Ui, scene: &mut Scene, readout: &Readout, actions: &mut PanelActions) {
+    let current = scene.model();
+    let segments = current.segments().unwrap_or(DEFAULT_SEGMENTS);
+    let shown = match current {
+        ModelChoice::Imported => readout.model_name.as_str(),
+        other => other.title(),
+    };
+    let mut picked = None;
     egui::ComboBox::from_label("model")
-        .selected_text(match state.model {
-            ModelKind::Seed => "Seed torus",
-            ModelKind::Sphere => "UV sphere",
-            ModelKind::Torus => "Torus",
-            ModelKind::Imported => readout.model_name.as_str(),
-        })
+        .selected_text(shown)
         .show_ui(ui, |ui| {
-            ui.selectable_value(&mut state.model, ModelKind::Seed, "Seed torus");
-            ui.selectable_value(&mut state.model, ModelKind::Sphere, "UV sphere");
-            ui.selectable_value(&mut state.model, ModelKind::Torus, "Torus");
+            for m in [
+                ModelChoice::SeedTorus,
+                ModelChoice::Sphere { segments },
+                ModelChoice::Torus { segments },
+            ] {
+                let same_kind = std::mem::discriminant(&m) == std::mem::discriminant(&current);
+                if ui.selectable_label(same_kind, m.title()).clicked() && !same_kind {
+                    picked = Some(m);
+                }
+            }
             for (i, name) in readout.models.iter().enumerate() {
                 if ui.selectable_label(false, name).clicked() {
                     actions.open_model = Some(i);
                 }
             }
         });
+    if let Some(m) = picked {
+        actions.error = scene.set_model(m).err();
+    }
+}
+
+fn open_row(ui: &mut Ui, view: &mut ViewOptions, actions: &mut PanelActions) {
     ui.horizontal(|ui| {
         let open = ui.button("Open file…");
         track(ui, "Open file", open.rect);
-        if open.clicked() {
-            actions.open_dialog = true;
-        }
+        actions.open_dialog |= open.clicked();
         if cfg!(target_arch = "wasm32") {
             ui.label("or drop a .glb / .gltf on the page");
         } else {
@@ -573,38 +408,54 @@ pub fn panel_ui(
                 .desired_width(150.0),
         );
         let enter = field.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
-        if ui.button("Open").clicked() || enter {
-            actions.open_path = true;
-        }
+        actions.open_path |= ui.button("Open").clicked() || enter;
     });
-    if state.model == ModelKind::Imported {
+    #[cfg(target_arch = "wasm32")]
+    let _ = view;
+}
+
+fn model_section(
+    ui: &mut Ui,
+    scene: &mut Scene,
+    view: &mut ViewOptions,
+    readout: &Readout,
+    actions: &mut PanelActions,
+) {
+    ui.separator();
+    ui.label("Model");
+    model_picker(ui, scene, readout, actions);
+    open_row(ui, view, actions);
+    let model = scene.model();
+    if model == ModelChoice::Imported {
         ui.horizontal(|ui| {
-            if ui
+            actions.smooth_changed |= ui
                 .checkbox(&mut view.smooth_normals, "smooth normals")
-                .changed()
-            {
-                actions.smooth_changed = true;
-            }
-            ui.checkbox(&mut state.vertex_colors, "file colours");
+                .changed();
+            ui.checkbox(&mut scene.vertex_colors, "file colours");
         });
     }
-    if matches!(state.model, ModelKind::Sphere | ModelKind::Torus) {
-        ui.add(
-            egui::Slider::new(&mut state.segments, MIN_SEGMENTS..=512)
+    if let Some(mut segments) = model.segments() {
+        // A finer tessellation from the command line stays on the slider.
+        let top = SLIDER_SEGMENTS.max(segments);
+        let slid = ui.add(
+            egui::Slider::new(&mut segments, MIN_SEGMENTS..=top)
                 .logarithmic(true)
                 .text("segments"),
         );
+        if slid.changed() {
+            actions.error = scene.set_model(model.with_segments(segments)).err();
+        }
     }
+}
 
+fn cases_section(ui: &mut Ui, readout: &Readout, actions: &mut PanelActions) {
     ui.separator();
     ui.horizontal(|ui| {
-        if ui.button("Reset to seed").clicked() {
-            actions.reset = true;
-        }
+        actions.reset |= ui.button("Reset to seed").clicked();
         egui::ComboBox::from_label("hard cases")
             .selected_text(readout.hard_case.as_ref().map_or("…", |(n, _)| n.as_str()))
             .show_ui(ui, |ui| {
-                for (i, c) in crate::scene::hard_cases::all().iter().enumerate() {
+                for (i, c) in hard_cases::all().iter().enumerate() {
                     if ui
                         .selectable_label(false, c.name)
                         .on_hover_text(c.expect)
@@ -618,64 +469,72 @@ pub fn panel_ui(
     if let Some((_, expect)) = &readout.hard_case {
         ui.label(format!("expected: {expect}"));
     }
+}
 
-    egui::CollapsingHeader::new("Accuracy").show(ui, |ui| {
-        if readout.gpu_ms.is_empty() {
-            ui.label("GPU time: no timestamp queries on this adapter");
-        } else {
-            let last = readout.gpu_ms.last().copied().unwrap_or_default();
-            ui.label(format!("GPU time: {last:.3} ms (pass, timestamps)"));
-            let points: Vec<[f64; 2]> = readout
-                .gpu_ms
-                .iter()
-                .enumerate()
-                .map(|(i, v)| [i as f64, *v])
-                .collect();
-            egui_plot::Plot::new("gpu_ms")
-                .height(70.0)
-                .include_y(0.0)
-                .show_axes([false, true])
-                .allow_drag(false)
-                .allow_zoom(false)
-                .allow_scroll(false)
-                .show(ui, |p| p.line(egui_plot::Line::new("GPU ms", points)));
-        }
-        ui.checkbox(&mut view.split, "split: Gouraud | Phong (drag the divider)");
-        ui.horizontal(|ui| {
-            ui.label("heat-map");
-            ui.selectable_value(&mut view.heatmap, HeatmapMode::Off, "off");
-            ui.selectable_value(&mut view.heatmap, HeatmapMode::VsPhong, "vs Phong");
-            ui.selectable_value(&mut view.heatmap, HeatmapMode::VsReference, "vs f64");
-        });
-        if let Some((mean, max)) = readout.heat {
-            ui.label(format!(
-                "error: mean {mean:.2}, max {max:.1} levels (16+ = yellow, cyan = coverage)"
-            ));
-        }
-        ui.checkbox(&mut view.nan_overlay, "NaN / out-of-range overlay");
-        if let Some(n) = readout.nan_pixels {
-            ui.label(format!("{n} pixels NaN, Inf or negative"));
-        }
-        ui.horizontal(|ui| {
-            if ui
-                .button("auto")
-                .on_hover_text("the bench's cheapest scheme and tessellation for the budget")
-                .clicked()
-            {
-                actions.auto = true;
-            }
-            ui.add(
-                egui::DragValue::new(&mut view.budget)
-                    .range(0.1..=64.0)
-                    .speed(0.1)
-                    .prefix("budget "),
-            );
-        });
-        if let Some(m) = &readout.auto_message {
-            ui.label(m);
-        }
+fn gpu_time_plot(ui: &mut Ui, readout: &Readout) {
+    if readout.gpu_ms.is_empty() {
+        ui.label("GPU time: no timestamp queries on this adapter");
+        return;
+    }
+    let last = readout.gpu_ms.last().copied().unwrap_or_default();
+    ui.label(format!("GPU time: {last:.3} ms (pass, timestamps)"));
+    let points: Vec<[f64; 2]> = readout
+        .gpu_ms
+        .iter()
+        .enumerate()
+        .map(|(i, v)| [i as f64, *v])
+        .collect();
+    egui_plot::Plot::new("gpu_ms")
+        .height(70.0)
+        .include_y(0.0)
+        .show_axes([false, true])
+        .allow_drag(false)
+        .allow_zoom(false)
+        .allow_scroll(false)
+        .show(ui, |p| p.line(egui_plot::Line::new("GPU ms", points)));
+}
+
+fn accuracy_body(
+    ui: &mut Ui,
+    view: &mut ViewOptions,
+    readout: &Readout,
+    actions: &mut PanelActions,
+) {
+    gpu_time_plot(ui, readout);
+    ui.checkbox(&mut view.split, "split: Gouraud | Phong (drag the divider)");
+    ui.horizontal(|ui| {
+        ui.label("heat-map");
+        ui.selectable_value(&mut view.heatmap, HeatmapMode::Off, "off");
+        ui.selectable_value(&mut view.heatmap, HeatmapMode::VsPhong, "vs Phong");
+        ui.selectable_value(&mut view.heatmap, HeatmapMode::VsReference, "vs f64");
     });
+    if let Some((mean, max)) = readout.heat {
+        ui.label(format!(
+            "error: mean {mean:.2}, max {max:.1} levels (16+ = yellow, cyan = coverage)"
+        ));
+    }
+    ui.checkbox(&mut view.nan_overlay, "NaN / out-of-range overlay");
+    if let Some(n) = readout.nan_pixels {
+        ui.label(format!("{n} pixels NaN, Inf or negative"));
+    }
+    ui.horizontal(|ui| {
+        actions.auto |= ui
+            .button("auto")
+            .on_hover_text("the bench's cheapest scheme and tessellation for the budget")
+            .clicked();
+        ui.add(
+            egui::DragValue::new(&mut view.budget)
+                .range(0.1..=64.0)
+                .speed(0.1)
+                .prefix("budget "),
+        );
+    });
+    if let Some(m) = &readout.auto_message {
+        ui.label(m);
+    }
+}
 
+fn status_section(ui: &mut Ui, readout: &Readout) {
     ui.separator();
     ui.label(format!("frame: {:.2} ms (CPU)", readout.frame_ms));
     ui.label(format!("triangles: {}", readout.triangles));
@@ -689,7 +548,38 @@ pub fn panel_ui(
     if let Some(e) = &readout.error {
         ui.colored_label(egui::Color32::from_rgb(255, 90, 90), e);
     }
+}
 
-    state.sanitize(&previous);
+/// Draws the panel's contents into `ui`, editing `scene` in place. An edit
+/// that leaves a valid scene invalid (egui's number fields accept typed
+/// text such as "nan" or "1e40") is undone: the scene keeps its last valid
+/// state, and the limits it is checked against are [`Scene::validate`]'s.
+pub fn panel_ui(
+    ui: &mut Ui,
+    scene: &mut Scene,
+    view: &mut ViewOptions,
+    readout: &Readout,
+) -> PanelActions {
+    let previous = scene.clone();
+    let mut actions = PanelActions::default();
+    ui.heading("phong-lab");
+    shading_section(ui, scene);
+    material_section(ui, scene);
+    lights_section(ui, scene);
+    model_section(ui, scene, view, readout, &mut actions);
+    cases_section(ui, readout, &mut actions);
+    let accuracy = egui::CollapsingHeader::new("Accuracy")
+        .show(ui, |ui| accuracy_body(ui, view, readout, &mut actions));
+    view.accuracy_open = accuracy.body_returned.is_some();
+    status_section(ui, readout);
+    keep_valid(scene, previous);
     actions
+}
+
+/// Undoes this frame's edits if they left a valid scene invalid. (A scene
+/// that came in invalid is left to the caller, so the panel never fights it.)
+pub fn keep_valid(scene: &mut Scene, previous: Scene) {
+    if scene.validate().is_err() && previous.validate().is_ok() {
+        *scene = previous;
+    }
 }

@@ -138,7 +138,7 @@ pub fn publish(app: &PhongApp, ctx: &egui::Context, viewport: Option<egui::Rect>
     set("ks", JsValue::from_f64(f64::from(app.scene.material.ks.x)));
     set(
         "triangles",
-        JsValue::from_f64(app.scene.mesh.triangle_count() as f64),
+        JsValue::from_f64(app.scene.mesh().triangle_count() as f64),
     );
     set(
         "error",

@@ -4,31 +4,91 @@
 //! time comes from timestamp queries; error comes from comparing the 8-bit
 //! image with the f64 reference of the analytic surface.
 
-pub mod analytic;
 pub mod sweep;
 pub mod timing;
 pub mod variants;
 
 use std::io::Write as _;
+use std::path::{Path, PathBuf};
 
-use crate::cli::BenchArgs;
-use crate::render::GpuContext;
+use crate::render::shader::Specialization;
+use crate::render::{GpuContext, PipelineKey, RenderError};
+use crate::scene::{SceneError, gltf_import};
+
+/// What `phong-lab bench` runs.
+#[derive(Clone, Debug)]
+pub struct BenchOptions {
+    /// Folder for the CSV and the plot (created if missing).
+    pub out: PathBuf,
+    /// The short sweep.
+    pub quick: bool,
+    /// Error budget for the "auto" pick, in 8-bit levels.
+    pub budget: f64,
+    /// Compare specialized pipelines with the uber-shader instead of sweeping.
+    pub variants: bool,
+    /// Time loading this glTF file instead of sweeping.
+    pub load: Option<PathBuf>,
+    /// The viewer's build-ahead policy, for `--variants`' hitch measurement
+    /// (the viewer sits above the bench, so its caller hands it down).
+    pub lookahead: Lookahead,
+}
+
+/// Which pipelines to build ahead of a key: the viewer's policy.
+pub type Lookahead = fn(PipelineKey, Specialization) -> Vec<PipelineKey>;
+
+/// What can stop a bench run.
+#[derive(Debug, thiserror::Error)]
+pub enum BenchError {
+    /// The GPU side failed.
+    #[error(transparent)]
+    Render(#[from] RenderError),
+    /// A scene the sweep asked for is outside the limits.
+    #[error("a swept scene: {0}")]
+    Scene(#[from] SceneError),
+    /// The analytic reference can't be made for a swept scene.
+    #[error("the reference: {0}")]
+    Reference(#[from] crate::reference::analytic::Unavailable),
+    /// The file given to `--load`.
+    #[error(transparent)]
+    Load(#[from] gltf_import::LoadError),
+    /// Writing an output file (or the folder, or stdout).
+    #[error("{}: {source}", path.display())]
+    Io {
+        /// Where.
+        path: PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// Drawing the SVG plot.
+    #[error("the plot {}: {reason}", path.display())]
+    Plot {
+        /// Where.
+        path: PathBuf,
+        /// The plotting library's message.
+        reason: String,
+    },
+    /// The progress bar's template (a programming error, reported, not panicked on).
+    #[error("the progress bar: {0}")]
+    Progress(#[from] indicatif::style::TemplateError),
+}
+
+fn io(path: &Path) -> impl FnOnce(std::io::Error) -> BenchError + '_ {
+    move |source| BenchError::Io {
+        path: path.to_path_buf(),
+        source,
+    }
+}
 
 /// `phong-lab bench`: runs the sweep (or the variant comparison) and writes
 /// the table to stdout, the CSV and plot to `--out`, the "auto" pick last.
-pub fn run_cli(args: &BenchArgs) -> Result<(), String> {
+/// For cold pipeline-creation times the caller (`main.rs`) switches the
+/// drivers' on-disk shader caches off before any device exists.
+pub fn run_cli(args: &BenchOptions) -> Result<(), BenchError> {
     if let Some(path) = &args.load {
         return time_load(path);
     }
-    // Cold pipeline creation means no driver shader cache (Mesa keeps one on disk).
-    // SAFETY: set before any other thread exists or the driver is loaded.
-    unsafe {
-        std::env::set_var("MESA_SHADER_CACHE_DISABLE", "true");
-        // NVIDIA's driver keeps its own on-disk cache.
-        std::env::set_var("__GL_SHADER_DISK_CACHE", "0");
-    }
-    let ctx = GpuContext::headless().map_err(|e| e.to_string())?;
-    std::fs::create_dir_all(&args.out).map_err(|e| format!("--out {}: {e}", args.out.display()))?;
+    let ctx = GpuContext::headless()?;
+    std::fs::create_dir_all(&args.out).map_err(io(&args.out))?;
     let info = ctx.adapter.get_info();
     let header = format!(
         "phong-lab bench on {} ({:?}, driver {} {}), {}",
@@ -56,58 +116,55 @@ pub fn run_cli(args: &BenchArgs) -> Result<(), String> {
         sweep::SweepConfig::full(args.budget)
     };
     let bar = indicatif::ProgressBar::new(config.len() as u64);
-    bar.set_style(
-        indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} {elapsed} {msg}")
-            .map_err(|e| e.to_string())?,
-    );
+    bar.set_style(indicatif::ProgressStyle::with_template(
+        "{bar:40} {pos}/{len} {elapsed} {msg}",
+    )?);
     let rows = sweep::run(&ctx, &config, |msg| {
         bar.set_message(msg.to_string());
         bar.inc(1);
-    })
-    .map_err(|e| e.to_string())?;
+    })?;
     bar.finish_and_clear();
     println!("{}", sweep::markdown(&rows));
     let csv = args.out.join("accuracy.csv");
-    std::fs::write(&csv, sweep::csv(&rows)).map_err(|e| format!("{}: {e}", csv.display()))?;
+    std::fs::write(&csv, sweep::csv(&rows)).map_err(io(&csv))?;
     let svg = args.out.join("accuracy.svg");
-    sweep::plot(&rows, &svg).map_err(|e| format!("{}: {e}", svg.display()))?;
+    sweep::plot(&rows, &svg)?;
     println!("wrote {} and {}\n", csv.display(), svg.display());
     println!(
         "{}",
         sweep::picks_text(&sweep::auto_picks(&rows, args.budget), args.budget)
     );
-    std::io::stdout().flush().map_err(|e| e.to_string())
+    std::io::stdout().flush().map_err(io(Path::new("stdout")))
 }
 
-fn run_variants(ctx: &GpuContext, args: &BenchArgs) -> Result<(), String> {
+fn run_variants(ctx: &GpuContext, args: &BenchOptions) -> Result<(), BenchError> {
     let (sizes, frames, rounds): (&[(u32, u32)], usize, usize) = if args.quick {
         (&[(640, 360)], 5, 2)
     } else {
         (&[(1280, 720), (1920, 1080)], 15, 3)
     };
-    let creation = variants::creation_times(ctx).map_err(|e| e.to_string())?;
-    let hitches = variants::hitches(ctx, sizes[0], None).map_err(|e| e.to_string())?;
+    let creation = variants::creation_times(ctx)?;
+    let hitches = variants::hitches(ctx, sizes[0], None)?;
     // The viewer's way: neighbours built ahead, changes 300 ms apart (a hand
     // on the panel is slower than that).
-    let ahead = variants::hitches(ctx, sizes[0], Some(std::time::Duration::from_millis(300)))
-        .map_err(|e| e.to_string())?;
-    let rows = variants::compare(ctx, sizes, frames, rounds, |m| eprintln!("  {m}"))
-        .map_err(|e| e.to_string())?;
+    let pause = std::time::Duration::from_millis(300);
+    let ahead = variants::hitches(ctx, sizes[0], Some((pause, args.lookahead)))?;
+    let rows = variants::compare(ctx, sizes, frames, rounds, |m| eprintln!("  {m}"))?;
     let report = variants::report(&rows, &creation, &hitches, &ahead);
     println!("{report}");
     let path = args.out.join("variants.md");
-    std::fs::write(&path, &report).map_err(|e| format!("{}: {e}", path.display()))?;
+    std::fs::write(&path, &report).map_err(io(&path))?;
     println!("wrote {}", path.display());
     Ok(())
 }
 
 /// CPU time of loading a glTF file: the median and spread of 21 loads after
 /// one warm-up (which also brings the file into the page cache).
-fn time_load(path: &std::path::Path) -> Result<(), String> {
-    use crate::scene::{Scene, gltf_import};
-    let once = || -> Result<(f64, usize), String> {
+fn time_load(path: &Path) -> Result<(), BenchError> {
+    use crate::scene::Scene;
+    let once = || -> Result<(f64, usize), BenchError> {
         let started = std::time::Instant::now();
-        let imported = gltf_import::load_file(path, None).map_err(|e| e.to_string())?;
+        let imported = gltf_import::load_file(path, None)?;
         let triangles = imported.mesh.triangle_count();
         let scene = Scene::from_import(imported);
         let ms = started.elapsed().as_secs_f64() * 1e3;

@@ -6,19 +6,20 @@ use std::path::Path;
 
 use crate::metric::{self, Comparison};
 use crate::render::target::DISPLAY_FORMAT;
-use crate::render::{GpuContext, OffscreenTarget, RenderError, Renderer};
+use crate::render::{GpuContext, OffscreenTarget, Renderer};
 use crate::scene::{ModelChoice, Scene, Shading};
 
-use super::analytic::{self, Surface};
+use super::BenchError;
 use super::timing::{self, Invocations, Timing};
+use crate::reference::analytic;
 
 /// What to sweep.
 #[derive(Clone, Debug)]
 pub struct SweepConfig {
     /// Schemes.
     pub schemes: Vec<Shading>,
-    /// Models: sphere and torus kinds (their segment counts are replaced by `segments`).
-    pub models: Vec<ModelKind>,
+    /// Models: sphere and torus (their segment counts are replaced by `segments`).
+    pub models: Vec<ModelChoice>,
     /// Segment counts.
     pub segments: Vec<u32>,
     /// Shininess exponents.
@@ -33,30 +34,42 @@ pub struct SweepConfig {
     pub budget: f64,
 }
 
-/// The procedural model kinds the sweep tessellates.
+/// What a row measured: a scheme, or the floor (the null fragment shader).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum ModelKind {
-    /// UV sphere.
-    Sphere,
-    /// Torus.
-    Torus,
+pub enum Scheme {
+    /// The constant-colour fragment shader on the same geometry.
+    Null,
+    /// One of the interpolation schemes.
+    Shaded(Shading),
 }
 
-impl ModelKind {
-    /// The name in tables.
+impl Scheme {
+    /// The name in tables and the CSV.
     pub fn name(self) -> &'static str {
         match self {
-            ModelKind::Sphere => "sphere",
-            ModelKind::Torus => "torus",
+            Scheme::Null => "null",
+            Scheme::Shaded(s) => s.name(),
         }
     }
 
-    fn choice(self, segments: u32) -> ModelChoice {
-        match self {
-            ModelKind::Sphere => ModelChoice::Sphere { segments },
-            ModelKind::Torus => ModelChoice::Torus { segments },
+    /// The scheme named `name` (as written by [`Scheme::name`]).
+    pub fn from_name(name: &str) -> Option<Scheme> {
+        if name == "null" {
+            return Some(Scheme::Null);
         }
+        Shading::ALL
+            .into_iter()
+            .find(|s| s.name() == name)
+            .map(Scheme::Shaded)
     }
+}
+
+/// The procedural models the sweep tessellates.
+fn procedural_models() -> Vec<ModelChoice> {
+    vec![
+        ModelChoice::Sphere { segments: 64 },
+        ModelChoice::Torus { segments: 64 },
+    ]
 }
 
 impl SweepConfig {
@@ -64,7 +77,7 @@ impl SweepConfig {
     pub fn full(budget: f64) -> Self {
         SweepConfig {
             schemes: Shading::ALL.to_vec(),
-            models: vec![ModelKind::Sphere, ModelKind::Torus],
+            models: procedural_models(),
             segments: vec![8, 16, 32, 64, 128, 512, 2048],
             shininess: vec![4.0, 16.0, 128.0, 1024.0],
             resolutions: vec![(1280, 720), (1920, 1080)],
@@ -78,7 +91,7 @@ impl SweepConfig {
     pub fn quick(budget: f64) -> Self {
         SweepConfig {
             schemes: Shading::ALL.to_vec(),
-            models: vec![ModelKind::Sphere, ModelKind::Torus],
+            models: procedural_models(),
             segments: vec![8, 32, 128],
             shininess: vec![16.0, 128.0],
             resolutions: vec![(640, 360)],
@@ -105,10 +118,10 @@ impl SweepConfig {
 /// One measured configuration.
 #[derive(Clone, Debug)]
 pub struct Row {
-    /// "flat", "gouraud", "phong" or "null".
-    pub scheme: &'static str,
-    /// "sphere" or "torus".
-    pub model: &'static str,
+    /// The scheme, or the null floor.
+    pub scheme: Scheme,
+    /// The model, with its tessellation.
+    pub model: ModelChoice,
     /// Segment count.
     pub segments: u32,
     /// Triangles drawn.
@@ -176,103 +189,155 @@ fn peak(image: &metric::CoverageImage) -> f64 {
         .fold(0.0, f64::max)
 }
 
+/// The analytic references of one model at one size, one per shininess.
+struct References {
+    images: HashMap<u32, metric::CoverageImage>,
+    pixels: usize,
+}
+
+impl References {
+    fn new(
+        scene: &Scene,
+        config: &SweepConfig,
+        width: u32,
+        height: u32,
+    ) -> Result<Self, BenchError> {
+        let surface = scene.surface().ok_or(analytic::Unavailable::NoSurface)?;
+        let hits = analytic::cast(surface, scene, width, height)?;
+        let mut images = HashMap::new();
+        for &n in &config.shininess {
+            let mut s = scene.clone();
+            s.material.shininess = n;
+            images.insert(n.to_bits(), hits.shade(&s));
+        }
+        let pixels = hits.hits.iter().filter(|h| h.is_some()).count();
+        Ok(References { images, pixels })
+    }
+}
+
+/// Where one geometry is measured: the GPU, the renderer and the target.
+struct Bench<'a> {
+    ctx: &'a GpuContext,
+    renderer: Renderer,
+    target: OffscreenTarget,
+    config: &'a SweepConfig,
+}
+
+impl Bench<'_> {
+    /// The null row and every scheme × shininess row of one tessellation.
+    fn geometry(
+        &mut self,
+        mut scene: Scene,
+        references: &References,
+        progress: &mut impl FnMut(&str),
+    ) -> Result<Vec<Row>, BenchError> {
+        let (ctx, config) = (self.ctx, self.config);
+        let (width, height) = (self.target.width, self.target.height);
+        let model = scene.model();
+        let triangles = scene.mesh().triangle_count();
+        let null = timing::time_frames(
+            ctx,
+            &mut self.renderer,
+            &scene,
+            &self.target,
+            true,
+            config.warmup,
+            config.frames,
+        )?;
+        let row = |scheme, shininess, timing| Row {
+            scheme,
+            model,
+            segments: model.segments().unwrap_or(0),
+            triangles,
+            shininess,
+            width,
+            height,
+            timing,
+            null_ms: null.median_ms,
+            invocations: None,
+            error: None,
+            reference_pixels: references.pixels,
+            highlight_peak_error: f64::NAN,
+        };
+        let mut rows = vec![row(Scheme::Null, f32::NAN, null)];
+        progress(&format!("{} null {width}x{height}", describe(model)));
+        for &shading in &config.schemes {
+            scene.shading = shading;
+            for &n in &config.shininess {
+                scene.material.shininess = n;
+                let mut r = row(Scheme::Shaded(shading), n, self.time(&scene)?);
+                r.invocations = timing::invocations(ctx, &mut self.renderer, &scene, &self.target)?;
+                let image = self.image(&scene)?;
+                let reference = &references.images[&n.to_bits()];
+                r.error = Some(metric::compare(&image, reference));
+                r.highlight_peak_error = (peak(&image) - peak(reference)).abs();
+                rows.push(r);
+                progress(&format!(
+                    "{} {} n={n} {width}x{height}",
+                    describe(model),
+                    shading.name()
+                ));
+            }
+        }
+        Ok(rows)
+    }
+
+    fn time(&mut self, scene: &Scene) -> Result<Timing, BenchError> {
+        let c = self.config;
+        Ok(timing::time_frames(
+            self.ctx,
+            &mut self.renderer,
+            scene,
+            &self.target,
+            false,
+            c.warmup,
+            c.frames,
+        )?)
+    }
+
+    fn image(&mut self, scene: &Scene) -> Result<metric::CoverageImage, BenchError> {
+        let (ctx, target) = (self.ctx, &self.target);
+        self.renderer
+            .render(&ctx.device, &ctx.queue, scene, &target.into())?;
+        Ok(metric::from_rgba8(
+            &target.read_rgba8(&ctx.device, &ctx.queue)?,
+        ))
+    }
+}
+
+/// "sphere 64" or "seed".
+fn describe(model: ModelChoice) -> String {
+    match model.segments() {
+        Some(s) => format!("{} {s}", model.name()),
+        None => model.name().to_string(),
+    }
+}
+
 /// Runs the sweep, calling `progress` after each configuration.
 pub fn run(
     ctx: &GpuContext,
     config: &SweepConfig,
     mut progress: impl FnMut(&str),
-) -> Result<Vec<Row>, RenderError> {
+) -> Result<Vec<Row>, BenchError> {
     let mut rows = Vec::new();
     let mut renderer = Renderer::new(&ctx.device);
     for &(width, height) in &config.resolutions {
         let target = OffscreenTarget::new(&ctx.device, width, height, DISPLAY_FORMAT)?;
-        for &kind in &config.models {
-            let base = Scene::with_model(kind.choice(config.segments[0]));
-            let surface = match kind {
-                ModelKind::Sphere => Surface::Sphere { radius: 10.0 },
-                ModelKind::Torus => Surface::Torus {
-                    radius: 10.0,
-                    tube: 3.0,
-                },
-            };
-            let reference_hits = analytic::cast(surface, &base, width, height);
-            let mut references: HashMap<u32, metric::CoverageImage> = HashMap::new();
-            for &n in &config.shininess {
-                let mut s = base.clone();
-                s.material.shininess = n;
-                references.insert(n.to_bits(), reference_hits.shade(&s));
-            }
-            let reference_pixels = reference_hits.hits.iter().filter(|h| h.is_some()).count();
+        let mut bench = Bench {
+            ctx,
+            renderer,
+            target,
+            config,
+        };
+        for &model in &config.models {
+            let base = Scene::with_model(model.with_segments(config.segments[0]))?;
+            let references = References::new(&base, config, width, height)?;
             for &segments in &config.segments {
-                let mut scene = Scene::with_model(kind.choice(segments));
-                let triangles = scene.mesh.triangle_count();
-                let null = timing::time_frames(
-                    ctx,
-                    &mut renderer,
-                    &scene,
-                    &target,
-                    true,
-                    config.warmup,
-                    config.frames,
-                )?;
-                rows.push(Row {
-                    scheme: "null",
-                    model: kind.name(),
-                    segments,
-                    triangles,
-                    shininess: f32::NAN,
-                    width,
-                    height,
-                    timing: null,
-                    null_ms: null.median_ms,
-                    invocations: None,
-                    error: None,
-                    reference_pixels,
-                    highlight_peak_error: f64::NAN,
-                });
-                progress(&format!("{} {segments} null {width}x{height}", kind.name()));
-                for &shading in &config.schemes {
-                    scene.shading = shading;
-                    for &n in &config.shininess {
-                        scene.material.shininess = n;
-                        let t = timing::time_frames(
-                            ctx,
-                            &mut renderer,
-                            &scene,
-                            &target,
-                            false,
-                            config.warmup,
-                            config.frames,
-                        )?;
-                        let invocations = timing::invocations(ctx, &mut renderer, &scene, &target)?;
-                        renderer.render(&ctx.device, &ctx.queue, &scene, &(&target).into())?;
-                        let image =
-                            metric::from_rgba8(&target.read_rgba8(&ctx.device, &ctx.queue)?);
-                        let reference = &references[&n.to_bits()];
-                        rows.push(Row {
-                            scheme: shading.name(),
-                            model: kind.name(),
-                            segments,
-                            triangles,
-                            shininess: n,
-                            width,
-                            height,
-                            timing: t,
-                            null_ms: null.median_ms,
-                            invocations,
-                            error: Some(metric::compare(&image, reference)),
-                            reference_pixels,
-                            highlight_peak_error: (peak(&image) - peak(reference)).abs(),
-                        });
-                        progress(&format!(
-                            "{} {segments} {} n={n} {width}x{height}",
-                            kind.name(),
-                            shading.name()
-                        ));
-                    }
-                }
+                let scene = Scene::with_model(model.with_segments(segments))?;
+                rows.extend(bench.geometry(scene, &references, &mut progress)?);
             }
         }
+        renderer = bench.renderer;
     }
     Ok(rows)
 }
@@ -295,8 +360,8 @@ pub fn csv(rows: &[Row]) -> String {
         let _ = writeln!(
             out,
             "{},{},{},{},{},{},{},{:.5},{:.5},{:.5},{},{:.5},{:.4},{},{},{},{},{},{},{},{},{vi},{fi}",
-            r.scheme,
-            r.model,
+            r.scheme.name(),
+            r.model.name(),
             r.segments,
             r.triangles,
             opt(has, format!("{}", r.shininess)),
@@ -346,12 +411,12 @@ pub fn markdown(rows: &[Row]) -> String {
         let _ = writeln!(
             out,
             "| {} | {}×{} | {} | {} | {} | {} | {:.3} ({:.3}–{:.3}) | {:.2} | {mean} | {p99} | {max} | {geom} | {hl} |",
-            r.model,
+            r.model.name(),
             r.width,
             r.height,
             r.segments,
             r.triangles,
-            r.scheme,
+            r.scheme.name(),
             n,
             r.timing.median_ms,
             r.timing.p10_ms,
@@ -383,7 +448,7 @@ pub fn auto_picks(rows: &[Row], budget: f64) -> Vec<Pick> {
     let mut picks = Vec::new();
     let mut seen = Vec::new();
     for r in rows.iter().filter(|r| r.error.is_some()) {
-        let key = (r.model, r.width, r.height, r.shininess.to_bits());
+        let key = (r.model.name(), r.width, r.height, r.shininess.to_bits());
         if seen.contains(&key) {
             continue;
         }
@@ -392,19 +457,22 @@ pub fn auto_picks(rows: &[Row], budget: f64) -> Vec<Pick> {
             .iter()
             .filter(|o| {
                 o.error.is_some()
-                    && o.model == r.model
+                    && o.model.name() == r.model.name()
                     && (o.width, o.height) == (r.width, r.height)
             })
             .collect();
         let by_time = |a: &&&Row, b: &&&Row| a.timing.median_ms.total_cmp(&b.timing.median_ms);
-        let cheapest = (*group.iter().min_by(by_time).expect("non-empty")).clone();
+        // The group holds at least `r` itself.
+        let Some(cheapest) = group.iter().min_by(by_time).map(|c| (*c).clone()) else {
+            continue;
+        };
         let row = group
             .iter()
             .filter(|o| o.shininess == r.shininess && o.meets(budget))
             .min_by(by_time)
             .map(|r| (*r).clone());
         picks.push(Pick {
-            model: r.model,
+            model: r.model.name(),
             resolution: (r.width, r.height),
             shininess: r.shininess,
             row,
@@ -430,11 +498,11 @@ pub fn picks_text(picks: &[Pick], budget: f64) -> String {
                     "  {} {w}×{h} n={}: {} with {} segments, {:.3} ms ({:.2}× the cheapest setting, {} {} segs, {:.3} ms)",
                     p.model,
                     p.shininess,
-                    r.scheme,
+                    r.scheme.name(),
                     r.segments,
                     r.timing.median_ms,
                     r.timing.median_ms / p.cheapest.timing.median_ms,
-                    p.cheapest.scheme,
+                    p.cheapest.scheme.name(),
                     p.cheapest.segments,
                     p.cheapest.timing.median_ms
                 );
@@ -475,20 +543,30 @@ pub fn frontier(rows: &[&Row]) -> Vec<usize> {
 /// Error against time as an SVG, one panel per model at the largest
 /// resolution swept, with the frontier (no other point is both faster and
 /// more accurate) drawn as a line. Both axes are logarithmic.
-pub fn plot(rows: &[Row], path: &Path) -> Result<(), String> {
+/// The plotting library's error, as a [`BenchError::Plot`] naming the file.
+fn plot_error<E: std::fmt::Display>(path: &Path) -> impl Fn(E) -> BenchError + '_ {
+    move |e| BenchError::Plot {
+        path: path.to_path_buf(),
+        reason: e.to_string(),
+    }
+}
+
+pub fn plot(rows: &[Row], path: &Path) -> Result<(), BenchError> {
     use plotters::prelude::*;
     let largest = rows.iter().map(|r| r.width * r.height).max().unwrap_or(0);
-    let mut models: Vec<&'static str> = rows.iter().map(|r| r.model).collect();
+    let mut models: Vec<&'static str> = rows.iter().map(|r| r.model.name()).collect();
     models.dedup();
     models.sort();
     models.dedup();
     let root = SVGBackend::new(path, (560 * models.len().max(1) as u32, 460)).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| e.to_string())?;
+    root.fill(&WHITE).map_err(plot_error(path))?;
     let panels = root.split_evenly((1, models.len().max(1)));
     for (panel, model) in panels.iter().zip(&models) {
         let pts: Vec<&Row> = rows
             .iter()
-            .filter(|r| r.model == *model && r.width * r.height == largest && r.error.is_some())
+            .filter(|r| {
+                r.model.name() == *model && r.width * r.height == largest && r.error.is_some()
+            })
             .collect();
         let Some(r0) = pts.first() else { continue };
         let xmin = pts
@@ -509,26 +587,27 @@ pub fn plot(rows: &[Row], path: &Path) -> Result<(), String> {
             .x_label_area_size(40)
             .y_label_area_size(56)
             .build_cartesian_2d((xmin..xmax).log_scale(), (0.1..ymax).log_scale())
-            .map_err(|e| e.to_string())?;
+            .map_err(plot_error(path))?;
         chart
             .configure_mesh()
             .x_desc("GPU time per frame, median (ms)")
             .y_desc("shading error p99 (8-bit levels)")
             .draw()
-            .map_err(|e| e.to_string())?;
-        for (scheme, color) in [
-            ("flat", RGBColor(200, 60, 40)),
-            ("gouraud", RGBColor(40, 120, 200)),
-            ("phong", RGBColor(30, 150, 60)),
+            .map_err(plot_error(path))?;
+        for (shading, color) in [
+            (Shading::Flat, RGBColor(200, 60, 40)),
+            (Shading::Gouraud, RGBColor(40, 120, 200)),
+            (Shading::Phong, RGBColor(30, 150, 60)),
         ] {
+            let scheme = Scheme::Shaded(shading);
             chart
                 .draw_series(
                     pts.iter()
                         .filter(|r| r.scheme == scheme)
                         .map(|r| Circle::new((r.timing.median_ms, y(r)), 4, color.filled())),
                 )
-                .map_err(|e| e.to_string())?
-                .label(scheme)
+                .map_err(plot_error(path))?
+                .label(shading.name())
                 .legend(move |(x, yy)| Circle::new((x, yy), 4, color.filled()));
         }
         let front: Vec<(f64, f64)> = frontier(&pts)
@@ -537,7 +616,7 @@ pub fn plot(rows: &[Row], path: &Path) -> Result<(), String> {
             .collect();
         chart
             .draw_series(LineSeries::new(front, BLACK.stroke_width(1)))
-            .map_err(|e| e.to_string())?
+            .map_err(plot_error(path))?
             .label("frontier")
             .legend(|(x, yy)| PathElement::new(vec![(x - 8, yy), (x + 8, yy)], BLACK));
         chart
@@ -546,130 +625,184 @@ pub fn plot(rows: &[Row], path: &Path) -> Result<(), String> {
             .background_style(WHITE.mix(0.8))
             .border_style(BLACK)
             .draw()
-            .map_err(|e| e.to_string())?;
+            .map_err(plot_error(path))?;
     }
-    root.present().map_err(|e| e.to_string())?;
+    root.present().map_err(plot_error(path))?;
     Ok(())
 }
 
-fn static_name(s: &str, known: &[&'static str]) -> Result<&'static str, String> {
-    known
-        .iter()
-        .find(|k| **k == s)
-        .copied()
-        .ok_or_else(|| format!("unknown value '{s}' (expected one of {})", known.join(", ")))
+/// A CSV written by [`csv`] that can't be read back.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum CsvError {
+    /// No header line.
+    #[error("the CSV is empty")]
+    Empty,
+    /// A column the reader needs is missing.
+    #[error("the CSV has no column {0}")]
+    MissingColumn(&'static str),
+    /// A cell is not what its column holds.
+    #[error("line {line}: column {column} is '{value}', {expected}")]
+    BadCell {
+        /// 1-based line number.
+        line: usize,
+        /// The column's name.
+        column: &'static str,
+        /// The cell.
+        value: String,
+        /// What it should be.
+        expected: &'static str,
+    },
+}
+
+/// The columns [`parse_csv`] reads, by name.
+const COLUMNS: [&str; 19] = [
+    "scheme",
+    "model",
+    "segments",
+    "triangles",
+    "shininess",
+    "width",
+    "height",
+    "gpu_ms_median",
+    "gpu_ms_p10",
+    "gpu_ms_p90",
+    "time_source",
+    "null_ms",
+    "shading_pixels",
+    "shading_mean_levels",
+    "shading_p99_levels",
+    "shading_max_levels",
+    "geometric_pixels",
+    "highlight_peak_error_levels",
+    "geometric_fraction",
+];
+
+/// One CSV line, read by column name.
+struct Cells<'a> {
+    line: usize,
+    header: &'a HashMap<&'static str, usize>,
+    fields: Vec<&'a str>,
+}
+
+impl Cells<'_> {
+    fn text(&self, column: &'static str) -> &str {
+        self.header
+            .get(column)
+            .and_then(|&k| self.fields.get(k))
+            .copied()
+            .unwrap_or("")
+    }
+
+    fn bad(&self, column: &'static str, expected: &'static str) -> CsvError {
+        CsvError::BadCell {
+            line: self.line,
+            column,
+            value: self.text(column).to_string(),
+            expected,
+        }
+    }
+
+    fn num(&self, column: &'static str) -> Result<f64, CsvError> {
+        self.text(column)
+            .parse()
+            .map_err(|_| self.bad(column, "not a number"))
+    }
+
+    fn error(&self) -> Result<Comparison, CsvError> {
+        Ok(Comparison {
+            shading: metric::ErrorStats {
+                count: self.num("shading_pixels")? as usize,
+                mean: self.num("shading_mean_levels")?,
+                p99: self.num("shading_p99_levels")?,
+                max: self.num("shading_max_levels")?,
+            },
+            only_in_image: self.num("geometric_pixels")? as usize,
+            only_in_reference: 0,
+        })
+    }
+
+    fn timing(&self) -> Result<Timing, CsvError> {
+        Ok(Timing {
+            median_ms: self.num("gpu_ms_median")?,
+            p10_ms: self.num("gpu_ms_p10")?,
+            p90_ms: self.num("gpu_ms_p90")?,
+            frames: 0,
+            source: if self.text("time_source") == "cpu-wall" {
+                timing::TimeSource::CpuWall
+            } else {
+                timing::TimeSource::GpuTimestamps
+            },
+        })
+    }
+
+    fn model(&self) -> Result<ModelChoice, CsvError> {
+        let segments = self.num("segments")? as u32;
+        match self.text("model") {
+            "sphere" => Ok(ModelChoice::Sphere { segments }),
+            "torus" => Ok(ModelChoice::Torus { segments }),
+            _ => Err(self.bad("model", "expected sphere or torus")),
+        }
+    }
+
+    /// reference_pixels is not in the CSV: recover it from the written fraction.
+    fn reference_pixels(&self, error: Option<Comparison>) -> usize {
+        let Some(e) = error else { return 0 };
+        match self.text("geometric_fraction").parse::<f64>() {
+            Ok(frac) if frac > 0.0 => (e.geometric_pixels() as f64 / frac).round() as usize,
+            _ => e.shading.count,
+        }
+    }
+
+    fn row(&self) -> Result<Row, CsvError> {
+        let scheme = Scheme::from_name(self.text("scheme"))
+            .ok_or_else(|| self.bad("scheme", "expected flat, gouraud, phong or null"))?;
+        let error = match scheme {
+            Scheme::Null => None,
+            Scheme::Shaded(_) => Some(self.error()?),
+        };
+        let shaded = |v: Result<f64, CsvError>| -> Result<f64, CsvError> {
+            if error.is_some() { v } else { Ok(f64::NAN) }
+        };
+        let model = self.model()?;
+        Ok(Row {
+            scheme,
+            model,
+            segments: model.segments().unwrap_or(0),
+            triangles: self.num("triangles")? as usize,
+            shininess: shaded(self.num("shininess"))? as f32,
+            width: self.num("width")? as u32,
+            height: self.num("height")? as u32,
+            timing: self.timing()?,
+            null_ms: self.num("null_ms")?,
+            invocations: None,
+            error,
+            reference_pixels: self.reference_pixels(error),
+            highlight_peak_error: shaded(self.num("highlight_peak_error_levels"))?,
+        })
+    }
 }
 
 /// Reads a CSV written by [`csv`] back into rows (for the viewer's "auto" button).
-pub fn parse_csv(text: &str) -> Result<Vec<Row>, String> {
+pub fn parse_csv(text: &str) -> Result<Vec<Row>, CsvError> {
     let mut lines = text.lines();
-    let header: Vec<&str> = lines.next().ok_or("the CSV is empty")?.split(',').collect();
-    let col = |name: &str| {
-        header
+    let names: Vec<&str> = lines.next().ok_or(CsvError::Empty)?.split(',').collect();
+    let mut header = HashMap::new();
+    for column in COLUMNS {
+        let k = names
             .iter()
-            .position(|h| *h == name)
-            .ok_or_else(|| format!("the CSV has no column {name}"))
-    };
-    let c = |name: &str| col(name);
-    let (scheme, model, segments, triangles, shininess, width, height) = (
-        c("scheme")?,
-        c("model")?,
-        c("segments")?,
-        c("triangles")?,
-        c("shininess")?,
-        c("width")?,
-        c("height")?,
-    );
-    let (median, p10, p90, source, null) = (
-        c("gpu_ms_median")?,
-        c("gpu_ms_p10")?,
-        c("gpu_ms_p90")?,
-        c("time_source")?,
-        c("null_ms")?,
-    );
-    let (count, mean, p99, max, geom, peak) = (
-        c("shading_pixels")?,
-        c("shading_mean_levels")?,
-        c("shading_p99_levels")?,
-        c("shading_max_levels")?,
-        c("geometric_pixels")?,
-        c("highlight_peak_error_levels")?,
-    );
-    let mut rows = Vec::new();
-    for (i, line) in lines.enumerate() {
-        let f: Vec<&str> = line.split(',').collect();
-        let at = |k: usize| f.get(k).copied().unwrap_or("");
-        let num = |k: usize| -> Result<f64, String> {
-            at(k).parse::<f64>().map_err(|_| {
-                format!(
-                    "line {}: column {} is '{}', not a number",
-                    i + 2,
-                    header[k],
-                    at(k)
-                )
-            })
-        };
-        let scheme_name = static_name(at(scheme), &["flat", "gouraud", "phong", "null"])?;
-        let error = if scheme_name == "null" {
-            None
-        } else {
-            Some(Comparison {
-                shading: metric::ErrorStats {
-                    count: num(count)? as usize,
-                    mean: num(mean)?,
-                    p99: num(p99)?,
-                    max: num(max)?,
-                },
-                only_in_image: num(geom)? as usize,
-                only_in_reference: 0,
-            })
-        };
-        rows.push(Row {
-            scheme: scheme_name,
-            model: static_name(at(model), &["sphere", "torus"])?,
-            segments: num(segments)? as u32,
-            triangles: num(triangles)? as usize,
-            shininess: if error.is_some() {
-                num(shininess)? as f32
-            } else {
-                f32::NAN
-            },
-            width: num(width)? as u32,
-            height: num(height)? as u32,
-            timing: Timing {
-                median_ms: num(median)?,
-                p10_ms: num(p10)?,
-                p90_ms: num(p90)?,
-                frames: 0,
-                source: if at(source) == "cpu-wall" {
-                    timing::TimeSource::CpuWall
-                } else {
-                    timing::TimeSource::GpuTimestamps
-                },
-            },
-            null_ms: num(null)?,
-            invocations: None,
-            error,
-            // Recovered so that geometric_fraction() reads as written.
-            reference_pixels: 0,
-            highlight_peak_error: if error.is_some() {
-                num(peak)?
-            } else {
-                f64::NAN
-            },
-        });
+            .position(|h| *h == column)
+            .ok_or(CsvError::MissingColumn(column))?;
+        header.insert(column, k);
     }
-    // reference_pixels is not in the CSV; recover it from the written fraction.
-    let fraction = c("geometric_fraction")?;
-    for (row, line) in rows.iter_mut().zip(text.lines().skip(1)) {
-        let f: Vec<&str> = line.split(',').collect();
-        if let (Some(e), Ok(frac)) = (row.error, f.get(fraction).unwrap_or(&"").parse::<f64>()) {
-            row.reference_pixels = if frac > 0.0 {
-                (e.geometric_pixels() as f64 / frac).round() as usize
-            } else {
-                e.shading.count
-            };
-        }
-    }
-    Ok(rows)
+    lines
+        .enumerate()
+        .map(|(i, line)| {
+            Cells {
+                line: i + 2,
+                header: &header,
+                fields: line.split(',').collect(),
+            }
+            .row()
+        })
+        .collect()
 }

@@ -4,7 +4,9 @@
 
 use std::time::Instant;
 
+use crate::render::readback;
 use crate::render::renderer::{PassOptions, RenderTarget};
+use crate::render::timer::GpuTimer;
 use crate::render::{GpuContext, OffscreenTarget, RenderError, Renderer};
 use crate::scene::Scene;
 
@@ -57,32 +59,7 @@ fn percentile(sorted: &[f64], q: f64) -> f64 {
     sorted[i]
 }
 
-/// Reads a small buffer back, waiting for the GPU.
-fn read_u64s(ctx: &GpuContext, buffer: &wgpu::Buffer) -> Result<Vec<u64>, RenderError> {
-    let slice = buffer.slice(..);
-    let (tx, rx) = std::sync::mpsc::channel();
-    slice.map_async(wgpu::MapMode::Read, move |r| {
-        let _ = tx.send(r);
-    });
-    ctx.device
-        .poll(wgpu::PollType::Wait {
-            submission_index: None,
-            timeout: Some(std::time::Duration::from_secs(120)),
-        })
-        .map_err(|e| RenderError::Readback(e.to_string()))?;
-    rx.recv()
-        .map_err(|e| RenderError::Readback(e.to_string()))?
-        .map_err(|e| RenderError::Readback(e.to_string()))?;
-    let values = {
-        let data = slice
-            .get_mapped_range()
-            .map_err(|e| RenderError::Readback(e.to_string()))?;
-        bytemuck::pod_collect_to_vec::<u8, u64>(&data)
-    };
-    buffer.unmap();
-    Ok(values)
-}
-
+/// A resolve buffer and a buffer to read it back through, `count` u64s each.
 fn query_buffers(ctx: &GpuContext, count: u64) -> (wgpu::Buffer, wgpu::Buffer) {
     let resolve = ctx.device.create_buffer(&wgpu::BufferDescriptor {
         label: Some("timing::resolve"),
@@ -90,13 +67,13 @@ fn query_buffers(ctx: &GpuContext, count: u64) -> (wgpu::Buffer, wgpu::Buffer) {
         usage: wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC,
         mapped_at_creation: false,
     });
-    let readback = ctx.device.create_buffer(&wgpu::BufferDescriptor {
-        label: Some("timing::readback"),
+    let read = ctx.device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("timing::read"),
         size: 8 * count,
         usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
         mapped_at_creation: false,
     });
-    (resolve, readback)
+    (resolve, read)
 }
 
 /// Times `frames` frames of `scene` after `warmup` untimed ones. Each frame
@@ -110,29 +87,13 @@ pub fn time_frames(
     warmup: usize,
     frames: usize,
 ) -> Result<Timing, RenderError> {
-    let timestamps = ctx
-        .device
-        .features()
-        .contains(wgpu::Features::TIMESTAMP_QUERY);
-    let query = timestamps.then(|| {
-        ctx.device.create_query_set(&wgpu::QuerySetDescriptor {
-            label: Some("timing::timestamps"),
-            ty: wgpu::QueryType::Timestamp,
-            count: 2,
-        })
-    });
-    let (resolve, readback) = query_buffers(ctx, 2);
-    let period = ctx.queue.get_timestamp_period() as f64;
+    let mut timer = GpuTimer::new(&ctx.device, &ctx.queue, 1);
     let mut samples = Vec::with_capacity(frames);
     for i in 0..warmup + frames {
         let mut encoder = ctx.device.create_command_encoder(&Default::default());
         let options = PassOptions {
             null_fragment,
-            timestamp_writes: query.as_ref().map(|q| wgpu::RenderPassTimestampWrites {
-                query_set: q,
-                beginning_of_pass_write_index: Some(0),
-                end_of_pass_write_index: Some(1),
-            }),
+            timestamp_writes: timer.as_ref().and_then(|t| t.writes(0)),
             statistics: None,
             raw_intensities: false,
         };
@@ -144,23 +105,17 @@ pub fn time_frames(
             &RenderTarget::from(target),
             options,
         )?;
-        if let Some(q) = &query {
-            encoder.resolve_query_set(q, 0..2, &resolve, 0);
-            encoder.copy_buffer_to_buffer(&resolve, 0, &readback, 0, 16);
+        if let Some(t) = &mut timer {
+            t.resolve(&mut encoder, 1);
         }
         let started = Instant::now();
-        ctx.queue.submit([encoder.finish()]);
-        let ms = if query.is_some() {
-            let t = read_u64s(ctx, &readback)?;
-            t[1].saturating_sub(t[0]) as f64 * period / 1e6
-        } else {
-            ctx.device
-                .poll(wgpu::PollType::Wait {
-                    submission_index: None,
-                    timeout: Some(std::time::Duration::from_secs(120)),
-                })
-                .map_err(|e| RenderError::Readback(e.to_string()))?;
-            started.elapsed().as_secs_f64() * 1e3
+        let index = ctx.queue.submit([encoder.finish()]);
+        let ms = match &timer {
+            Some(t) => t.read_blocking(&ctx.device, Some(index))?[0],
+            None => {
+                readback::wait(&ctx.device, Some(index))?;
+                started.elapsed().as_secs_f64() * 1e3
+            }
         };
         if i >= warmup {
             samples.push(ms);
@@ -172,7 +127,7 @@ pub fn time_frames(
         p10_ms: percentile(&samples, 0.1),
         p90_ms: percentile(&samples, 0.9),
         frames,
-        source: if query.is_some() {
+        source: if timer.is_some() {
             TimeSource::GpuTimestamps
         } else {
             TimeSource::CpuWall
@@ -203,7 +158,7 @@ pub fn invocations(
         ),
         count: 1,
     });
-    let (resolve, readback) = query_buffers(ctx, 2);
+    let (resolve, read) = query_buffers(ctx, 2);
     let mut encoder = ctx.device.create_command_encoder(&Default::default());
     let options = PassOptions {
         statistics: Some((&set, 0)),
@@ -218,9 +173,10 @@ pub fn invocations(
         options,
     )?;
     encoder.resolve_query_set(&set, 0..1, &resolve, 0);
-    encoder.copy_buffer_to_buffer(&resolve, 0, &readback, 0, 16);
-    ctx.queue.submit([encoder.finish()]);
-    let v = read_u64s(ctx, &readback)?;
+    encoder.copy_buffer_to_buffer(&resolve, 0, &read, 0, 16);
+    let index = ctx.queue.submit([encoder.finish()]);
+    let v: Vec<u64> =
+        bytemuck::pod_collect_to_vec(&readback::read_blocking(&ctx.device, &read, Some(index))?);
     // Results come in the order of the flag bits: vertex, then fragment.
     Ok(Some(Invocations {
         vertex: v[0],

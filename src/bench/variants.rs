@@ -6,25 +6,22 @@ use std::time::Instant;
 
 use glam::Vec3;
 
-use crate::render::renderer::PipelineKey;
+use crate::render::PipelineKey;
 use crate::render::shader::{Program, Specialization};
 use crate::render::target::DISPLAY_FORMAT;
-use crate::render::{GpuContext, OffscreenTarget, RenderError, Renderer};
-use crate::scene::{Light, ModelChoice, Scene, Shading};
+use crate::render::{GpuContext, OffscreenTarget, Renderer};
+use crate::scene::{Attenuation, Light, ModelChoice, Scene, SceneError, Shading};
 
-use super::timing;
+use super::{BenchError, timing};
 
 /// The scenes compared.
-pub fn scenes() -> Vec<(&'static str, Scene)> {
-    let base = || {
-        let mut s = Scene::with_model(ModelChoice::Torus { segments: 128 });
-        s.shading = Shading::Phong;
-        s
-    };
-    let mut diffuse = base();
+pub fn scenes() -> Result<Vec<(&'static str, Scene)>, SceneError> {
+    let mut base = Scene::with_model(ModelChoice::Torus { segments: 128 })?;
+    base.shading = Shading::Phong;
+    let mut diffuse = base.clone();
     diffuse.material.ks = Vec3::ZERO;
-    let one = base();
-    let mut sixteen = base();
+    let one = base.clone();
+    let mut sixteen = base;
     sixteen.lights.clear();
     for i in 0..16 {
         let a = i as f32 / 16.0 * std::f32::consts::TAU;
@@ -35,11 +32,11 @@ pub fn scenes() -> Vec<(&'static str, Scene)> {
             Light::directional(Vec3::new(a.cos(), a.sin(), 0.7), c)
         });
     }
-    vec![
+    Ok(vec![
         ("diffuse-only", diffuse),
         ("one light", one),
         ("16 lights", sixteen),
-    ]
+    ])
 }
 
 /// One scene's comparison.
@@ -63,13 +60,13 @@ pub fn compare(
     frames: usize,
     rounds: usize,
     mut progress: impl FnMut(&str),
-) -> Result<Vec<VariantRow>, RenderError> {
+) -> Result<Vec<VariantRow>, BenchError> {
     let mut out = Vec::new();
     let mut spec = Renderer::new(&ctx.device);
     let mut uber = Renderer::with_specialization(&ctx.device, Specialization::Uber);
     for &(w, h) in sizes {
         let target = OffscreenTarget::new(&ctx.device, w, h, DISPLAY_FORMAT)?;
-        for (name, scene) in scenes() {
+        for (name, scene) in scenes()? {
             let (mut a, mut b) = (Vec::new(), Vec::new());
             for _ in 0..rounds {
                 a.push(
@@ -97,17 +94,16 @@ pub fn compare(
 
 /// Cold creation time of each scene's specialized pipeline and of the uber
 /// pipeline, each in a fresh renderer.
-pub fn creation_times(ctx: &GpuContext) -> Result<Vec<(String, f64)>, RenderError> {
+pub fn creation_times(ctx: &GpuContext) -> Result<Vec<(String, f64)>, BenchError> {
     let mut out = Vec::new();
-    for (name, scene) in scenes() {
+    for (name, scene) in scenes()? {
         for mode in [Specialization::Specialized, Specialization::Uber] {
             let mut r = Renderer::with_specialization(&ctx.device, mode);
             let key: PipelineKey =
                 r.pipeline_key(&scene, Program::Shaded(scene.shading), DISPLAY_FORMAT);
             r.ensure_pipeline(&ctx.device, key)?;
             let ms = r.variants()[0].created_in.as_secs_f64() * 1e3;
-            let wanted =
-                crate::render::renderer::feature_key(&scene, Program::Shaded(scene.shading));
+            let wanted = crate::render::feature_key(&scene, Program::Shaded(scene.shading));
             out.push((
                 format!("{name}, {mode:?} (scene key {})", wanted.describe()),
                 ms,
@@ -120,14 +116,15 @@ pub fn creation_times(ctx: &GpuContext) -> Result<Vec<(String, f64)>, RenderErro
 /// Frame wall times (encode, submit, wait) through a sequence of panel
 /// changes, each needing a new variant: the worst is the hitch a user feels.
 ///
-/// With `lookahead` the renderer builds each frame's neighbours on worker
-/// threads, as the viewer does, and the changes come `pause` apart (a hand
-/// on the panel); without it every variant is built on the frame that needs it.
+/// With `lookahead` the renderer builds each frame's neighbours (as the
+/// viewer's policy names them) on worker threads, as the viewer does, and the
+/// changes come `pause` apart (a hand on the panel); without it every
+/// variant is built on the frame that needs it.
 pub fn hitches(
     ctx: &GpuContext,
     size: (u32, u32),
-    lookahead: Option<std::time::Duration>,
-) -> Result<Vec<(String, f64)>, RenderError> {
+    lookahead: Option<(std::time::Duration, super::Lookahead)>,
+) -> Result<Vec<(String, f64)>, BenchError> {
     let target = OffscreenTarget::new(&ctx.device, size.0, size.1, DISPLAY_FORMAT)?;
     let mut r = Renderer::new(&ctx.device);
     let mut scene = Scene::seed();
@@ -142,23 +139,23 @@ pub fn hitches(
             s.lights
                 .push(Light::point(Vec3::new(20.0, 0.0, 20.0), Vec3::splat(0.3)))
         }),
-        ("attenuation on", |s| s.attenuation = [0.0, 0.001]),
+        ("attenuation on", |s| {
+            s.attenuation = Attenuation::Distance {
+                linear: 0.0,
+                quadratic: 0.001,
+            }
+        }),
     ];
     let mut out = Vec::new();
     for (name, change) in changes {
         change(&mut scene);
         let started = Instant::now();
         r.render(&ctx.device, &ctx.queue, &scene, &(&target).into())?;
-        ctx.device
-            .poll(wgpu::PollType::Wait {
-                submission_index: None,
-                timeout: Some(std::time::Duration::from_secs(60)),
-            })
-            .map_err(|e| RenderError::Readback(e.to_string()))?;
+        crate::render::readback::wait(&ctx.device, None)?;
         out.push((name.to_string(), started.elapsed().as_secs_f64() * 1e3));
-        if let Some(pause) = lookahead {
+        if let Some((pause, policy)) = lookahead {
             let key = r.pipeline_key(&scene, Program::Shaded(scene.shading), DISPLAY_FORMAT);
-            let ahead = crate::render::renderer::neighbours(key, r.specialization());
+            let ahead = policy(key, r.specialization());
             r.prebuild(&ctx.device, &ctx.queue, &ahead);
             std::thread::sleep(pause);
         }

@@ -6,8 +6,6 @@
 //! `I = Ia·ka + Ip·(kd·max(N·L, 0) + ks·max(R·V, 0)^n)`, with
 //! `L = normalize(light − p)`, `V = normalize(eye − p)`, `R = reflect(−L, N)`.
 
-pub mod raycast;
-
 use glam::DVec3;
 
 /// Reflection coefficients and the shininess exponent.
@@ -71,8 +69,8 @@ pub struct Lighting {
     pub lights: Vec<RefLight>,
     /// Eye position.
     pub eye: DVec3,
-    /// Linear and quadratic distance attenuation of point lights (0, 0 = none).
-    pub attenuation: [f64; 2],
+    /// Linear and quadratic distance attenuation of point lights, or `None`.
+    pub attenuation: Option<[f64; 2]>,
     /// The terms evaluated.
     pub terms: Terms,
 }
@@ -148,16 +146,11 @@ pub fn phong_tinted(
     if l.terms.ambient {
         c += l.ambient * m.ka * tint;
     }
-    let attenuate = l.attenuation != [0.0, 0.0];
     for light in &l.lights {
         let (dir, radiance) = match *light {
             RefLight::Point { position, color } => {
                 let d = position - p;
-                let a = if attenuate {
-                    attenuation(d, l.attenuation)
-                } else {
-                    1.0
-                };
+                let a = l.attenuation.map_or(1.0, |k| attenuation(d, k));
                 (safe_normalize(d), color * a)
             }
             RefLight::Directional { direction, color } => (direction, color),
@@ -194,12 +187,6 @@ pub fn display(c: DVec3) -> DVec3 {
     c.clamp(DVec3::ZERO, DVec3::ONE)
 }
 
-/// An intensity in [0, 1] as 8-bit levels, rounded as UNORM stores round.
-pub fn to_levels(c: DVec3) -> [f64; 3] {
-    let d = display(c) * 255.0;
-    [d.x, d.y, d.z]
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -219,7 +206,7 @@ mod tests {
                     color: DVec3::ONE,
                 }],
                 eye: DVec3::new(0.0, 0.0, 10.0),
-                attenuation: [0.0, 0.0],
+                attenuation: None,
                 terms: Terms::ALL,
             },
         )

@@ -45,21 +45,10 @@ impl GpuContext {
         Err(RenderError::NoAdapter(last_error))
     }
 
-    /// Opens a device on `adapter` with the optional features the tools use
-    /// (timestamps, pipeline statistics) where the adapter has them.
+    /// Opens a device on `adapter` as [`device_descriptor`] describes it.
     pub fn from_adapter(adapter: wgpu::Adapter) -> Result<Self, RenderError> {
-        let wanted = wgpu::Features::TIMESTAMP_QUERY
-            | wgpu::Features::TIMESTAMP_QUERY_INSIDE_ENCODERS
-            | wgpu::Features::PIPELINE_STATISTICS_QUERY
-            | wgpu::Features::FLOAT32_FILTERABLE;
         let (device, queue) =
-            pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
-                label: Some("GpuContext::device"),
-                required_features: adapter.features() & wanted,
-                // The adapter's own limits: large tessellations need big buffers.
-                required_limits: adapter.limits(),
-                ..Default::default()
-            }))?;
+            pollster::block_on(adapter.request_device(&device_descriptor(&adapter)))?;
         install_error_handler(&device);
         Ok(GpuContext {
             adapter,
@@ -71,6 +60,28 @@ impl GpuContext {
     /// "name (backend)" of the adapter, for logs and the panel.
     pub fn adapter_label(&self) -> String {
         adapter_label(&self.adapter.get_info())
+    }
+}
+
+/// The optional features phong-lab uses where the adapter has them:
+/// timestamps (the GPU timer), pipeline statistics (the bench's invocation
+/// counts) and filterable float textures.
+pub const WANTED_FEATURES: wgpu::Features = wgpu::Features::TIMESTAMP_QUERY
+    .union(wgpu::Features::TIMESTAMP_QUERY_INSIDE_ENCODERS)
+    .union(wgpu::Features::PIPELINE_STATISTICS_QUERY)
+    .union(wgpu::Features::FLOAT32_FILTERABLE);
+
+/// The one device phong-lab asks for, on any adapter, for the command line,
+/// the tests, the bench and the viewer (which hands it to eframe, natively
+/// and on the web): [`WANTED_FEATURES`] where the adapter has them, and the
+/// adapter's own limits (large tessellations need big buffers; render
+/// targets are checked against the texture limit by name).
+pub fn device_descriptor(adapter: &wgpu::Adapter) -> wgpu::DeviceDescriptor<'static> {
+    wgpu::DeviceDescriptor {
+        label: Some("phong-lab device"),
+        required_features: adapter.features() & WANTED_FEATURES,
+        required_limits: adapter.limits(),
+        ..Default::default()
     }
 }
 

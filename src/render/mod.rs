@@ -2,14 +2,20 @@
 //! targets and readback. The renderer never knows where it draws: the viewer,
 //! the command line, the tests and the benchmark all hand it a texture view.
 
+pub mod cache;
 pub mod context;
+pub mod key;
+pub mod pass;
+pub mod readback;
 pub mod renderer;
 pub mod shader;
 pub mod target;
+pub mod timer;
 pub mod uniforms;
 
 pub use context::GpuContext;
-pub use renderer::{PipelineKey, Renderer};
+pub use key::{PipelineKey, feature_key};
+pub use renderer::Renderer;
 pub use target::OffscreenTarget;
 
 /// What can go wrong on the GPU side.
@@ -49,4 +55,10 @@ pub enum RenderError {
     /// The device reported a validation or out-of-memory error.
     #[error("the GPU reported an error: {0}")]
     Gpu(String),
+    /// A shader variant could not be composed or compiled.
+    #[error("shader error: {0}")]
+    Shader(#[from] shader::ShaderError),
+    /// A wait for the GPU ran past its bound.
+    #[error("the GPU did not finish within {0:?}")]
+    Timeout(std::time::Duration),
 }

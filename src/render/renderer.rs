@@ -1,78 +1,21 @@
-//! The one renderer behind the viewer, the command line, the tests and the benchmark.
+//! The pass: the one renderer behind the viewer, the command line, the tests
+//! and the benchmark. Scene → feature key ([`super::key`]) → pipeline
+//! ([`super::cache`]) → this pass → the caller's texture.
 //!
 //! Long-lived state (pipelines, mesh buffers) lives here; per-frame state is
 //! the `Scene` handed to `render`.
 
-use std::collections::HashMap;
 use std::sync::Arc;
 
 use wgpu::util::DeviceExt;
 
 use super::RenderError;
-use super::shader::{self, FeatureKey, MAX_LIGHTS, Program, Specialization};
-use super::target::DEPTH_FORMAT;
-use super::uniforms::{COLOR_LAYOUT, FrameUniforms, Vertex};
-use crate::scene::{LightKind, Mesh, Scene, Shading};
-
-/// What a pipeline is built for: the scene's features and the target format.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub struct PipelineKey {
-    /// What the shader computes.
-    pub features: FeatureKey,
-    /// The colour target's format.
-    pub format: wgpu::TextureFormat,
-}
-
-/// A pipeline built so far, for the variant inspector and the benchmark.
-#[derive(Clone, Debug)]
-pub struct VariantInfo {
-    /// Its key.
-    pub key: PipelineKey,
-    /// Wall time to specialize, compile and create it (cold).
-    pub created_in: web_time::Duration,
-}
-
-/// The feature key a scene needs under `program`.
-pub fn feature_key(scene: &Scene, program: Program) -> FeatureKey {
-    let terms = scene.active_terms();
-    let count = |kind| {
-        scene
-            .lights
-            .iter()
-            .filter(|l| l.kind == kind)
-            .count()
-            .min(MAX_LIGHTS) as u8
-    };
-    let point_lights = count(LightKind::Point);
-    let directional_lights = count(LightKind::Directional).min(MAX_LIGHTS as u8 - point_lights);
-    FeatureKey {
-        program,
-        point_lights,
-        directional_lights,
-        ambient: terms.ambient,
-        diffuse: terms.diffuse,
-        specular: terms.specular,
-        attenuation: scene.attenuation != [0.0, 0.0] && point_lights > 0,
-        vertex_colors: scene.uses_vertex_colors(),
-        double_sided: scene.double_sided,
-        mirrored: scene.mirrored(),
-        unclamped: false,
-    }
-}
-
-/// The key under which a pipeline is cached: features a variant ignores
-/// are normalized away, so that, e.g., every lighting setup shares the one uber pipeline.
-fn cache_key(mut k: FeatureKey, mode: Specialization) -> FeatureKey {
-    if k.program == Program::Null || mode == Specialization::Uber {
-        k.point_lights = 0;
-        k.directional_lights = 0;
-        k.ambient = false;
-        k.diffuse = false;
-        k.specular = false;
-        k.attenuation = false;
-    }
-    k
-}
+use super::cache::{PipelineCache, VariantInfo, Wake};
+use super::key::PipelineKey;
+use super::pass;
+use super::shader::{Program, Specialization};
+use super::uniforms::{FrameUniforms, Vertex};
+use crate::scene::{Mesh, Scene, Shading};
 
 /// Where one frame draws.
 pub struct RenderTarget<'a> {
@@ -123,67 +66,13 @@ struct GpuMesh {
     index_count: u32,
 }
 
-/// Pipelines, uniforms and mesh buffers.
+/// The pipeline cache, the uniforms and the mesh buffers: what a frame needs
+/// on the GPU.
 pub struct Renderer {
-    mode: Specialization,
-    pipeline_layout: wgpu::PipelineLayout,
+    cache: PipelineCache,
     uniforms: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
-    pipelines: HashMap<PipelineKey, wgpu::RenderPipeline>,
-    variants: Vec<VariantInfo>,
     meshes: Vec<GpuMesh>,
-    /// Pipelines being built ahead on worker threads (`prebuild`).
-    #[cfg(not(target_arch = "wasm32"))]
-    pending: HashMap<PipelineKey, std::sync::mpsc::Receiver<Built>>,
-}
-
-/// A pipeline built on a worker thread, with its build time.
-#[cfg(not(target_arch = "wasm32"))]
-type Built = Result<(wgpu::RenderPipeline, web_time::Duration), RenderError>;
-
-/// The keys one panel edit away from `key`: k_s switched on or off, the two
-/// other schemes, one point light more, attenuation switched. The viewer
-/// builds these ahead so that such an edit finds its pipeline ready.
-pub fn neighbours(key: PipelineKey, mode: Specialization) -> Vec<PipelineKey> {
-    let f = key.features;
-    let Program::Shaded(shading) = f.program else {
-        return Vec::new();
-    };
-    let mut out = Vec::new();
-    let mut push = |g: FeatureKey| {
-        let k = PipelineKey {
-            features: cache_key(g, mode),
-            format: key.format,
-        };
-        if k != key && !out.contains(&k) {
-            out.push(k);
-        }
-    };
-    push(FeatureKey {
-        specular: !f.specular,
-        ..f
-    });
-    for s in Shading::ALL {
-        if s != shading {
-            push(FeatureKey {
-                program: Program::Shaded(s),
-                ..f
-            });
-        }
-    }
-    if usize::from(f.point_lights) + usize::from(f.directional_lights) < MAX_LIGHTS {
-        push(FeatureKey {
-            point_lights: f.point_lights + 1,
-            ..f
-        });
-    }
-    if f.point_lights > 0 {
-        push(FeatureKey {
-            attenuation: !f.attenuation,
-            ..f
-        });
-    }
-    out
 }
 
 impl Renderer {
@@ -230,101 +119,36 @@ impl Renderer {
             }],
         });
         Renderer {
-            mode,
-            pipeline_layout,
+            cache: PipelineCache::new(mode, pipeline_layout, bind_group.clone()),
             uniforms,
             bind_group,
-            pipelines: HashMap::new(),
-            variants: Vec::new(),
             meshes: Vec::new(),
-            #[cfg(not(target_arch = "wasm32"))]
-            pending: HashMap::new(),
         }
     }
 
-    /// Starts building `keys` on worker threads, each unless it exists or is
-    /// under way; `ensure_pipeline` takes them when they are needed. In the
-    /// browser (no threads) this does nothing.
-    ///
-    /// Each worker also draws one triangle with its pipeline into a 1×1
-    /// target: drivers that compile at first draw (lavapipe does) pay that
-    /// there too, not on the frame that needs the variant.
+    /// Starts building `keys` ahead on worker threads (see [`PipelineCache::prebuild`]).
     pub fn prebuild(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, keys: &[PipelineKey]) {
-        #[cfg(not(target_arch = "wasm32"))]
-        for &key in keys {
-            if self.pipelines.contains_key(&key) || self.pending.contains_key(&key) {
-                continue;
-            }
-            let (tx, rx) = std::sync::mpsc::channel();
-            let (device, queue) = (device.clone(), queue.clone());
-            let (layout, bind_group, mode) = (
-                self.pipeline_layout.clone(),
-                self.bind_group.clone(),
-                self.mode,
-            );
-            let spawned = std::thread::Builder::new()
-                .name("phong-lab pipeline".into())
-                .spawn(move || {
-                    let built = build_pipeline(&device, &layout, mode, key);
-                    if let Ok((pipeline, _)) = &built {
-                        warm_up(&device, &queue, pipeline, &bind_group, key);
-                    }
-                    let _ = tx.send(built);
-                });
-            if spawned.is_ok() {
-                self.pending.insert(key, rx);
-            }
-        }
-        #[cfg(target_arch = "wasm32")]
-        let _ = (device, queue, keys);
+        self.cache.prebuild(device, queue, keys);
     }
 
-    /// Moves finished background builds into the cache.
-    #[cfg(not(target_arch = "wasm32"))]
-    fn collect_built(&mut self) {
-        let mut done = Vec::new();
-        for (k, rx) in &self.pending {
-            match rx.try_recv() {
-                Ok(built) => done.push((*k, built.ok())),
-                Err(std::sync::mpsc::TryRecvError::Empty) => {}
-                Err(std::sync::mpsc::TryRecvError::Disconnected) => done.push((*k, None)),
-            }
-        }
-        for (k, built) in done {
-            self.pending.remove(&k);
-            if let Some((pipeline, took)) = built {
-                self.adopt(k, pipeline, took);
-            }
-        }
-    }
-
-    /// Caches a created pipeline and records it for the variant inspector.
-    fn adopt(
-        &mut self,
-        key: PipelineKey,
-        pipeline: wgpu::RenderPipeline,
-        took: web_time::Duration,
-    ) {
-        self.pipelines.insert(key, pipeline);
-        self.variants.push(VariantInfo {
-            key,
-            created_in: took,
-        });
+    /// Calls `wake` once whenever a background pipeline build finishes.
+    pub fn set_wake(&mut self, wake: Wake) {
+        self.cache.set_wake(wake);
     }
 
     /// Number of pipelines created so far.
     pub fn pipeline_count(&self) -> usize {
-        self.pipelines.len()
+        self.cache.len()
     }
 
     /// The pipelines created so far, in creation order, with their cold creation times.
     pub fn variants(&self) -> &[VariantInfo] {
-        &self.variants
+        self.cache.variants()
     }
 
     /// The specialization mode.
     pub fn specialization(&self) -> Specialization {
-        self.mode
+        self.cache.mode()
     }
 
     /// The cache key `scene` needs under `program` for a target of `format`.
@@ -334,10 +158,7 @@ impl Renderer {
         program: Program,
         format: wgpu::TextureFormat,
     ) -> PipelineKey {
-        PipelineKey {
-            features: cache_key(feature_key(scene, program), self.mode),
-            format,
-        }
+        PipelineKey::of_scene(scene, program, self.cache.mode(), format)
     }
 
     /// Creates the pipeline for `key` unless it exists; returns whether it was created.
@@ -346,27 +167,7 @@ impl Renderer {
         device: &wgpu::Device,
         key: PipelineKey,
     ) -> Result<bool, RenderError> {
-        if self.pipelines.contains_key(&key) {
-            return Ok(false);
-        }
-        #[cfg(not(target_arch = "wasm32"))]
-        {
-            self.collect_built();
-            if self.pipelines.contains_key(&key) {
-                return Ok(false);
-            }
-            // Under way on a worker: waiting for it is never longer than
-            // building it again here.
-            if let Some(rx) = self.pending.remove(&key)
-                && let Ok(Ok((pipeline, took))) = rx.recv()
-            {
-                self.adopt(key, pipeline, took);
-                return Ok(true);
-            }
-        }
-        let (pipeline, took) = build_pipeline(device, &self.pipeline_layout, self.mode, key)?;
-        self.adopt(key, pipeline, took);
-        Ok(true)
+        Ok(self.cache.ensure(device, key)?.1)
     }
 
     /// Uploads `mesh` (flattened for flat shading) unless it is already on the GPU.
@@ -450,7 +251,7 @@ impl Renderer {
         super::target::check_size(device, target.width, target.height)?;
         let uniforms = FrameUniforms::new(scene, target.width as f32 / target.height as f32);
         queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&uniforms));
-        let mesh = self.mesh_index(device, &scene.mesh, scene.shading == Shading::Flat)?;
+        let mesh = self.mesh_index(device, scene.mesh(), scene.shading == Shading::Flat)?;
         let program = if options.null_fragment {
             Program::Null
         } else {
@@ -458,33 +259,14 @@ impl Renderer {
         };
         let mut key = self.pipeline_key(scene, program, target.format);
         key.features.unclamped = options.raw_intensities;
-        self.ensure_pipeline(device, key)?;
-        let pipeline = &self.pipelines[&key];
+        let (pipeline, _) = self.cache.ensure(device, key)?;
         let mesh = &self.meshes[mesh];
-        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some("Renderer::pass"),
-            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                view: target.color,
-                depth_slice: None,
-                resolve_target: None,
-                ops: wgpu::Operations {
-                    // Alpha 0 marks uncovered pixels, so readback can tell coverage from black.
-                    load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
-                    store: wgpu::StoreOp::Store,
-                },
-            })],
-            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                view: target.depth,
-                depth_ops: Some(wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(1.0),
-                    store: wgpu::StoreOp::Discard,
-                }),
-                stencil_ops: None,
-            }),
-            timestamp_writes: options.timestamp_writes,
-            occlusion_query_set: None,
-            multiview_mask: None,
-        });
+        let mut pass = pass::begin(
+            encoder,
+            target.color,
+            target.depth,
+            options.timestamp_writes,
+        );
         pass.set_pipeline(pipeline);
         pass.set_bind_group(0, &self.bind_group, &[]);
         pass.set_vertex_buffer(0, mesh.vertices.slice(..));
@@ -556,147 +338,4 @@ impl Renderer {
         }
         Ok(())
     }
-}
-
-/// Specializes, compiles and creates the pipeline for `key`: on the render
-/// thread, or on a worker for `Renderer::prebuild`.
-fn build_pipeline(
-    device: &wgpu::Device,
-    layout: &wgpu::PipelineLayout,
-    mode: Specialization,
-    key: PipelineKey,
-) -> Result<(wgpu::RenderPipeline, web_time::Duration), RenderError> {
-    let started = web_time::Instant::now();
-    let source =
-        shader::compose(&key.features, mode).map_err(|e| RenderError::Gpu(e.to_string()))?;
-    let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-        label: Some("Renderer::module"),
-        source: wgpu::ShaderSource::Wgsl(source.into()),
-    });
-    let (vs, fs) = key.features.program.entry_points();
-    let f = &key.features;
-    let buffers = [
-        Some(Vertex::LAYOUT),
-        f.vertex_colors.then_some(COLOR_LAYOUT),
-    ];
-    let buffers = if f.vertex_colors {
-        &buffers[..]
-    } else {
-        &buffers[..1]
-    };
-    let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-        label: Some("Renderer::pipeline"),
-        layout: Some(layout),
-        vertex: wgpu::VertexState {
-            module: &module,
-            entry_point: Some(vs),
-            compilation_options: Default::default(),
-            buffers,
-        },
-        primitive: wgpu::PrimitiveState {
-            topology: wgpu::PrimitiveTopology::TriangleList,
-            front_face: if f.mirrored {
-                wgpu::FrontFace::Cw
-            } else {
-                wgpu::FrontFace::Ccw
-            },
-            cull_mode: if f.double_sided {
-                None
-            } else {
-                Some(wgpu::Face::Back)
-            },
-            ..Default::default()
-        },
-        depth_stencil: Some(wgpu::DepthStencilState {
-            format: DEPTH_FORMAT,
-            depth_write_enabled: Some(true),
-            depth_compare: Some(wgpu::CompareFunction::Less),
-            stencil: Default::default(),
-            bias: Default::default(),
-        }),
-        multisample: Default::default(),
-        fragment: Some(wgpu::FragmentState {
-            module: &module,
-            entry_point: Some(fs),
-            compilation_options: Default::default(),
-            targets: &[Some(key.format.into())],
-        }),
-        multiview_mask: None,
-        cache: None,
-    });
-    Ok((pipeline, started.elapsed()))
-}
-
-/// One degenerate triangle drawn with `pipeline` into a 1×1 target of its
-/// format, so a driver that compiles at first draw does so now.
-#[cfg(not(target_arch = "wasm32"))]
-fn warm_up(
-    device: &wgpu::Device,
-    queue: &wgpu::Queue,
-    pipeline: &wgpu::RenderPipeline,
-    bind_group: &wgpu::BindGroup,
-    key: PipelineKey,
-) {
-    let size = wgpu::Extent3d {
-        width: 1,
-        height: 1,
-        depth_or_array_layers: 1,
-    };
-    let texture = |format, label| {
-        device
-            .create_texture(&wgpu::TextureDescriptor {
-                label: Some(label),
-                size,
-                mip_level_count: 1,
-                sample_count: 1,
-                dimension: wgpu::TextureDimension::D2,
-                format,
-                usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
-                view_formats: &[],
-            })
-            .create_view(&Default::default())
-    };
-    let color = texture(key.format, "warm-up colour");
-    let depth = texture(DEPTH_FORMAT, "warm-up depth");
-    let zeros = vec![0u8; 3 * std::mem::size_of::<Vertex>()];
-    let vertices = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-        label: Some("warm-up vertices"),
-        contents: &zeros,
-        usage: wgpu::BufferUsages::VERTEX,
-    });
-    let mut encoder = device.create_command_encoder(&Default::default());
-    {
-        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some("warm-up"),
-            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                view: &color,
-                depth_slice: None,
-                resolve_target: None,
-                ops: wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
-                    store: wgpu::StoreOp::Discard,
-                },
-            })],
-            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                view: &depth,
-                depth_ops: Some(wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(1.0),
-                    store: wgpu::StoreOp::Discard,
-                }),
-                stencil_ops: None,
-            }),
-            timestamp_writes: None,
-            occlusion_query_set: None,
-            multiview_mask: None,
-        });
-        pass.set_pipeline(pipeline);
-        pass.set_bind_group(0, bind_group, &[]);
-        pass.set_vertex_buffer(0, vertices.slice(..));
-        if key.features.vertex_colors {
-            // Colours are 12 bytes a vertex: the zeros serve for both.
-            pass.set_vertex_buffer(1, vertices.slice(..));
-        }
-        pass.draw(0..3, 0..1);
-    }
-    queue.submit([encoder.finish()]);
 }

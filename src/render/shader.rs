@@ -11,7 +11,7 @@ pub const LIGHTING_WGSL: &str = include_str!("../../shaders/lighting.wgsl");
 pub const SHADING_WGSL: &str = include_str!("../../shaders/shading.wgsl");
 
 /// The most lights one scene can have (the size of `Frame.lights`).
-pub const MAX_LIGHTS: usize = 16;
+pub use crate::scene::MAX_LIGHTS;
 
 /// Everything a frame needs compiled: one pipeline per distinct key.
 ///

@@ -114,24 +114,7 @@ impl OffscreenTarget {
             self.color.size(),
         );
         let index = queue.submit([encoder.finish()]);
-        let slice = buffer.slice(..);
-        let (tx, rx) = std::sync::mpsc::channel();
-        slice.map_async(wgpu::MapMode::Read, move |r| {
-            let _ = tx.send(r);
-        });
-        // Generous: lavapipe renders large targets slowly on two cores.
-        device
-            .poll(wgpu::PollType::Wait {
-                submission_index: Some(index),
-                timeout: Some(std::time::Duration::from_secs(120)),
-            })
-            .map_err(|e| RenderError::Readback(e.to_string()))?;
-        rx.recv()
-            .map_err(|e| RenderError::Readback(e.to_string()))?
-            .map_err(|e| RenderError::Readback(e.to_string()))?;
-        let data = slice
-            .get_mapped_range()
-            .map_err(|e| RenderError::Readback(e.to_string()))?;
+        let data = super::readback::read_blocking(device, &buffer, Some(index))?;
         let mut out = Vec::with_capacity((row * self.height) as usize);
         for r in 0..self.height as usize {
             let start = r * padded as usize;

@@ -6,6 +6,8 @@
 use bytemuck::{Pod, Zeroable};
 
 use super::shader::MAX_LIGHTS;
+use glam::Vec3;
+
 use crate::scene::{LightKind, Scene};
 
 /// One light (`Light` in lighting.wgsl).
@@ -68,9 +70,15 @@ impl FrameUniforms {
                 }
                 LightKind::Directional => {
                     count[1] += 1;
-                    t.view_from_world
-                        .transform_vector3(light.vector)
-                        .normalize_or_zero()
+                    // Scaled by its largest component first, so that a large
+                    // finite direction's squared length cannot overflow f32.
+                    let largest = light.vector.abs().max_element();
+                    let v = if largest > 0.0 {
+                        light.vector / largest
+                    } else {
+                        Vec3::ZERO
+                    };
+                    t.view_from_world.transform_vector3(v).normalize_or_zero()
                 }
             };
             *slot = GpuLight {
@@ -79,11 +87,11 @@ impl FrameUniforms {
             };
         }
         let terms = scene.active_terms();
-        let attenuation = scene.attenuation != [0.0, 0.0];
+        let attenuation = scene.attenuation.coefficients();
         let flags = u32::from(terms.ambient)
             | (u32::from(terms.diffuse) << 1)
             | (u32::from(terms.specular) << 2)
-            | (u32::from(attenuation) << 3);
+            | (u32::from(attenuation.is_some()) << 3);
         FrameUniforms {
             clip_from_local: t.clip_from_local.to_cols_array_2d(),
             view_from_local: t.view_from_local.to_cols_array_2d(),
@@ -96,7 +104,10 @@ impl FrameUniforms {
             ka: m.ka.extend(0.0).to_array(),
             kd: m.kd.extend(0.0).to_array(),
             ks: m.ks.extend(0.0).to_array(),
-            params: [m.shininess, scene.attenuation[0], scene.attenuation[1], 0.0],
+            params: {
+                let [kl, kq] = attenuation.unwrap_or([0.0, 0.0]);
+                [m.shininess, kl, kq, 0.0]
+            },
             counts: [count[0], count[1], flags, 0],
             lights,
         }

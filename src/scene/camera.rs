@@ -21,9 +21,9 @@ impl Camera {
     /// The seed's camera: fov 75°, near 0.1, far 1000, at (0,0,25) looking at the origin.
     pub fn seed() -> Self {
         Camera {
-            eye: Vec3::new(0.0, 0.0, 25.0),
+            eye: super::seed::EYE,
             target: Vec3::ZERO,
-            fov_y_deg: 75.0,
+            fov_y_deg: super::seed::FOV_Y_DEG,
             near: 0.1,
             far: 1000.0,
         }

@@ -31,6 +31,11 @@ pub const MAX_TRIANGLES: usize = 20_000_000;
 /// Largest node count accepted.
 pub const MAX_NODES: usize = 1_000_000;
 
+/// What is wrong with a file's content, before the file's name is attached
+/// (it becomes [`LoadError::Invalid`]).
+#[derive(Debug)]
+struct Invalid(String);
+
 /// Why a file could not be loaded. Every message names the file.
 #[derive(Debug, thiserror::Error)]
 pub enum LoadError {
@@ -151,6 +156,38 @@ fn load_inner(
         file: file.to_string(),
         reason,
     };
+    let gltf = parse_document(bytes, file)?;
+    let doc = &gltf.document;
+    check_required_extensions(doc).map_err(|e| invalid(e.0))?;
+    let buffers = load_buffers(doc, gltf.blob.as_deref(), file, &resources)?;
+    check_views_and_accessors(doc, &buffers, file)?;
+    let parent = check_hierarchy(doc).map_err(|e| invalid(e.0))?;
+    let scene = pick_scene(doc, scene_index, &parent).map_err(|e| invalid(e.0))?;
+    let mut out = Imported {
+        mesh: Mesh {
+            colors: Some(Vec::new()),
+            ..Mesh::default()
+        },
+        specular: None,
+        lights: Vec::new(),
+        skipped_primitives: 0,
+        flat_normals_added: false,
+    };
+    let raw_lights = flatten(&scene, &buffers, file, &mut out)?;
+    if out.mesh.indices.is_empty() {
+        return Err(invalid(format!(
+            "scene {} has no triangles ({} primitive(s) were points or lines)",
+            scene.index(),
+            out.skipped_primitives
+        )));
+    }
+    out.lights = scale_lights(raw_lights);
+    Ok(out)
+}
+
+/// Parses the JSON (and GLB container), then validates it with the gltf
+/// crate once phong-lab's own checks have made that safe.
+fn parse_document(bytes: &[u8], file: &str) -> Result<gltf::Gltf, LoadError> {
     let parse = |e: gltf::Error| LoadError::Parse {
         file: file.to_string(),
         reason: e.to_string(),
@@ -162,36 +199,42 @@ fn load_inner(
     // a bounds check (gltf-json 1.4.1, mesh.rs:151) and panics on a dangling
     // index, which the fuzzer found; and in the browser's build (panic =
     // abort) no panic can be caught. So check those indices first.
-    check_attribute_indices(&json).map_err(&invalid)?;
-    let gltf = gltf::Gltf {
+    check_attribute_indices(&json).map_err(|Invalid(reason)| LoadError::Invalid {
+        file: file.to_string(),
+        reason,
+    })?;
+    Ok(gltf::Gltf {
         document: gltf::Document::from_json(json).map_err(parse)?,
         blob,
-    };
-    let doc = &gltf.document;
+    })
+}
+
+fn check_required_extensions(doc: &gltf::Document) -> Result<(), Invalid> {
     for ext in doc.extensions_required() {
         if !SUPPORTED_REQUIRED_EXTENSIONS.contains(&ext) {
-            return Err(invalid(format!(
+            return Err(Invalid(format!(
                 "requires extension {ext}, which phong-lab does not support (supported: {})",
                 SUPPORTED_REQUIRED_EXTENSIONS.join(", ")
             )));
         }
     }
-    let buffers = load_buffers(doc, gltf.blob.as_deref(), file, &resources)?;
-    check_views_and_accessors(doc, &buffers, file)?;
+    Ok(())
+}
 
-    let nodes: Vec<gltf::Node> = doc.nodes().collect();
-    if nodes.len() > MAX_NODES {
-        return Err(invalid(format!(
-            "{} nodes is more than the {MAX_NODES} supported",
-            nodes.len()
+/// Checks that the nodes form a forest (each node has at most one parent,
+/// no cycle) in time linear in nodes and child links; returns each node's parent.
+fn check_hierarchy(doc: &gltf::Document) -> Result<Vec<Option<usize>>, Invalid> {
+    let count = doc.nodes().len();
+    if count > MAX_NODES {
+        return Err(Invalid(format!(
+            "{count} nodes is more than the {MAX_NODES} supported"
         )));
     }
-    // Each node has at most one parent, and the node graph has no cycle.
-    let mut parent: Vec<Option<usize>> = vec![None; nodes.len()];
-    for n in &nodes {
+    let mut parent: Vec<Option<usize>> = vec![None; count];
+    for n in doc.nodes() {
         for c in n.children() {
             if let Some(p) = parent[c.index()] {
-                return Err(invalid(format!(
+                return Err(Invalid(format!(
                     "node {} has two parents (nodes {p} and {}); glTF requires a tree",
                     c.index(),
                     n.index()
@@ -200,56 +243,87 @@ fn load_inner(
             parent[c.index()] = Some(n.index());
         }
     }
-    for start in 0..nodes.len() {
-        // Walking up from any node must reach a root within nodes.len() steps.
+    // With one parent each, a cycle is a walk up that meets itself. Each
+    // node is walked over once: a walk stops at a node already known to
+    // reach a root.
+    const UNSEEN: u32 = u32::MAX;
+    let mut walk_of = vec![UNSEEN; count];
+    let mut reaches_root = vec![false; count];
+    let mut path = Vec::new();
+    for start in 0..count {
         let mut at = start;
-        for _ in 0..=nodes.len() {
+        path.clear();
+        loop {
+            if reaches_root[at] {
+                break;
+            }
+            if walk_of[at] == start as u32 {
+                return Err(Invalid(format!(
+                    "node {at} is its own ancestor (a cycle in the node hierarchy)"
+                )));
+            }
+            walk_of[at] = start as u32;
+            path.push(at);
             match parent[at] {
                 Some(p) => at = p,
                 None => break,
             }
-            if at == start {
-                return Err(invalid(format!(
-                    "node {start} is its own ancestor (a cycle in the node hierarchy)"
-                )));
-            }
+        }
+        for &n in &path {
+            reaches_root[n] = true;
         }
     }
+    Ok(parent)
+}
 
+/// The scene `scene_index` names (else the default scene, else the first),
+/// whose listed roots really are roots.
+fn pick_scene<'a>(
+    doc: &'a gltf::Document,
+    scene_index: Option<usize>,
+    parent: &[Option<usize>],
+) -> Result<gltf::Scene<'a>, Invalid> {
     let scene = match scene_index {
         Some(i) => doc.scenes().nth(i).ok_or_else(|| {
-            invalid(format!(
+            Invalid(format!(
                 "--gltf-scene {i}: the file has {} scene(s)",
                 doc.scenes().count()
             ))
         })?,
-        None => match doc.default_scene().or_else(|| doc.scenes().next()) {
-            Some(s) => s,
-            None => return Err(invalid("the file has no scene".into())),
-        },
+        None => doc
+            .default_scene()
+            .or_else(|| doc.scenes().next())
+            .ok_or_else(|| Invalid("the file has no scene".to_string()))?,
     };
     for root in scene.nodes() {
         if let Some(p) = parent[root.index()] {
-            return Err(invalid(format!(
+            return Err(Invalid(format!(
                 "scene {} lists node {} as a root, but node {p} is its parent",
                 scene.index(),
                 root.index()
             )));
         }
     }
+    Ok(scene)
+}
 
-    let mut out = Imported {
-        mesh: Mesh {
-            colors: Some(Vec::new()),
-            ..Mesh::default()
-        },
-        specular: None,
-        lights: Vec::new(),
-        skipped_primitives: 0,
-        flat_normals_added: false,
+/// A light as the file gives it: kind, vector, colour, photometric intensity.
+type RawLight = (LightKind, Vec3, Vec3, f32);
+
+/// Walks the scene's nodes without recursion, adding each primitive in
+/// world space to `out`; returns the lights met on the way.
+fn flatten(
+    scene: &gltf::Scene,
+    buffers: &[Vec<u8>],
+    file: &str,
+    out: &mut Imported,
+) -> Result<Vec<RawLight>, LoadError> {
+    let invalid = |reason: String| LoadError::Invalid {
+        file: file.to_string(),
+        reason,
     };
-    let mut raw_lights: Vec<(LightKind, Vec3, Vec3, f32)> = Vec::new();
-    // Iterative traversal: (node, parent's world transform).
+    let mut raw_lights = Vec::new();
+    // (node, parent's world transform).
     let mut stack: Vec<(gltf::Node, Mat4)> = scene.nodes().map(|n| (n, Mat4::IDENTITY)).collect();
     while let Some((node, parent_world)) = stack.pop() {
         let local = Mat4::from_cols_array_2d(&node.transform().matrix());
@@ -268,77 +342,77 @@ fn load_inner(
         }
         if let Some(mesh) = node.mesh() {
             for prim in mesh.primitives() {
-                add_primitive(
-                    &mut out,
-                    &prim,
-                    &buffers,
+                let at = Placement {
                     world,
-                    node.index(),
-                    mesh.index(),
-                    file,
-                )?;
-                if out.specular.is_none()
-                    && let Some(s) = prim.material().specular()
-                {
-                    let c = Vec3::from_array(s.specular_color_factor()) * s.specular_factor();
-                    if c.is_finite() && c.min_element() >= 0.0 {
-                        out.specular = Some(c);
-                    }
-                }
+                    node: node.index(),
+                    mesh: mesh.index(),
+                };
+                add_primitive(out, &prim, buffers, &at, file)?;
+                out.specular = out.specular.or_else(|| specular_of(&prim));
             }
         }
         if let Some(light) = node.light() {
-            let color = Vec3::from_array(light.color());
-            let intensity = light.intensity();
-            if color.is_finite() && intensity.is_finite() && intensity >= 0.0 {
-                match light.kind() {
-                    gltf::khr_lights_punctual::Kind::Directional => {
-                        // A directional light shines along its node's −Z: towards it is +Z.
-                        let towards = world.transform_vector3(Vec3::Z).normalize_or_zero();
-                        raw_lights.push((LightKind::Directional, towards, color, intensity));
-                    }
-                    // Spot lights are treated as point lights (no cone in the model).
-                    _ => raw_lights.push((
-                        LightKind::Point,
-                        world.transform_point3(Vec3::ZERO),
-                        color,
-                        intensity,
-                    )),
-                }
-            }
+            raw_lights.extend(raw_light(&light, world));
         }
         for c in node.children() {
             stack.push((c, world));
         }
     }
-    if out.mesh.indices.is_empty() {
-        return Err(invalid(format!(
-            "scene {} has no triangles ({} primitive(s) were points or lines)",
-            scene.index(),
-            out.skipped_primitives
-        )));
+    Ok(raw_lights)
+}
+
+/// k_s from a primitive's `KHR_materials_specular` (factor × colour), if usable.
+fn specular_of(prim: &gltf::Primitive) -> Option<Vec3> {
+    let s = prim.material().specular()?;
+    let c = Vec3::from_array(s.specular_color_factor()) * s.specular_factor();
+    (c.is_finite() && c.min_element() >= 0.0).then_some(c)
+}
+
+/// A `KHR_lights_punctual` light placed by its node's world transform.
+fn raw_light(light: &gltf::khr_lights_punctual::Light, world: Mat4) -> Option<RawLight> {
+    let color = Vec3::from_array(light.color());
+    let intensity = light.intensity();
+    if !(color.is_finite() && intensity.is_finite() && intensity >= 0.0) {
+        return None;
     }
-    let brightest = raw_lights.iter().map(|l| l.3).fold(0.0f32, f32::max);
-    out.lights = raw_lights
-        .into_iter()
-        .take(crate::render::shader::MAX_LIGHTS)
+    Some(match light.kind() {
+        gltf::khr_lights_punctual::Kind::Directional => {
+            // A directional light shines along its node's −Z: towards it is +Z.
+            let towards = world.transform_vector3(Vec3::Z).normalize_or_zero();
+            (LightKind::Directional, towards, color, intensity)
+        }
+        // Spot lights are treated as point lights (no cone in the model).
+        _ => (
+            LightKind::Point,
+            world.transform_point3(Vec3::ZERO),
+            color,
+            intensity,
+        ),
+    })
+}
+
+/// The file's lights with intensities scaled so the brightest has the
+/// seed's I_p, keeping their ratios; at most `MAX_LIGHTS`.
+fn scale_lights(raw: Vec<RawLight>) -> Vec<Light> {
+    let brightest = raw.iter().map(|l| l.3).fold(0.0f32, f32::max);
+    raw.into_iter()
+        .take(super::MAX_LIGHTS)
         .map(|(kind, vector, color, intensity)| Light {
             kind,
             vector,
             color,
             intensity: if brightest > 0.0 {
-                0.7 * intensity / brightest
+                super::seed::LIGHT_INTENSITY * intensity / brightest
             } else {
                 0.0
             },
         })
-        .collect();
-    Ok(out)
+        .collect()
 }
 
 /// Every primitive's attribute (and morph target) accessor index names an
 /// accessor that exists.
-fn check_attribute_indices(json: &gltf::json::Root) -> Result<(), String> {
+fn check_attribute_indices(json: &gltf::json::Root) -> Result<(), Invalid> {
     let n = json.accessors.len();
     for (m, mesh) in json.meshes.iter().enumerate() {
         for (p, prim) in mesh.primitives.iter().enumerate() {
@@ -355,16 +429,16 @@ fn check_attribute_indices(json: &gltf::json::Root) -> Result<(), String> {
                         gltf::json::validation::Checked::Valid(s) => s.to_string(),
                         gltf::json::validation::Checked::Invalid => "an unknown attribute".into(),
                     };
-                    return Err(format!(
+                    return Err(Invalid(format!(
                         "mesh {m}, primitive {p}: {name} refers to accessor {i}, but there are only {n} accessors"
-                    ));
+                    )));
                 }
             }
             for (what, i) in targets {
                 if i >= n {
-                    return Err(format!(
+                    return Err(Invalid(format!(
                         "mesh {m}, primitive {p}: {what} refers to accessor {i}, but there are only {n} accessors"
-                    ));
+                    )));
                 }
             }
         }
@@ -574,7 +648,7 @@ fn check_views_and_accessors(
 /// The component types and shapes the readers handle: the gltf crate
 /// reaches `unreachable!()` on others (found by the fuzzer), so they are
 /// refused here with what was expected.
-fn check_attribute_types(prim: &gltf::Primitive) -> Result<(), String> {
+fn check_attribute_types(prim: &gltf::Primitive) -> Result<(), Invalid> {
     use gltf::accessor::{DataType as T, Dimensions as D};
     let describe = |a: &gltf::Accessor| {
         format!(
@@ -587,61 +661,64 @@ fn check_attribute_types(prim: &gltf::Primitive) -> Result<(), String> {
     if let Some(a) = prim.get(&gltf::Semantic::Positions)
         && (a.data_type(), a.dimensions()) != (T::F32, D::Vec3)
     {
-        return Err(format!(
+        return Err(Invalid(format!(
             "POSITION {}; expected F32 Vec3 (quantized positions are not supported)",
             describe(&a)
-        ));
+        )));
     }
     if let Some(a) = prim.get(&gltf::Semantic::Normals)
         && (a.data_type(), a.dimensions()) != (T::F32, D::Vec3)
     {
-        return Err(format!("NORMAL {}; expected F32 Vec3", describe(&a)));
+        return Err(Invalid(format!(
+            "NORMAL {}; expected F32 Vec3",
+            describe(&a)
+        )));
     }
     if let Some(a) = prim.get(&gltf::Semantic::Colors(0))
         && !(matches!(a.data_type(), T::U8 | T::U16 | T::F32)
             && matches!(a.dimensions(), D::Vec3 | D::Vec4))
     {
-        return Err(format!(
+        return Err(Invalid(format!(
             "COLOR_0 {}; expected U8, U16 or F32 in Vec3 or Vec4",
             describe(&a)
-        ));
+        )));
     }
     if let Some(a) = prim.indices()
         && !(matches!(a.data_type(), T::U8 | T::U16 | T::U32) && a.dimensions() == D::Scalar)
     {
-        return Err(format!(
+        return Err(Invalid(format!(
             "indices {}; expected U8, U16 or U32 Scalar",
             describe(&a)
-        ));
+        )));
     }
     Ok(())
 }
 
-fn add_primitive(
-    out: &mut Imported,
-    prim: &gltf::Primitive,
-    buffers: &[Vec<u8>],
+/// Where a primitive is drawn: its node's world transform, and the indices
+/// that name it in errors.
+struct Placement {
     world: Mat4,
     node: usize,
     mesh: usize,
-    file: &str,
-) -> Result<(), LoadError> {
-    let at = format!("node {node}, mesh {mesh}, primitive {}", prim.index());
-    let invalid = |reason: String| LoadError::Invalid {
-        file: file.to_string(),
-        reason: format!("{at}: {reason}"),
-    };
-    use gltf::mesh::Mode;
-    let mode = prim.mode();
-    if !matches!(
-        mode,
-        Mode::Triangles | Mode::TriangleStrip | Mode::TriangleFan
-    ) {
-        out.skipped_primitives += 1;
-        return Ok(());
-    }
-    check_attribute_types(prim).map_err(&invalid)?;
+}
+
+/// One primitive's attributes, read and checked.
+struct Attributes {
+    positions: Vec<Vec3>,
+    normals: Option<Vec<Vec3>>,
+    colors: Option<Vec<Vec3>>,
+    indices: Vec<u32>,
+}
+
+/// Reads a primitive's POSITION, NORMAL, COLOR_0 and indices, checking that
+/// every position is finite, the counts agree and every index is in range.
+fn read_attributes(
+    prim: &gltf::Primitive,
+    buffers: &[Vec<u8>],
+    invalid: &dyn Fn(String) -> LoadError,
+) -> Result<Attributes, LoadError> {
     let reader = prim.reader(|b| buffers.get(b.index()).map(|v| &v[..]));
+    let accessor = |s: gltf::Semantic| prim.get(&s).map_or(0, |a| a.index());
     let positions: Vec<Vec3> = reader
         .read_positions()
         .ok_or_else(|| invalid("has no POSITION attribute, which glTF requires".into()))?
@@ -649,42 +726,31 @@ fn add_primitive(
         .collect();
     let count = positions.len();
     if let Some(i) = positions.iter().position(|p| !p.is_finite()) {
-        let acc = prim
-            .get(&gltf::Semantic::Positions)
-            .map_or(0, |a| a.index());
+        let acc = accessor(gltf::Semantic::Positions);
         return Err(invalid(format!(
             "POSITION accessor {acc}: vertex {i} is NaN or Inf"
         )));
     }
     let check_count = |name: &str, n: usize, acc: usize| {
-        if n != count {
+        if n == count {
+            Ok(())
+        } else {
             Err(invalid(format!(
                 "{name} accessor {acc} has {n} elements, but POSITION has {count}"
             )))
-        } else {
-            Ok(())
         }
     };
     let normals: Option<Vec<Vec3>> = reader
         .read_normals()
         .map(|it| it.map(Vec3::from_array).collect());
     if let Some(n) = &normals {
-        check_count(
-            "NORMAL",
-            n.len(),
-            prim.get(&gltf::Semantic::Normals).map_or(0, |a| a.index()),
-        )?;
+        check_count("NORMAL", n.len(), accessor(gltf::Semantic::Normals))?;
     }
     let colors: Option<Vec<Vec3>> = reader
         .read_colors(0)
         .map(|c| c.into_rgb_f32().map(Vec3::from_array).collect());
     if let Some(c) = &colors {
-        check_count(
-            "COLOR_0",
-            c.len(),
-            prim.get(&gltf::Semantic::Colors(0))
-                .map_or(0, |a| a.index()),
-        )?;
+        check_count("COLOR_0", c.len(), accessor(gltf::Semantic::Colors(0)))?;
     }
     let indices: Vec<u32> = match reader.read_indices() {
         Some(ix) => ix.into_u32().collect(),
@@ -700,59 +766,100 @@ fn add_primitive(
             "index accessor {acc}: element {k} is {i}, but there are only {count} vertices"
         )));
     }
-    let triangles = triangulate(mode, &indices);
+    Ok(Attributes {
+        positions,
+        normals,
+        colors,
+        indices,
+    })
+}
+
+/// The primitive's base colour factor (non-negative; white if unusable).
+fn base_color(prim: &gltf::Primitive) -> Vec3 {
+    let base = Vec3::from_slice(&prim.material().pbr_metallic_roughness().base_color_factor()[..3]);
+    if base.is_finite() {
+        base.max(Vec3::ZERO)
+    } else {
+        Vec3::ONE
+    }
+}
+
+fn add_primitive(
+    out: &mut Imported,
+    prim: &gltf::Primitive,
+    buffers: &[Vec<u8>],
+    at: &Placement,
+    file: &str,
+) -> Result<(), LoadError> {
+    let here = format!(
+        "node {}, mesh {}, primitive {}",
+        at.node,
+        at.mesh,
+        prim.index()
+    );
+    let invalid = |reason: String| LoadError::Invalid {
+        file: file.to_string(),
+        reason: format!("{here}: {reason}"),
+    };
+    use gltf::mesh::Mode;
+    let mode = prim.mode();
+    if !matches!(
+        mode,
+        Mode::Triangles | Mode::TriangleStrip | Mode::TriangleFan
+    ) {
+        out.skipped_primitives += 1;
+        return Ok(());
+    }
+    check_attribute_types(prim).map_err(|e| invalid(e.0))?;
+    let a = read_attributes(prim, buffers, &invalid)?;
+    let triangles = triangulate(mode, &a.indices);
     if out.mesh.triangle_count() + triangles.len() > MAX_TRIANGLES {
         return Err(invalid(format!(
             "the scene has more than {MAX_TRIANGLES} triangles"
         )));
     }
-    let base = Vec3::from_slice(&prim.material().pbr_metallic_roughness().base_color_factor()[..3]);
-    let base = if base.is_finite() {
-        base.max(Vec3::ZERO)
-    } else {
-        Vec3::ONE
-    };
-
-    let normal_matrix = super::normal_matrix(Mat3::from_mat4(world));
-    let mirrored = Mat3::from_mat4(world).determinant() < 0.0;
-    let world_pos: Vec<Vec3> = positions
+    let world_pos: Vec<Vec3> = a
+        .positions
         .iter()
-        .map(|p| world.transform_point3(*p))
+        .map(|p| at.world.transform_point3(*p))
         .collect();
     if world_pos.iter().any(|p| !p.is_finite()) {
         return Err(invalid("a vertex's world position overflows f32".into()));
     }
-    let tint = |i: usize| base * colors.as_ref().map_or(Vec3::ONE, |c| c[i]);
-    let m = &mut out.mesh;
-    let vcol = m.colors.get_or_insert_with(Vec::new);
-    match &normals {
+    let base = base_color(prim);
+    let tint = |i: usize| base * a.colors.as_ref().map_or(Vec3::ONE, |c| c[i]);
+    // A mirroring transform turns counter-clockwise into clockwise: swap to keep front faces.
+    let mirrored = Mat3::from_mat4(at.world).determinant() < 0.0;
+    let wind = |[a, b, c]: [u32; 3]| if mirrored { [a, c, b] } else { [a, b, c] };
+    match &a.normals {
         Some(normals) => {
+            let normal_matrix = super::normal_matrix(Mat3::from_mat4(at.world));
+            let m = &mut out.mesh;
             let start = m.positions.len() as u32;
-            for i in 0..count {
-                m.positions.push(world_pos[i]);
+            for (i, (p, n)) in world_pos.iter().zip(normals).enumerate() {
+                m.positions.push(*p);
                 // A non-finite normal is treated as missing (zero): the shader's guard handles it.
-                let n = normal_matrix * normals[i];
+                let n = normal_matrix * *n;
                 m.normals.push(if n.is_finite() { n } else { Vec3::ZERO });
-                vcol.push(tint(i));
+                m.colors.get_or_insert_with(Vec::new).push(tint(i));
             }
-            for [a, b, c] in triangles {
-                // A mirroring transform turns counter-clockwise into clockwise: swap to keep front faces.
-                let t = if mirrored { [a, c, b] } else { [a, b, c] };
-                m.indices.extend(t.map(|i| start + i));
+            for t in triangles {
+                m.indices.extend(wind(t).map(|i| start + i));
             }
         }
         None => {
             // glTF §3.7.2.1: without normals, flat normals.
             out.flat_normals_added = true;
-            for [a, b, c] in triangles {
-                let t = if mirrored { [a, c, b] } else { [a, b, c] };
+            let m = &mut out.mesh;
+            for t in triangles {
+                let t = wind(t);
                 let [pa, pb, pc] = t.map(|i| world_pos[i as usize]);
                 let n = (pb - pa).cross(pc - pa).normalize_or_zero();
                 for (i, p) in t.into_iter().zip([pa, pb, pc]) {
                     m.indices.push(m.positions.len() as u32);
                     m.positions.push(p);
                     m.normals.push(n);
-                    vcol.push(tint(i as usize));
+                    m.colors.get_or_insert_with(Vec::new).push(tint(i as usize));
                 }
             }
         }

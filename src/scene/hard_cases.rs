@@ -4,11 +4,9 @@
 //! `tests/hard_cases.rs` renders every case in every scheme into a float
 //! target and asserts the expectation; the viewer lists them under "Hard cases".
 
-use std::sync::Arc;
-
 use glam::{Mat4, Vec3};
 
-use super::{Camera, Light, Mesh, ModelChoice, Scene};
+use super::{Attenuation, Camera, Light, Mesh, ModelChoice, Scene, SceneError};
 
 /// A named hard case.
 pub struct HardCase {
@@ -17,15 +15,16 @@ pub struct HardCase {
     /// The expected behaviour, in one line.
     pub expect: &'static str,
     /// Builds the scene.
-    pub build: fn() -> Scene,
+    pub build: fn() -> Result<Scene, SceneError>,
 }
 
-fn sphere(segments: u32) -> Scene {
+fn sphere(segments: u32) -> Result<Scene, SceneError> {
     Scene::with_model(ModelChoice::Sphere { segments })
 }
 
+/// The scene around an edited mesh, which stands for no analytic surface.
 fn with_mesh(mut scene: Scene, mesh: Mesh) -> Scene {
-    scene.mesh = Arc::new(mesh);
+    scene.set_mesh(mesh, None);
     scene
 }
 
@@ -53,8 +52,8 @@ pub fn grazing(elevation_deg: f32) -> Scene {
 }
 
 /// Scales the whole seed-like scene (geometry, camera, light) by `k`.
-pub fn scaled_scene(k: f32) -> Scene {
-    let mut s = sphere(64);
+pub fn scaled_scene(k: f32) -> Result<Scene, SceneError> {
+    let mut s = sphere(64)?;
     s.world_from_local = Mat4::from_scale(Vec3::splat(k));
     s.camera.eye *= k;
     s.camera.near *= k;
@@ -62,7 +61,7 @@ pub fn scaled_scene(k: f32) -> Scene {
     for l in &mut s.lights {
         l.vector *= k;
     }
-    s
+    Ok(s)
 }
 
 /// Every hard case.
@@ -72,46 +71,46 @@ pub fn all() -> Vec<HardCase> {
             name: "shininess 0",
             expect: "specular = k_s·I_p wherever N·L > 0 and R·V ≥ 0; pow(0, 0) is never evaluated",
             build: || {
-                let mut s = sphere(64);
+                let mut s = sphere(64)?;
                 s.material.shininess = 0.0;
-                s
+                Ok(s)
             },
         },
         HardCase {
             name: "shininess 1",
             expect: "matches the f64 reference",
             build: || {
-                let mut s = sphere(64);
+                let mut s = sphere(64)?;
                 s.material.shininess = 1.0;
-                s
+                Ok(s)
             },
         },
         HardCase {
             name: "shininess 10000",
             expect: "matches the f64 reference within f32 pow's error; a pin-point highlight, never Inf",
             build: || {
-                let mut s = sphere(256);
+                let mut s = sphere(256)?;
                 s.material.shininess = 10_000.0;
-                s
+                Ok(s)
             },
         },
         HardCase {
             name: "R·V rounds above 1",
             expect: "eye and light on the normal at the sphere's pole: the peak is exactly k_s·I_p, never more",
             build: || {
-                let mut s = sphere(256);
+                let mut s = sphere(256)?;
                 s.lights[0].vector = s.camera.eye;
                 s.material.shininess = 10_000.0;
-                s
+                Ok(s)
             },
         },
         HardCase {
             name: "light behind",
             expect: "N·L ≤ 0 everywhere visible: ambient only, no specular on the dark side",
             build: || {
-                let mut s = sphere(64);
+                let mut s = sphere(64)?;
                 s.lights[0].vector = Vec3::new(0.0, 0.0, -60.0);
-                s
+                Ok(s)
             },
         },
         HardCase {
@@ -121,13 +120,13 @@ pub fn all() -> Vec<HardCase> {
                 let mut s = plane_scene();
                 s.double_sided = true;
                 s.camera.eye = Vec3::new(0.0, -10.0, -10.0);
-                s
+                Ok(s)
             },
         },
         HardCase {
             name: "grazing light",
             expect: "a light 0.1° above the horizon: barely lit, continuous with the sweep through 0° (see tests)",
-            build: || grazing(0.1),
+            build: || Ok(grazing(0.1)),
         },
         HardCase {
             name: "light on the surface",
@@ -135,19 +134,19 @@ pub fn all() -> Vec<HardCase> {
             build: || {
                 let mut s = Scene::seed();
                 // The inner-equator vertex on +X (j = 8 of 16 radial segments, i = 0), taken exactly.
-                let on_surface = s.mesh.positions[8 * 26];
+                let on_surface = s.mesh().positions[8 * 26];
                 s.lights[0].vector = on_surface;
-                s
+                Ok(s)
             },
         },
         HardCase {
             name: "eye on the surface",
             expect: "the eye exactly at a vertex of the sphere, looking in (double-sided): V = 0 there, no NaN",
             build: || {
-                let mut s = sphere(32);
+                let mut s = sphere(32)?;
                 // The vertex nearest +Z, taken exactly.
                 let eye = s
-                    .mesh
+                    .mesh()
                     .positions
                     .iter()
                     .copied()
@@ -159,36 +158,39 @@ pub fn all() -> Vec<HardCase> {
                 };
                 s.double_sided = true;
                 s.lights = vec![Light::point(Vec3::new(0.0, 0.0, 0.0), Vec3::splat(0.7))];
-                s
+                Ok(s)
             },
         },
         HardCase {
             name: "light 1e20 away",
             expect: "d² overflows f32: lights as a directional light from that direction, no NaN",
             build: || {
-                let mut s = sphere(64);
+                let mut s = sphere(64)?;
                 s.lights[0].vector = Vec3::new(-2.0, 1.0, 1.0) * 1e20;
-                s
+                Ok(s)
             },
         },
         HardCase {
             name: "light 1e20 away, attenuated",
             expect: "attenuation's limit at infinity: ambient only, no NaN",
             build: || {
-                let mut s = sphere(64);
+                let mut s = sphere(64)?;
                 s.lights[0].vector = Vec3::new(-2.0, 1.0, 1.0) * 1e20;
-                s.attenuation = [0.0, 0.01];
-                s
+                s.attenuation = Attenuation::Distance {
+                    linear: 0.0,
+                    quadratic: 0.01,
+                };
+                Ok(s)
             },
         },
         HardCase {
             name: "zero-length normals",
             expect: "no normal, no direction: ambient only in Gouraud and Phong (Flat uses the face's own normal)",
             build: || {
-                let s = sphere(32);
-                let mut m = (*s.mesh).clone();
+                let s = sphere(32)?;
+                let mut m = (**s.mesh()).clone();
                 m.normals.iter_mut().for_each(|n| *n = Vec3::ZERO);
-                with_mesh(s, m)
+                Ok(with_mesh(s, m))
             },
         },
         HardCase {
@@ -196,67 +198,67 @@ pub fn all() -> Vec<HardCase> {
             expect: "vertex normals alternate +z and −z: the interpolated normal passes through 0; no NaN",
             build: || {
                 let s = plane_scene();
-                let mut m = (*s.mesh).clone();
+                let mut m = (**s.mesh()).clone();
                 for (i, n) in m.normals.iter_mut().enumerate() {
                     *n = if i % 2 == 0 { Vec3::Z } else { -Vec3::Z };
                 }
                 let mut s = with_mesh(s, m);
                 s.lights = vec![Light::point(Vec3::new(3.0, 2.0, 6.0), Vec3::splat(0.7))];
-                s
+                Ok(s)
             },
         },
         HardCase {
             name: "non-unit normals",
             expect: "normals √3 long light exactly as unit normals (renormalized)",
             build: || {
-                let s = sphere(64);
-                let mut m = (*s.mesh).clone();
+                let s = sphere(64)?;
+                let mut m = (**s.mesh()).clone();
                 m.normals.iter_mut().for_each(|n| *n *= 3f32.sqrt());
-                with_mesh(s, m)
+                Ok(with_mesh(s, m))
             },
         },
         HardCase {
             name: "non-uniform scale",
             expect: "a sphere scaled (2,1,1) lights like the analytic ellipsoid",
             build: || {
-                let mut s = sphere(256);
+                let mut s = sphere(256)?;
                 s.world_from_local = Mat4::from_scale(Vec3::new(2.0, 1.0, 1.0));
                 s.camera.eye = Vec3::new(0.0, 0.0, 45.0);
-                s
+                Ok(s)
             },
         },
         HardCase {
             name: "mirrored",
             expect: "scale (−1,1,1): front faces are still the ones drawn and lit",
             build: || {
-                let mut s = sphere(64);
+                let mut s = sphere(64)?;
                 s.world_from_local = Mat4::from_scale(Vec3::new(-1.0, 1.0, 1.0));
-                s
+                Ok(s)
             },
         },
         HardCase {
             name: "singular scale",
             expect: "scale (1,1,0) flattens the sphere to a disc: no NaN, lit with the disc's normal",
             build: || {
-                let mut s = sphere(64);
+                let mut s = sphere(64)?;
                 s.world_from_local = Mat4::from_scale(Vec3::new(1.0, 1.0, 0.0));
                 s.double_sided = true;
-                s
+                Ok(s)
             },
         },
         HardCase {
             name: "degenerate triangles",
             expect: "zero-area triangles (repeated vertices) add nothing and produce no NaN",
             build: || {
-                let s = sphere(32);
-                let mut m = (*s.mesh).clone();
+                let s = sphere(32)?;
+                let mut m = (**s.mesh()).clone();
                 let t = m.triangle_count() as u32;
                 for i in 0..t {
                     let a = m.indices[(3 * i) as usize];
                     let b = m.indices[(3 * i + 1) as usize];
                     m.indices.extend_from_slice(&[a, a, b, b, b, b]);
                 }
-                with_mesh(s, m)
+                Ok(with_mesh(s, m))
             },
         },
         HardCase {
@@ -273,11 +275,11 @@ pub fn all() -> Vec<HardCase> {
             name: "k above 1",
             expect: "k_a = k_d = k_s = 5: the display saturates at 1 and never wraps",
             build: || {
-                let mut s = sphere(64);
+                let mut s = sphere(64)?;
                 s.material.ka = Vec3::splat(5.0);
                 s.material.kd = Vec3::splat(5.0);
                 s.material.ks = Vec3::splat(5.0);
-                s
+                Ok(s)
             },
         },
         HardCase {

@@ -1,14 +1,21 @@
-//! The CPU-side scene: meshes, material, light, camera and the seed preset.
-//! Nothing here knows about wgpu.
+//! The CPU-side scene: one mesh with an optional analytic surface, material,
+//! lights and camera. Nothing here knows about wgpu. The [`Scene`] is the
+//! only copy of the state: the panel, the command line, the bench and the
+//! tests all edit or read it directly.
 
 pub mod assets;
 pub mod camera;
 pub mod gltf_import;
 pub mod hard_cases;
+pub mod limits;
 pub mod mesh;
+pub mod seed;
+pub mod surface;
 
 pub use camera::{Camera, OrbitCamera};
+pub use limits::{LimitError, MAX_LIGHTS, MAX_SEGMENTS, MIN_SEGMENTS};
 pub use mesh::Mesh;
+pub use surface::Surface;
 
 use glam::{Mat3, Mat4, Vec3};
 use std::sync::Arc;
@@ -104,8 +111,43 @@ impl Light {
     }
 }
 
-/// Which built-in model a scene shows.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// Distance attenuation of point lights.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub enum Attenuation {
+    /// No attenuation, as in the seed.
+    #[default]
+    Off,
+    /// `1/(1 + linear·d + quadratic·d²)`.
+    Distance {
+        /// kl.
+        linear: f32,
+        /// kq.
+        quadratic: f32,
+    },
+}
+
+impl Attenuation {
+    /// From (kl, kq); (0, 0) is off.
+    pub fn from_coefficients([linear, quadratic]: [f32; 2]) -> Self {
+        if linear == 0.0 && quadratic == 0.0 {
+            Attenuation::Off
+        } else {
+            Attenuation::Distance { linear, quadratic }
+        }
+    }
+
+    /// (kl, kq), or `None` when off.
+    pub fn coefficients(self) -> Option<[f32; 2]> {
+        match self {
+            Attenuation::Off => None,
+            Attenuation::Distance { linear, quadratic } => Some([linear, quadratic]),
+        }
+    }
+}
+
+/// Which model a scene shows: the one name for it everywhere (the panel's
+/// picker, `--scene`, the bench's rows).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum ModelChoice {
     /// three.js `TorusGeometry(10, 3, 16, 25)`.
     SeedTorus,
@@ -119,65 +161,167 @@ pub enum ModelChoice {
         /// Tubular segments (around the ring).
         segments: u32,
     },
-    /// A mesh loaded from a file (or built by hand): kept as it is.
+    /// A mesh from a file or built by hand: kept as it is.
     Imported,
 }
 
-/// Largest segment count a procedural model accepts (2048² quads is ~8M triangles).
-pub const MAX_SEGMENTS: u32 = 2048;
-/// Smallest segment count that still closes a surface.
-pub const MIN_SEGMENTS: u32 = 3;
-
 impl ModelChoice {
-    /// Builds the mesh. `segments` must lie in `MIN_SEGMENTS..=MAX_SEGMENTS`
-    /// (the CLI and panel enforce it); it is clamped here as a last resort.
-    pub fn build(self) -> Mesh {
+    /// The name on the command line and in the bench's tables.
+    pub fn name(self) -> &'static str {
         match self {
-            ModelChoice::SeedTorus => Mesh::torus(10.0, 3.0, 16, 25),
-            ModelChoice::Sphere { segments } => {
-                let s = segments.clamp(MIN_SEGMENTS, MAX_SEGMENTS);
-                Mesh::uv_sphere(10.0, s, (s / 2).max(2))
-            }
-            ModelChoice::Torus { segments } => {
-                let s = segments.clamp(MIN_SEGMENTS, MAX_SEGMENTS);
-                // The seed's aspect: 16 radial segments for 25 tubular ones.
-                let radial = ((s as f32) * 16.0 / 25.0).round().max(3.0) as u32;
-                Mesh::torus(10.0, 3.0, radial, s)
-            }
-            // There is nothing to rebuild from: `Scene::set_model` keeps the mesh.
-            ModelChoice::Imported => Mesh::default(),
+            ModelChoice::SeedTorus => "seed",
+            ModelChoice::Sphere { .. } => "sphere",
+            ModelChoice::Torus { .. } => "torus",
+            ModelChoice::Imported => "file",
         }
     }
 
-    /// A short description for the panel and logs.
-    pub fn label(self) -> String {
+    /// The name the panel's picker shows.
+    pub fn title(self) -> &'static str {
         match self {
-            ModelChoice::SeedTorus => "seed torus (16×25)".into(),
-            ModelChoice::Sphere { segments } => format!("UV sphere ({segments})"),
-            ModelChoice::Torus { segments } => format!("torus ({segments})"),
-            ModelChoice::Imported => "imported mesh".into(),
+            ModelChoice::SeedTorus => "Seed torus",
+            ModelChoice::Sphere { .. } => "UV sphere",
+            ModelChoice::Torus { .. } => "Torus",
+            ModelChoice::Imported => "Imported mesh",
         }
+    }
+
+    /// The tessellation of a procedural model.
+    pub fn segments(self) -> Option<u32> {
+        match self {
+            ModelChoice::Sphere { segments } | ModelChoice::Torus { segments } => Some(segments),
+            ModelChoice::SeedTorus | ModelChoice::Imported => None,
+        }
+    }
+
+    /// The same kind with another tessellation (the seed and imported meshes have none).
+    pub fn with_segments(self, segments: u32) -> Self {
+        match self {
+            ModelChoice::Sphere { .. } => ModelChoice::Sphere { segments },
+            ModelChoice::Torus { .. } => ModelChoice::Torus { segments },
+            other => other,
+        }
+    }
+
+    /// The exact surface the model's mesh approximates.
+    pub fn surface(self) -> Option<Surface> {
+        let torus = Surface::Torus {
+            radius: seed::TORUS_RADIUS.into(),
+            tube: seed::TORUS_TUBE.into(),
+        };
+        match self {
+            ModelChoice::Sphere { .. } => Some(Surface::Sphere {
+                radius: seed::SPHERE_RADIUS.into(),
+            }),
+            ModelChoice::SeedTorus | ModelChoice::Torus { .. } => Some(torus),
+            ModelChoice::Imported => None,
+        }
+    }
+
+    /// Builds the mesh; the segment count is checked against its limits here, once.
+    /// `Imported` has nothing to build from and gives an empty mesh.
+    fn build(self) -> Result<Mesh, SceneError> {
+        let checked = |s| limits::segments(s).map_err(|e| SceneError::new(Field::Segments, e));
+        Ok(match self {
+            ModelChoice::SeedTorus => Mesh::torus(
+                seed::TORUS_RADIUS,
+                seed::TORUS_TUBE,
+                seed::TORUS_RADIAL,
+                seed::TORUS_TUBULAR,
+            ),
+            ModelChoice::Sphere { segments } => {
+                let s = checked(segments)?;
+                Mesh::uv_sphere(seed::SPHERE_RADIUS, s, (s / 2).max(2))
+            }
+            ModelChoice::Torus { segments } => {
+                let s = checked(segments)?;
+                // The seed's aspect: 16 radial segments for 25 tubular ones.
+                let radial = (s as f32 * seed::TORUS_RADIAL as f32 / seed::TORUS_TUBULAR as f32)
+                    .round()
+                    .max(3.0) as u32;
+                Mesh::torus(seed::TORUS_RADIUS, seed::TORUS_TUBE, radial, s)
+            }
+            ModelChoice::Imported => Mesh::default(),
+        })
+    }
+}
+
+/// Which scene value a [`SceneError`] is about.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Field {
+    /// k_a.
+    Ka,
+    /// k_d.
+    Kd,
+    /// k_s.
+    Ks,
+    /// The shininess n.
+    Shininess,
+    /// I_a.
+    Ambient,
+    /// The number of lights.
+    Lights,
+    /// Light `i`'s position or direction.
+    LightVector(usize),
+    /// Light `i`'s colour times intensity (I_p).
+    LightColor(usize),
+    /// The attenuation coefficients.
+    Attenuation,
+    /// A procedural model's tessellation.
+    Segments,
+}
+
+impl std::fmt::Display for Field {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Field::Ka => write!(f, "k_a"),
+            Field::Kd => write!(f, "k_d"),
+            Field::Ks => write!(f, "k_s"),
+            Field::Shininess => write!(f, "the shininess n"),
+            Field::Ambient => write!(f, "I_a"),
+            Field::Lights => write!(f, "the lights"),
+            Field::LightVector(i) => write!(f, "light {i}'s position or direction"),
+            Field::LightColor(i) => write!(f, "light {i}'s intensity"),
+            Field::Attenuation => write!(f, "the attenuation"),
+            Field::Segments => write!(f, "the segment count"),
+        }
+    }
+}
+
+/// A scene value outside its limit.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("{field}: {source}")]
+pub struct SceneError {
+    /// Which value.
+    pub field: Field,
+    /// What is wrong with it.
+    #[source]
+    pub source: LimitError,
+}
+
+impl SceneError {
+    fn new(field: Field, source: LimitError) -> Self {
+        SceneError { field, source }
     }
 }
 
 /// Everything one frame draws. CPU only.
 #[derive(Clone, Debug)]
 pub struct Scene {
-    /// The mesh with smooth (per-vertex) normals.
-    pub mesh: Arc<Mesh>,
-    /// The same surface with one normal per triangle, for flat shading.
-    pub flat_mesh: Arc<Mesh>,
+    /// The mesh (smooth, per-vertex normals; Flat shading takes face normals from it).
+    mesh: Arc<Mesh>,
+    /// The exact surface the mesh stands for, set by whoever built the mesh.
+    surface: Option<Surface>,
     /// Which model `mesh` was built from.
-    pub model: ModelChoice,
+    model: ModelChoice,
     /// Object to world transform.
     pub world_from_local: Mat4,
     /// Reflection coefficients.
     pub material: Material,
-    /// The lights; at most `render::shader::MAX_LIGHTS`.
+    /// The lights; at most [`MAX_LIGHTS`].
     pub lights: Vec<Light>,
-    /// Linear and quadratic attenuation of point lights, `1/(1 + kl·d + kq·d²)`;
-    /// (0, 0), the seed's, is off.
-    pub attenuation: [f32; 2],
+    /// Distance attenuation of point lights; off in the seed.
+    pub attenuation: Attenuation,
     /// Which terms are switched on (a term with zero coefficients is off too).
     pub terms: model::Terms,
     /// Light back faces (normal negated) instead of culling them.
@@ -195,46 +339,99 @@ pub struct Scene {
 impl Scene {
     /// The seed scene: the three.js assignment, rebuilt.
     pub fn seed() -> Self {
-        Self::with_model(ModelChoice::SeedTorus)
-    }
-
-    /// The seed's material, light and camera around another model.
-    pub fn with_model(model: ModelChoice) -> Self {
-        let mesh = model.build();
-        let flat_mesh = Arc::new(mesh.flattened());
+        let mesh = ModelChoice::SeedTorus.build().unwrap_or_default();
         Scene {
             mesh: Arc::new(mesh),
-            flat_mesh,
-            model,
+            surface: ModelChoice::SeedTorus.surface(),
+            model: ModelChoice::SeedTorus,
             world_from_local: Mat4::IDENTITY,
             material: Material {
-                ka: Vec3::new(0.25, 0.25, 0.85),
-                kd: Vec3::new(0.25, 0.25, 0.85),
-                ks: Vec3::ONE,
-                shininess: 16.0,
+                ka: seed::ALBEDO,
+                kd: seed::ALBEDO,
+                ks: seed::SPECULAR,
+                shininess: seed::SHININESS,
             },
-            lights: vec![Light::point(Vec3::new(-20.0, 10.0, 10.0), Vec3::splat(0.7))],
-            attenuation: [0.0, 0.0],
+            lights: vec![Light::point(seed::LIGHT_POSITION, seed::light_color())],
+            attenuation: Attenuation::Off,
             terms: model::Terms::ALL,
             double_sided: false,
             vertex_colors: true,
-            ambient: Vec3::splat(0.3),
+            ambient: Vec3::splat(seed::AMBIENT_INTENSITY),
             camera: Camera::seed(),
             shading: Shading::Phong,
         }
     }
 
-    /// Replaces the model, keeping material, light and camera. `Imported`
-    /// keeps the current mesh.
-    pub fn set_model(&mut self, model: ModelChoice) {
+    /// The seed's material, light and camera around another model.
+    pub fn with_model(model: ModelChoice) -> Result<Self, SceneError> {
+        let mut s = Scene::seed();
+        s.set_model(model)?;
+        Ok(s)
+    }
+
+    /// Replaces the model, keeping material, light and camera; its mesh and
+    /// surface come with it. `Imported` keeps the current mesh and has no surface.
+    pub fn set_model(&mut self, model: ModelChoice) -> Result<(), SceneError> {
         if model == ModelChoice::Imported {
             self.model = model;
-            return;
+            self.surface = None;
+            return Ok(());
         }
-        let mesh = model.build();
-        self.flat_mesh = Arc::new(mesh.flattened());
-        self.mesh = Arc::new(mesh);
+        self.mesh = Arc::new(model.build()?);
+        self.surface = model.surface();
         self.model = model;
+        Ok(())
+    }
+
+    /// Replaces the mesh with one built by hand or loaded, standing for
+    /// `surface` (none for files, planes and edited meshes).
+    pub fn set_mesh(&mut self, mesh: Mesh, surface: Option<Surface>) {
+        self.mesh = Arc::new(mesh);
+        self.surface = surface;
+        self.model = ModelChoice::Imported;
+    }
+
+    /// The mesh.
+    pub fn mesh(&self) -> &Arc<Mesh> {
+        &self.mesh
+    }
+
+    /// The exact surface the mesh stands for, if any.
+    pub fn surface(&self) -> Option<Surface> {
+        self.surface
+    }
+
+    /// Which model the mesh was built from.
+    pub fn model(&self) -> ModelChoice {
+        self.model
+    }
+
+    /// Checks every value against [`limits`]: the one gate the command line,
+    /// the panel and the loaders go through.
+    pub fn validate(&self) -> Result<(), SceneError> {
+        let m = &self.material;
+        let at = |field| move |e| SceneError::new(field, e);
+        limits::coefficient(m.ka).map_err(at(Field::Ka))?;
+        limits::coefficient(m.kd).map_err(at(Field::Kd))?;
+        limits::coefficient(m.ks).map_err(at(Field::Ks))?;
+        limits::shininess(m.shininess).map_err(at(Field::Shininess))?;
+        limits::coefficient(self.ambient).map_err(at(Field::Ambient))?;
+        limits::light_count(self.lights.len()).map_err(at(Field::Lights))?;
+        for (i, l) in self.lights.iter().enumerate() {
+            match l.kind {
+                LightKind::Point => limits::position(l.vector),
+                LightKind::Directional => limits::direction(l.vector),
+            }
+            .map_err(at(Field::LightVector(i)))?;
+            limits::coefficient(l.radiance()).map_err(at(Field::LightColor(i)))?;
+        }
+        if let Some([kl, kq]) = self.attenuation.coefficients() {
+            limits::coefficient(Vec3::new(kl, kq, 0.0)).map_err(at(Field::Attenuation))?;
+        }
+        if let Some(s) = self.model.segments() {
+            limits::segments(s).map_err(at(Field::Segments))?;
+        }
+        Ok(())
     }
 
     /// A scene around an imported glTF: the file's colours (k_a = k_d = 1
@@ -243,9 +440,7 @@ impl Scene {
     /// camera framed on the bounds.
     pub fn from_import(imported: gltf_import::Imported) -> Self {
         let mut s = Scene::seed();
-        s.mesh = Arc::new(imported.mesh);
-        s.flat_mesh = Arc::new(Mesh::default());
-        s.model = ModelChoice::Imported;
+        s.set_mesh(imported.mesh, None);
         s.material.ka = Vec3::ONE;
         s.material.kd = Vec3::ONE;
         if let Some(ks) = imported.specular {
@@ -256,10 +451,10 @@ impl Scene {
         });
         s.frame(centre, radius);
         s.lights = if imported.lights.is_empty() {
-            // The seed's light sits at (−20, 10, 10) for a torus of outer radius 13.
+            // The seed's light sits where it does for the torus' outer radius.
             vec![Light::point(
-                centre + Vec3::new(-20.0, 10.0, 10.0) / 13.0 * radius,
-                Vec3::splat(0.7),
+                centre + seed::LIGHT_POSITION / seed::OUTER_RADIUS * radius,
+                seed::light_color(),
             )]
         } else {
             imported.lights
@@ -269,8 +464,8 @@ impl Scene {
 
     /// Points the camera at a sphere (centre, radius) so it fills the view as the seed torus does.
     pub fn frame(&mut self, centre: Vec3, radius: f32) {
-        // The seed torus (outer radius 13) is seen from 25 units: keep that ratio.
-        let distance = radius * 25.0 / 13.0;
+        // The seed torus is seen from its eye's distance: keep that ratio.
+        let distance = radius * seed::EYE.length() / seed::OUTER_RADIUS;
         self.camera.target = centre;
         self.camera.eye = centre + Vec3::Z * distance;
         self.camera.near = distance * 0.004;
@@ -282,23 +477,15 @@ impl Scene {
         self.vertex_colors && self.mesh.colors.is_some()
     }
 
-    /// The mesh the current scheme draws.
-    pub fn active_mesh(&self) -> &Arc<Mesh> {
-        match self.shading {
-            Shading::Flat => &self.flat_mesh,
-            _ => &self.mesh,
-        }
-    }
-
     /// The transforms the GPU needs for a target of `aspect` (width / height).
     pub fn transforms(&self, aspect: f32) -> Transforms {
         let view_from_world = self.camera.view_from_world();
         let view_from_local = view_from_world * self.world_from_local;
         let clip_from_local = self.camera.clip_from_view(aspect) * view_from_local;
-        // The inverse transpose keeps normals perpendicular under non-uniform
-        // scale. For a singular transform (a zero scale axis) there is no
-        // inverse; the cofactor matrix (det · inverse transpose) is defined
-        // everywhere and points the same way, and the shader renormalizes.
+        // Normals need the inverse transpose to stay perpendicular under
+        // non-uniform scale. A singular transform (a zero scale axis) has no
+        // inverse, so this is the cofactor matrix (det · inverse transpose),
+        // defined everywhere and pointing the same way; the shader renormalizes.
         let normal_from_local = normal_matrix(Mat3::from_mat4(view_from_local));
         Transforms {
             clip_from_local,
@@ -354,7 +541,7 @@ impl Scene {
                 })
                 .collect(),
             eye: self.camera.eye.as_dvec3(),
-            attenuation: self.attenuation.map(f64::from),
+            attenuation: self.attenuation.coefficients().map(|k| k.map(f64::from)),
             terms: self.active_terms(),
         }
     }
@@ -389,7 +576,8 @@ pub struct Transforms {
     pub clip_from_local: Mat4,
     /// Local to view space.
     pub view_from_local: Mat4,
-    /// Inverse transpose of view_from_local's 3×3.
+    /// The normal matrix of view_from_local's 3×3 (see [`normal_matrix`]):
+    /// the sign-corrected cofactor matrix, scaled, not the inverse transpose itself.
     pub normal_from_local: Mat3,
     /// World to view, for the lights.
     pub view_from_world: Mat4,

@@ -1,68 +1,96 @@
-//! Shared test helpers: a fresh device per test, offscreen rendering, snapshots.
+//! Shared test helpers: one device and one renderer per test binary,
+//! offscreen rendering, snapshots.
 #![allow(dead_code)]
 
 use std::path::PathBuf;
+use std::sync::{Mutex, OnceLock};
 
 use phong_lab::metric::{self, CoverageImage};
+use phong_lab::render::renderer::PassOptions;
 use phong_lab::render::{GpuContext, OffscreenTarget, Renderer};
 use phong_lab::scene::Scene;
 
-/// A fresh adapter and device. Tests render on whatever `WGPU_BACKEND`
-/// selects; CI has only lavapipe.
-pub fn gpu() -> GpuContext {
-    // Quiet Mesa's "XDG_RUNTIME_DIR is invalid" noise without touching the user's setup.
-    if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
-        let dir = std::env::temp_dir().join(format!("phong-lab-xdg-{}", std::process::id()));
-        let _ = std::fs::create_dir_all(&dir);
-        #[cfg(unix)]
-        {
-            use std::os::unix::fs::PermissionsExt;
-            let _ = std::fs::set_permissions(&dir, std::fs::Permissions::from_mode(0o700));
-        }
-        // SAFETY: set before any thread of this test reads the environment through Mesa.
-        unsafe { std::env::set_var("XDG_RUNTIME_DIR", dir) };
-    }
-    GpuContext::headless().expect("a GPU adapter (install mesa-vulkan-drivers for lavapipe)")
+static GPU: OnceLock<GpuContext> = OnceLock::new();
+static RENDERER: OnceLock<Mutex<Renderer>> = OnceLock::new();
+
+/// The test binary's one adapter and device. Tests render on whatever
+/// `WGPU_BACKEND` selects; CI has only lavapipe. (`scripts/test.sh` gives
+/// Mesa a private `XDG_RUNTIME_DIR`; the tests don't touch the environment.)
+pub fn gpu() -> &'static GpuContext {
+    GPU.get_or_init(|| {
+        GpuContext::headless().expect("a GPU adapter (install mesa-vulkan-drivers for lavapipe)")
+    })
 }
 
-/// Renders `scene` into an RGBA8 target through the shared renderer.
-pub fn render_rgba8(ctx: &GpuContext, scene: &Scene, width: u32, height: u32) -> image::RgbaImage {
-    let target =
-        OffscreenTarget::new(&ctx.device, width, height, wgpu::TextureFormat::Rgba8Unorm).unwrap();
-    let mut r = Renderer::new(&ctx.device);
-    r.render(&ctx.device, &ctx.queue, scene, &(&target).into())
-        .unwrap();
-    target.read_rgba8(&ctx.device, &ctx.queue).unwrap()
-}
-
-/// Renders `scene` into an `Rgba32Float` target: the shader's output before quantization.
-pub fn render_f32(ctx: &GpuContext, scene: &Scene, width: u32, height: u32) -> Vec<[f32; 4]> {
-    let target =
-        OffscreenTarget::new(&ctx.device, width, height, wgpu::TextureFormat::Rgba32Float).unwrap();
-    let mut r = Renderer::new(&ctx.device);
-    r.render(&ctx.device, &ctx.queue, scene, &(&target).into())
-        .unwrap();
-    target.read_rgba32f(&ctx.device, &ctx.queue).unwrap()
-}
-
-/// Renders `scene`'s raw intensities, unclamped (the UNCLAMPED variant), into
-/// an `Rgba32Float` target: what the hard cases and the NaN checks read.
-pub fn render_raw_f32(ctx: &GpuContext, scene: &Scene, width: u32, height: u32) -> Vec<[f32; 4]> {
-    let target =
-        OffscreenTarget::new(&ctx.device, width, height, wgpu::TextureFormat::Rgba32Float).unwrap();
-    let mut r = Renderer::new(&ctx.device);
-    let options = phong_lab::render::renderer::PassOptions {
-        raw_intensities: true,
+/// Renders `scene` into a new `format` target through the shared renderer
+/// (its pipeline cache is shared by every test in the binary), with
+/// `raw_intensities` choosing the unclamped variant.
+pub fn render(
+    ctx: &GpuContext,
+    scene: &Scene,
+    (width, height): (u32, u32),
+    format: wgpu::TextureFormat,
+    raw_intensities: bool,
+) -> OffscreenTarget {
+    let target = OffscreenTarget::new(&ctx.device, width, height, format).unwrap();
+    let options = PassOptions {
+        raw_intensities,
         ..Default::default()
     };
-    r.render_with(&ctx.device, &ctx.queue, scene, &(&target).into(), options)
-        .unwrap();
-    target.read_rgba32f(&ctx.device, &ctx.queue).unwrap()
+    let draw = |r: &mut Renderer| {
+        r.render_with(&ctx.device, &ctx.queue, scene, &(&target).into(), options)
+            .unwrap()
+    };
+    if std::ptr::eq(ctx, gpu()) {
+        let shared = RENDERER.get_or_init(|| Mutex::new(Renderer::new(&gpu().device)));
+        // A test that panicked while holding the lock leaves a usable cache.
+        draw(&mut shared.lock().unwrap_or_else(|e| e.into_inner()));
+    } else {
+        draw(&mut Renderer::new(&ctx.device));
+    }
+    target
+}
+
+/// Renders `scene` into an RGBA8 target: the display image.
+pub fn render_rgba8(ctx: &GpuContext, scene: &Scene, width: u32, height: u32) -> image::RgbaImage {
+    let t = render(
+        ctx,
+        scene,
+        (width, height),
+        wgpu::TextureFormat::Rgba8Unorm,
+        false,
+    );
+    t.read_rgba8(&ctx.device, &ctx.queue).unwrap()
+}
+
+/// Renders `scene` into an `Rgba32Float` target: the shader's output before
+/// quantization (clamped, or raw and unclamped with `raw`).
+pub fn render_f32(
+    ctx: &GpuContext,
+    scene: &Scene,
+    width: u32,
+    height: u32,
+    raw: bool,
+) -> Vec<[f32; 4]> {
+    let t = render(
+        ctx,
+        scene,
+        (width, height),
+        wgpu::TextureFormat::Rgba32Float,
+        raw,
+    );
+    t.read_rgba32f(&ctx.device, &ctx.queue).unwrap()
+}
+
+/// Renders `scene`'s raw intensities, unclamped (the UNCLAMPED variant): what
+/// the hard cases and the NaN checks read.
+pub fn render_raw_f32(ctx: &GpuContext, scene: &Scene, width: u32, height: u32) -> Vec<[f32; 4]> {
+    render_f32(ctx, scene, width, height, true)
 }
 
 /// Renders and converts to a coverage image.
 pub fn render_coverage(ctx: &GpuContext, scene: &Scene, width: u32, height: u32) -> CoverageImage {
-    metric::from_rgba32f(&render_f32(ctx, scene, width, height))
+    metric::from_rgba32f(&render_f32(ctx, scene, width, height, false))
 }
 
 fn snapshot_dir() -> PathBuf {

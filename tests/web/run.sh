@@ -2,7 +2,8 @@
 # The browser test: builds the viewer for wasm32 with the "web" profile,
 # binds it with wasm-bindgen, serves it on localhost, and drives it in
 # headless Chromium (tests/web/test.mjs). Needs: the wasm32 target,
-# wasm-bindgen-cli matching Cargo.lock, node, chromium (see .ci/run).
+# wasm-bindgen-cli matching Cargo.lock, node, chromium, python3, curl
+# (scripts/test.sh installs them, then runs this).
 # wasm-opt is left out here (8 to 12 min on 2 cores); the size build runs it.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
@@ -20,7 +21,9 @@ sed 's|<link data-trunk rel="rust"[^>]*>|<script type="module">import init from 
 cargo build --bin phong-lab
 native=target/debug/phong-lab
 
-(cd tests/web && { [ -d node_modules ] || npm ci --no-audit --no-fund; })
+# The npm packages, unless node_modules already matches (scripts/test.sh
+# installs them first; `npm ls` fails on a missing, extra or other version).
+(cd tests/web && { npm ls --all >/dev/null 2>&1 || npm ci --no-audit --no-fund; })
 
 port=${PHONG_LAB_WEB_PORT:-8765}
 python3 -m http.server --bind 127.0.0.1 "$port" --directory "$dist" >/dev/null 2>&1 &

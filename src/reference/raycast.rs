@@ -7,7 +7,7 @@
 
 use glam::{DMat3, DMat4, DVec3, DVec4};
 
-use super::{Lighting, Material, NormalHandling, display, phong_tinted};
+use crate::model::{Lighting, Material, NormalHandling, display, phong_tinted};
 use crate::scene::{Scene, Shading};
 
 /// Where a pixel's centre ray first meets a front-facing triangle.
@@ -48,24 +48,24 @@ impl WorldMesh {
         ) * sign;
         WorldMesh {
             positions: scene
-                .mesh
+                .mesh()
                 .positions
                 .iter()
                 .map(|p| m.transform_point3(p.as_dvec3()))
                 .collect(),
             normals: scene
-                .mesh
+                .mesh()
                 .normals
                 .iter()
                 .map(|n| nm * n.as_dvec3())
                 .collect(),
             colors: scene
-                .mesh
+                .mesh()
                 .colors
                 .as_ref()
                 .filter(|_| scene.vertex_colors)
                 .map(|c| c.iter().map(|c| c.as_dvec3()).collect()),
-            indices: scene.mesh.indices.clone(),
+            indices: scene.mesh().indices.clone(),
             winding: sign,
         }
     }
@@ -89,7 +89,6 @@ pub struct HitBuffer {
     /// One entry per pixel; `None` where the ray hits nothing.
     pub hits: Vec<Option<Hit>>,
     mesh: WorldMesh,
-    eye: DVec3,
 }
 
 /// Ray-casts every pixel centre of the scene at the given size, culling back
@@ -149,7 +148,6 @@ pub fn cast(scene: &Scene, width: u32, height: u32) -> HitBuffer {
         height,
         hits,
         mesh,
-        eye,
     }
 }
 
@@ -208,7 +206,7 @@ fn intersect(o: DVec3, d: DVec3, a: DVec3, e1: DVec3, e2: DVec3) -> Option<(f64,
 /// The surface a pixel sees, in world space. For a back face of a
 /// double-sided scene the normals are already negated.
 #[derive(Clone, Copy, Debug)]
-pub struct Surface {
+pub struct SurfacePoint {
     /// The hit point (the interpolated position).
     pub position: DVec3,
     /// The interpolated vertex normal, not renormalized.
@@ -227,7 +225,7 @@ pub struct Surface {
 
 impl HitBuffer {
     /// The surface seen by pixel `index` (row-major), if any.
-    pub fn surface(&self, index: usize) -> Option<Surface> {
+    pub fn surface(&self, index: usize) -> Option<SurfacePoint> {
         let hit = self.hits.get(index).copied().flatten()?;
         let m = &self.mesh;
         let idx = m.tri(hit.triangle);
@@ -236,7 +234,7 @@ impl HitBuffer {
         let vertices = idx.map(|i| (m.positions[i], m.normals[i] * side));
         let vertex_tints = idx.map(|i| m.colors.as_ref().map_or(DVec3::ONE, |c| c[i]));
         let [(pa, na), (pb, nb), (pc, nc)] = vertices;
-        Some(Surface {
+        Some(SurfacePoint {
             position: pa * b.x + pb * b.y + pc * b.z,
             normal: na * b.x + nb * b.y + nc * b.z,
             face_normal: (pb - pa).cross(pc - pa).normalize_or_zero() * m.winding * side,
@@ -296,10 +294,5 @@ impl HitBuffer {
             .into_iter()
             .map(|c| c.map(display))
             .collect()
-    }
-
-    /// The eye position the rays start from.
-    pub fn eye(&self) -> DVec3 {
-        self.eye
     }
 }

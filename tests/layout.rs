@@ -1,0 +1,136 @@
+//! The modules stand in floors, and each imports only from the floors below
+//! it. This reads every `crate::` path in `src/` and fails on an import that
+//! points up (or sideways) and on any cycle, naming the file.
+
+use std::collections::{BTreeMap, BTreeSet};
+use std::path::{Path, PathBuf};
+
+/// Bottom to top; the README's layout section draws the same order.
+const FLOORS: &[&str] = &[
+    "model",
+    "metric",
+    "scene",
+    "reference",
+    "render",
+    "bench",
+    "app",
+    "cli",
+];
+
+fn rust_files(dir: &Path, out: &mut Vec<PathBuf>) {
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.is_dir() {
+            rust_files(&path, out);
+        } else if path.extension().is_some_and(|e| e == "rs") {
+            out.push(path);
+        }
+    }
+}
+
+/// The top-level module a file under `src/` belongs to (None: lib.rs, main.rs).
+fn module_of(src: &Path, file: &Path) -> Option<String> {
+    let rel = file.strip_prefix(src).unwrap();
+    let first = rel.components().next()?.as_os_str().to_str()?.to_string();
+    let name = first.strip_suffix(".rs").unwrap_or(&first).to_string();
+    (name != "lib" && name != "main").then_some(name)
+}
+
+/// The top-level modules a file names through `crate::…` (in `use` lists too).
+fn imports(text: &str) -> BTreeSet<String> {
+    let mut out = BTreeSet::new();
+    for line in text.lines().map(str::trim) {
+        if line.starts_with("//") {
+            continue;
+        }
+        // `use crate::{a, b::c}` names several at once.
+        let mut rest = line;
+        while let Some(i) = rest.find("crate::") {
+            rest = &rest[i + "crate::".len()..];
+            let group = rest.strip_prefix('{');
+            let names: Vec<&str> = match group {
+                Some(g) => g
+                    .split(['}', ';'])
+                    .next()
+                    .unwrap_or("")
+                    .split(',')
+                    .collect(),
+                None => vec![rest],
+            };
+            for n in names {
+                let n = n.trim();
+                let end = n
+                    .find(|c: char| !(c.is_alphanumeric() || c == '_'))
+                    .unwrap_or(n.len());
+                if end > 0 {
+                    out.insert(n[..end].to_string());
+                }
+            }
+        }
+    }
+    out
+}
+
+fn edges() -> BTreeMap<(String, String), PathBuf> {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let mut files = Vec::new();
+    rust_files(&src, &mut files);
+    let mut edges = BTreeMap::new();
+    for file in files {
+        let Some(from) = module_of(&src, &file) else {
+            continue;
+        };
+        let text = std::fs::read_to_string(&file).unwrap();
+        for to in imports(&text) {
+            if to != from && FLOORS.contains(&to.as_str()) {
+                edges.entry((from.clone(), to)).or_insert(file.clone());
+            }
+        }
+    }
+    edges
+}
+
+#[test]
+fn every_module_is_on_a_floor() {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let mut files = Vec::new();
+    rust_files(&src, &mut files);
+    for file in files {
+        if let Some(m) = module_of(&src, &file) {
+            assert!(
+                FLOORS.contains(&m.as_str()),
+                "{} is on no floor",
+                file.display()
+            );
+        }
+    }
+}
+
+#[test]
+fn imports_point_down_and_close_no_cycle() {
+    let floor = |m: &str| FLOORS.iter().position(|f| *f == m).unwrap();
+    let edges = edges();
+    assert!(
+        !edges.is_empty(),
+        "found no crate:: imports at all: the reader is broken"
+    );
+    let upward: Vec<String> = edges
+        .iter()
+        .filter(|((from, to), _)| floor(to) >= floor(from))
+        .map(|((from, to), file)| format!("{from} → {to} ({})", file.display()))
+        .collect();
+    assert!(
+        upward.is_empty(),
+        "imports that point up or sideways:\n{}",
+        upward.join("\n")
+    );
+}
+
+#[test]
+fn the_reader_sees_grouped_and_nested_imports() {
+    let found = imports(
+        "use crate::{model, scene::Scene};\nlet x = crate::render::shader::X;\n// crate::app",
+    );
+    let expected: BTreeSet<String> = ["model", "scene", "render"].map(String::from).into();
+    assert_eq!(found, expected);
+}
