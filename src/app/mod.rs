@@ -260,6 +260,25 @@ impl PhongApp {
                 "the heat-map and the NaN overlay read pixels back each frame: desktop only".into(),
             );
         }
+        self.heatmap(ctx, rs, width, height)?;
+        self.nan_overlay(ctx, rs, width, height)?;
+        Ok(())
+    }
+
+    /// The difference heat-map of the main image against Phong or the f64
+    /// reference (a blocking read-back: desktop only).
+    fn heatmap(
+        &mut self,
+        ctx: &egui::Context,
+        rs: &egui_wgpu::RenderState,
+        width: u32,
+        height: u32,
+    ) -> Result<(), RenderError> {
+        let with = |shading| {
+            let mut s = self.scene.clone();
+            s.shading = shading;
+            s
+        };
         self.readout.heat = None;
         if self.view.heatmap != HeatmapMode::Off {
             let main = self.main.as_ref().expect("ensured above");
@@ -268,7 +287,8 @@ impl PhongApp {
                 HeatmapMode::VsReference => self.analytic_reference(width, height),
                 _ => {
                     Viewport::ensure(&mut self.second, rs, width, height)?;
-                    self.draw(rs, &with(Shading::Phong), Which::Second, false)?;
+                    let phong = with(Shading::Phong);
+                    self.draw(rs, &phong, Which::Second, false)?;
                     let second = self.second.as_ref().expect("ensured above");
                     Ok(metric::from_rgba8(
                         &second.target.read_rgba8(&rs.device, &rs.queue)?,
@@ -288,6 +308,18 @@ impl PhongApp {
             }
         }
 
+        Ok(())
+    }
+
+    /// The NaN / out-of-range overlay: the raw intensities, unclamped, with
+    /// NaN, Inf and negative pixels painted magenta.
+    fn nan_overlay(
+        &mut self,
+        ctx: &egui::Context,
+        rs: &egui_wgpu::RenderState,
+        width: u32,
+        height: u32,
+    ) -> Result<(), RenderError> {
         self.readout.nan_pixels = None;
         if self.view.nan_overlay {
             if self
@@ -308,7 +340,7 @@ impl PhongApp {
                 ..Default::default()
             };
             self.renderer
-                .render_with(&rs.device, &rs.queue, &scene, &raw.into(), options)?;
+                .render_with(&rs.device, &rs.queue, &self.scene, &raw.into(), options)?;
             let pixels = raw.read_rgba32f(&rs.device, &rs.queue)?;
             let (img, bad) = accuracy::nan_overlay(&pixels, width as usize);
             self.readout.nan_pixels = Some(bad);

@@ -1,0 +1,60 @@
+//! Idle means idle: the whole app (egui_kittest's eframe harness, with its
+//! wgpu renderer on lavapipe) asks for no repaint when nothing happens, and
+//! for one at the plot's bounded interval while the Accuracy section is open.
+//! These are the requested repaint delays, not measured rates.
+
+use std::time::Duration;
+
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
+use phong_lab::app::{PLOT_INTERVAL, PhongApp};
+use phong_lab::scene::Scene;
+
+fn repaint_delay(harness: &Harness<'_, PhongApp>) -> Duration {
+    harness.output().viewport_output[&egui::ViewportId::ROOT].repaint_delay
+}
+
+/// Steps until the app has asked for no immediate repaint on several
+/// frames in a row: the variants built ahead on worker threads each wake it
+/// once when they finish, and then it must settle.
+fn settle(harness: &mut Harness<'_, PhongApp>) -> Duration {
+    let mut quiet = 0;
+    for _ in 0..200 {
+        harness.step();
+        let delay = repaint_delay(harness);
+        quiet = if delay.is_zero() { 0 } else { quiet + 1 };
+        if quiet >= 5 {
+            return delay;
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    panic!(
+        "the app never stopped asking for immediate repaints: {:?}",
+        harness.ctx.repaint_causes()
+    );
+}
+
+#[test]
+fn an_untouched_viewer_asks_for_no_repaint_and_the_open_plot_for_a_bounded_one() {
+    // The viewer's own device description (timestamps where the adapter has them).
+    let mut setup = egui_kittest::wgpu::default_wgpu_setup();
+    phong_lab::app::configure_wgpu(&mut setup);
+    let mut harness = Harness::builder()
+        .with_size(egui::vec2(1000.0, 700.0))
+        .wgpu_setup(setup)
+        .build_eframe(|cc| PhongApp::new(cc, Scene::seed()).expect("the app starts"));
+    let idle = settle(&mut harness);
+    assert_eq!(idle, Duration::MAX, "nothing pending, yet a repaint in {idle:?}");
+
+    harness.get_by_label("Accuracy").click();
+    let open = settle(&mut harness);
+    // The plot needs frames only where the adapter has timestamps; lavapipe has them.
+    assert!(
+        open <= PLOT_INTERVAL,
+        "with the plot shown, the next frame should come within {PLOT_INTERVAL:?}, not {open:?}"
+    );
+
+    harness.get_by_label("Accuracy").click();
+    let closed = settle(&mut harness);
+    assert_eq!(closed, Duration::MAX, "closing the section must stop the repaints");
+}
