@@ -32,6 +32,14 @@ pub enum CliError {
         /// What is wrong.
         source: SceneError,
     },
+    /// A file's own values (its material or lights) are outside the limits.
+    #[error("--scene {file}: the file's {source}")]
+    FileValues {
+        /// The file.
+        file: String,
+        /// What is out of range.
+        source: SceneError,
+    },
     /// FILE is not a scene phong-lab reads.
     #[error("FILE: {0}")]
     File(String),
@@ -451,7 +459,12 @@ impl SceneArgs {
                 if self.smooth_normals {
                     imported.mesh = gltf_import::smooth_normals(&imported.mesh);
                 }
-                return Ok(Scene::from_import(imported));
+                let scene = Scene::from_import(imported);
+                scene.validate().map_err(|source| CliError::FileValues {
+                    file: gltf_import::printable(&path.display().to_string()),
+                    source,
+                })?;
+                return Ok(scene);
             }
         };
         Ok(Scene::with_model(model)?)

@@ -80,6 +80,15 @@ fn bad_flags_fail_with_a_message_naming_the_flag() {
             "--gltf-scene",
         ),
         (&["--out", "/tmp/a.png", "--out", "/tmp/b.png"], "--out"),
+        // Negative values once got clap's "unexpected argument '-1'".
+        (&["--size", "-1x480"], "--size"),
+        (&["--size", "-640"], "--size"),
+        (&["--segments", "-1"], "--segments"),
+        (&["--attenuation", "-1,0"], "--attenuation"),
+        (
+            &["--gltf-scene", "-1", "--scene", "assets/Box.glb"],
+            "--gltf-scene",
+        ),
     ];
     for (args, flag) in cases {
         let mut all = vec!["render"];
@@ -94,6 +103,34 @@ fn bad_flags_fail_with_a_message_naming_the_flag() {
             "{args:?}: {first}"
         );
     }
+}
+
+#[test]
+fn a_negative_budget_names_its_flag() {
+    let o = phong_lab(&["bench", "--budget", "-1"]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success() && err.contains("--budget"), "{err}");
+}
+
+#[test]
+fn large_finite_light_directions_are_directions() {
+    // Their squared length overflows f32; they were refused as "no length".
+    let out = std::env::temp_dir().join(format!("phong-lab-dir-{}.png", std::process::id()));
+    let o = phong_lab(&[
+        "render",
+        "--dir-light",
+        "3e20,-1e20,2e20",
+        "--light-kind",
+        "directional",
+        "--light-pos",
+        "1e30,1e30,0",
+        "--size",
+        "64x48",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let _ = std::fs::remove_file(out);
 }
 
 #[test]

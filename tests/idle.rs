@@ -44,7 +44,11 @@ fn an_untouched_viewer_asks_for_no_repaint_and_the_open_plot_for_a_bounded_one()
         .wgpu_setup(setup)
         .build_eframe(|cc| PhongApp::new(cc, Scene::seed()).expect("the app starts"));
     let idle = settle(&mut harness);
-    assert_eq!(idle, Duration::MAX, "nothing pending, yet a repaint in {idle:?}");
+    assert_eq!(
+        idle,
+        Duration::MAX,
+        "nothing pending, yet a repaint in {idle:?}"
+    );
 
     harness.get_by_label("Accuracy").click();
     let open = settle(&mut harness);
@@ -56,5 +60,9 @@ fn an_untouched_viewer_asks_for_no_repaint_and_the_open_plot_for_a_bounded_one()
 
     harness.get_by_label("Accuracy").click();
     let closed = settle(&mut harness);
-    assert_eq!(closed, Duration::MAX, "closing the section must stop the repaints");
+    assert_eq!(
+        closed,
+        Duration::MAX,
+        "closing the section must stop the repaints"
+    );
 }

@@ -431,6 +431,11 @@ impl PhongApp {
         let shading = self.scene.shading;
         let mut scene = Scene::from_import(imported);
         scene.shading = shading;
+        // A file's own values outside the limits: say so, keep the scene on screen.
+        if let Err(e) = scene.validate() {
+            self.readout.error = Some(format!("{name}: the file's {e}"));
+            return;
+        }
         self.load_scene(scene);
         self.readout.model_name = name.to_string();
         self.readout.hard_case = None;

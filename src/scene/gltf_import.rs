@@ -12,13 +12,14 @@
 //! `KHR_materials_specular` (factor × colour) of the first material that has
 //! it sets k_s. `KHR_lights_punctual` lights become scene lights.
 
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 use std::path::Path;
+use std::sync::Arc;
 
 use base64::Engine as _;
 use glam::{Mat3, Mat4, Vec3};
 
-use super::{Light, LightKind, Mesh};
+use super::{Light, LightKind, Mesh, read};
 
 /// Extensions a file may require that phong-lab honours (or may ignore safely).
 pub const SUPPORTED_REQUIRED_EXTENSIONS: &[&str] =
@@ -31,6 +32,62 @@ pub const MAX_TRIANGLES: usize = 20_000_000;
 /// Largest node count accepted.
 pub const MAX_NODES: usize = 1_000_000;
 
+/// The most bytes one load may hold: the file's buffers, the decoded
+/// attributes, the flattened mesh, and the GPU's copies of it (smooth and,
+/// for Flat shading, flattened). Counted from the file's JSON before anything
+/// is allocated. The browser's whole page lives in 4 GiB of linear memory,
+/// the file's own bytes included, so it gets less.
+pub const LOAD_BUDGET: u64 = if cfg!(target_arch = "wasm32") {
+    768 << 20
+} else {
+    3 << 30
+};
+
+/// Bytes a load has committed to, against its limit.
+struct Budget {
+    limit: u64,
+    spent: u64,
+}
+
+impl Budget {
+    fn new(limit: u64) -> Self {
+        Budget { limit, spent: 0 }
+    }
+
+    fn left(&self) -> u64 {
+        self.limit - self.spent
+    }
+
+    /// Commits `bytes` more, or says what would have gone past the limit.
+    fn spend(&mut self, bytes: u64, what: impl FnOnce() -> String) -> Result<(), String> {
+        match self.spent.checked_add(bytes) {
+            Some(total) if total <= self.limit => {
+                self.spent = total;
+                Ok(())
+            }
+            _ => Err(format!(
+                "{} needs {bytes} bytes, which takes the load past its {}-byte budget",
+                what(),
+                self.limit
+            )),
+        }
+    }
+}
+
+/// Text from a file, safe for a terminal: control characters (escape
+/// sequences among them) are written as `\u{…}`.
+pub fn printable(s: &str) -> String {
+    s.chars()
+        .flat_map(|c| {
+            if c.is_control() {
+                c.escape_unicode().collect::<Vec<_>>()
+            } else {
+                vec![c]
+            }
+        })
+        .collect()
+}
+
 /// What is wrong with a file's content, before the file's name is attached
 /// (it becomes [`LoadError::Invalid`]).
 #[derive(Debug)]
@@ -40,7 +97,12 @@ struct Invalid(String);
 #[derive(Debug, thiserror::Error)]
 pub enum LoadError {
     /// The file (or a buffer beside it) could not be read.
-    #[error("{file}: cannot read {what}: {reason}")]
+    #[error(
+        "{}: cannot read {}: {}",
+        printable(file),
+        printable(what),
+        printable(reason)
+    )]
     Io {
         /// The glTF file.
         file: String,
@@ -50,7 +112,11 @@ pub enum LoadError {
         reason: String,
     },
     /// The gltf crate rejected the file (JSON, GLB container, indices).
-    #[error("{file}: not a valid glTF 2.0 file: {reason}")]
+    #[error(
+        "{}: not a valid glTF 2.0 file: {}",
+        printable(file),
+        printable(reason)
+    )]
     Parse {
         /// The glTF file.
         file: String,
@@ -58,7 +124,7 @@ pub enum LoadError {
         reason: String,
     },
     /// The file parses but its content is invalid or unsupported.
-    #[error("{file}: {reason}")]
+    #[error("{}: {}", printable(file), printable(reason))]
     Invalid {
         /// The glTF file.
         file: String,
@@ -90,29 +156,22 @@ pub enum Resources<'a> {
     None,
 }
 
-/// Loads a `.gltf` or `.glb` file from disk, resolving external buffers beside it.
+/// Loads a `.gltf` or `.glb` file from disk, resolving external buffers
+/// beside it (and only there). The file the user names may be a symlink to a
+/// regular file; it is read only if it is a regular file, and at most
+/// [`MAX_FILE_BYTES`] of it.
 pub fn load_file(path: &Path, scene_index: Option<usize>) -> Result<Imported, LoadError> {
     let file = path.display().to_string();
-    let bytes = read_limited(path, &file, "the file")?;
-    let dir = path.parent().unwrap_or(Path::new("."));
+    let bytes = read::read_regular(path, MAX_FILE_BYTES).map_err(|e| LoadError::Io {
+        file: file.clone(),
+        what: "the file".into(),
+        reason: e.to_string(),
+    })?;
+    let dir = path
+        .parent()
+        .filter(|d| !d.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
     load_bytes(&bytes, &file, Resources::Dir(dir), scene_index)
-}
-
-fn read_limited(path: &Path, file: &str, what: &str) -> Result<Vec<u8>, LoadError> {
-    let io = |reason: String| LoadError::Io {
-        file: file.to_string(),
-        what: what.to_string(),
-        reason,
-    };
-    let len = std::fs::metadata(path)
-        .map_err(|e| io(e.to_string()))?
-        .len();
-    if len > MAX_FILE_BYTES {
-        return Err(io(format!(
-            "{len} bytes is more than the {MAX_FILE_BYTES}-byte limit"
-        )));
-    }
-    std::fs::read(path).map_err(|e| io(e.to_string()))
 }
 
 /// Loads glTF bytes. `file` names the source in errors; `scene_index`
@@ -156,13 +215,18 @@ fn load_inner(
         file: file.to_string(),
         reason,
     };
+    check_raw_indices(bytes).map_err(|e| invalid(e.0))?;
     let gltf = parse_document(bytes, file)?;
     let doc = &gltf.document;
     check_required_extensions(doc).map_err(|e| invalid(e.0))?;
-    let buffers = load_buffers(doc, gltf.blob.as_deref(), file, &resources)?;
-    check_views_and_accessors(doc, &buffers, file)?;
     let parent = check_hierarchy(doc).map_err(|e| invalid(e.0))?;
     let scene = pick_scene(doc, scene_index, &parent).map_err(|e| invalid(e.0))?;
+    // Everything the load will hold, from the JSON's own 64-bit numbers,
+    // before a byte of it is allocated.
+    let mut budget = Budget::new(LOAD_BUDGET);
+    plan(doc, &scene, &mut budget).map_err(&invalid)?;
+    let buffers = load_buffers(doc, gltf.blob.as_deref(), file, &resources, &mut budget)?;
+    check_views_and_accessors(doc, &buffers, file)?;
     let mut out = Imported {
         mesh: Mesh {
             colors: Some(Vec::new()),
@@ -183,6 +247,138 @@ fn load_inner(
     }
     out.lights = scale_lights(raw_lights);
     Ok(out)
+}
+
+/// The JSON text of a `.gltf`, or of a `.glb`'s JSON chunk.
+fn json_text(bytes: &[u8]) -> Option<&[u8]> {
+    if bytes.starts_with(b"glTF") {
+        // Header (12 bytes), then the first chunk: length, type "JSON", data.
+        let len = u32::from_le_bytes(bytes.get(12..16)?.try_into().ok()?) as usize;
+        (bytes.get(16..20)? == b"JSON").then(|| bytes.get(20..20usize.checked_add(len)?))?
+    } else {
+        Some(bytes)
+    }
+}
+
+/// Properties whose integers may exceed u32: sizes, not indices.
+const SIZE_PROPERTIES: &[&str] = &["byteLength", "byteOffset", "count"];
+
+/// Every integer in the JSON that is an index fits in u32. gltf-json reads
+/// indices with `as u32`, so 2³² would silently become index 0. `extras`
+/// (the application's own data) is not looked into.
+fn check_raw_indices(bytes: &[u8]) -> Result<(), Invalid> {
+    let Some(text) = json_text(bytes) else {
+        return Ok(()); // A malformed container: the parser says so.
+    };
+    let Ok(value) = serde_json::from_slice::<serde_json::Value>(text) else {
+        return Ok(()); // Not JSON: the parser says so.
+    };
+    // Iterative, so deep nesting can't overflow the stack.
+    let mut stack: Vec<(&str, &serde_json::Value)> = vec![("", &value)];
+    while let Some((key, v)) = stack.pop() {
+        match v {
+            serde_json::Value::Number(n)
+                if !SIZE_PROPERTIES.contains(&key)
+                    && n.as_u64().is_some_and(|i| i > u64::from(u32::MAX)) =>
+            {
+                return Err(Invalid(format!(
+                    "property \"{}\" is {n}, larger than any index can be (2³² − 1)",
+                    printable(key)
+                )));
+            }
+            serde_json::Value::Array(items) => stack.extend(items.iter().map(|i| (key, i))),
+            serde_json::Value::Object(map) => stack.extend(
+                map.iter()
+                    .filter(|(k, _)| k.as_str() != "extras")
+                    .map(|(k, v)| (k.as_str(), v)),
+            ),
+            _ => {}
+        }
+    }
+    Ok(())
+}
+
+/// An accessor's element count and size, from the JSON's own 64-bit
+/// numbers (the crate's `count()` is `usize`, 32 bits in the browser).
+fn element_count(doc: &gltf::Document, a: &gltf::Accessor) -> u64 {
+    doc.as_json()
+        .accessors
+        .get(a.index())
+        .map_or(0, |json| json.count.0)
+}
+
+/// Budgets what flattening `scene` will produce, before anything is read:
+/// each accessor a primitive uses, decoded once; and per instance (a mesh
+/// under many nodes counts each time) the flattened vertices and indices,
+/// on the CPU and twice on the GPU (smooth, and flattened for Flat).
+fn plan(doc: &gltf::Document, scene: &gltf::Scene, budget: &mut Budget) -> Result<(), String> {
+    let mut decoded: HashSet<usize> = HashSet::new();
+    let mut triangles: u64 = 0;
+    let mut stack: Vec<gltf::Node> = scene.nodes().collect();
+    while let Some(node) = stack.pop() {
+        stack.extend(node.children());
+        let Some(mesh) = node.mesh() else { continue };
+        for prim in mesh.primitives() {
+            let Some(position) = prim.get(&gltf::Semantic::Positions) else {
+                continue; // Refused with its name when it is read.
+            };
+            let vertices = element_count(doc, &position);
+            let index_count = prim.indices().map_or(vertices, |a| element_count(doc, &a));
+            use gltf::mesh::Mode;
+            let tris = match prim.mode() {
+                Mode::Triangles => index_count / 3,
+                Mode::TriangleStrip | Mode::TriangleFan => index_count.saturating_sub(2),
+                _ => continue,
+            };
+            triangles = triangles.saturating_add(tris);
+            if triangles > MAX_TRIANGLES as u64 {
+                return Err(format!(
+                    "the scene has more than {MAX_TRIANGLES} triangles (mesh {} under node {})",
+                    mesh.index(),
+                    node.index()
+                ));
+            }
+            let used = [
+                Some(position),
+                prim.get(&gltf::Semantic::Normals),
+                prim.get(&gltf::Semantic::Colors(0)),
+                prim.indices(),
+            ];
+            for a in used.into_iter().flatten() {
+                if decoded.insert(a.index()) {
+                    let count = element_count(doc, &a);
+                    // Decoded as f32 ×3 (attributes) or u32 (indices).
+                    let each = if a.dimensions() == gltf::accessor::Dimensions::Scalar {
+                        4
+                    } else {
+                        12
+                    };
+                    budget.spend(count.saturating_mul(each), || {
+                        format!("accessor {} ({count} elements)", a.index())
+                    })?;
+                }
+            }
+            // Flattened: 36 bytes a vertex (position, normal, colour), 12 a triangle.
+            let out_vertices = if prim.get(&gltf::Semantic::Normals).is_some() {
+                vertices
+            } else {
+                tris.saturating_mul(3)
+            };
+            let mesh_bytes = out_vertices
+                .saturating_mul(36)
+                .saturating_add(tris.saturating_mul(12));
+            let flat_bytes = tris.saturating_mul(3 * 36 + 12);
+            let total = mesh_bytes.saturating_mul(2).saturating_add(flat_bytes);
+            budget.spend(total, || {
+                format!(
+                    "mesh {} under node {} ({tris} triangles)",
+                    mesh.index(),
+                    node.index()
+                )
+            })?;
+        }
+    }
+    Ok(())
 }
 
 /// Parses the JSON (and GLB container), then validates it with the gltf
@@ -314,7 +510,7 @@ type RawLight = (LightKind, Vec3, Vec3, f32);
 /// world space to `out`; returns the lights met on the way.
 fn flatten(
     scene: &gltf::Scene,
-    buffers: &[Vec<u8>],
+    buffers: &[Bytes],
     file: &str,
     out: &mut Imported,
 ) -> Result<Vec<RawLight>, LoadError> {
@@ -378,7 +574,11 @@ fn raw_light(light: &gltf::khr_lights_punctual::Light, world: Mat4) -> Option<Ra
     Some(match light.kind() {
         gltf::khr_lights_punctual::Kind::Directional => {
             // A directional light shines along its node's −Z: towards it is +Z.
+            // Under a zero scale it has no direction and lights nothing: dropped.
             let towards = world.transform_vector3(Vec3::Z).normalize_or_zero();
+            if towards == Vec3::ZERO {
+                return None;
+            }
             (LightKind::Directional, towards, color, intensity)
         }
         // Spot lights are treated as point lights (no cone in the model).
@@ -446,77 +646,45 @@ fn check_attribute_indices(json: &gltf::json::Root) -> Result<(), Invalid> {
     Ok(())
 }
 
+/// One buffer's bytes. Buffers that name the same source share them: the
+/// GLB chunk is never copied, and an external file is read once.
+type Bytes = Arc<[u8]>;
+
+/// The buffers' bytes, each source read once and every byte counted against
+/// the load's budget before it is read or decoded.
 fn load_buffers(
     doc: &gltf::Document,
     blob: Option<&[u8]>,
     file: &str,
     resources: &Resources,
-) -> Result<Vec<Vec<u8>>, LoadError> {
+    budget: &mut Budget,
+) -> Result<Vec<Bytes>, LoadError> {
     let invalid = |reason: String| LoadError::Invalid {
         file: file.to_string(),
         reason,
     };
+    let blob: Option<Bytes> = blob.map(Arc::from);
+    if let Some(b) = &blob {
+        budget
+            .spend(b.len() as u64, || "the GLB binary chunk".into())
+            .map_err(&invalid)?;
+    }
+    let mut files: HashMap<std::path::PathBuf, Bytes> = HashMap::new();
     let mut out = Vec::new();
     for b in doc.buffers() {
         let data = match b.source() {
-            gltf::buffer::Source::Bin => blob
-                .ok_or_else(|| {
-                    invalid(format!(
-                        "buffer {} refers to the GLB binary chunk, but there is none",
-                        b.index()
-                    ))
-                })?
-                .to_vec(),
-            gltf::buffer::Source::Uri(uri) => {
-                if let Some(rest) = uri.strip_prefix("data:") {
-                    let (meta, payload) = rest.split_once(',').ok_or_else(|| {
-                        invalid(format!(
-                            "buffer {}: data URI has no ',' before its payload",
-                            b.index()
-                        ))
-                    })?;
-                    if !meta.ends_with(";base64") {
-                        return Err(invalid(format!(
-                            "buffer {}: data URI is not base64 (\"data:{meta},…\"); only base64 is supported",
-                            b.index()
-                        )));
-                    }
-                    base64::engine::general_purpose::STANDARD
-                        .decode(payload)
-                        .map_err(|e| {
-                            invalid(format!(
-                                "buffer {}: data URI is not valid base64: {e}",
-                                b.index()
-                            ))
-                        })?
-                } else {
-                    match resources {
-                        Resources::Dir(dir) => {
-                            let name = percent_decode(uri);
-                            if name.contains("://") {
-                                return Err(invalid(format!(
-                                    "buffer {}: remote URI {uri} is not supported; only files beside the model",
-                                    b.index()
-                                )));
-                            }
-                            let path = dir.join(&name);
-                            read_limited(
-                                &path,
-                                file,
-                                &format!("buffer {} ({})", b.index(), path.display()),
-                            )?
-                        }
-                        Resources::None => {
-                            return Err(invalid(format!(
-                                "buffer {} is the external file {uri}; load a .glb or a .gltf with embedded data instead",
-                                b.index()
-                            )));
-                        }
-                    }
-                }
-            }
+            gltf::buffer::Source::Bin => blob.clone().ok_or_else(|| {
+                invalid(format!(
+                    "buffer {} refers to the GLB binary chunk, but there is none",
+                    b.index()
+                ))
+            })?,
+            gltf::buffer::Source::Uri(uri) => match uri.strip_prefix("data:") {
+                Some(rest) => Arc::from(data_uri(rest, b.index(), budget).map_err(&invalid)?),
+                None => external(uri, b.index(), file, resources, budget, &mut files)?,
+            },
         };
-        if data.len() < b.length() {
+        if (data.len() as u64) < b.length() as u64 {
             return Err(invalid(format!(
                 "buffer {} declares {} bytes but holds {}",
                 b.index(),
@@ -529,33 +697,75 @@ fn load_buffers(
     Ok(out)
 }
 
-fn percent_decode(s: &str) -> String {
-    let bytes = s.as_bytes();
-    let mut out = Vec::with_capacity(bytes.len());
-    let mut i = 0;
-    while i < bytes.len() {
-        if bytes[i] == b'%'
-            && i + 2 < bytes.len()
-            && let Ok(v) = u8::from_str_radix(
-                std::str::from_utf8(&bytes[i + 1..i + 3]).unwrap_or("zz"),
-                16,
-            )
-        {
-            out.push(v);
-            i += 3;
-        } else {
-            out.push(bytes[i]);
-            i += 1;
-        }
+/// A `data:` URI's payload, decoded after its decoded size is budgeted.
+fn data_uri(rest: &str, index: usize, budget: &mut Budget) -> Result<Vec<u8>, String> {
+    let (meta, payload) = rest
+        .split_once(',')
+        .ok_or_else(|| format!("buffer {index}: data URI has no ',' before its payload"))?;
+    if !meta.ends_with(";base64") {
+        return Err(format!(
+            "buffer {index}: data URI is not base64 (\"data:{}…\"); only base64 is supported",
+            printable(&meta.chars().take(40).collect::<String>())
+        ));
     }
-    String::from_utf8_lossy(&out).into_owned()
+    budget.spend(payload.len() as u64 / 4 * 3, || {
+        format!("buffer {index}'s data URI")
+    })?;
+    base64::engine::general_purpose::STANDARD
+        .decode(payload)
+        .map_err(|e| format!("buffer {index}: data URI is not valid base64: {e}"))
+}
+
+/// An external buffer: confined to the model's folder, a regular file,
+/// read once however many buffers name it, within the budget.
+fn external(
+    uri: &str,
+    index: usize,
+    file: &str,
+    resources: &Resources,
+    budget: &mut Budget,
+    files: &mut HashMap<std::path::PathBuf, Bytes>,
+) -> Result<Bytes, LoadError> {
+    let Resources::Dir(dir) = resources else {
+        return Err(LoadError::Invalid {
+            file: file.to_string(),
+            reason: format!(
+                "buffer {index} is the external file {}; load a .glb or a .gltf with embedded data instead",
+                printable(uri)
+            ),
+        });
+    };
+    let io = |reason: String| LoadError::Io {
+        file: file.to_string(),
+        what: format!("buffer {index} ({})", printable(uri)),
+        reason,
+    };
+    let path = read::confined(dir, uri).map_err(|e| io(e.to_string()))?;
+    if let Some(bytes) = files.get(&path) {
+        return Ok(bytes.clone());
+    }
+    let limit = MAX_FILE_BYTES.min(budget.left());
+    let bytes: Bytes = match read::read_regular(&path, limit) {
+        Err(read::ReadError::TooLarge(_)) if limit < MAX_FILE_BYTES => {
+            return Err(io(format!(
+                "it would take the load past its {}-byte budget",
+                budget.limit
+            )));
+        }
+        other => Arc::from(other.map_err(|e| io(e.to_string()))?),
+    };
+    budget
+        .spend(bytes.len() as u64, || format!("buffer {index}"))
+        .map_err(io)?;
+    files.insert(path, bytes.clone());
+    Ok(bytes)
 }
 
 /// Every buffer view lies inside its buffer, and every accessor (and sparse
 /// part) inside its view: then reading can never overrun.
 fn check_views_and_accessors(
     doc: &gltf::Document,
-    buffers: &[Vec<u8>],
+    buffers: &[Bytes],
     file: &str,
 ) -> Result<(), LoadError> {
     let invalid = |reason: String| LoadError::Invalid {
@@ -714,7 +924,7 @@ struct Attributes {
 /// every position is finite, the counts agree and every index is in range.
 fn read_attributes(
     prim: &gltf::Primitive,
-    buffers: &[Vec<u8>],
+    buffers: &[Bytes],
     invalid: &dyn Fn(String) -> LoadError,
 ) -> Result<Attributes, LoadError> {
     let reader = prim.reader(|b| buffers.get(b.index()).map(|v| &v[..]));
@@ -787,7 +997,7 @@ fn base_color(prim: &gltf::Primitive) -> Vec3 {
 fn add_primitive(
     out: &mut Imported,
     prim: &gltf::Primitive,
-    buffers: &[Vec<u8>],
+    buffers: &[Bytes],
     at: &Placement,
     file: &str,
 ) -> Result<(), LoadError> {

@@ -9,6 +9,7 @@ pub mod gltf_import;
 pub mod hard_cases;
 pub mod limits;
 pub mod mesh;
+pub mod read;
 pub mod seed;
 pub mod surface;
 

@@ -1,0 +1,339 @@
+//! Hostile files: each class the review found (issue "Hostile files can't
+//! hurt") is refused with a named error, or loads within bounded time. The
+//! files are written here, into a fresh temporary folder per test.
+
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+use base64::Engine as _;
+use phong_lab::scene::gltf_import::{self, LoadError, Resources};
+use serde_json::{Value, json};
+
+/// One triangle's positions (and u16 indices) as a base64 data URI buffer.
+fn triangle() -> (Vec<u8>, Value, Value) {
+    let mut data = Vec::new();
+    for p in [[0.0f32, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]] {
+        for c in p {
+            data.extend_from_slice(&c.to_le_bytes());
+        }
+    }
+    let views = json!([{"buffer": 0, "byteOffset": 0, "byteLength": 36}]);
+    let accessors = json!([{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
+        "min": [0, 0, 0], "max": [1, 1, 0]}]);
+    (data, views, accessors)
+}
+
+fn data_uri(data: &[u8]) -> String {
+    format!(
+        "data:application/octet-stream;base64,{}",
+        base64::engine::general_purpose::STANDARD.encode(data)
+    )
+}
+
+/// A one-triangle document; `patch` edits it.
+fn document(patch: impl FnOnce(&mut Value)) -> Value {
+    let (data, views, accessors) = triangle();
+    let mut d = json!({
+        "asset": {"version": "2.0"},
+        "scene": 0,
+        "scenes": [{"nodes": [0]}],
+        "nodes": [{"mesh": 0}],
+        "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
+        "buffers": [{"byteLength": data.len(), "uri": data_uri(&data)}],
+        "bufferViews": views,
+        "accessors": accessors,
+    });
+    patch(&mut d);
+    d
+}
+
+fn load(d: &Value) -> Result<gltf_import::Imported, LoadError> {
+    let bytes = serde_json::to_vec(d).unwrap();
+    gltf_import::load_bytes(&bytes, "hostile.gltf", Resources::None, None)
+}
+
+fn refused(d: &Value, expect: &str) {
+    match load(d) {
+        Ok(_) => panic!("loaded, but should be refused with '{expect}'"),
+        Err(e) => assert!(e.to_string().contains(expect), "{e}\n(expected '{expect}')"),
+    }
+}
+
+/// A fresh folder under the system's temporary folder.
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("phong-lab-hostile-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+#[test]
+fn a_huge_sparse_accessor_is_refused_before_anything_is_allocated() {
+    // 753 bytes that once asked for 12 TB: no bufferView, count 10¹², sparse.
+    let d = document(|d| {
+        d["accessors"] = json!([{"componentType": 5126, "count": 1_000_000_000_000u64, "type": "VEC3",
+            "min": [0, 0, 0], "max": [1, 1, 0],
+            "sparse": {"count": 1, "indices": {"bufferView": 0, "componentType": 5125},
+                       "values": {"bufferView": 0}}}]);
+    });
+    refused(&d, "more than 20000000 triangles");
+    // Within the old limits but 7 GB decoded: refused by the budget too.
+    let d = document(|d| {
+        d["accessors"] = json!([{"componentType": 5126, "count": 60_000_000u64, "type": "VEC3",
+            "min": [0, 0, 0], "max": [1, 1, 0],
+            "sparse": {"count": 1, "indices": {"bufferView": 0, "componentType": 5125},
+                       "values": {"bufferView": 0}}}]);
+    });
+    refused(&d, "budget");
+}
+
+#[test]
+fn a_mesh_instanced_many_times_is_budgeted_as_flattened() {
+    // One small mesh under 200,000 nodes would flatten to 600,000 vertices:
+    // fine. Under 200,000 nodes with a 100,000-vertex accessor it would be
+    // 2·10¹⁰ vertices: refused by what flattening produces.
+    let d = document(|d| {
+        // (The view holds 3 vertices: the budget refuses before any read
+        // could find the overrun.)
+        d["accessors"][0]["count"] = json!(100_000);
+        let n = 200_000;
+        d["nodes"] = Value::Array((0..n).map(|_| json!({"mesh": 0})).collect());
+        d["scenes"] = json!([{"nodes": (0..n).collect::<Vec<_>>()}]);
+    });
+    refused(&d, "budget");
+}
+
+fn chain(n: usize) -> Value {
+    document(|d| {
+        let mut nodes: Vec<Value> = (0..n - 1).map(|i| json!({"children": [i + 1]})).collect();
+        nodes.push(json!({"mesh": 0}));
+        d["nodes"] = Value::Array(nodes);
+    })
+}
+
+#[test]
+fn a_million_node_chain_and_a_million_roots_load_in_linear_time() {
+    // Quadratic before: 200,000 nodes took 53 s, a million past any timeout.
+    // A debug build on two loaded cores parses a million nodes in a few
+    // seconds; 60 s is the generous bound a busy CI machine still meets.
+    let bound = Duration::from_secs(60);
+    let started = Instant::now();
+    let imported = load(&chain(1_000_000)).unwrap();
+    let took = started.elapsed();
+    eprintln!("10⁶-node chain: {took:?}");
+    assert_eq!(imported.mesh.triangle_count(), 1);
+    assert!(took < bound, "{took:?}");
+
+    let roots = document(|d| {
+        let n = 1_000_000;
+        d["nodes"] = Value::Array((0..n).map(|_| json!({})).collect());
+        d["nodes"][0] = json!({"mesh": 0});
+        d["scenes"] = json!([{"nodes": (0..n).collect::<Vec<_>>()}]);
+    });
+    let started = Instant::now();
+    load(&roots).unwrap();
+    eprintln!("10⁶ roots: {:?}", started.elapsed());
+    assert!(started.elapsed() < bound);
+}
+
+#[test]
+fn a_cycle_anywhere_in_a_long_chain_is_still_found() {
+    // The last node's child is the first: one ring of 100,000 nodes, each
+    // with one parent (so no "two parents" shortcut), and no root at all.
+    let mut d = chain(100_000);
+    d["nodes"][99_999]["children"] = json!([0]);
+    refused(&d, "is its own ancestor");
+}
+
+#[test]
+fn ten_thousand_buffers_on_one_glb_chunk_share_it() {
+    let (data, views, accessors) = triangle();
+    let n = 10_000;
+    let json = json!({
+        "asset": {"version": "2.0"},
+        "scenes": [{"nodes": [0]}],
+        "nodes": [{"mesh": 0}],
+        "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
+        "buffers": (0..n).map(|_| json!({"byteLength": data.len()})).collect::<Vec<_>>(),
+        "bufferViews": views,
+        "accessors": accessors,
+    });
+    let glb = glb(&serde_json::to_vec(&json).unwrap(), &data);
+    let started = Instant::now();
+    let imported = gltf_import::load_bytes(&glb, "many.glb", Resources::None, None).unwrap();
+    assert_eq!(imported.mesh.triangle_count(), 1);
+    // Copied once per buffer this was 10,000 copies; shared, it is instant.
+    assert!(
+        started.elapsed() < Duration::from_secs(10),
+        "{:?}",
+        started.elapsed()
+    );
+}
+
+fn glb(json: &[u8], bin: &[u8]) -> Vec<u8> {
+    let pad = |v: &mut Vec<u8>, with: u8| {
+        while !v.len().is_multiple_of(4) {
+            v.push(with);
+        }
+    };
+    let (mut j, mut b) = (json.to_vec(), bin.to_vec());
+    pad(&mut j, b' ');
+    pad(&mut b, 0);
+    let total = 12 + 8 + j.len() + 8 + b.len();
+    let mut out = Vec::new();
+    out.extend_from_slice(b"glTF");
+    out.extend_from_slice(&2u32.to_le_bytes());
+    out.extend_from_slice(&(total as u32).to_le_bytes());
+    out.extend_from_slice(&(j.len() as u32).to_le_bytes());
+    out.extend_from_slice(b"JSON");
+    out.extend_from_slice(&j);
+    out.extend_from_slice(&(b.len() as u32).to_le_bytes());
+    out.extend_from_slice(b"BIN\0");
+    out.extend_from_slice(&b);
+    out
+}
+
+/// Writes `d` as `model.gltf` in `dir`, with buffer 0 at `uri`.
+fn write_with_uri(dir: &Path, uri: &str) -> PathBuf {
+    let d = document(|d| d["buffers"][0]["uri"] = json!(uri));
+    let path = dir.join("model.gltf");
+    std::fs::write(&path, serde_json::to_vec(&d).unwrap()).unwrap();
+    path
+}
+
+#[test]
+fn buffer_uris_stay_inside_the_models_folder() {
+    let root = scratch("confine");
+    let dir = root.join("model");
+    std::fs::create_dir_all(&dir).unwrap();
+    // A secret beside the folder, whose bytes must never show up.
+    let secret = root.join("secret.bin");
+    std::fs::write(&secret, b"root:x:0:0:SECRET-BYTES-HERE-0123456789").unwrap();
+    #[cfg(unix)]
+    std::os::unix::fs::symlink(&secret, dir.join("link.bin")).unwrap();
+    let absolute = secret.display().to_string();
+    for uri in [
+        absolute.as_str(),
+        "../secret.bin",
+        "%2e%2e/secret.bin",
+        "%2E%2E%2Fsecret.bin",
+        "sub/../../secret.bin",
+        "..\\secret.bin",
+        "file:../secret.bin",
+        "C:/secret.bin",
+        "https://example.com/secret.bin",
+        "link.bin",
+        "/etc/passwd",
+        "/proc/self/environ",
+    ] {
+        let path = write_with_uri(&dir, uri);
+        let err = gltf_import::load_file(&path, None)
+            .expect_err(uri)
+            .to_string();
+        assert!(
+            err.contains("model's own folder") || err.contains("symlink"),
+            "{uri}: {err}"
+        );
+        assert!(
+            !err.contains("SECRET") && !err.contains("1953460082"),
+            "{uri} leaked: {err}"
+        );
+    }
+    // A buffer beside the model still loads.
+    let (data, _, _) = triangle();
+    std::fs::write(dir.join("ok.bin"), &data).unwrap();
+    let path = write_with_uri(&dir, "ok.bin");
+    assert_eq!(
+        gltf_import::load_file(&path, None)
+            .unwrap()
+            .mesh
+            .triangle_count(),
+        1
+    );
+}
+
+#[cfg(unix)]
+#[test]
+fn special_files_are_refused_without_blocking() {
+    let dir = scratch("special");
+    let fifo = dir.join("pipe.bin");
+    let made = std::process::Command::new("mkfifo").arg(&fifo).status();
+    assert!(made.is_ok_and(|s| s.success()), "mkfifo");
+    let started = Instant::now();
+    let path = write_with_uri(&dir, "pipe.bin");
+    let err = gltf_import::load_file(&path, None).unwrap_err().to_string();
+    assert!(err.contains("a FIFO, not a regular file"), "{err}");
+    let err = gltf_import::load_file(&fifo, None).unwrap_err().to_string();
+    assert!(err.contains("a FIFO"), "{err}");
+    // /dev/zero reads forever and reports length 0; named through a symlink too.
+    std::os::unix::fs::symlink("/dev/zero", dir.join("zero.glb")).unwrap();
+    for p in [
+        Path::new("/dev/zero"),
+        &dir.join("zero.glb"),
+        Path::new("/dev/urandom"),
+    ] {
+        let err = gltf_import::load_file(p, None).unwrap_err().to_string();
+        assert!(
+            err.contains("a device, not a regular file"),
+            "{}: {err}",
+            p.display()
+        );
+    }
+    let err = gltf_import::load_file(&dir, None).unwrap_err().to_string();
+    assert!(err.contains("a folder"), "{err}");
+    assert!(
+        started.elapsed() < Duration::from_secs(10),
+        "blocked: {:?}",
+        started.elapsed()
+    );
+}
+
+#[test]
+fn an_index_of_two_to_the_32_does_not_alias_index_0() {
+    let d = document(|d| {
+        d["meshes"][0]["primitives"][0]["attributes"]["POSITION"] = json!(4_294_967_296u64)
+    });
+    refused(&d, "larger than any index");
+    let d = document(|d| d["nodes"][0]["mesh"] = json!(4_294_967_296u64));
+    refused(&d, "\"mesh\" is 4294967296");
+}
+
+#[test]
+fn legal_non_object_extras_load() {
+    for extras in [
+        json!(5),
+        json!("a note"),
+        json!([1, 2]),
+        json!(null),
+        json!(true),
+    ] {
+        let d = document(|d| {
+            d["extras"] = extras.clone();
+            d["nodes"][0]["extras"] = extras.clone();
+        });
+        load(&d).unwrap_or_else(|e| panic!("extras {extras}: {e}"));
+    }
+}
+
+#[test]
+fn escape_sequences_from_the_file_never_reach_the_terminal_raw() {
+    let root = scratch("escape");
+    let path = write_with_uri(&root, "\u{1b}[2Jgone\u{7}.bin");
+    let err = gltf_import::load_file(&path, None).unwrap_err().to_string();
+    assert!(!err.contains('\u{1b}') && !err.contains('\u{7}'), "{err:?}");
+    assert!(err.contains("\\u{1b}"), "{err}");
+}
+
+#[test]
+fn a_zero_scale_directional_light_is_dropped_not_blamed_on_a_flag() {
+    let d = document(|d| {
+        d["extensionsUsed"] = json!(["KHR_lights_punctual"]);
+        d["extensions"] = json!({"KHR_lights_punctual": {"lights": [{"type": "directional"}]}});
+        d["nodes"] = json!([{"mesh": 0}, {"scale": [0, 0, 0], "extensions": {"KHR_lights_punctual": {"light": 0}}}]);
+        d["scenes"] = json!([{"nodes": [0, 1]}]);
+    });
+    let imported = load(&d).unwrap();
+    assert!(imported.lights.is_empty(), "{:?}", imported.lights);
+    let scene = phong_lab::scene::Scene::from_import(imported);
+    assert!(scene.validate().is_ok(), "{:?}", scene.validate());
+}
