@@ -337,3 +337,77 @@ fn a_zero_scale_directional_light_is_dropped_not_blamed_on_a_flag() {
     let scene = phong_lab::scene::Scene::from_import(imported);
     assert!(scene.validate().is_ok(), "{:?}", scene.validate());
 }
+
+/// A file of `n` coincident triangles, each covering the whole view.
+fn coincident(n: usize) -> Vec<u8> {
+    let mut bin = Vec::with_capacity(n * 36);
+    for _ in 0..n {
+        for p in [[-50.0f32, -50.0, 0.0], [50.0, -50.0, 0.0], [0.0, 50.0, 0.0]] {
+            for c in p {
+                bin.extend_from_slice(&c.to_le_bytes());
+            }
+        }
+    }
+    let json = json!({
+        "asset": {"version": "2.0"},
+        "scenes": [{"nodes": [0]}],
+        "nodes": [{"mesh": 0}],
+        "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
+        "buffers": [{"byteLength": bin.len()}],
+        "bufferViews": [{"buffer": 0, "byteLength": bin.len()}],
+        "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3 * n, "type": "VEC3",
+            "min": [-50, -50, 0], "max": [50, 50, 0]}],
+    });
+    glb(&serde_json::to_vec(&json).unwrap(), &bin)
+}
+
+#[test]
+fn a_frame_of_coincident_triangles_is_refused_before_it_is_submitted() {
+    use phong_lab::scene::{Scene, cost};
+    // 200,000 screen-sized triangles: 6·10¹⁰ pixels of fill at 640×480,
+    // minutes on lavapipe. Refused in well under a second.
+    let glb = coincident(200_000);
+    let imported = gltf_import::load_bytes(&glb, "coincident.glb", Resources::None, None).unwrap();
+    let scene = Scene::from_import(imported);
+    let area = cost::raster_area(&scene, 640, 480);
+    assert!(
+        area > phong_lab::render::renderer::MAX_FRAME_AREA,
+        "{area:e}"
+    );
+    let dir = scratch("coincident");
+    let path = dir.join("coincident.glb");
+    std::fs::write(&path, &glb).unwrap();
+    let started = Instant::now();
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_phong-lab"))
+        .args(["render", "--scene", path.to_str().unwrap(), "--out"])
+        .arg(dir.join("out.png"))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        !o.status.success() && err.contains("refused before drawing"),
+        "{err}"
+    );
+    // The load and the refusal, on a debug build; the draw would take minutes.
+    assert!(
+        started.elapsed() < Duration::from_secs(30),
+        "{:?}",
+        started.elapsed()
+    );
+}
+
+#[test]
+fn ordinary_scenes_cost_far_less_than_the_limit() {
+    use phong_lab::scene::{ModelChoice, Scene, cost};
+    let limit = phong_lab::render::renderer::MAX_FRAME_AREA;
+    // The seed (800 triangles: every one is measured, no sampling): its
+    // rasterized area, back faces included, is a few times the pixels it
+    // covers at 640×480 (about 64,000, tests/reference.rs).
+    let seed = cost::raster_area(&Scene::seed(), 640, 480);
+    assert!((64_000.0..4.0 * 64_000.0).contains(&seed), "{seed}");
+    // A fine procedural mesh at the largest bench size.
+    let big = Scene::with_model(ModelChoice::Sphere { segments: 512 }).unwrap();
+    let area = cost::raster_area(&big, 1920, 1080);
+    eprintln!("seed at 640×480: {seed:.0} px; 512-segment sphere at 1080p: {area:.3e} px");
+    assert!(area < limit / 100.0, "{area:e}");
+}

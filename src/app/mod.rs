@@ -72,6 +72,9 @@ impl Viewport {
     }
 }
 
+/// What a file load gives.
+type LoadResult = Result<gltf_import::Imported, gltf_import::LoadError>;
+
 /// A model the picker lists after the built-in procedural ones.
 enum ModelSource {
     /// GLB bytes compiled in.
@@ -107,6 +110,9 @@ pub struct PhongApp {
     /// Paths the native file dialog picked, from its thread.
     #[cfg(not(target_arch = "wasm32"))]
     dialog: Option<std::sync::mpsc::Receiver<std::path::PathBuf>>,
+    /// Files loading on worker threads: (name, where the result comes).
+    #[cfg(not(target_arch = "wasm32"))]
+    loading: Vec<(String, std::sync::mpsc::Receiver<LoadResult>)>,
     /// The browser's picked and dropped files, and what the test reads.
     #[cfg(target_arch = "wasm32")]
     web: WebState,
@@ -166,6 +172,8 @@ impl PhongApp {
             scene,
             #[cfg(not(target_arch = "wasm32"))]
             dialog: None,
+            #[cfg(not(target_arch = "wasm32"))]
+            loading: Vec::new(),
             #[cfg(target_arch = "wasm32")]
             web: WebState::default(),
         })
@@ -442,11 +450,7 @@ impl PhongApp {
     }
 
     /// Loads a file (from the path field or a drop) into the list and shows it.
-    fn open_loaded(
-        &mut self,
-        result: Result<gltf_import::Imported, gltf_import::LoadError>,
-        name: String,
-    ) {
+    fn open_loaded(&mut self, result: LoadResult, name: String) {
         match result {
             Ok(imported) => {
                 self.models
@@ -459,19 +463,54 @@ impl PhongApp {
         }
     }
 
-    /// Loads a file from disk (a drop, the dialog or the path field) into the list.
+    /// Loads a file from disk (a drop, the dialog or the path field) on a
+    /// worker thread, so the UI never waits on it; the worker wakes the UI
+    /// once when it is done, and the file joins the list then.
     #[cfg(not(target_arch = "wasm32"))]
-    fn open_file(&mut self, path: &std::path::Path) {
-        self.open_loaded(gltf_import::load_file(path, None), file_label(path));
+    fn open_file(&mut self, ctx: &egui::Context, path: &std::path::Path) {
+        let (tx, rx) = std::sync::mpsc::channel();
+        let name = file_label(path);
+        let (path, ctx) = (path.to_path_buf(), ctx.clone());
+        let spawned = std::thread::Builder::new()
+            .name("phong-lab load".into())
+            .spawn(move || {
+                let _ = tx.send(gltf_import::load_file(&path, None));
+                ctx.request_repaint();
+            });
+        match spawned {
+            Ok(_) => self.loading.push((name, rx)),
+            Err(e) => self.readout.error = Some(format!("could not start a load: {e}")),
+        }
+        self.readout.loading = self.loading.iter().map(|(n, _)| n.clone()).collect();
+    }
+
+    /// Takes the loads that have finished into the list (the last one is shown).
+    #[cfg(not(target_arch = "wasm32"))]
+    fn collect_loads(&mut self) {
+        let mut done = Vec::new();
+        self.loading.retain(|(name, rx)| match rx.try_recv() {
+            Ok(result) => {
+                done.push((name.clone(), result));
+                false
+            }
+            Err(std::sync::mpsc::TryRecvError::Empty) => true,
+            Err(std::sync::mpsc::TryRecvError::Disconnected) => false,
+        });
+        self.readout.loading = self.loading.iter().map(|(n, _)| n.clone()).collect();
+        for (name, result) in done {
+            self.open_loaded(result, name);
+        }
     }
 
     /// Files dropped on the window (or the page), opened dialogs, and on
     /// the web the files read since the last frame.
     fn handle_files(&mut self, ctx: &egui::Context) {
+        #[cfg(not(target_arch = "wasm32"))]
+        self.collect_loads();
         let dropped = ctx.input(|i| i.raw.dropped_files.clone());
         for f in dropped {
             #[cfg(not(target_arch = "wasm32"))]
-            self.open_file(f.path());
+            self.open_file(ctx, f.path());
             #[cfg(target_arch = "wasm32")]
             {
                 let name = file_label(f.path());
@@ -491,7 +530,7 @@ impl PhongApp {
             match rx.try_recv() {
                 Ok(path) => {
                     self.dialog = None;
-                    self.open_file(&path);
+                    self.open_file(ctx, &path);
                 }
                 Err(std::sync::mpsc::TryRecvError::Disconnected) => self.dialog = None,
                 Err(std::sync::mpsc::TryRecvError::Empty) => {}
@@ -629,7 +668,7 @@ impl PhongApp {
         #[cfg(not(target_arch = "wasm32"))]
         if actions.open_path {
             let path = std::path::PathBuf::from(self.view.open_path.trim());
-            self.open_file(&path);
+            self.open_file(ctx, &path);
         }
         if actions.open_dialog {
             self.open_dialog(ctx);

@@ -126,6 +126,8 @@ pub struct Readout {
     pub models: Vec<String>,
     /// The name of the current imported model.
     pub model_name: String,
+    /// Files loading in the background.
+    pub loading: Vec<String>,
 }
 
 /// sRGB decoding of a display value in [0, 1].
@@ -425,6 +427,12 @@ fn model_section(
     ui.label("Model");
     model_picker(ui, scene, readout, actions);
     open_row(ui, view, actions);
+    for name in &readout.loading {
+        ui.horizontal(|ui| {
+            ui.spinner();
+            ui.label(format!("loading {name}…"));
+        });
+    }
     let model = scene.model();
     if model == ModelChoice::Imported {
         ui.horizontal(|ui| {

@@ -58,6 +58,17 @@ pub enum RenderError {
     /// A shader variant could not be composed or compiled.
     #[error("shader error: {0}")]
     Shader(#[from] shader::ShaderError),
+    /// A frame that would take the rasterizer unbounded time.
+    #[error(
+        "this frame would rasterize about {area:.2e} pixels (its triangles' projected area), \
+         more than the {limit:.2e} a frame may cost; refused before drawing"
+    )]
+    TooMuchWork {
+        /// The estimate.
+        area: f64,
+        /// The limit.
+        limit: f64,
+    },
     /// A wait for the GPU ran past its bound.
     #[error("the GPU did not finish within {0:?}")]
     Timeout(std::time::Duration),

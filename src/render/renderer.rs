@@ -66,6 +66,25 @@ struct GpuMesh {
     index_count: u32,
 }
 
+/// The most rasterized area one frame may cost, in pixels: 2³², about
+/// 2,000 full 1920×1080 screens of overdraw. Ordinary scenes are orders of
+/// magnitude below (`tests/hostile.rs` measures two); a file of coincident,
+/// screen-sized triangles is far above.
+pub const MAX_FRAME_AREA: f64 = 4_294_967_296.0;
+
+/// Refuses a frame whose estimated raster cost ([`crate::scene::cost`]) is
+/// past [`MAX_FRAME_AREA`], before anything is submitted.
+fn check_work(scene: &Scene, width: u32, height: u32) -> Result<(), RenderError> {
+    let area = crate::scene::cost::raster_area(scene, width, height);
+    if area > MAX_FRAME_AREA {
+        return Err(RenderError::TooMuchWork {
+            area,
+            limit: MAX_FRAME_AREA,
+        });
+    }
+    Ok(())
+}
+
 /// The pipeline cache, the uniforms and the mesh buffers: what a frame needs
 /// on the GPU.
 pub struct Renderer {
@@ -249,6 +268,7 @@ impl Renderer {
         options: PassOptions,
     ) -> Result<(), RenderError> {
         super::target::check_size(device, target.width, target.height)?;
+        check_work(scene, target.width, target.height)?;
         let uniforms = FrameUniforms::new(scene, target.width as f32 / target.height as f32);
         queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&uniforms));
         let mesh = self.mesh_index(device, scene.mesh(), scene.shading == Shading::Flat)?;
