@@ -71,7 +71,12 @@ fn vs_phong(v: VertexIn) -> PhongOut {
     var out: PhongOut;
     out.clip = frame.clip_from_local * vec4<f32>(v.position, 1.0);
     out.view_pos = (frame.view_from_local * vec4<f32>(v.position, 1.0)).xyz;
-    out.view_normal = frame.normal_from_local * v.normal;
+    // A unit normal per vertex after the normal matrix, as three.js and the
+    // Khronos viewer do: under a non-uniform scale the transformed normals'
+    // lengths differ from vertex to vertex, and interpolating them unequal
+    // would weight the fragment's normal towards the longer ones. Guarded:
+    // zero-length and cancelling normals are hard cases.
+    out.view_normal = safe_normalize(frame.normal_from_local * v.normal);
     out.tint = vertex_tint(v);
     return out;
 }

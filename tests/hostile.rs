@@ -147,7 +147,9 @@ fn a_cycle_anywhere_in_a_long_chain_is_still_found() {
 
 #[test]
 fn ten_thousand_buffers_on_one_glb_chunk_share_it() {
-    let (data, views, accessors) = triangle();
+    let (mut data, views, accessors) = triangle();
+    // A 4 MB chunk: copied once per buffer it would be 40 GB.
+    data.resize(4 << 20, 0);
     let n = 10_000;
     let json = json!({
         "asset": {"version": "2.0"},
@@ -410,4 +412,70 @@ fn ordinary_scenes_cost_far_less_than_the_limit() {
     let area = cost::raster_area(&big, 1920, 1080);
     eprintln!("seed at 640×480: {seed:.0} px; 512-segment sphere at 1080p: {area:.3e} px");
     assert!(area < limit / 100.0, "{area:e}");
+}
+
+#[test]
+fn a_scene_listing_one_root_many_times_is_refused() {
+    // Walked once per listing, a root repeated 10⁶ times over a long chain
+    // is 10¹² node visits.
+    let mut d = chain(1000);
+    d["scenes"] = json!([{"nodes": vec![0; 100_000]}]);
+    refused(&d, "as a root twice");
+}
+
+#[test]
+fn one_large_accessor_under_many_instances_is_decoded_once() {
+    // 2·10⁶ positions (24 MB decoded), no normals, one triangle's indices,
+    // under 100,000 nodes: each instance emits 3 vertices. Decoded per
+    // instance, this was 2·10¹¹ vertex reads.
+    let d = document(|d| {
+        d["accessors"] = json!([
+            {"componentType": 5126, "count": 2_000_000, "type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 0],
+             "sparse": {"count": 3, "indices": {"bufferView": 1, "componentType": 5125},
+                        "values": {"bufferView": 0}}},
+            {"bufferView": 1, "componentType": 5125, "count": 3, "type": "SCALAR"},
+        ]);
+        let mut bin = Vec::new();
+        for p in [[0.0f32, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]] {
+            for c in p {
+                bin.extend_from_slice(&c.to_le_bytes());
+            }
+        }
+        for i in 0u32..3 {
+            bin.extend_from_slice(&i.to_le_bytes());
+        }
+        d["buffers"] = json!([{"byteLength": bin.len(), "uri": data_uri(&bin)}]);
+        d["bufferViews"] = json!([
+            {"buffer": 0, "byteOffset": 0, "byteLength": 36},
+            {"buffer": 0, "byteOffset": 36, "byteLength": 12},
+        ]);
+        d["meshes"] = json!([{"primitives": [{"attributes": {"POSITION": 0}, "indices": 1}]}]);
+        let n = 100_000;
+        d["nodes"] = Value::Array((0..n).map(|_| json!({"mesh": 0})).collect());
+        d["scenes"] = json!([{"nodes": (0..n).collect::<Vec<_>>()}]);
+    });
+    let started = Instant::now();
+    let imported = load(&d).unwrap();
+    assert_eq!(imported.mesh.triangle_count(), 100_000);
+    // Decoded once: a few seconds in a debug build (60 s: a loaded CI machine).
+    assert!(
+        started.elapsed() < Duration::from_secs(60),
+        "{:?}",
+        started.elapsed()
+    );
+}
+
+#[test]
+fn a_camera_inside_a_fine_mesh_is_not_refused() {
+    use phong_lab::scene::{ModelChoice, Scene, cost};
+    // Dollied into a 256-segment sphere: half its triangles are behind the
+    // eye (nothing to draw), a ring crosses the eye plane.
+    let mut s = Scene::with_model(ModelChoice::Sphere { segments: 256 }).unwrap();
+    s.camera.eye = glam::Vec3::new(0.0, 0.0, 2.0);
+    let area = cost::raster_area(&s, 1920, 1080);
+    eprintln!("inside the sphere: {area:.3e} px");
+    assert!(
+        area < phong_lab::render::renderer::MAX_FRAME_AREA,
+        "{area:e}"
+    );
 }

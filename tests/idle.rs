@@ -53,9 +53,11 @@ fn an_untouched_viewer_asks_for_no_repaint_and_the_open_plot_for_a_bounded_one()
     harness.get_by_label("Accuracy").click();
     let open = settle(&mut harness);
     // The plot needs frames only where the adapter has timestamps; lavapipe has them.
+    // The interval itself, not a loop: the delay egui reports is what is
+    // left of it, so it lies between half of it and all of it.
     assert!(
-        open <= PLOT_INTERVAL,
-        "with the plot shown, the next frame should come within {PLOT_INTERVAL:?}, not {open:?}"
+        open <= PLOT_INTERVAL && open >= PLOT_INTERVAL / 2,
+        "with the plot shown, the next frame should come in about {PLOT_INTERVAL:?}, not {open:?}"
     );
 
     harness.get_by_label("Accuracy").click();

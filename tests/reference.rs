@@ -11,12 +11,42 @@ use phong_lab::scene::{ModelChoice, Scene, Shading};
 const W: u32 = 640;
 const H: u32 = 480;
 
-/// Mean and 99th-percentile bounds from the foundation issue, in 8-bit levels.
-/// The GPU image is 8-bit, so half a level of each comparison is quantization.
-const MEAN_BOUND: f64 = 1.0;
-const P99_BOUND: f64 = 3.0;
+/// The bounds, in 8-bit levels, derived from the arithmetic rather than from
+/// one adapter's figures, so they hold on any conforming one:
+///
+/// - The GPU writes an 8-bit UNORM target; Vulkan allows the float-to-UNORM
+///   conversion 0.6 ULP of error (round to nearest is 0.5): ≤ 0.6 levels.
+/// - The model in f32 against f64: a few dozen operations on values near 1
+///   (2⁻²⁴ relative each) and pow as exp2(n·log2 x), where Vulkan's log2 has
+///   2⁻²¹ absolute error near 1, times n = 16: under 10⁻⁵ relative, 0.003
+///   levels.
+/// - Phong and Gouraud interpolate attributes that are continuous across
+///   edges, so where the rasterizer and the ray-cast pick different faces of
+///   an edge the value is the same; Flat's face normal is not continuous.
+///
+/// So a covered pixel of Phong or Gouraud is within 0.6 + 0.003 levels:
+/// the max bound is 1 level (with margin for the reference's own f64
+/// rounding), and none may be more than 3 off. The mean of |rounding error|
+/// is at most 0.5 plus the conversion's 0.1; p99 at most the max.
+const MEAN_BOUND: f64 = 0.6;
+const P99_BOUND: f64 = 1.0;
+const MAX_BOUND: f64 = 1.0;
+/// Flat: pixels whose centre lies within rounding of an edge between two
+/// faces take either face's normal, and can be off by up to 143 levels
+/// (measured). Those are the pixels within f32 rounding of an edge: a few
+/// per thousand edges crossed. At most 0.2% of covered pixels.
+const FLAT_EDGE_FRACTION: f64 = 0.002;
 
-fn gpu_vs_reference(shading: Shading) -> metric::Comparison {
+/// Pixels more than 3 levels off, over pixels both images cover.
+fn over_three(gpu: &metric::CoverageImage, reference: &metric::CoverageImage) -> usize {
+    gpu.iter()
+        .zip(reference)
+        .filter_map(|(a, b)| Some((*a)? - (*b)?))
+        .filter(|d| d.abs().max_element() * 255.0 > 3.0)
+        .count()
+}
+
+fn gpu_vs_reference(shading: Shading) -> (metric::Comparison, usize) {
     let ctx = common::gpu();
     let mut scene = Scene::seed();
     scene.shading = shading;
@@ -28,13 +58,13 @@ fn gpu_vs_reference(shading: Shading) -> metric::Comparison {
         &scene.reference_lighting(),
         NormalHandling::Renormalize,
     );
-    compare(&gpu, &reference)
+    (compare(&gpu, &reference), over_three(&gpu, &reference))
 }
 
 fn check(shading: Shading) {
-    let c = gpu_vs_reference(shading);
+    let (c, over) = gpu_vs_reference(shading);
     eprintln!(
-        "{}: {} pixels, mean {:.3}, p99 {:.1}, max {:.1} levels; coverage differs on {} pixels",
+        "{}: {} pixels, mean {:.3}, p99 {:.1}, max {:.1} levels, {over} over 3; coverage differs on {} pixels",
         shading.name(),
         c.shading.count,
         c.shading.mean,
@@ -46,6 +76,16 @@ fn check(shading: Shading) {
     assert!(c.shading.count > 60_000, "{c:?}");
     assert!(c.shading.mean <= MEAN_BOUND, "{c:?}");
     assert!(c.shading.p99 <= P99_BOUND, "{c:?}");
+    if shading == Shading::Flat {
+        let allowed = (FLAT_EDGE_FRACTION * c.shading.count as f64) as usize;
+        assert!(
+            over <= allowed,
+            "{over} pixels over 3 levels (allowed {allowed}): {c:?}"
+        );
+    } else {
+        assert!(c.shading.max <= MAX_BOUND, "{c:?}");
+        assert_eq!(over, 0, "{c:?}");
+    }
     // Rasterization and ray-casting agree on coverage except for pixel
     // centres within rounding of an edge: well under 1% of covered pixels.
     assert!(c.geometric_pixels() * 100 < c.shading.count, "{c:?}");

@@ -547,6 +547,18 @@ impl PhongApp {
                         reason: e,
                     })
                     .and_then(|b| {
+                        // Dropped files arrive already read: refuse the large ones here.
+                        let limit = gltf_import::MAX_FILE_BYTES_WEB;
+                        if b.len() as u64 > limit {
+                            return Err(gltf_import::LoadError::Io {
+                                file: name.clone(),
+                                what: "the file".into(),
+                                reason: format!(
+                                    "{} bytes is more than the {limit} a page can load",
+                                    b.len()
+                                ),
+                            });
+                        }
                         gltf_import::load_bytes(&b, &name, gltf_import::Resources::None, None)
                     });
                 self.open_loaded(result, name);

@@ -427,11 +427,10 @@ fn model_section(
     ui.label("Model");
     model_picker(ui, scene, readout, actions);
     open_row(ui, view, actions);
+    // A plain label, not a spinner: a spinner repaints every frame, and the
+    // worker wakes the UI once when the load is done.
     for name in &readout.loading {
-        ui.horizontal(|ui| {
-            ui.spinner();
-            ui.label(format!("loading {name}…"));
-        });
+        ui.label(format!("loading {name}…"));
     }
     let model = scene.model();
     if model == ModelChoice::Imported {

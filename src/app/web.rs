@@ -91,6 +91,17 @@ pub fn open_file_dialog(picked: &Picked, ctx: &egui::Context) {
             let ctx = ctx.clone();
             wasm_bindgen_futures::spawn_local(async move {
                 let name = file.name();
+                // Refused before it is copied into the page's linear memory.
+                let limit = crate::scene::gltf_import::MAX_FILE_BYTES_WEB;
+                if file.size() > limit as f64 {
+                    let e = format!(
+                        "{name}: {} bytes is more than the {limit} a page can load",
+                        file.size()
+                    );
+                    picked.borrow_mut().push((name, Err(e)));
+                    ctx.request_repaint();
+                    return;
+                }
                 let bytes = wasm_bindgen_futures::JsFuture::from(file.array_buffer())
                     .await
                     .map(|buffer| js_sys::Uint8Array::new(&buffer).to_vec())

@@ -213,6 +213,33 @@ mod tests {
     }
 
     #[test]
+    fn specular_power_is_the_plain_power_on_known_values() {
+        assert_eq!(specular_power(0.5, 3.0), 0.125);
+        assert_eq!(specular_power(0.25, 0.5), 0.5);
+        assert_eq!(specular_power(1.0, 10_000.0), 1.0);
+        // Rounded above 1 is 1; below 0, nothing; n = 0 is 1 wherever R·V ≥ 0.
+        assert_eq!(specular_power(1.0 + 1e-12, 16.0), 1.0);
+        assert_eq!(specular_power(-0.1, 16.0), 0.0);
+        assert_eq!(specular_power(0.3, 0.0), 1.0);
+    }
+
+    #[test]
+    fn a_tilted_light_gives_ks_cos_to_the_n() {
+        // Eye on the normal, light 20° off it: R·V = cos 20°, N·L = cos 20°.
+        let (mut m, mut l) = setup();
+        m.kd = DVec3::ZERO;
+        m.shininess = 8.0;
+        let a = 20f64.to_radians();
+        l.lights = vec![RefLight::Directional {
+            direction: DVec3::new(a.sin(), 0.0, a.cos()),
+            color: DVec3::ONE,
+        }];
+        let c = phong(DVec3::ZERO, DVec3::Z, &m, &l, NormalHandling::Renormalize);
+        let expected = a.cos().powi(8);
+        assert!((c.x - expected).abs() < 1e-12, "{} vs {expected}", c.x);
+    }
+
+    #[test]
     fn head_on_light_gives_full_diffuse_and_specular() {
         let (m, l) = setup();
         let c = phong(DVec3::ZERO, DVec3::Z, &m, &l, NormalHandling::Renormalize);

@@ -34,8 +34,10 @@ pub struct WorldMesh {
 }
 
 impl WorldMesh {
-    /// Transforms the scene's smooth mesh to world space. Normals use the
-    /// inverse transpose, keeping their lengths' relative behaviour intact.
+    /// Transforms the scene's smooth mesh to world space. Normals go through
+    /// the normal matrix (the sign-corrected cofactor matrix, which points as
+    /// the inverse transpose does) and are then made unit per vertex, as the
+    /// Phong vertex stage does; the scheme interpolates those.
     pub fn from_scene(scene: &Scene) -> Self {
         let m = scene.world_from_local.as_dmat4();
         let m3 = DMat3::from_mat4(m);
@@ -53,11 +55,12 @@ impl WorldMesh {
                 .iter()
                 .map(|p| m.transform_point3(p.as_dvec3()))
                 .collect(),
+            // Unit per vertex after the normal matrix, as the Phong vertex stage does.
             normals: scene
                 .mesh()
                 .normals
                 .iter()
-                .map(|n| nm * n.as_dvec3())
+                .map(|n| crate::model::safe_normalize(nm * n.as_dvec3()))
                 .collect(),
             colors: scene
                 .mesh()

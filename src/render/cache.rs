@@ -212,6 +212,9 @@ fn build_pipeline(
 ) -> Result<(wgpu::RenderPipeline, web_time::Duration), RenderError> {
     let started = web_time::Instant::now();
     let source = shader::compose(&key.features, mode)?;
+    // naga first, so that a WGSL error is reported as a shader error with
+    // naga's message, not as "the GPU reported an error".
+    shader::validate(&source)?;
     let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
         label: Some("Renderer::module"),
         source: wgpu::ShaderSource::Wgsl(source.into()),

@@ -27,10 +27,17 @@ pub const SUPPORTED_REQUIRED_EXTENSIONS: &[&str] =
 
 /// Largest file or external buffer read (bytes).
 pub const MAX_FILE_BYTES: u64 = 1 << 30;
+/// Largest file the browser reads into the page (its 4 GiB of linear memory
+/// hold the file, the load's budget and everything else).
+pub const MAX_FILE_BYTES_WEB: u64 = 256 << 20;
 /// Largest triangle count accepted after triangulation.
 pub const MAX_TRIANGLES: usize = 20_000_000;
 /// Largest node count accepted.
 pub const MAX_NODES: usize = 1_000_000;
+/// Largest JSON part accepted (a `.gltf`, or a `.glb`'s JSON chunk). Parsing
+/// builds objects many times the text's size before any count can be
+/// checked, so the text itself is bounded: a million-node chain is 20 MB.
+pub const MAX_JSON_BYTES: usize = 64 << 20;
 
 /// The most bytes one load may hold: the file's buffers, the decoded
 /// attributes, the flattened mesh, and the GPU's copies of it (smooth and,
@@ -215,6 +222,14 @@ fn load_inner(
         file: file.to_string(),
         reason,
     };
+    if let Some(json) = json_text(bytes)
+        && json.len() > MAX_JSON_BYTES
+    {
+        return Err(invalid(format!(
+            "its JSON is {} bytes, more than the {MAX_JSON_BYTES} accepted",
+            json.len()
+        )));
+    }
     check_raw_indices(bytes).map_err(|e| invalid(e.0))?;
     let gltf = parse_document(bytes, file)?;
     let doc = &gltf.document;
@@ -260,8 +275,31 @@ fn json_text(bytes: &[u8]) -> Option<&[u8]> {
     }
 }
 
-/// Properties whose integers may exceed u32: sizes, not indices.
-const SIZE_PROPERTIES: &[&str] = &["byteLength", "byteOffset", "count"];
+/// The properties whose integers are indices (of glTF 2.0 and the
+/// extensions phong-lab reads); every key inside `attributes` and a morph
+/// target is an accessor index too.
+const INDEX_PROPERTIES: &[&str] = &[
+    "buffer",
+    "bufferView",
+    "camera",
+    "children",
+    "index",
+    "indices",
+    "input",
+    "joints",
+    "light",
+    "material",
+    "mesh",
+    "node",
+    "nodes",
+    "output",
+    "sampler",
+    "scene",
+    "skeleton",
+    "skin",
+    "source",
+    "texture",
+];
 
 /// Every integer in the JSON that is an index fits in u32. gltf-json reads
 /// indices with `as u32`, so 2³² would silently become index 0. `extras`
@@ -273,25 +311,33 @@ fn check_raw_indices(bytes: &[u8]) -> Result<(), Invalid> {
     let Ok(value) = serde_json::from_slice::<serde_json::Value>(text) else {
         return Ok(()); // Not JSON: the parser says so.
     };
-    // Iterative, so deep nesting can't overflow the stack.
-    let mut stack: Vec<(&str, &serde_json::Value)> = vec![("", &value)];
-    while let Some((key, v)) = stack.pop() {
+    // Iterative, so deep nesting can't overflow the stack. Each entry: the
+    // value, and whether its integers are indices.
+    let mut stack: Vec<(&str, bool, &serde_json::Value)> = vec![("", false, &value)];
+    while let Some((key, is_index, v)) = stack.pop() {
         match v {
             serde_json::Value::Number(n)
-                if !SIZE_PROPERTIES.contains(&key)
-                    && n.as_u64().is_some_and(|i| i > u64::from(u32::MAX)) =>
+                if is_index && n.as_u64().is_some_and(|i| i > u64::from(u32::MAX)) =>
             {
                 return Err(Invalid(format!(
                     "property \"{}\" is {n}, larger than any index can be (2³² − 1)",
                     printable(key)
                 )));
             }
-            serde_json::Value::Array(items) => stack.extend(items.iter().map(|i| (key, i))),
-            serde_json::Value::Object(map) => stack.extend(
-                map.iter()
-                    .filter(|(k, _)| k.as_str() != "extras")
-                    .map(|(k, v)| (k.as_str(), v)),
-            ),
+            serde_json::Value::Array(items) => {
+                stack.extend(items.iter().map(|i| (key, is_index || key == "targets", i)));
+            }
+            serde_json::Value::Object(map) => {
+                let inside_attributes = key == "attributes" || key == "targets";
+                stack.extend(
+                    map.iter()
+                        .filter(|(k, _)| k.as_str() != "extras")
+                        .map(|(k, v)| {
+                            let k = k.as_str();
+                            (k, inside_attributes || INDEX_PROPERTIES.contains(&k), v)
+                        }),
+                );
+            }
             _ => {}
         }
     }
@@ -491,7 +537,15 @@ fn pick_scene<'a>(
             .or_else(|| doc.scenes().next())
             .ok_or_else(|| Invalid("the file has no scene".to_string()))?,
     };
+    let mut roots = HashSet::new();
     for root in scene.nodes() {
+        if !roots.insert(root.index()) {
+            return Err(Invalid(format!(
+                "scene {} lists node {} as a root twice",
+                scene.index(),
+                root.index()
+            )));
+        }
         if let Some(p) = parent[root.index()] {
             return Err(Invalid(format!(
                 "scene {} lists node {} as a root, but node {p} is its parent",
@@ -519,6 +573,7 @@ fn flatten(
         reason,
     };
     let mut raw_lights = Vec::new();
+    let mut decoded = Decoded::default();
     // (node, parent's world transform).
     let mut stack: Vec<(gltf::Node, Mat4)> = scene.nodes().map(|n| (n, Mat4::IDENTITY)).collect();
     while let Some((node, parent_world)) = stack.pop() {
@@ -543,7 +598,7 @@ fn flatten(
                     node: node.index(),
                     mesh: mesh.index(),
                 };
-                add_primitive(out, &prim, buffers, &at, file)?;
+                add_primitive(out, &prim, buffers, &mut decoded, &at, file)?;
                 out.specular = out.specular.or_else(|| specular_of(&prim));
             }
         }
@@ -912,33 +967,64 @@ struct Placement {
     mesh: usize,
 }
 
-/// One primitive's attributes, read and checked.
+/// One primitive's attributes, read and checked; shared with every other
+/// primitive (or instance) that uses the same accessors.
 struct Attributes {
-    positions: Vec<Vec3>,
-    normals: Option<Vec<Vec3>>,
-    colors: Option<Vec<Vec3>>,
-    indices: Vec<u32>,
+    positions: Arc<Vec<Vec3>>,
+    normals: Option<Arc<Vec<Vec3>>>,
+    colors: Option<Arc<Vec<Vec3>>>,
+    indices: Arc<Vec<u32>>,
 }
 
-/// Reads a primitive's POSITION, NORMAL, COLOR_0 and indices, checking that
-/// every position is finite, the counts agree and every index is in range.
+/// Accessors decoded so far, by index: each is read once per load, however
+/// many primitives or instances use it (the budget counts it once).
+#[derive(Default)]
+struct Decoded {
+    vec3: HashMap<usize, Arc<Vec<Vec3>>>,
+    colors: HashMap<usize, Arc<Vec<Vec3>>>,
+    indices: HashMap<usize, Arc<Vec<u32>>>,
+}
+
+/// `read` once for accessor `index`, then from `cache`.
+fn cached<T>(
+    cache: &mut HashMap<usize, Arc<Vec<T>>>,
+    index: usize,
+    read: impl FnOnce() -> Option<Vec<T>>,
+) -> Option<Arc<Vec<T>>> {
+    if let Some(v) = cache.get(&index) {
+        return Some(v.clone());
+    }
+    let v = Arc::new(read()?);
+    cache.insert(index, v.clone());
+    Some(v)
+}
+
+/// Reads a primitive's POSITION, NORMAL, COLOR_0 and indices (each accessor
+/// once per load), checking that every position is finite, the counts agree
+/// and every index is in range.
 fn read_attributes(
     prim: &gltf::Primitive,
     buffers: &[Bytes],
+    decoded: &mut Decoded,
     invalid: &dyn Fn(String) -> LoadError,
 ) -> Result<Attributes, LoadError> {
     let reader = prim.reader(|b| buffers.get(b.index()).map(|v| &v[..]));
     let accessor = |s: gltf::Semantic| prim.get(&s).map_or(0, |a| a.index());
-    let positions: Vec<Vec3> = reader
-        .read_positions()
-        .ok_or_else(|| invalid("has no POSITION attribute, which glTF requires".into()))?
-        .map(Vec3::from_array)
-        .collect();
+    let no_position = || invalid("has no POSITION attribute, which glTF requires".into());
+    let pos_index = prim
+        .get(&gltf::Semantic::Positions)
+        .ok_or_else(no_position)?
+        .index();
+    let fresh = !decoded.vec3.contains_key(&pos_index);
+    let positions = cached(&mut decoded.vec3, pos_index, || {
+        Some(reader.read_positions()?.map(Vec3::from_array).collect())
+    })
+    .ok_or_else(no_position)?;
     let count = positions.len();
-    if let Some(i) = positions.iter().position(|p| !p.is_finite()) {
-        let acc = accessor(gltf::Semantic::Positions);
+    // Checked once, when decoded (a NaN refuses the whole load).
+    if fresh && let Some(i) = positions.iter().position(|p| !p.is_finite()) {
         return Err(invalid(format!(
-            "POSITION accessor {acc}: vertex {i} is NaN or Inf"
+            "POSITION accessor {pos_index}: vertex {i} is NaN or Inf"
         )));
     }
     let check_count = |name: &str, n: usize, acc: usize| {
@@ -950,22 +1036,39 @@ fn read_attributes(
             )))
         }
     };
-    let normals: Option<Vec<Vec3>> = reader
-        .read_normals()
-        .map(|it| it.map(Vec3::from_array).collect());
+    let normals = match prim.get(&gltf::Semantic::Normals) {
+        Some(a) => cached(&mut decoded.vec3, a.index(), || {
+            Some(reader.read_normals()?.map(Vec3::from_array).collect())
+        }),
+        None => None,
+    };
     if let Some(n) = &normals {
         check_count("NORMAL", n.len(), accessor(gltf::Semantic::Normals))?;
     }
-    let colors: Option<Vec<Vec3>> = reader
-        .read_colors(0)
-        .map(|c| c.into_rgb_f32().map(Vec3::from_array).collect());
+    let colors = match prim.get(&gltf::Semantic::Colors(0)) {
+        Some(a) => cached(&mut decoded.colors, a.index(), || {
+            Some(
+                reader
+                    .read_colors(0)?
+                    .into_rgb_f32()
+                    .map(Vec3::from_array)
+                    .collect(),
+            )
+        }),
+        None => None,
+    };
     if let Some(c) = &colors {
         check_count("COLOR_0", c.len(), accessor(gltf::Semantic::Colors(0)))?;
     }
-    let indices: Vec<u32> = match reader.read_indices() {
-        Some(ix) => ix.into_u32().collect(),
-        None => (0..count as u32).collect(),
+    let indices = match prim.indices() {
+        Some(a) => cached(&mut decoded.indices, a.index(), || {
+            Some(reader.read_indices()?.into_u32().collect())
+        })
+        .unwrap_or_default(),
+        None => Arc::new((0..count as u32).collect()),
     };
+    // In range of this primitive's POSITION: checked per primitive, as the
+    // same indices may serve positions of another length.
     if let Some((k, &i)) = indices
         .iter()
         .enumerate()
@@ -998,6 +1101,7 @@ fn add_primitive(
     out: &mut Imported,
     prim: &gltf::Primitive,
     buffers: &[Bytes],
+    decoded: &mut Decoded,
     at: &Placement,
     file: &str,
 ) -> Result<(), LoadError> {
@@ -1021,35 +1125,40 @@ fn add_primitive(
         return Ok(());
     }
     check_attribute_types(prim).map_err(|e| invalid(e.0))?;
-    let a = read_attributes(prim, buffers, &invalid)?;
+    let a = read_attributes(prim, buffers, decoded, &invalid)?;
     let triangles = triangulate(mode, &a.indices);
     if out.mesh.triangle_count() + triangles.len() > MAX_TRIANGLES {
         return Err(invalid(format!(
             "the scene has more than {MAX_TRIANGLES} triangles"
         )));
     }
-    let world_pos: Vec<Vec3> = a
-        .positions
-        .iter()
-        .map(|p| at.world.transform_point3(*p))
-        .collect();
-    if world_pos.iter().any(|p| !p.is_finite()) {
-        return Err(invalid("a vertex's world position overflows f32".into()));
-    }
     let base = base_color(prim);
     let tint = |i: usize| base * a.colors.as_ref().map_or(Vec3::ONE, |c| c[i]);
+    // A vertex in world space; only the vertices this instance emits are
+    // transformed (a primitive without normals emits just its triangles').
+    let overflow = || invalid("a vertex's world position overflows f32".into());
+    let world = |i: usize| {
+        let p = at.world.transform_point3(a.positions[i]);
+        if p.is_finite() {
+            Ok(p)
+        } else {
+            Err(overflow())
+        }
+    };
     // A mirroring transform turns counter-clockwise into clockwise: swap to keep front faces.
     let mirrored = Mat3::from_mat4(at.world).determinant() < 0.0;
     let wind = |[a, b, c]: [u32; 3]| if mirrored { [a, c, b] } else { [a, b, c] };
+    let m = &mut out.mesh;
     match &a.normals {
         Some(normals) => {
             let normal_matrix = super::normal_matrix(Mat3::from_mat4(at.world));
-            let m = &mut out.mesh;
             let start = m.positions.len() as u32;
-            for (i, (p, n)) in world_pos.iter().zip(normals).enumerate() {
-                m.positions.push(*p);
-                // A non-finite normal is treated as missing (zero): the shader's guard handles it.
-                let n = normal_matrix * *n;
+            for (i, n) in normals.iter().enumerate() {
+                m.positions.push(world(i)?);
+                // A unit normal per vertex after the normal matrix, so the
+                // render doesn't depend on where a transform lives (docs/gltf.md).
+                // A zero or non-finite one is kept as zero: the shader's guard handles it.
+                let n = (normal_matrix * *n).normalize_or_zero();
                 m.normals.push(if n.is_finite() { n } else { Vec3::ZERO });
                 m.colors.get_or_insert_with(Vec::new).push(tint(i));
             }
@@ -1060,10 +1169,13 @@ fn add_primitive(
         None => {
             // glTF §3.7.2.1: without normals, flat normals.
             out.flat_normals_added = true;
-            let m = &mut out.mesh;
             for t in triangles {
                 let t = wind(t);
-                let [pa, pb, pc] = t.map(|i| world_pos[i as usize]);
+                let [pa, pb, pc] = [
+                    world(t[0] as usize)?,
+                    world(t[1] as usize)?,
+                    world(t[2] as usize)?,
+                ];
                 let n = (pb - pa).cross(pc - pa).normalize_or_zero();
                 for (i, p) in t.into_iter().zip([pa, pb, pc]) {
                     m.indices.push(m.positions.len() as u32);
