@@ -254,23 +254,23 @@ pub fn shader_text(args: &ShaderArgs) -> Result<String, CliError> {
 /// Where a scene comes from.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum SceneName {
-    /// The seed: three.js TorusGeometry(10, 3, 16, 25).
-    Seed,
-    /// A UV sphere of radius 10 (tessellation from --segments).
-    Sphere,
-    /// A torus like the seed's (tessellation from --segments).
-    Torus,
+    /// A built-in model, named as `ModelChoice::name` spells it (a procedural
+    /// one's tessellation comes from --segments).
+    Model(ModelChoice),
     /// A glTF 2.0 file (.gltf or .glb).
     File(PathBuf),
 }
 
 /// `seed`, `sphere`, `torus`, or a path ending in .gltf or .glb.
 pub fn parse_scene(s: &str) -> Result<SceneName, ValueError> {
-    match s {
-        "seed" => Ok(SceneName::Seed),
-        "sphere" => Ok(SceneName::Sphere),
-        "torus" => Ok(SceneName::Torus),
-        _ => {
+    let builtin = [
+        ModelChoice::SeedTorus,
+        ModelChoice::Sphere { segments: 0 },
+        ModelChoice::Torus { segments: 0 },
+    ];
+    match builtin.into_iter().find(|m| m.name() == s) {
+        Some(m) => Ok(SceneName::Model(m)),
+        None => {
             let lower = s.to_ascii_lowercase();
             if lower.ends_with(".gltf") || lower.ends_with(".glb") {
                 Ok(SceneName::File(PathBuf::from(s)))
@@ -447,13 +447,7 @@ impl SceneArgs {
     /// The model with the seed's (or the file's) material, lights and camera.
     fn base(&self) -> Result<Scene, CliError> {
         let model = match &self.scene {
-            SceneName::Seed => ModelChoice::SeedTorus,
-            SceneName::Sphere => ModelChoice::Sphere {
-                segments: self.segments,
-            },
-            SceneName::Torus => ModelChoice::Torus {
-                segments: self.segments,
-            },
+            SceneName::Model(m) => m.with_segments(self.segments),
             SceneName::File(path) => {
                 let mut imported = gltf_import::load_file(path, self.gltf_scene)?;
                 if self.smooth_normals {
@@ -554,7 +548,7 @@ pub fn parse_light(s: &str) -> Result<(Vec3, Vec3), ValueError> {
     let c = c
         .map(parse_coefficient)
         .transpose()?
-        .unwrap_or(Vec3::splat(0.7));
+        .unwrap_or_else(crate::scene::seed::light_color);
     Ok((v, c))
 }
 

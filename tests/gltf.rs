@@ -103,12 +103,45 @@ fn models_without_normals_get_flat_normals_and_two_nodes_share_a_mesh() {
 
 #[test]
 fn shipped_assets_load() {
-    for (name, bytes) in assets::BUILTIN {
+    // (triangles, bounds min, bounds max) of each shipped model as loaded
+    // (node transforms applied): the counts the assets are listed with, the
+    // bounds from each file's own POSITION min/max (none has a node
+    // transform but Box's rotation, which maps the cube onto itself).
+    let expected: [(usize, [f32; 3], [f32; 3]); 4] = ASSET_FACTS;
+    for ((name, bytes), (triangles, lo, hi)) in assets::BUILTIN.iter().zip(expected) {
         let imported = gltf_import::load_bytes(bytes, name, Resources::None, None)
             .unwrap_or_else(|e| panic!("{e}"));
-        assert!(imported.mesh.triangle_count() > 0, "{name}");
+        let (got_lo, got_hi) = imported.mesh.bounds().unwrap();
+        eprintln!(
+            "{name}: {} triangles, bounds {got_lo} … {got_hi}",
+            imported.mesh.triangle_count()
+        );
+        assert_eq!(imported.mesh.triangle_count(), triangles, "{name}");
+        // Bounds to 10⁻⁴: f32 positions through the node transforms.
+        let near =
+            |a: glam::Vec3, b: [f32; 3]| (a - glam::Vec3::from(b)).abs().max_element() < 1e-4;
+        assert!(
+            near(got_lo, lo) && near(got_hi, hi),
+            "{name}: {got_lo} … {got_hi}"
+        );
     }
 }
+
+const ASSET_FACTS: [(usize, [f32; 3], [f32; 3]); 4] = [
+    (
+        968,
+        [-3.86125, 0.267311, 3.25233],
+        [-1.126875, 2.236061, 4.955455],
+    ),
+    (
+        5856,
+        [-0.471552, -0.736784, -0.668909],
+        [0.471552, 0.953646, 1.049],
+    ),
+    (12946, [0.0, 12.6055, -2.68026], [4.8279, 17.85, 0.0]),
+    // Box.glb turns its unit cube 90° about X with a node matrix.
+    (12, [-0.5, -0.5, -0.5], [0.5, 0.5, 0.5]),
+];
 
 #[test]
 fn framed_assets_match_their_snapshots() {

@@ -5,17 +5,22 @@
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 
-/// Bottom to top; the README's layout section draws the same order.
-const FLOORS: &[&str] = &[
-    "model",
-    "metric",
-    "scene",
-    "reference",
-    "render",
-    "bench",
-    "app",
-    "cli",
+/// Bottom to top, as the README's layout section draws them; modules on
+/// one floor may not import each other.
+const FLOORS: &[&[&str]] = &[
+    &["model", "metric"],
+    &["scene"],
+    &["reference"],
+    &["render"],
+    &["bench"],
+    &["app"],
+    &["cli"],
 ];
+
+/// The floor a module stands on (0 is the bottom).
+fn floor(module: &str) -> Option<usize> {
+    FLOORS.iter().position(|f| f.contains(&module))
+}
 
 fn rust_files(dir: &Path, out: &mut Vec<PathBuf>) {
     for entry in std::fs::read_dir(dir).unwrap() {
@@ -82,7 +87,7 @@ fn edges() -> BTreeMap<(String, String), PathBuf> {
         };
         let text = std::fs::read_to_string(&file).unwrap();
         for to in imports(&text) {
-            if to != from && FLOORS.contains(&to.as_str()) {
+            if to != from && floor(&to).is_some() {
                 edges.entry((from.clone(), to)).or_insert(file.clone());
             }
         }
@@ -97,18 +102,14 @@ fn every_module_is_on_a_floor() {
     rust_files(&src, &mut files);
     for file in files {
         if let Some(m) = module_of(&src, &file) {
-            assert!(
-                FLOORS.contains(&m.as_str()),
-                "{} is on no floor",
-                file.display()
-            );
+            assert!(floor(&m).is_some(), "{} is on no floor", file.display());
         }
     }
 }
 
 #[test]
 fn imports_point_down_and_close_no_cycle() {
-    let floor = |m: &str| FLOORS.iter().position(|f| *f == m).unwrap();
+    let floor = |m: &str| floor(m).unwrap();
     let edges = edges();
     assert!(
         !edges.is_empty(),

@@ -519,7 +519,7 @@ impl PhongApp {
                 let picked = self.web.picked.clone();
                 let ctx = ctx.clone();
                 wasm_bindgen_futures::spawn_local(async move {
-                    let bytes = f.bytes_async().await;
+                    let bytes = f.bytes_async().await.map_err(web::ReadFailed);
                     picked.borrow_mut().push((name, bytes));
                     ctx.request_repaint();
                 });
@@ -544,7 +544,7 @@ impl PhongApp {
                     .map_err(|e| gltf_import::LoadError::Io {
                         file: name.clone(),
                         what: "the file".into(),
-                        reason: e,
+                        reason: e.to_string(),
                     })
                     .and_then(|b| {
                         // Dropped files arrive already read: refuse the large ones here.

@@ -17,8 +17,13 @@ use crate::scene::Scene;
 /// The id of the canvas in `index.html`.
 const CANVAS_ID: &str = "phong_lab_canvas";
 
+/// Why the browser gave no bytes for a file: its own message.
+#[derive(Debug, thiserror::Error)]
+#[error("{0}")]
+pub struct ReadFailed(pub String);
+
 /// Files the picker has read, waiting for the next frame: (name, bytes or error).
-pub type Picked = Rc<RefCell<Vec<(String, Result<Vec<u8>, String>)>>>;
+pub type Picked = Rc<RefCell<Vec<(String, Result<Vec<u8>, ReadFailed>)>>>;
 
 /// Starts the viewer on the page's canvas.
 pub fn start() {
@@ -98,14 +103,18 @@ pub fn open_file_dialog(picked: &Picked, ctx: &egui::Context) {
                         "{name}: {} bytes is more than the {limit} a page can load",
                         file.size()
                     );
-                    picked.borrow_mut().push((name, Err(e)));
+                    picked.borrow_mut().push((name, Err(ReadFailed(e))));
                     ctx.request_repaint();
                     return;
                 }
                 let bytes = wasm_bindgen_futures::JsFuture::from(file.array_buffer())
                     .await
                     .map(|buffer| js_sys::Uint8Array::new(&buffer).to_vec())
-                    .map_err(|e| format!("{name}: the browser could not read the file: {e:?}"));
+                    .map_err(|e| {
+                        ReadFailed(format!(
+                            "{name}: the browser could not read the file: {e:?}"
+                        ))
+                    });
                 picked.borrow_mut().push((name, bytes));
                 ctx.request_repaint();
             });

@@ -66,17 +66,17 @@ impl Budget {
     }
 
     /// Commits `bytes` more, or says what would have gone past the limit.
-    fn spend(&mut self, bytes: u64, what: impl FnOnce() -> String) -> Result<(), String> {
+    fn spend(&mut self, bytes: u64, what: impl FnOnce() -> String) -> Result<(), Invalid> {
         match self.spent.checked_add(bytes) {
             Some(total) if total <= self.limit => {
                 self.spent = total;
                 Ok(())
             }
-            _ => Err(format!(
+            _ => Err(Invalid(format!(
                 "{} needs {bytes} bytes, which takes the load past its {}-byte budget",
                 what(),
                 self.limit
-            )),
+            ))),
         }
     }
 }
@@ -239,7 +239,7 @@ fn load_inner(
     // Everything the load will hold, from the JSON's own 64-bit numbers,
     // before a byte of it is allocated.
     let mut budget = Budget::new(LOAD_BUDGET);
-    plan(doc, &scene, &mut budget).map_err(&invalid)?;
+    plan(doc, &scene, &mut budget).map_err(|e| invalid(e.0))?;
     let buffers = load_buffers(doc, gltf.blob.as_deref(), file, &resources, &mut budget)?;
     check_views_and_accessors(doc, &buffers, file)?;
     let mut out = Imported {
@@ -357,7 +357,7 @@ fn element_count(doc: &gltf::Document, a: &gltf::Accessor) -> u64 {
 /// each accessor a primitive uses, decoded once; and per instance (a mesh
 /// under many nodes counts each time) the flattened vertices and indices,
 /// on the CPU and twice on the GPU (smooth, and flattened for Flat).
-fn plan(doc: &gltf::Document, scene: &gltf::Scene, budget: &mut Budget) -> Result<(), String> {
+fn plan(doc: &gltf::Document, scene: &gltf::Scene, budget: &mut Budget) -> Result<(), Invalid> {
     let mut decoded: HashSet<usize> = HashSet::new();
     let mut triangles: u64 = 0;
     let mut stack: Vec<gltf::Node> = scene.nodes().collect();
@@ -378,11 +378,11 @@ fn plan(doc: &gltf::Document, scene: &gltf::Scene, budget: &mut Budget) -> Resul
             };
             triangles = triangles.saturating_add(tris);
             if triangles > MAX_TRIANGLES as u64 {
-                return Err(format!(
+                return Err(Invalid(format!(
                     "the scene has more than {MAX_TRIANGLES} triangles (mesh {} under node {})",
                     mesh.index(),
                     node.index()
-                ));
+                )));
             }
             let used = [
                 Some(position),
@@ -722,7 +722,7 @@ fn load_buffers(
     if let Some(b) = &blob {
         budget
             .spend(b.len() as u64, || "the GLB binary chunk".into())
-            .map_err(&invalid)?;
+            .map_err(|e| invalid(e.0))?;
     }
     let mut files: HashMap<std::path::PathBuf, Bytes> = HashMap::new();
     let mut out = Vec::new();
@@ -735,7 +735,9 @@ fn load_buffers(
                 ))
             })?,
             gltf::buffer::Source::Uri(uri) => match uri.strip_prefix("data:") {
-                Some(rest) => Arc::from(data_uri(rest, b.index(), budget).map_err(&invalid)?),
+                Some(rest) => {
+                    Arc::from(data_uri(rest, b.index(), budget).map_err(|e| invalid(e.0))?)
+                }
                 None => external(uri, b.index(), file, resources, budget, &mut files)?,
             },
         };
@@ -753,22 +755,24 @@ fn load_buffers(
 }
 
 /// A `data:` URI's payload, decoded after its decoded size is budgeted.
-fn data_uri(rest: &str, index: usize, budget: &mut Budget) -> Result<Vec<u8>, String> {
-    let (meta, payload) = rest
-        .split_once(',')
-        .ok_or_else(|| format!("buffer {index}: data URI has no ',' before its payload"))?;
+fn data_uri(rest: &str, index: usize, budget: &mut Budget) -> Result<Vec<u8>, Invalid> {
+    let (meta, payload) = rest.split_once(',').ok_or_else(|| {
+        Invalid(format!(
+            "buffer {index}: data URI has no ',' before its payload"
+        ))
+    })?;
     if !meta.ends_with(";base64") {
-        return Err(format!(
+        return Err(Invalid(format!(
             "buffer {index}: data URI is not base64 (\"data:{}…\"); only base64 is supported",
             printable(&meta.chars().take(40).collect::<String>())
-        ));
+        )));
     }
     budget.spend(payload.len() as u64 / 4 * 3, || {
         format!("buffer {index}'s data URI")
     })?;
     base64::engine::general_purpose::STANDARD
         .decode(payload)
-        .map_err(|e| format!("buffer {index}: data URI is not valid base64: {e}"))
+        .map_err(|e| Invalid(format!("buffer {index}: data URI is not valid base64: {e}")))
 }
 
 /// An external buffer: confined to the model's folder, a regular file,
@@ -811,7 +815,7 @@ fn external(
     };
     budget
         .spend(bytes.len() as u64, || format!("buffer {index}"))
-        .map_err(io)?;
+        .map_err(|e| io(e.0))?;
     files.insert(path, bytes.clone());
     Ok(bytes)
 }

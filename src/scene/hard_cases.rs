@@ -6,7 +6,7 @@
 
 use glam::{Mat4, Vec3};
 
-use super::{Attenuation, Camera, Light, Mesh, ModelChoice, Scene, SceneError};
+use super::{Attenuation, Camera, Light, Mesh, ModelChoice, Scene, SceneError, seed};
 
 /// A named hard case.
 pub struct HardCase {
@@ -35,7 +35,7 @@ pub fn plane_scene() -> Scene {
         eye: Vec3::new(0.0, -10.0, 10.0),
         ..Camera::seed()
     };
-    s.lights = vec![Light::directional(Vec3::Z, Vec3::splat(0.7))];
+    s.lights = vec![Light::directional(Vec3::Z, seed::light_color())];
     s
 }
 
@@ -46,7 +46,7 @@ pub fn grazing(elevation_deg: f32) -> Scene {
     let e = elevation_deg.to_radians();
     s.lights = vec![Light::directional(
         Vec3::new(0.0, e.cos(), e.sin()),
-        Vec3::splat(0.7),
+        seed::light_color(),
     )];
     s
 }
@@ -157,7 +157,7 @@ pub fn all() -> Vec<HardCase> {
                     ..Camera::seed()
                 };
                 s.double_sided = true;
-                s.lights = vec![Light::point(Vec3::new(0.0, 0.0, 0.0), Vec3::splat(0.7))];
+                s.lights = vec![Light::point(Vec3::ZERO, seed::light_color())];
                 Ok(s)
             },
         },
@@ -203,7 +203,7 @@ pub fn all() -> Vec<HardCase> {
                     *n = if i % 2 == 0 { Vec3::Z } else { -Vec3::Z };
                 }
                 let mut s = with_mesh(s, m);
-                s.lights = vec![Light::point(Vec3::new(3.0, 2.0, 6.0), Vec3::splat(0.7))];
+                s.lights = vec![Light::point(Vec3::new(3.0, 2.0, 6.0), seed::light_color())];
                 Ok(s)
             },
         },

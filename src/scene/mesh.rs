@@ -167,7 +167,13 @@ mod tests {
 
     #[test]
     fn seed_torus_matches_three_js_counts_and_layout() {
-        let m = Mesh::torus(10.0, 3.0, 16, 25);
+        use crate::scene::seed;
+        let m = Mesh::torus(
+            seed::TORUS_RADIUS,
+            seed::TORUS_TUBE,
+            seed::TORUS_RADIAL,
+            seed::TORUS_TUBULAR,
+        );
         // three.js: (radial+1)(tubular+1) vertices, 2·radial·tubular triangles.
         assert_eq!(m.positions.len(), 17 * 26);
         assert_eq!(m.triangle_count(), 16 * 25 * 2);
