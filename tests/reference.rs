@@ -218,3 +218,28 @@ fn phong_renormalizes_interpolated_normals() {
         "{bad:?}"
     );
 }
+
+/// Under a non-uniform object transform the normal matrix lengthens some
+/// vertex normals more than others; the Phong vertex stage makes each unit
+/// before interpolation, as the reference does. A coarse sphere makes the
+/// difference visible: interpolating the unequal vectors instead moves the
+/// highlight by several levels.
+#[test]
+fn phong_normals_are_unit_per_vertex_under_a_non_uniform_transform() {
+    let ctx = common::gpu();
+    let mut scene = Scene::with_model(ModelChoice::Sphere { segments: 12 }).unwrap();
+    scene.shading = Shading::Phong;
+    scene.world_from_local = glam::Mat4::from_scale(glam::Vec3::new(1.0, 0.4, 1.0));
+    let gpu = metric::from_rgba8(&common::render_rgba8(ctx, &scene, W, H));
+    let reference = raycast::cast(&scene, W, H).shade(
+        Shading::Phong,
+        &scene.reference_material(),
+        &scene.reference_lighting(),
+        NormalHandling::Renormalize,
+    );
+    let c = compare(&gpu, &reference);
+    eprintln!("coarse sphere scaled (1, 0.4, 1): {c:?}");
+    assert!(c.shading.count > 20_000, "{c:?}");
+    // The seed's bounds: nothing but the 8-bit rounding.
+    assert!(c.shading.max <= MAX_BOUND, "{c:?}");
+}
