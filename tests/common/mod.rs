@@ -137,6 +137,12 @@ pub fn assert_snapshot(name: &str, image: &image::RgbaImage) {
     let mut diff = image::RgbImage::new(rgb.width(), rgb.height());
     let mut differing = 0usize;
     let mut worst = 0u8;
+    // Covered: drawn in the new image (alpha), or not background in the reference.
+    let covered = image
+        .pixels()
+        .zip(reference.pixels())
+        .filter(|(a, b)| a[3] > 127 || b.0 != [0, 0, 0])
+        .count();
     for ((a, b), d) in rgb.pixels().zip(reference.pixels()).zip(diff.pixels_mut()) {
         let e = (0..3).map(|i| a[i].abs_diff(b[i])).max().unwrap();
         worst = worst.max(e);
@@ -147,14 +153,17 @@ pub fn assert_snapshot(name: &str, image: &image::RgbaImage) {
             *d = image::Rgb([e * 60, e * 60, e * 60]);
         }
     }
-    let total = (rgb.width() * rgb.height()) as usize;
-    if differing * 100 > total {
+    assert!(
+        covered > 0,
+        "{name}: nothing covered in the image or the reference"
+    );
+    if differing * 100 > covered {
         rgb.save(snapshot_dir().join(format!("{name}.new.png")))
             .unwrap();
         diff.save(snapshot_dir().join(format!("{name}.diff.png")))
             .unwrap();
         panic!(
-            "{name}: {differing} of {total} pixels differ by more than 3 levels (worst {worst}); \
+            "{name}: {differing} of {covered} covered pixels differ by more than 3 levels (worst {worst}); \
              wrote {name}.new.png and {name}.diff.png in tests/snapshots. If the change is intended, \
              run: UPDATE_SNAPSHOTS=1 cargo test"
         );
