@@ -6,8 +6,7 @@ mod common;
 
 use glam::{DVec3, Vec3};
 use phong_lab::metric::{self, compare};
-use phong_lab::model::{NormalHandling, Terms};
-use phong_lab::reference::raycast;
+use phong_lab::model::Terms;
 use phong_lab::scene::{Camera, Light, Mesh, Scene, Shading};
 
 /// Odd, so that one pixel's centre is exactly the image centre.
@@ -103,12 +102,7 @@ fn ambient_uses_ka_and_diffuse_uses_kd() {
     for shading in Shading::ALL {
         scene.shading = shading;
         let gpu = metric::from_rgba8(&common::render_rgba8(ctx, &scene, 320, 240));
-        let reference = raycast::cast(&scene, 320, 240).shade(
-            shading,
-            &scene.reference_material(),
-            &scene.reference_lighting(),
-            NormalHandling::Renormalize,
-        );
+        let reference = common::reference(&scene, 320, 240);
         let c = compare(&gpu, &reference);
         // The seed bounds of tests/reference.rs (mean ≤ 0.6, p99 ≤ 1 level).
         assert!(

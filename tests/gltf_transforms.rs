@@ -10,8 +10,6 @@ mod common;
 use base64::Engine as _;
 use glam::{DMat3, DMat4, DQuat, DVec3};
 use phong_lab::metric::{self, compare};
-use phong_lab::model::NormalHandling;
-use phong_lab::reference::raycast;
 use phong_lab::scene::gltf_import::{self, Resources};
 use phong_lab::scene::{Mesh, Scene, Shading};
 use serde_json::json;
@@ -126,12 +124,7 @@ fn check(mirror: bool) {
             assert!(c.shading.p99 <= 1.0, "{what}: {c:?}");
         }
         // And the f64 model on the transformed mesh (the seed's bounds).
-        let reference = raycast::cast(&a, W, H).shade(
-            shading,
-            &a.reference_material(),
-            &a.reference_lighting(),
-            NormalHandling::Renormalize,
-        );
+        let reference = common::reference(&a, W, H);
         let r = compare(&ia, &reference);
         eprintln!("{what}: vs f64 {:?}", r);
         assert!(

@@ -479,3 +479,31 @@ fn a_camera_inside_a_fine_mesh_is_not_refused() {
         "{area:e}"
     );
 }
+
+#[test]
+fn the_frame_cost_is_estimated_again_when_the_view_changes() {
+    use phong_lab::render::{GpuContext, OffscreenTarget, RenderError, Renderer};
+    use phong_lab::scene::Scene;
+    let glb = coincident(200_000);
+    let imported = gltf_import::load_bytes(&glb, "coincident.glb", Resources::None, None).unwrap();
+    let mut scene = Scene::from_import(imported);
+    let ctx = GpuContext::headless().unwrap();
+    let target =
+        OffscreenTarget::new(&ctx.device, 640, 480, wgpu::TextureFormat::Rgba8Unorm).unwrap();
+    let mut renderer = Renderer::new(&ctx.device);
+    // From far away the triangles cover a few pixels: drawn.
+    let framed = scene.camera;
+    scene.camera.eye = scene.camera.target + (framed.eye - framed.target) * 1000.0;
+    scene.camera.far = 1e6;
+    renderer
+        .render(&ctx.device, &ctx.queue, &scene, &(&target).into())
+        .unwrap();
+    // Framed, the same mesh covers the screen 200,000 times: refused, not
+    // waved through on the far view's estimate.
+    scene.camera = framed;
+    let result = renderer.render(&ctx.device, &ctx.queue, &scene, &(&target).into());
+    assert!(
+        matches!(result, Err(RenderError::TooMuchWork { .. })),
+        "{result:?}"
+    );
+}

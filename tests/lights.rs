@@ -5,8 +5,6 @@ mod common;
 
 use glam::Vec3;
 use phong_lab::metric::{self, compare};
-use phong_lab::model::NormalHandling;
-use phong_lab::reference::raycast;
 use phong_lab::render::shader::Program;
 use phong_lab::render::{OffscreenTarget, Renderer};
 use phong_lab::scene::{Light, ModelChoice, Scene, Shading};
@@ -19,13 +17,7 @@ const H: u32 = 240;
 fn assert_matches_reference(scene: &Scene, what: &str) {
     let ctx = common::gpu();
     let gpu = metric::from_rgba8(&common::render_rgba8(ctx, scene, W, H));
-    let hits = raycast::cast(scene, W, H);
-    let reference = hits.shade(
-        scene.shading,
-        &scene.reference_material(),
-        &scene.reference_lighting(),
-        NormalHandling::Renormalize,
-    );
+    let reference = common::reference(scene, W, H);
     let c = compare(&gpu, &reference);
     eprintln!("{what}: {:?}", c.shading);
     assert!(c.shading.count > 5_000, "{what}: {c:?}");

@@ -51,13 +51,7 @@ fn gpu_vs_reference(shading: Shading) -> (metric::Comparison, usize) {
     let mut scene = Scene::seed();
     scene.shading = shading;
     let gpu = metric::from_rgba8(&common::render_rgba8(ctx, &scene, W, H));
-    let hits = raycast::cast(&scene, W, H);
-    let reference = hits.shade(
-        shading,
-        &scene.reference_material(),
-        &scene.reference_lighting(),
-        NormalHandling::Renormalize,
-    );
+    let reference = common::reference(&scene, W, H);
     (compare(&gpu, &reference), over_three(&gpu, &reference))
 }
 
@@ -231,12 +225,7 @@ fn phong_normals_are_unit_per_vertex_under_a_non_uniform_transform() {
     scene.shading = Shading::Phong;
     scene.world_from_local = glam::Mat4::from_scale(glam::Vec3::new(1.0, 0.4, 1.0));
     let gpu = metric::from_rgba8(&common::render_rgba8(ctx, &scene, W, H));
-    let reference = raycast::cast(&scene, W, H).shade(
-        Shading::Phong,
-        &scene.reference_material(),
-        &scene.reference_lighting(),
-        NormalHandling::Renormalize,
-    );
+    let reference = common::reference(&scene, W, H);
     let c = compare(&gpu, &reference);
     eprintln!("coarse sphere scaled (1, 0.4, 1): {c:?}");
     assert!(c.shading.count > 20_000, "{c:?}");

@@ -235,17 +235,16 @@ impl PhongApp {
         height: u32,
     ) -> Result<(), RenderError> {
         Viewport::ensure(&mut self.main, rs, width, height)?;
-        let scene = self.scene.clone();
-        let with = |shading| {
-            let mut s = scene.clone();
-            s.shading = shading;
-            s
-        };
         if self.view.split {
             Viewport::ensure(&mut self.second, rs, width, height)?;
-            self.draw(rs, &with(Shading::Gouraud), Which::Main, true)?;
-            self.draw(rs, &with(Shading::Phong), Which::Second, false)?;
+            let (gouraud, phong) = (
+                with_shading(&self.scene, Shading::Gouraud),
+                with_shading(&self.scene, Shading::Phong),
+            );
+            self.draw(rs, &gouraud, Which::Main, true)?;
+            self.draw(rs, &phong, Which::Second, false)?;
         } else {
+            let scene = self.scene.clone();
             self.draw(rs, &scene, Which::Main, true)?;
         }
         if let Some(ms) = self.timer.as_ref().and_then(|t| t.collect(&rs.device)) {
@@ -282,11 +281,6 @@ impl PhongApp {
         width: u32,
         height: u32,
     ) -> Result<(), RenderError> {
-        let with = |shading| {
-            let mut s = self.scene.clone();
-            s.shading = shading;
-            s
-        };
         self.readout.heat = None;
         if self.view.heatmap != HeatmapMode::Off {
             let main = self.main.as_ref().expect("ensured above");
@@ -295,7 +289,7 @@ impl PhongApp {
                 HeatmapMode::VsReference => self.analytic_reference(width, height),
                 _ => {
                     Viewport::ensure(&mut self.second, rs, width, height)?;
-                    let phong = with(Shading::Phong);
+                    let phong = with_shading(&self.scene, Shading::Phong);
                     self.draw(rs, &phong, Which::Second, false)?;
                     let second = self.second.as_ref().expect("ensured above");
                     Ok(metric::from_rgba8(
@@ -620,6 +614,13 @@ impl PhongApp {
             Err(e) => e.to_string(),
         });
     }
+}
+
+/// `scene` under another scheme (the split view's halves, the heat-map's Phong image).
+fn with_shading(scene: &Scene, shading: Shading) -> Scene {
+    let mut s = scene.clone();
+    s.shading = shading;
+    s
 }
 
 /// A file's name for the model list: its last component, else the whole path.

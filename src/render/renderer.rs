@@ -72,17 +72,31 @@ struct GpuMesh {
 /// screen-sized triangles is far above.
 pub const MAX_FRAME_AREA: f64 = 4_294_967_296.0;
 
-/// Refuses a frame whose estimated raster cost ([`crate::scene::cost`]) is
-/// past [`MAX_FRAME_AREA`], before anything is submitted.
-fn check_work(scene: &Scene, width: u32, height: u32) -> Result<(), RenderError> {
-    let area = crate::scene::cost::raster_area(scene, width, height);
-    if area > MAX_FRAME_AREA {
-        return Err(RenderError::TooMuchWork {
-            area,
-            limit: MAX_FRAME_AREA,
-        });
+/// What a raster-cost estimate was made for: the mesh, the clip transform
+/// and the target size. The estimate is kept while these stay the same, so
+/// an unchanged view (a split view's second half, the bench's repeated
+/// frames) isn't estimated again.
+struct CostKey {
+    mesh: Arc<Mesh>,
+    clip_from_local: [f32; 16],
+    size: (u32, u32),
+}
+
+impl CostKey {
+    fn of(scene: &Scene, width: u32, height: u32) -> Self {
+        let t = scene.transforms(width as f32 / height as f32);
+        CostKey {
+            mesh: scene.mesh().clone(),
+            clip_from_local: t.clip_from_local.to_cols_array(),
+            size: (width, height),
+        }
     }
-    Ok(())
+
+    fn same(&self, other: &CostKey) -> bool {
+        Arc::ptr_eq(&self.mesh, &other.mesh)
+            && self.clip_from_local == other.clip_from_local
+            && self.size == other.size
+    }
 }
 
 /// The pipeline cache, the uniforms and the mesh buffers: what a frame needs
@@ -92,6 +106,8 @@ pub struct Renderer {
     uniforms: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
     meshes: Vec<GpuMesh>,
+    /// The last raster-cost estimate and what it was made for.
+    cost: Option<(CostKey, f64)>,
 }
 
 impl Renderer {
@@ -142,6 +158,7 @@ impl Renderer {
             uniforms,
             bind_group,
             meshes: Vec::new(),
+            cost: None,
         }
     }
 
@@ -178,6 +195,27 @@ impl Renderer {
         format: wgpu::TextureFormat,
     ) -> PipelineKey {
         PipelineKey::of_scene(scene, program, self.cache.mode(), format)
+    }
+
+    /// Refuses a frame whose estimated raster cost ([`crate::scene::cost`]) is
+    /// past [`MAX_FRAME_AREA`], before anything is submitted.
+    fn check_work(&mut self, scene: &Scene, width: u32, height: u32) -> Result<(), RenderError> {
+        let key = CostKey::of(scene, width, height);
+        let area = match &self.cost {
+            Some((k, area)) if k.same(&key) => *area,
+            _ => {
+                let area = crate::scene::cost::raster_area(scene, width, height);
+                self.cost = Some((key, area));
+                area
+            }
+        };
+        if area > MAX_FRAME_AREA {
+            return Err(RenderError::TooMuchWork {
+                area,
+                limit: MAX_FRAME_AREA,
+            });
+        }
+        Ok(())
     }
 
     /// Creates the pipeline for `key` unless it exists; returns whether it was created.
@@ -268,7 +306,7 @@ impl Renderer {
         options: PassOptions,
     ) -> Result<(), RenderError> {
         super::target::check_size(device, target.width, target.height)?;
-        check_work(scene, target.width, target.height)?;
+        self.check_work(scene, target.width, target.height)?;
         let uniforms = FrameUniforms::new(scene, target.width as f32 / target.height as f32);
         queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&uniforms));
         let mesh = self.mesh_index(device, scene.mesh(), scene.shading == Shading::Flat)?;

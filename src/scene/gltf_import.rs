@@ -95,6 +95,14 @@ pub fn printable(s: &str) -> String {
         .collect()
 }
 
+/// Makes [`LoadError::Invalid`]s about `file`.
+fn invalid_in(file: &str) -> impl Fn(String) -> LoadError + '_ {
+    move |reason| LoadError::Invalid {
+        file: file.to_string(),
+        reason,
+    }
+}
+
 /// What is wrong with a file's content, before the file's name is attached
 /// (it becomes [`LoadError::Invalid`]).
 #[derive(Debug)]
@@ -218,10 +226,7 @@ fn load_inner(
     resources: Resources,
     scene_index: Option<usize>,
 ) -> Result<Imported, LoadError> {
-    let invalid = |reason: String| LoadError::Invalid {
-        file: file.to_string(),
-        reason,
-    };
+    let invalid = invalid_in(file);
     if let Some(json) = json_text(bytes)
         && json.len() > MAX_JSON_BYTES
     {
@@ -568,10 +573,7 @@ fn flatten(
     file: &str,
     out: &mut Imported,
 ) -> Result<Vec<RawLight>, LoadError> {
-    let invalid = |reason: String| LoadError::Invalid {
-        file: file.to_string(),
-        reason,
-    };
+    let invalid = invalid_in(file);
     let mut raw_lights = Vec::new();
     let mut decoded = Decoded::default();
     // (node, parent's world transform).
@@ -714,10 +716,7 @@ fn load_buffers(
     resources: &Resources,
     budget: &mut Budget,
 ) -> Result<Vec<Bytes>, LoadError> {
-    let invalid = |reason: String| LoadError::Invalid {
-        file: file.to_string(),
-        reason,
-    };
+    let invalid = invalid_in(file);
     let blob: Option<Bytes> = blob.map(Arc::from);
     if let Some(b) = &blob {
         budget
@@ -827,10 +826,7 @@ fn check_views_and_accessors(
     buffers: &[Bytes],
     file: &str,
 ) -> Result<(), LoadError> {
-    let invalid = |reason: String| LoadError::Invalid {
-        file: file.to_string(),
-        reason,
-    };
+    let invalid = invalid_in(file);
     for v in doc.views() {
         let len = buffers[v.buffer().index()].len();
         let end = v.offset().checked_add(v.length());

@@ -88,6 +88,18 @@ pub fn render_raw_f32(ctx: &GpuContext, scene: &Scene, width: u32, height: u32) 
     render_f32(ctx, scene, width, height, true)
 }
 
+/// The f64 reference image of `scene` under its own scheme: its triangles
+/// ray-cast per pixel centre, shaded with renormalized normals, as display
+/// values.
+pub fn reference(scene: &Scene, width: u32, height: u32) -> CoverageImage {
+    phong_lab::reference::raycast::cast(scene, width, height).shade(
+        scene.shading,
+        &scene.reference_material(),
+        &scene.reference_lighting(),
+        phong_lab::model::NormalHandling::Renormalize,
+    )
+}
+
 /// Renders and converts to a coverage image.
 pub fn render_coverage(ctx: &GpuContext, scene: &Scene, width: u32, height: u32) -> CoverageImage {
     metric::from_rgba32f(&render_f32(ctx, scene, width, height, false))
