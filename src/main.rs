@@ -35,10 +35,27 @@ fn main() -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e:#}");
+            eprintln!("error: {}", report(&e));
             ExitCode::FAILURE
         }
     }
+}
+
+/// An error and its causes on one line. phong-lab's error types write their
+/// cause into their own message (and also expose it as the source), so a
+/// cause whose text the line already holds is not repeated; a cause that
+/// adds something (an OS error under a context) is appended.
+#[cfg(not(target_arch = "wasm32"))]
+fn report(e: &anyhow::Error) -> String {
+    let mut line = e.to_string();
+    for cause in e.chain().skip(1) {
+        let text = cause.to_string();
+        if !line.contains(&text) {
+            line.push_str(": ");
+            line.push_str(&text);
+        }
+    }
+    line
 }
 
 /// `phong-lab view`: the viewer on the flags' scene.

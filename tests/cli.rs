@@ -106,6 +106,31 @@ fn bad_flags_fail_with_a_message_naming_the_flag() {
 }
 
 #[test]
+fn an_error_says_its_cause_once() {
+    // The error types write their cause into their message and expose it as
+    // the source too: printed as a chain, it came out twice.
+    let o = phong_lab(&["render", "--scene", "tests/gltf_invalid/nan_position.gltf"]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(err.matches("vertex 1 is NaN or Inf").count(), 1, "{err}");
+    let o = phong_lab(&[
+        "render",
+        "--light-kind",
+        "directional",
+        "--light-pos",
+        "0,0,0",
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(err.matches("has no length").count(), 1, "{err}");
+    // A cause that adds something still shows: the OS error under --out.
+    let o = phong_lab(&["render", "--size", "8x8", "--out", "/nonexistent-dir/a.png"]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("--out") && err.contains("No such file"),
+        "{err}"
+    );
+}
+
+#[test]
 fn a_negative_budget_names_its_flag() {
     let o = phong_lab(&["bench", "--budget", "-1"]);
     let err = String::from_utf8_lossy(&o.stderr);
