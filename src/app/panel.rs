@@ -362,8 +362,9 @@ fn attenuation_row(ui: &mut Ui, attenuation: &mut Attenuation) {
 fn model_picker(ui: &mut Ui, scene: &mut Scene, readout: &Readout, actions: &mut PanelActions) {
     let current = scene.model();
     let segments = current.segments().unwrap_or(DEFAULT_SEGMENTS);
+    // A file opened from the command line has no list name yet: say what it is.
     let shown = match current {
-        ModelChoice::Imported => readout.model_name.as_str(),
+        ModelChoice::Imported if !readout.model_name.is_empty() => readout.model_name.as_str(),
         other => other.title(),
     };
     let mut picked = None;
