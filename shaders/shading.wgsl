@@ -92,9 +92,20 @@ fn fs_phong(in: PhongOut, @builtin(front_facing) front: bool) -> @location(0) ve
     return display(phong_model(in.view_pos, n, in.tint));
 }
 
-// A constant colour: the cheapest fragment work with the same geometry and
-// depth state, used as the benchmark's "null" row.
+// The benchmark's floor: the least a rasterizer can do with the scheme's own
+// vertex and index buffers and depth state. The vertex stage reads the
+// position alone and writes nothing but the clip position; the fragment stage
+// writes a constant. Every row of the bench is given as a ratio to it.
+struct FloorIn {
+    @location(0) position: vec3<f32>,
+}
+
+@vertex
+fn vs_floor(v: FloorIn) -> @builtin(position) vec4<f32> {
+    return frame.clip_from_local * vec4<f32>(v.position, 1.0);
+}
+
 @fragment
-fn fs_null(in: PhongOut) -> @location(0) vec4<f32> {
-    return vec4<f32>(frame.kd.rgb, 1.0);
+fn fs_floor() -> @location(0) vec4<f32> {
+    return vec4<f32>(0.5, 0.5, 0.5, 1.0);
 }

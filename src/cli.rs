@@ -129,19 +129,31 @@ pub struct BenchArgs {
     /// Time loading this glTF file on the CPU (parse, validate, flatten) instead of sweeping.
     #[arg(long, value_name = "FILE")]
     pub load: Option<PathBuf>,
+    /// The scene to sweep and its parameters (as for `render`). Without
+    /// --scene the bench sweeps the sphere and the torus; --shading is
+    /// ignored (every scheme is swept) and --n sweeps that one shininess.
+    #[command(flatten)]
+    pub scene: SceneArgs,
 }
 
 impl BenchArgs {
-    /// What the bench runs.
-    pub fn options(&self) -> BenchOptions {
-        BenchOptions {
+    /// What the bench runs, with the scene built from the flags when
+    /// `--scene` was given (`explicit`).
+    pub fn options(&self, explicit: bool) -> Result<BenchOptions, CliError> {
+        Ok(BenchOptions {
             out: self.out.clone(),
             quick: self.quick,
             budget: self.budget,
             variants: self.variants,
             load: self.load.clone(),
+            scene: if explicit {
+                Some(self.scene.build()?)
+            } else {
+                None
+            },
+            shininess: self.scene.n,
             lookahead: crate::app::prefetch::neighbours,
-        }
+        })
     }
 }
 

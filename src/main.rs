@@ -6,7 +6,7 @@ use std::process::ExitCode;
 #[cfg(not(target_arch = "wasm32"))]
 use anyhow::Context as _;
 #[cfg(not(target_arch = "wasm32"))]
-use clap::Parser as _;
+use clap::{CommandFactory as _, FromArgMatches as _};
 #[cfg(not(target_arch = "wasm32"))]
 use phong_lab::cli::{Cli, Command, RenderArgs, SceneArgs};
 #[cfg(not(target_arch = "wasm32"))]
@@ -22,12 +22,17 @@ fn main() {
 #[cfg(not(target_arch = "wasm32"))]
 fn main() -> ExitCode {
     env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).init();
-    let cli = Cli::parse();
+    let matches = Cli::command().get_matches();
+    let cli = Cli::from_arg_matches(&matches).unwrap_or_else(|e| e.exit());
+    // `bench` sweeps the sphere and the torus unless --scene names a scene.
+    let bench_scene = matches
+        .subcommand_matches("bench")
+        .is_some_and(|m| m.value_source("scene") == Some(clap::parser::ValueSource::CommandLine));
     let result = match cli.command {
         None => phong_lab::app::run_native(phong_lab::scene::Scene::seed()),
         Some(Command::View(args)) => view(&args),
         Some(Command::Render(args)) => render(&args),
-        Some(Command::Bench(args)) => bench(&args),
+        Some(Command::Bench(args)) => bench(&args, bench_scene),
         Some(Command::Shader(args)) => phong_lab::cli::shader_text(&args)
             .map(|text| print!("{text}"))
             .map_err(anyhow::Error::from),
@@ -68,7 +73,7 @@ fn view(args: &phong_lab::cli::ViewArgs) -> anyhow::Result<()> {
 /// `phong-lab bench`, with the drivers' on-disk shader caches off so that
 /// pipeline creation is timed cold.
 #[cfg(not(target_arch = "wasm32"))]
-fn bench(args: &phong_lab::cli::BenchArgs) -> anyhow::Result<()> {
+fn bench(args: &phong_lab::cli::BenchArgs, explicit_scene: bool) -> anyhow::Result<()> {
     // SAFETY: set at the edge, before any other thread exists or a driver is loaded.
     unsafe {
         // Mesa keeps a shader cache on disk.
@@ -76,7 +81,7 @@ fn bench(args: &phong_lab::cli::BenchArgs) -> anyhow::Result<()> {
         // NVIDIA's driver keeps its own.
         std::env::set_var("__GL_SHADER_DISK_CACHE", "0");
     }
-    Ok(phong_lab::bench::run_cli(&args.options())?)
+    Ok(phong_lab::bench::run_cli(&args.options(explicit_scene)?)?)
 }
 
 /// `phong-lab render`: the scene through the shared renderer, to a PNG.

@@ -1,7 +1,16 @@
 //! `phong-lab bench --quick` end to end: a well-formed CSV, a plot, the
-//! "auto" pick printed last. Checks, not timings.
+//! "auto" pick printed last; the floor draws what its scheme draws; passes
+//! in one submission keep their own uniforms. Checks, not timings.
+
+mod common;
 
 use std::process::Command;
+
+use phong_lab::bench::timing;
+use phong_lab::render::renderer::{PassOptions, RenderTarget, UNIFORM_SLOTS, slot_offset};
+use phong_lab::render::target::DISPLAY_FORMAT;
+use phong_lab::render::{OffscreenTarget, RenderError, Renderer};
+use phong_lab::scene::{ModelChoice, Scene, Shading};
 
 #[test]
 fn quick_bench_writes_a_well_formed_csv_and_plot() {
@@ -27,7 +36,12 @@ fn quick_bench_writes_a_well_formed_csv_and_plot() {
         "width",
         "height",
         "gpu_ms_median",
-        "ratio_to_null",
+        "round_spread",
+        "unstable",
+        "floor_ms",
+        "ratio_to_floor",
+        "below_floor",
+        "reference",
         "shading_mean_levels",
         "shading_p99_levels",
         "shading_max_levels",
@@ -37,14 +51,19 @@ fn quick_bench_writes_a_well_formed_csv_and_plot() {
         assert!(header.contains(&col), "missing column {col}");
     }
     let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
-    // The quick sweep: 2 models × 3 tessellations × 1 size × (3 schemes × 2 n + null).
-    assert_eq!(rows.len(), 2 * 3 * 7);
+    // The quick sweep: 2 models × 3 tessellations × 1 size × 3 schemes × (2 n + floor).
+    assert_eq!(rows.len(), 2 * 3 * 3 * 3);
     let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
     for r in &rows {
         assert_eq!(r.len(), header.len(), "{r:?}");
         let ms: f64 = r[col("gpu_ms_median")].parse().unwrap();
         assert!(ms.is_finite() && ms > 0.0, "{r:?}");
-        if r[col("scheme")] != "null" {
+        assert_eq!(r[col("reference")], "analytic-surface", "{r:?}");
+        let ratio: f64 = r[col("ratio_to_floor")].parse().unwrap();
+        assert!(ratio.is_finite() && ratio > 0.0, "{r:?}");
+        if r[col("scheme")].starts_with("floor-") {
+            assert_eq!(ratio, 1.0, "a floor is its own floor: {r:?}");
+        } else {
             let p99: f64 = r[col("shading_p99_levels")].parse().unwrap();
             assert!((0.0..=255.0).contains(&p99), "{r:?}");
         }
@@ -79,4 +98,144 @@ fn quick_bench_writes_a_well_formed_csv_and_plot() {
         stdout.contains("Auto pick") && last.contains("segments"),
         "{last}"
     );
+}
+
+/// `bench --quick --scene FILE` on a shipped model: one geometry, every
+/// scheme's floor and rows, measured against the mesh's own f64 reference.
+#[test]
+fn quick_bench_of_a_file_measures_against_the_mesh_reference() {
+    let dir = std::env::temp_dir().join(format!("phong-lab-bench-file-{}", std::process::id()));
+    let model = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/spot.glb");
+    let o = Command::new(env!("CARGO_BIN_EXE_phong-lab"))
+        .args(["bench", "--quick", "--scene", model, "--n", "32"])
+        .args(["--out", dir.to_str().unwrap()])
+        .env("RUST_LOG", "off")
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        o.status.success(),
+        "{}\n{stdout}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let csv = std::fs::read_to_string(dir.join("accuracy.csv")).unwrap();
+    let rows = phong_lab::bench::sweep::parse_csv(&csv).unwrap();
+    // One mesh × 1 size × 3 schemes × (the one n given + floor).
+    assert_eq!(rows.len(), 3 * 2, "{csv}");
+    for r in &rows {
+        assert_eq!(r.model, ModelChoice::Imported);
+        assert_eq!(r.reference, phong_lab::bench::sweep::Reference::Mesh);
+        if let Some(e) = r.error {
+            assert_eq!(r.shininess, 32.0);
+            // Phong against the mesh's own Phong reference is quantization
+            // and f32 alone: the seed's bound (tests/reference.rs) holds.
+            if r.scheme.shading() == Shading::Phong {
+                assert!(e.shading.p99 <= 1.0, "{r:?}");
+            }
+        }
+    }
+    assert!(stdout.contains("rows unstable"), "{stdout}");
+}
+
+/// The floor draws what its scheme draws: the same vertex and fragment
+/// invocations (pipeline-statistics queries), Flat's floor on Flat's
+/// flattened buffers.
+#[test]
+fn each_floor_runs_as_many_invocations_as_its_scheme() {
+    let ctx = common::gpu();
+    let mut renderer = Renderer::new(&ctx.device);
+    let target = OffscreenTarget::new(&ctx.device, 320, 240, DISPLAY_FORMAT).unwrap();
+    let mut scene = Scene::with_model(ModelChoice::Torus { segments: 24 }).unwrap();
+    for shading in Shading::ALL {
+        scene.shading = shading;
+        let mut count = |floor| {
+            timing::invocations(ctx, &mut renderer, &scene, &target, floor)
+                .unwrap()
+                .expect("lavapipe has pipeline-statistics queries")
+        };
+        let (drawn, floor) = (count(false), count(true));
+        assert_eq!(drawn, floor, "{shading:?}");
+        assert!(
+            drawn.fragment > 1000,
+            "the torus covers the target: {drawn:?}"
+        );
+        if shading == Shading::Flat {
+            let flattened = 3 * scene.mesh().triangle_count() as u64;
+            assert_eq!(
+                floor.vertex, flattened,
+                "Flat's floor draws the flattened mesh"
+            );
+        }
+    }
+}
+
+/// Two passes with different scenes in one submission, each in its own
+/// uniform slot, draw what each draws alone: a shared slot would give both
+/// the later write.
+#[test]
+fn passes_in_one_submission_keep_their_own_uniforms() {
+    let ctx = common::gpu();
+    let mut renderer = Renderer::new(&ctx.device);
+    let mut a = Scene::seed();
+    let mut b = Scene::seed();
+    a.material.kd = glam::Vec3::new(0.9, 0.1, 0.1);
+    b.material.kd = glam::Vec3::new(0.1, 0.9, 0.1);
+    b.shading = Shading::Gouraud;
+    let targets =
+        [0, 1].map(|_| OffscreenTarget::new(&ctx.device, 160, 120, DISPLAY_FORMAT).unwrap());
+    let mut encoder = ctx.device.create_command_encoder(&Default::default());
+    for (slot, (scene, target)) in [&a, &b].into_iter().zip(&targets).enumerate() {
+        let options = PassOptions {
+            slot: slot as u32,
+            ..Default::default()
+        };
+        renderer
+            .encode(
+                &ctx.device,
+                &ctx.queue,
+                &mut encoder,
+                scene,
+                &RenderTarget::from(target),
+                options,
+            )
+            .unwrap();
+    }
+    ctx.queue.submit([encoder.finish()]);
+    for (scene, target) in [&a, &b].into_iter().zip(&targets) {
+        let together = target.read_rgba8(&ctx.device, &ctx.queue).unwrap();
+        let alone = common::render_rgba8(ctx, scene, 160, 120);
+        assert!(together == alone, "a pass saw another pass's uniforms");
+    }
+}
+
+#[test]
+fn a_slot_past_the_last_is_an_error_not_a_wild_write() {
+    let ctx = common::gpu();
+    let mut renderer = Renderer::new(&ctx.device);
+    let target = OffscreenTarget::new(&ctx.device, 8, 8, DISPLAY_FORMAT).unwrap();
+    let mut encoder = ctx.device.create_command_encoder(&Default::default());
+    let options = PassOptions {
+        slot: UNIFORM_SLOTS,
+        ..Default::default()
+    };
+    let e = renderer
+        .encode(
+            &ctx.device,
+            &ctx.queue,
+            &mut encoder,
+            &Scene::seed(),
+            &RenderTarget::from(&target),
+            options,
+        )
+        .unwrap_err();
+    assert!(matches!(e, RenderError::NoSuchSlot { .. }), "{e}");
+}
+
+#[test]
+fn uniform_slots_sit_on_the_alignment() {
+    // A 752-byte block under a 256-byte alignment takes 768 bytes a slot.
+    assert_eq!(slot_offset(0, 752, 256), 0);
+    assert_eq!(slot_offset(1, 752, 256), 768);
+    assert_eq!(slot_offset(3, 768, 256), 3 * 768);
+    assert_eq!(slot_offset(2, 1, 64), 128);
 }

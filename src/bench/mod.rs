@@ -13,7 +13,7 @@ use std::path::{Path, PathBuf};
 
 use crate::render::shader::Specialization;
 use crate::render::{GpuContext, PipelineKey, RenderError};
-use crate::scene::{SceneError, gltf_import};
+use crate::scene::{Scene, SceneError, gltf_import};
 
 /// What `phong-lab bench` runs.
 #[derive(Clone, Debug)]
@@ -28,6 +28,11 @@ pub struct BenchOptions {
     pub variants: bool,
     /// Time loading this glTF file instead of sweeping.
     pub load: Option<PathBuf>,
+    /// Sweep this scene (with its material, lights and camera) instead of
+    /// the sphere and the torus.
+    pub scene: Option<Scene>,
+    /// Sweep this one shininess instead of the sweep's list.
+    pub shininess: Option<f32>,
     /// The viewer's build-ahead policy, for `--variants`' hitch measurement
     /// (the viewer sits above the bench, so its caller hands it down).
     pub lookahead: Lookahead,
@@ -110,18 +115,14 @@ pub fn run_cli(args: &BenchOptions) -> Result<(), BenchError> {
     if args.variants {
         return run_variants(&ctx, args);
     }
-    let config = if args.quick {
-        sweep::SweepConfig::quick(args.budget)
-    } else {
-        sweep::SweepConfig::full(args.budget)
-    };
+    let config = sweep_config(args)?;
     let bar = indicatif::ProgressBar::new(config.len() as u64);
     bar.set_style(indicatif::ProgressStyle::with_template(
         "{bar:40} {pos}/{len} {elapsed} {msg}",
     )?);
-    let rows = sweep::run(&ctx, &config, |msg| {
+    let rows = sweep::run(&ctx, &config, |msg, rows| {
         bar.set_message(msg.to_string());
-        bar.inc(1);
+        bar.inc(rows as u64);
     })?;
     bar.finish_and_clear();
     println!("{}", sweep::markdown(&rows));
@@ -134,7 +135,24 @@ pub fn run_cli(args: &BenchOptions) -> Result<(), BenchError> {
         "{}",
         sweep::picks_text(&sweep::auto_picks(&rows, args.budget), args.budget)
     );
+    println!("{}", sweep::verdict(&rows));
     std::io::stdout().flush().map_err(io(Path::new("stdout")))
+}
+
+/// The sweep `args` ask for: full or quick, of the sphere and torus or of one scene.
+fn sweep_config(args: &BenchOptions) -> Result<sweep::SweepConfig, BenchError> {
+    let mut config = if args.quick {
+        sweep::SweepConfig::quick(args.budget)?
+    } else {
+        sweep::SweepConfig::full(args.budget)?
+    };
+    if let Some(scene) = &args.scene {
+        config = config.of_scene(scene.clone());
+    }
+    if let Some(n) = args.shininess {
+        config.shininess = vec![n];
+    }
+    Ok(config)
 }
 
 fn run_variants(ctx: &GpuContext, args: &BenchOptions) -> Result<(), BenchError> {

@@ -10,35 +10,39 @@ use crate::render::{GpuContext, OffscreenTarget, Renderer};
 use crate::scene::{ModelChoice, Scene, Shading};
 
 use super::BenchError;
-use super::timing::{self, Invocations, Timing};
-use crate::reference::analytic;
+use super::timing::{self, Config, Invocations, Schedule, Timing, UNSTABLE_SPREAD};
+use crate::model::NormalHandling;
+use crate::reference::{analytic, raycast};
+use crate::scene::SceneError;
 
 /// What to sweep.
 #[derive(Clone, Debug)]
 pub struct SweepConfig {
+    /// The scenes, each with its material, lights and camera. A sphere or a
+    /// torus is tessellated at each of `segments`; the seed and a file's
+    /// mesh are measured as they are.
+    pub scenes: Vec<Scene>,
     /// Schemes.
     pub schemes: Vec<Shading>,
-    /// Models: sphere and torus (their segment counts are replaced by `segments`).
-    pub models: Vec<ModelChoice>,
-    /// Segment counts.
+    /// Segment counts (for the sphere and the torus).
     pub segments: Vec<u32>,
     /// Shininess exponents.
     pub shininess: Vec<f32>,
     /// Resolutions.
     pub resolutions: Vec<(u32, u32)>,
-    /// Untimed frames before measuring.
-    pub warmup: usize,
-    /// Timed frames.
-    pub frames: usize,
+    /// How the configurations of one geometry are timed against each other.
+    pub schedule: Schedule,
     /// The error budget in 8-bit levels, for the "auto" pick.
     pub budget: f64,
 }
 
-/// What a row measured: a scheme, or the floor (the null fragment shader).
+/// What a row measured: a scheme, or a scheme's floor.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Scheme {
-    /// The constant-colour fragment shader on the same geometry.
-    Null,
+    /// The floor of a scheme: its own vertex and index buffers (Flat's
+    /// flattened ones for Flat) and depth state, through the position-only
+    /// vertex stage and the constant fragment stage.
+    Floor(Shading),
     /// One of the interpolation schemes.
     Shaded(Shading),
 }
@@ -47,66 +51,122 @@ impl Scheme {
     /// The name in tables and the CSV.
     pub fn name(self) -> &'static str {
         match self {
-            Scheme::Null => "null",
+            Scheme::Floor(Shading::Flat) => "floor-flat",
+            Scheme::Floor(Shading::Gouraud) => "floor-gouraud",
+            Scheme::Floor(Shading::Phong) => "floor-phong",
             Scheme::Shaded(s) => s.name(),
         }
     }
 
     /// The scheme named `name` (as written by [`Scheme::name`]).
     pub fn from_name(name: &str) -> Option<Scheme> {
-        if name == "null" {
-            return Some(Scheme::Null);
-        }
         Shading::ALL
             .into_iter()
+            .flat_map(|s| [Scheme::Floor(s), Scheme::Shaded(s)])
             .find(|s| s.name() == name)
-            .map(Scheme::Shaded)
+    }
+
+    /// The interpolation scheme, of a row or of its floor.
+    pub fn shading(self) -> Shading {
+        match self {
+            Scheme::Floor(s) | Scheme::Shaded(s) => s,
+        }
     }
 }
 
-/// The procedural models the sweep tessellates.
-fn procedural_models() -> Vec<ModelChoice> {
-    vec![
+/// What a row's error is measured against.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Reference {
+    /// The exact surface the mesh approximates (sphere, torus), ray-cast per
+    /// pixel and shaded in f64.
+    Analytic,
+    /// The mesh itself, ray-cast per pixel and shaded in f64 with its
+    /// interpolated, renormalized normal: Phong's way. Against it Flat and
+    /// Gouraud show the interpolation error they add; Phong's error is only
+    /// quantization and f32, by construction.
+    Mesh,
+}
+
+impl Reference {
+    /// The name in the CSV.
+    pub fn name(self) -> &'static str {
+        match self {
+            Reference::Analytic => "analytic-surface",
+            Reference::Mesh => "mesh-f64-phong",
+        }
+    }
+}
+
+/// The sphere and the torus with the seed's material, lights and camera.
+fn procedural_scenes() -> Result<Vec<Scene>, SceneError> {
+    [
         ModelChoice::Sphere { segments: 64 },
         ModelChoice::Torus { segments: 64 },
     ]
+    .into_iter()
+    .map(Scene::with_model)
+    .collect()
 }
 
 impl SweepConfig {
-    /// The full sweep.
-    pub fn full(budget: f64) -> Self {
-        SweepConfig {
+    /// The full sweep of the sphere and the torus.
+    pub fn full(budget: f64) -> Result<Self, SceneError> {
+        Ok(SweepConfig {
+            scenes: procedural_scenes()?,
             schemes: Shading::ALL.to_vec(),
-            models: procedural_models(),
             segments: vec![8, 16, 32, 64, 128, 512, 2048],
             shininess: vec![4.0, 16.0, 128.0, 1024.0],
             resolutions: vec![(1280, 720), (1920, 1080)],
-            warmup: 3,
-            frames: 15,
+            schedule: Schedule {
+                passes: 4,
+                rounds: 9,
+                warmup_ms: 300.0,
+                max_warmup_rounds: 50,
+            },
             budget,
-        }
+        })
     }
 
-    /// A short sweep: under a minute on lavapipe.
-    pub fn quick(budget: f64) -> Self {
-        SweepConfig {
+    /// A short sweep: about a minute on lavapipe.
+    pub fn quick(budget: f64) -> Result<Self, SceneError> {
+        Ok(SweepConfig {
+            scenes: procedural_scenes()?,
             schemes: Shading::ALL.to_vec(),
-            models: procedural_models(),
             segments: vec![8, 32, 128],
             shininess: vec![16.0, 128.0],
             resolutions: vec![(640, 360)],
-            warmup: 1,
-            frames: 5,
+            schedule: Schedule {
+                passes: 2,
+                rounds: 3,
+                warmup_ms: 0.0,
+                max_warmup_rounds: 3,
+            },
             budget,
+        })
+    }
+
+    /// The same sweep of one scene instead (a tessellation sweep only if it
+    /// is a sphere or a torus).
+    pub fn of_scene(mut self, scene: Scene) -> Self {
+        self.scenes = vec![scene];
+        self
+    }
+
+    /// The geometries of one scene: one per segment count for a sphere or
+    /// torus, the scene as it is otherwise.
+    fn geometries(&self, scene: &Scene) -> usize {
+        match scene.model().segments() {
+            Some(_) => self.segments.len(),
+            None => 1,
         }
     }
 
-    /// Configurations measured (including the null rows).
+    /// Rows measured: per geometry and size, each scheme's floor and each
+    /// scheme × shininess.
     pub fn len(&self) -> usize {
-        self.models.len()
-            * self.segments.len()
-            * self.resolutions.len()
-            * (self.schemes.len() * self.shininess.len() + 1)
+        let per = self.schemes.len() * (self.shininess.len() + 1);
+        let geometries: usize = self.scenes.iter().map(|s| self.geometries(s)).sum();
+        geometries * self.resolutions.len() * per
     }
 
     /// Whether there is nothing to measure.
@@ -118,27 +178,30 @@ impl SweepConfig {
 /// One measured configuration.
 #[derive(Clone, Debug)]
 pub struct Row {
-    /// The scheme, or the null floor.
+    /// The scheme, or a floor.
     pub scheme: Scheme,
     /// The model, with its tessellation.
     pub model: ModelChoice,
-    /// Segment count.
+    /// Segment count (0 for the seed and files).
     pub segments: u32,
     /// Triangles drawn.
     pub triangles: usize,
-    /// Shininess (NaN for the null row, whose colour is constant).
+    /// Shininess (NaN for a floor, whose colour is constant).
     pub shininess: f32,
     /// Target width.
     pub width: u32,
     /// Target height.
     pub height: u32,
-    /// Frame time.
+    /// Pass time.
     pub timing: Timing,
-    /// The null row's median for the same geometry and size.
-    pub null_ms: f64,
+    /// The floor of this row's scheme, same geometry and size, timed in the
+    /// same rounds.
+    pub floor: Timing,
     /// Shader invocations, where supported.
     pub invocations: Option<Invocations>,
-    /// Error against the analytic reference (None for the null row).
+    /// What the error is measured against.
+    pub reference: Reference,
+    /// Error against the reference (None for a floor).
     pub error: Option<Comparison>,
     /// Covered pixels in the reference.
     pub reference_pixels: usize,
@@ -155,10 +218,19 @@ pub const HIGHLIGHT_TOLERANCE: f64 = 8.0;
 /// well-tessellated torus at 1280×720 differs on ~0.1%).
 pub const GEOMETRIC_BUDGET: f64 = 0.005;
 
+/// Most unstable rows, as a share of all, for a run to count as a result.
+pub const MAX_UNSTABLE_SHARE: f64 = 0.05;
+
 impl Row {
-    /// Time as a ratio to the null row.
+    /// Time as a ratio to the row's floor.
     pub fn ratio(&self) -> f64 {
-        self.timing.median_ms / self.null_ms
+        self.timing.median_ms / self.floor.median_ms
+    }
+
+    /// Whether the row is faster than its floor by more than both spreads:
+    /// its p90 under the floor's p10. That is a measurement bug.
+    pub fn below_floor(&self) -> bool {
+        matches!(self.scheme, Scheme::Shaded(_)) && self.timing.p90_ms < self.floor.p10_ms
     }
 
     /// Whether the highlight's peak is within `HIGHLIGHT_TOLERANCE` levels.
@@ -189,29 +261,59 @@ fn peak(image: &metric::CoverageImage) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// The analytic references of one model at one size, one per shininess.
+/// The references of one scene at one size, one image per shininess.
 struct References {
+    kind: Reference,
     images: HashMap<u32, metric::CoverageImage>,
     pixels: usize,
 }
 
 impl References {
+    /// The analytic surface's where the scene has one (the same for every
+    /// tessellation), else the mesh's own.
     fn new(
         scene: &Scene,
         config: &SweepConfig,
         width: u32,
         height: u32,
     ) -> Result<Self, BenchError> {
-        let surface = scene.surface().ok_or(analytic::Unavailable::NoSurface)?;
-        let hits = analytic::cast(surface, scene, width, height)?;
-        let mut images = HashMap::new();
-        for &n in &config.shininess {
+        let with_n = |n: f32| {
             let mut s = scene.clone();
             s.material.shininess = n;
-            images.insert(n.to_bits(), hits.shade(&s));
-        }
-        let pixels = hits.hits.iter().filter(|h| h.is_some()).count();
-        Ok(References { images, pixels })
+            s
+        };
+        let (kind, images): (Reference, HashMap<u32, metric::CoverageImage>) = match scene.surface()
+        {
+            Some(surface) => {
+                let hits = analytic::cast(surface, scene, width, height)?;
+                let images = config
+                    .shininess
+                    .iter()
+                    .map(|&n| (n.to_bits(), hits.shade(&with_n(n))));
+                (Reference::Analytic, images.collect())
+            }
+            None => {
+                let hits = raycast::cast(scene, width, height);
+                let shade = |s: &Scene| {
+                    let (m, l) = (s.reference_material(), s.reference_lighting());
+                    hits.shade(Shading::Phong, &m, &l, NormalHandling::Renormalize)
+                };
+                let images = config
+                    .shininess
+                    .iter()
+                    .map(|&n| (n.to_bits(), shade(&with_n(n))));
+                (Reference::Mesh, images.collect())
+            }
+        };
+        let pixels = images
+            .values()
+            .next()
+            .map_or(0, |i| i.iter().filter(|p| p.is_some()).count());
+        Ok(References {
+            kind,
+            images,
+            pixels,
+        })
     }
 }
 
@@ -223,76 +325,103 @@ struct Bench<'a> {
     config: &'a SweepConfig,
 }
 
+/// One configuration of a geometry: its scene and whether it is the floor.
+struct Case {
+    scheme: Scheme,
+    scene: Scene,
+}
+
+impl Case {
+    fn is_floor(&self) -> bool {
+        matches!(self.scheme, Scheme::Floor(_))
+    }
+}
+
 impl Bench<'_> {
-    /// The null row and every scheme × shininess row of one tessellation.
-    fn geometry(
-        &mut self,
-        mut scene: Scene,
-        references: &References,
-        progress: &mut impl FnMut(&str),
-    ) -> Result<Vec<Row>, BenchError> {
-        let (ctx, config) = (self.ctx, self.config);
-        let (width, height) = (self.target.width, self.target.height);
-        let model = scene.model();
-        let triangles = scene.mesh().triangle_count();
-        let null = timing::time_frames(
-            ctx,
-            &mut self.renderer,
-            &scene,
-            &self.target,
-            true,
-            config.warmup,
-            config.frames,
-        )?;
-        let row = |scheme, shininess, timing| Row {
-            scheme,
-            model,
-            segments: model.segments().unwrap_or(0),
-            triangles,
-            shininess,
-            width,
-            height,
-            timing,
-            null_ms: null.median_ms,
-            invocations: None,
-            error: None,
-            reference_pixels: references.pixels,
-            highlight_peak_error: f64::NAN,
-        };
-        let mut rows = vec![row(Scheme::Null, f32::NAN, null)];
-        progress(&format!("{} null {width}x{height}", describe(model)));
-        for &shading in &config.schemes {
-            scene.shading = shading;
-            for &n in &config.shininess {
-                scene.material.shininess = n;
-                let mut r = row(Scheme::Shaded(shading), n, self.time(&scene)?);
-                r.invocations = timing::invocations(ctx, &mut self.renderer, &scene, &self.target)?;
-                let image = self.image(&scene)?;
-                let reference = &references.images[&n.to_bits()];
-                r.error = Some(metric::compare(&image, reference));
-                r.highlight_peak_error = (peak(&image) - peak(reference)).abs();
-                rows.push(r);
-                progress(&format!(
-                    "{} {} n={n} {width}x{height}",
-                    describe(model),
-                    shading.name()
-                ));
+    /// Each scheme's floor, then its shininess values, for one geometry.
+    fn cases(&self, scene: &Scene) -> Vec<Case> {
+        let mut cases = Vec::new();
+        for &shading in &self.config.schemes {
+            let mut s = scene.clone();
+            s.shading = shading;
+            cases.push(Case {
+                scheme: Scheme::Floor(shading),
+                scene: s.clone(),
+            });
+            for &n in &self.config.shininess {
+                s.material.shininess = n;
+                cases.push(Case {
+                    scheme: Scheme::Shaded(shading),
+                    scene: s.clone(),
+                });
             }
         }
-        Ok(rows)
+        cases
     }
 
-    fn time(&mut self, scene: &Scene) -> Result<Timing, BenchError> {
-        let c = self.config;
-        Ok(timing::time_frames(
-            self.ctx,
+    /// Every case of one geometry, timed against each other in interleaved rounds.
+    fn geometry(&mut self, scene: &Scene, references: &References) -> Result<Vec<Row>, BenchError> {
+        let (ctx, config) = (self.ctx, self.config);
+        let (width, height) = (self.target.width, self.target.height);
+        let cases = self.cases(scene);
+        let configs: Vec<Config> = cases
+            .iter()
+            .map(|c| Config {
+                scene: &c.scene,
+                floor: c.is_floor(),
+            })
+            .collect();
+        let timings = timing::time_interleaved(
+            ctx,
             &mut self.renderer,
-            scene,
             &self.target,
-            false,
-            c.warmup,
-            c.frames,
-        )?)
+            &configs,
+            config.schedule,
+        )?;
+        let floor_of = |shading: Shading| {
+            cases
+                .iter()
+                .position(|c| c.scheme == Scheme::Floor(shading))
+                .map(|i| timings[i])
+        };
+        let model = scene.model();
+        let mut rows = Vec::with_capacity(cases.len());
+        for (case, timing) in cases.iter().zip(&timings) {
+            let s = &case.scene;
+            let floor = case.scheme.shading();
+            let mut r = Row {
+                scheme: case.scheme,
+                model,
+                segments: model.segments().unwrap_or(0),
+                triangles: scene.mesh().triangle_count(),
+                shininess: f32::NAN,
+                width,
+                height,
+                timing: *timing,
+                floor: floor_of(floor).unwrap_or(*timing),
+                invocations: timing::invocations(
+                    ctx,
+                    &mut self.renderer,
+                    s,
+                    &self.target,
+                    case.is_floor(),
+                )?,
+                reference: references.kind,
+                error: None,
+                reference_pixels: references.pixels,
+                highlight_peak_error: f64::NAN,
+            };
+            if let Scheme::Shaded(_) = case.scheme {
+                let n = s.material.shininess;
+                let image = self.image(s)?;
+                let reference = &references.images[&n.to_bits()];
+                r.shininess = n;
+                r.error = Some(metric::compare(&image, reference));
+                r.highlight_peak_error = (peak(&image) - peak(reference)).abs();
+            }
+            rows.push(r);
+        }
+        Ok(rows)
     }
 
     fn image(&mut self, scene: &Scene) -> Result<metric::CoverageImage, BenchError> {
@@ -305,7 +434,7 @@ impl Bench<'_> {
     }
 }
 
-/// "sphere 64" or "seed".
+/// "sphere 64", "seed" or "file".
 fn describe(model: ModelChoice) -> String {
     match model.segments() {
         Some(s) => format!("{} {s}", model.name()),
@@ -313,11 +442,28 @@ fn describe(model: ModelChoice) -> String {
     }
 }
 
-/// Runs the sweep, calling `progress` after each configuration.
+/// The scene at each tessellation the sweep asks for.
+fn tessellations(scene: &Scene, config: &SweepConfig) -> Result<Vec<Scene>, SceneError> {
+    let model = scene.model();
+    if model.segments().is_none() {
+        return Ok(vec![scene.clone()]);
+    }
+    config
+        .segments
+        .iter()
+        .map(|&n| {
+            let mut s = scene.clone();
+            s.set_model(model.with_segments(n))?;
+            Ok(s)
+        })
+        .collect()
+}
+
+/// Runs the sweep, calling `progress` after each geometry with its rows.
 pub fn run(
     ctx: &GpuContext,
     config: &SweepConfig,
-    mut progress: impl FnMut(&str),
+    mut progress: impl FnMut(&str, usize),
 ) -> Result<Vec<Row>, BenchError> {
     let mut rows = Vec::new();
     let mut renderer = Renderer::new(&ctx.device);
@@ -329,12 +475,15 @@ pub fn run(
             target,
             config,
         };
-        for &model in &config.models {
-            let base = Scene::with_model(model.with_segments(config.segments[0]))?;
-            let references = References::new(&base, config, width, height)?;
-            for &segments in &config.segments {
-                let scene = Scene::with_model(model.with_segments(segments))?;
-                rows.extend(bench.geometry(scene, &references, &mut progress)?);
+        for base in &config.scenes {
+            let references = References::new(base, config, width, height)?;
+            for scene in tessellations(base, config)? {
+                let geometry = bench.geometry(&scene, &references)?;
+                progress(
+                    &format!("{} {width}x{height}", describe(scene.model())),
+                    geometry.len(),
+                );
+                rows.extend(geometry);
             }
         }
         renderer = bench.renderer;
@@ -342,13 +491,52 @@ pub fn run(
     Ok(rows)
 }
 
+/// What the end of a run says about its own measurement: how many rows are
+/// unstable (and whether that is too many for a result), and which rows came
+/// in under their floor.
+pub fn verdict(rows: &[Row]) -> String {
+    let unstable = rows.iter().filter(|r| r.timing.unstable()).count();
+    let share = unstable as f64 / rows.len().max(1) as f64;
+    let mut out = format!(
+        "{unstable} of {} rows unstable (round medians' p90/p10 > {UNSTABLE_SPREAD}).\n",
+        rows.len()
+    );
+    if share > MAX_UNSTABLE_SHARE {
+        let _ = writeln!(
+            out,
+            "NOT A RESULT: {:.1}% of the rows are unstable, more than {:.0}%; rerun on a quieter machine.",
+            share * 100.0,
+            MAX_UNSTABLE_SHARE * 100.0
+        );
+    }
+    let below: Vec<&Row> = rows.iter().filter(|r| r.below_floor()).collect();
+    if below.is_empty() {
+        out.push_str("No row is under its floor.\n");
+    }
+    for r in below {
+        let _ = writeln!(
+            out,
+            "MEASUREMENT BUG: {} {} n={} {}x{} takes {:.4} ms (p90), under its floor's p10 {:.4} ms",
+            describe(r.model),
+            r.scheme.name(),
+            r.shininess,
+            r.width,
+            r.height,
+            r.timing.p90_ms,
+            r.floor.p10_ms
+        );
+    }
+    out
+}
+
 /// The CSV: one row per configuration, explicit column names.
 pub fn csv(rows: &[Row]) -> String {
     let mut out = String::from(
         "scheme,model,segments,triangles,shininess,width,height,gpu_ms_median,gpu_ms_p10,gpu_ms_p90,\
-         time_source,null_ms,ratio_to_null,shading_pixels,shading_mean_levels,shading_p99_levels,\
-         shading_max_levels,geometric_pixels,geometric_fraction,highlight_peak_error_levels,\
-         highlight_captured,vertex_invocations,fragment_invocations\n",
+         round_spread,unstable,time_source,floor_ms,floor_p10,floor_p90,ratio_to_floor,below_floor,\
+         reference,shading_pixels,shading_mean_levels,shading_p99_levels,shading_max_levels,\
+         geometric_pixels,geometric_fraction,highlight_peak_error_levels,highlight_captured,\
+         vertex_invocations,fragment_invocations\n",
     );
     for r in rows {
         let e = r.error.unwrap_or_default();
@@ -357,9 +545,10 @@ pub fn csv(rows: &[Row]) -> String {
         });
         let opt = |present: bool, v: String| if present { v } else { String::new() };
         let has = r.error.is_some();
+        let t = &r.timing;
         let _ = writeln!(
             out,
-            "{},{},{},{},{},{},{},{:.5},{:.5},{:.5},{},{:.5},{:.4},{},{},{},{},{},{},{},{},{vi},{fi}",
+            "{},{},{},{},{},{},{},{:.5},{:.5},{:.5},{:.4},{},{},{:.5},{:.5},{:.5},{:.4},{},{},{},{},{},{},{},{},{},{},{vi},{fi}",
             r.scheme.name(),
             r.model.name(),
             r.segments,
@@ -367,12 +556,18 @@ pub fn csv(rows: &[Row]) -> String {
             opt(has, format!("{}", r.shininess)),
             r.width,
             r.height,
-            r.timing.median_ms,
-            r.timing.p10_ms,
-            r.timing.p90_ms,
-            r.timing.source.name(),
-            r.null_ms,
+            t.median_ms,
+            t.p10_ms,
+            t.p90_ms,
+            t.round_spread,
+            t.unstable(),
+            t.source.name(),
+            r.floor.median_ms,
+            r.floor.p10_ms,
+            r.floor.p90_ms,
             r.ratio(),
+            r.below_floor(),
+            r.reference.name(),
             opt(has, e.shading.count.to_string()),
             opt(has, format!("{:.4}", e.shading.mean)),
             opt(has, format!("{:.3}", e.shading.p99)),
@@ -386,10 +581,10 @@ pub fn csv(rows: &[Row]) -> String {
     out
 }
 
-/// The markdown table.
+/// The markdown table; an unstable row's time is marked with "!".
 pub fn markdown(rows: &[Row]) -> String {
     let mut out = String::from(
-        "| model | res | segs | tris | scheme | n | GPU ms (p10–p90) | × null | shade mean | p99 | max | geom px | highlight |\n\
+        "| model | res | segs | tris | scheme | n | GPU ms (p10–p90) | × floor | shade mean | p99 | max | geom px | highlight |\n\
          |---|---|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---|\n",
     );
     for r in rows {
@@ -408,9 +603,10 @@ pub fn markdown(rows: &[Row]) -> String {
             ),
             None => Default::default(),
         };
+        let mark = if r.timing.unstable() { "!" } else { "" };
         let _ = writeln!(
             out,
-            "| {} | {}×{} | {} | {} | {} | {} | {:.3} ({:.3}–{:.3}) | {:.2} | {mean} | {p99} | {max} | {geom} | {hl} |",
+            "| {} | {}×{} | {} | {} | {} | {} | {:.4}{mark} ({:.4}–{:.4}) | {:.2} | {mean} | {p99} | {max} | {geom} | {hl} |",
             r.model.name(),
             r.width,
             r.height,
@@ -655,7 +851,7 @@ pub enum CsvError {
 }
 
 /// The columns [`parse_csv`] reads, by name.
-const COLUMNS: [&str; 19] = [
+const COLUMNS: [&str; 23] = [
     "scheme",
     "model",
     "segments",
@@ -666,8 +862,12 @@ const COLUMNS: [&str; 19] = [
     "gpu_ms_median",
     "gpu_ms_p10",
     "gpu_ms_p90",
+    "round_spread",
     "time_source",
-    "null_ms",
+    "floor_ms",
+    "floor_p10",
+    "floor_p90",
+    "reference",
     "shading_pixels",
     "shading_mean_levels",
     "shading_p99_levels",
@@ -721,18 +921,42 @@ impl Cells<'_> {
         })
     }
 
+    fn source(&self) -> timing::TimeSource {
+        if self.text("time_source") == "cpu-wall" {
+            timing::TimeSource::CpuWall
+        } else {
+            timing::TimeSource::GpuTimestamps
+        }
+    }
+
     fn timing(&self) -> Result<Timing, CsvError> {
         Ok(Timing {
             median_ms: self.num("gpu_ms_median")?,
             p10_ms: self.num("gpu_ms_p10")?,
             p90_ms: self.num("gpu_ms_p90")?,
+            round_spread: self.num("round_spread")?,
             frames: 0,
-            source: if self.text("time_source") == "cpu-wall" {
-                timing::TimeSource::CpuWall
-            } else {
-                timing::TimeSource::GpuTimestamps
-            },
+            source: self.source(),
         })
+    }
+
+    /// The floor's spread across rounds is its own row's; here it is unknown.
+    fn floor(&self) -> Result<Timing, CsvError> {
+        Ok(Timing {
+            median_ms: self.num("floor_ms")?,
+            p10_ms: self.num("floor_p10")?,
+            p90_ms: self.num("floor_p90")?,
+            round_spread: f64::NAN,
+            frames: 0,
+            source: self.source(),
+        })
+    }
+
+    fn reference(&self) -> Result<Reference, CsvError> {
+        [Reference::Analytic, Reference::Mesh]
+            .into_iter()
+            .find(|r| r.name() == self.text("reference"))
+            .ok_or_else(|| self.bad("reference", "expected analytic-surface or mesh-f64-phong"))
     }
 
     fn model(&self) -> Result<ModelChoice, CsvError> {
@@ -740,7 +964,9 @@ impl Cells<'_> {
         match self.text("model") {
             "sphere" => Ok(ModelChoice::Sphere { segments }),
             "torus" => Ok(ModelChoice::Torus { segments }),
-            _ => Err(self.bad("model", "expected sphere or torus")),
+            "seed" => Ok(ModelChoice::SeedTorus),
+            "file" => Ok(ModelChoice::Imported),
+            _ => Err(self.bad("model", "expected sphere, torus, seed or file")),
         }
     }
 
@@ -755,9 +981,9 @@ impl Cells<'_> {
 
     fn row(&self) -> Result<Row, CsvError> {
         let scheme = Scheme::from_name(self.text("scheme"))
-            .ok_or_else(|| self.bad("scheme", "expected flat, gouraud, phong or null"))?;
+            .ok_or_else(|| self.bad("scheme", "expected flat, gouraud, phong or floor-SCHEME"))?;
         let error = match scheme {
-            Scheme::Null => None,
+            Scheme::Floor(_) => None,
             Scheme::Shaded(_) => Some(self.error()?),
         };
         let shaded = |v: Result<f64, CsvError>| -> Result<f64, CsvError> {
@@ -773,8 +999,9 @@ impl Cells<'_> {
             width: self.num("width")? as u32,
             height: self.num("height")? as u32,
             timing: self.timing()?,
-            null_ms: self.num("null_ms")?,
+            floor: self.floor()?,
             invocations: None,
+            reference: self.reference()?,
             error,
             reference_pixels: self.reference_pixels(error),
             highlight_peak_error: shaded(self.num("highlight_peak_error_levels"))?,

@@ -5,7 +5,7 @@
 use std::time::Instant;
 
 use crate::render::readback;
-use crate::render::renderer::{PassOptions, RenderTarget};
+use crate::render::renderer::{PassOptions, RenderTarget, UNIFORM_SLOTS};
 use crate::render::timer::GpuTimer;
 use crate::render::{GpuContext, OffscreenTarget, RenderError, Renderer};
 use crate::scene::Scene;
@@ -30,19 +30,50 @@ impl TimeSource {
     }
 }
 
-/// Frame times, in milliseconds.
+/// Pass times, in milliseconds.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Timing {
-    /// Median.
+    /// Median of every timed pass.
     pub median_ms: f64,
-    /// 10th percentile.
+    /// 10th percentile of every timed pass.
     pub p10_ms: f64,
-    /// 90th percentile.
+    /// 90th percentile of every timed pass.
     pub p90_ms: f64,
-    /// Frames measured (after warm-up).
+    /// p90 / p10 of the per-round medians: how far the rounds disagree.
+    pub round_spread: f64,
+    /// Passes timed (after warm-up).
     pub frames: usize,
     /// How they were measured.
     pub source: TimeSource,
+}
+
+/// Most p90/p10 of a configuration's round medians for its row to count as
+/// stable: 10%, the agreement the bench's targets ask of two runs.
+pub const UNSTABLE_SPREAD: f64 = 1.10;
+
+impl Timing {
+    /// Whether the rounds disagree by more than [`UNSTABLE_SPREAD`].
+    pub fn unstable(&self) -> bool {
+        // NaN (no rounds, or a timer that read zero) counts as unstable.
+        use std::cmp::Ordering::{Equal, Less};
+        !matches!(
+            self.round_spread.partial_cmp(&UNSTABLE_SPREAD),
+            Some(Less | Equal)
+        )
+    }
+
+    fn from_samples(samples: &[f64], round_medians: &[f64], source: TimeSource) -> Self {
+        let sorted = sorted(samples);
+        let rounds = sorted_nonzero(round_medians);
+        Timing {
+            median_ms: percentile(&sorted, 0.5),
+            p10_ms: percentile(&sorted, 0.1),
+            p90_ms: percentile(&sorted, 0.9),
+            round_spread: percentile(&rounds, 0.9) / percentile(&rounds, 0.1),
+            frames: samples.len(),
+            source,
+        }
+    }
 }
 
 /// Shader invocations of one frame.
@@ -54,9 +85,289 @@ pub struct Invocations {
     pub fragment: u64,
 }
 
+fn sorted(v: &[f64]) -> Vec<f64> {
+    let mut s = v.to_vec();
+    s.sort_by(f64::total_cmp);
+    s
+}
+
+/// Round medians, with zeros (a timer that rounds a tiny pass to nothing)
+/// kept out of the ratio's denominator.
+fn sorted_nonzero(v: &[f64]) -> Vec<f64> {
+    let s: Vec<f64> = sorted(v).into_iter().filter(|&x| x > 0.0).collect();
+    if s.is_empty() { vec![f64::NAN] } else { s }
+}
+
 fn percentile(sorted: &[f64], q: f64) -> f64 {
+    if sorted.is_empty() {
+        return f64::NAN;
+    }
     let i = ((q * (sorted.len() - 1) as f64).round() as usize).min(sorted.len() - 1);
     sorted[i]
+}
+
+/// How configurations are timed against each other.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Schedule {
+    /// Passes of each configuration in one round.
+    pub passes: usize,
+    /// Timed rounds.
+    pub rounds: usize,
+    /// Warm-up: at least this much wall time of untimed rounds...
+    pub warmup_ms: f64,
+    /// ...and until two rounds in a row agree within [`SETTLED`], but at
+    /// most this many rounds.
+    pub max_warmup_rounds: usize,
+}
+
+/// Two consecutive warm-up rounds whose total GPU times agree within 5%
+/// count as settled (a clock still ramping up moves them more than that).
+pub const SETTLED: f64 = 0.05;
+
+/// The order of configurations within round `round`: `passes` sweeps over
+/// all `configs`, each sweep A, B, C, ... rotated by the round's number, so
+/// that clock and thermal drift reach every configuration alike and none
+/// always runs first or after the same neighbour.
+pub fn round_order(configs: usize, passes: usize, round: usize) -> Vec<usize> {
+    let shift = if configs == 0 { 0 } else { round % configs };
+    (0..passes)
+        .flat_map(|_| (0..configs).map(move |c| (c + shift) % configs))
+        .collect()
+}
+
+/// One configuration to time: a scene, drawn with its scheme or its floor.
+#[derive(Clone, Copy)]
+pub struct Config<'a> {
+    /// What to draw.
+    pub scene: &'a Scene,
+    /// Draw the scheme's floor instead.
+    pub floor: bool,
+}
+
+/// Records one round: every pass of `order`, each with its config's
+/// uniform slot and, with a timer, a timestamp pair.
+fn record_round(
+    ctx: &GpuContext,
+    renderer: &mut Renderer,
+    target: &OffscreenTarget,
+    configs: &[Config],
+    order: &[usize],
+    timer: Option<&mut GpuTimer>,
+) -> Result<wgpu::CommandEncoder, RenderError> {
+    let mut encoder = ctx.device.create_command_encoder(&Default::default());
+    for (i, &c) in order.iter().enumerate() {
+        let options = PassOptions {
+            floor: configs[c].floor,
+            slot: c as u32,
+            timestamp_writes: timer.as_ref().and_then(|t| t.writes(i as u32)),
+            ..Default::default()
+        };
+        let rt = RenderTarget::from(target);
+        renderer.encode(
+            &ctx.device,
+            &ctx.queue,
+            &mut encoder,
+            configs[c].scene,
+            &rt,
+            options,
+        )?;
+    }
+    if let Some(t) = timer {
+        t.resolve(&mut encoder, order.len() as u32);
+    }
+    Ok(encoder)
+}
+
+/// Each configuration's pass times, in one round's order.
+type RoundTimes = Vec<Vec<f64>>;
+
+fn by_config(configs: usize, order: &[usize], ms: &[f64]) -> RoundTimes {
+    let mut out = vec![Vec::new(); configs];
+    for (&c, &t) in order.iter().zip(ms) {
+        out[c].push(t);
+    }
+    out
+}
+
+/// Times `configs` against each other in interleaved rounds (see
+/// [`round_order`]) and returns one [`Timing`] per configuration.
+///
+/// With timestamps, every round is one submission of back-to-back passes
+/// with a timestamp pair each, and the next round is submitted before the
+/// last one's timestamps are read, so the GPU is not left idle between
+/// them. Without, each configuration's passes of a round are one
+/// submission timed on the CPU with one wait at its end.
+pub fn time_interleaved(
+    ctx: &GpuContext,
+    renderer: &mut Renderer,
+    target: &OffscreenTarget,
+    configs: &[Config],
+    schedule: Schedule,
+) -> Result<Vec<Timing>, RenderError> {
+    if configs.len() > UNIFORM_SLOTS as usize {
+        return Err(RenderError::NoSuchSlot {
+            slot: configs.len() as u32 - 1,
+            slots: UNIFORM_SLOTS,
+        });
+    }
+    let capacity = (configs.len() * schedule.passes) as u32;
+    let timers = [0, 1].map(|_| GpuTimer::new(&ctx.device, &ctx.queue, capacity));
+    let rounds = match timers {
+        [Some(a), Some(b)] => gpu_rounds(ctx, renderer, target, configs, schedule, [a, b])?,
+        _ => cpu_rounds(ctx, renderer, target, configs, schedule)?,
+    };
+    let source = if timers_exist(ctx) {
+        TimeSource::GpuTimestamps
+    } else {
+        TimeSource::CpuWall
+    };
+    Ok(summarize(configs.len(), &rounds, source))
+}
+
+fn timers_exist(ctx: &GpuContext) -> bool {
+    ctx.device
+        .features()
+        .contains(wgpu::Features::TIMESTAMP_QUERY)
+}
+
+/// Per configuration: every timed pass, and each round's median.
+fn summarize(configs: usize, rounds: &[RoundTimes], source: TimeSource) -> Vec<Timing> {
+    (0..configs)
+        .map(|c| {
+            let samples: Vec<f64> = rounds.iter().flat_map(|r| r[c].iter().copied()).collect();
+            let medians: Vec<f64> = rounds
+                .iter()
+                .map(|r| percentile(&sorted(&r[c]), 0.5))
+                .collect();
+            Timing::from_samples(&samples, &medians, source)
+        })
+        .collect()
+}
+
+/// Warm-up's state: untimed rounds until the times settle.
+struct WarmUp {
+    started: Instant,
+    rounds: usize,
+    last_total: f64,
+    done: bool,
+}
+
+impl WarmUp {
+    fn new(schedule: Schedule) -> Self {
+        WarmUp {
+            started: Instant::now(),
+            rounds: 0,
+            last_total: 0.0,
+            done: schedule.max_warmup_rounds == 0,
+        }
+    }
+
+    /// After a warm-up round whose passes took `total` ms in all: done once
+    /// [`Schedule::warmup_ms`] has passed and two rounds in a row agree
+    /// within [`SETTLED`], or after [`Schedule::max_warmup_rounds`].
+    fn update(&mut self, total: f64, schedule: Schedule) {
+        self.rounds += 1;
+        let elapsed = self.started.elapsed().as_secs_f64() * 1e3;
+        let before = self.last_total;
+        let agree = before > 0.0 && ((total - before) / before).abs() <= SETTLED;
+        self.done =
+            self.rounds >= schedule.max_warmup_rounds || (elapsed >= schedule.warmup_ms && agree);
+        self.last_total = total;
+    }
+}
+
+/// The timestamp path: each round one submission, two in flight, over two
+/// timers. A round that finishes after warm-up has settled is timed.
+fn gpu_rounds(
+    ctx: &GpuContext,
+    renderer: &mut Renderer,
+    target: &OffscreenTarget,
+    configs: &[Config],
+    schedule: Schedule,
+    mut timers: [GpuTimer; 2],
+) -> Result<Vec<RoundTimes>, RenderError> {
+    let mut warm = WarmUp::new(schedule);
+    let mut timed = Vec::with_capacity(schedule.rounds);
+    let mut pending = std::collections::VecDeque::new();
+    let mut round = 0;
+    loop {
+        let wanted = !warm.done || timed.len() + pending.len() < schedule.rounds;
+        if wanted && pending.len() < 2 {
+            let order = round_order(configs.len(), schedule.passes, round);
+            let slot = round % 2;
+            let timer = Some(&mut timers[slot]);
+            let encoder = record_round(ctx, renderer, target, configs, &order, timer)?;
+            pending.push_back((slot, order, ctx.queue.submit([encoder.finish()])));
+            round += 1;
+            continue;
+        }
+        let Some((slot, order, index)) = pending.pop_front() else {
+            break;
+        };
+        let ms = timers[slot].read_blocking(&ctx.device, Some(index))?;
+        if warm.done {
+            timed.push(by_config(configs.len(), &order, &ms));
+        } else {
+            warm.update(ms.iter().sum(), schedule);
+        }
+    }
+    Ok(timed)
+}
+
+/// The fallback without timestamps: per round and configuration, its passes
+/// in one submission, timed on the CPU from submit to the one wait at its
+/// end, divided by the passes. Configurations rotate from round to round.
+fn cpu_rounds(
+    ctx: &GpuContext,
+    renderer: &mut Renderer,
+    target: &OffscreenTarget,
+    configs: &[Config],
+    schedule: Schedule,
+) -> Result<Vec<RoundTimes>, RenderError> {
+    let mut warm = WarmUp::new(schedule);
+    let mut timed = Vec::with_capacity(schedule.rounds);
+    let mut round = 0;
+    while timed.len() < schedule.rounds {
+        let mut times = vec![Vec::new(); configs.len()];
+        for c in round_order(configs.len(), 1, round) {
+            let order = vec![c; schedule.passes];
+            let started = Instant::now();
+            let encoder = record_round(ctx, renderer, target, configs, &order, None)?;
+            readback::wait(&ctx.device, Some(ctx.queue.submit([encoder.finish()])))?;
+            times[c].push(started.elapsed().as_secs_f64() * 1e3 / schedule.passes as f64);
+        }
+        if warm.done {
+            timed.push(times);
+        } else {
+            warm.update(times.iter().flatten().sum(), schedule);
+        }
+        round += 1;
+    }
+    Ok(timed)
+}
+
+/// `frames` frames of `scene` alone, one pass a submission with two in
+/// flight, after at most `warmup` untimed ones (fewer once two agree): the
+/// variant comparison's way, which times one renderer at a time.
+pub fn time_frames(
+    ctx: &GpuContext,
+    renderer: &mut Renderer,
+    scene: &Scene,
+    target: &OffscreenTarget,
+    warmup: usize,
+    frames: usize,
+) -> Result<Timing, RenderError> {
+    let config = [Config {
+        scene,
+        floor: false,
+    }];
+    let schedule = Schedule {
+        passes: 1,
+        rounds: frames,
+        warmup_ms: 0.0,
+        max_warmup_rounds: warmup,
+    };
+    Ok(time_interleaved(ctx, renderer, target, &config, schedule)?[0])
 }
 
 /// A resolve buffer and a buffer to read it back through, `count` u64s each.
@@ -76,72 +387,14 @@ fn query_buffers(ctx: &GpuContext, count: u64) -> (wgpu::Buffer, wgpu::Buffer) {
     (resolve, read)
 }
 
-/// Times `frames` frames of `scene` after `warmup` untimed ones. Each frame
-/// is waited for before the next, so frames never overlap.
-pub fn time_frames(
-    ctx: &GpuContext,
-    renderer: &mut Renderer,
-    scene: &Scene,
-    target: &OffscreenTarget,
-    null_fragment: bool,
-    warmup: usize,
-    frames: usize,
-) -> Result<Timing, RenderError> {
-    let mut timer = GpuTimer::new(&ctx.device, &ctx.queue, 1);
-    let mut samples = Vec::with_capacity(frames);
-    for i in 0..warmup + frames {
-        let mut encoder = ctx.device.create_command_encoder(&Default::default());
-        let options = PassOptions {
-            null_fragment,
-            timestamp_writes: timer.as_ref().and_then(|t| t.writes(0)),
-            statistics: None,
-            raw_intensities: false,
-        };
-        renderer.encode(
-            &ctx.device,
-            &ctx.queue,
-            &mut encoder,
-            scene,
-            &RenderTarget::from(target),
-            options,
-        )?;
-        if let Some(t) = &mut timer {
-            t.resolve(&mut encoder, 1);
-        }
-        let started = Instant::now();
-        let index = ctx.queue.submit([encoder.finish()]);
-        let ms = match &timer {
-            Some(t) => t.read_blocking(&ctx.device, Some(index))?[0],
-            None => {
-                readback::wait(&ctx.device, Some(index))?;
-                started.elapsed().as_secs_f64() * 1e3
-            }
-        };
-        if i >= warmup {
-            samples.push(ms);
-        }
-    }
-    samples.sort_by(f64::total_cmp);
-    Ok(Timing {
-        median_ms: percentile(&samples, 0.5),
-        p10_ms: percentile(&samples, 0.1),
-        p90_ms: percentile(&samples, 0.9),
-        frames,
-        source: if timer.is_some() {
-            TimeSource::GpuTimestamps
-        } else {
-            TimeSource::CpuWall
-        },
-    })
-}
-
-/// Vertex and fragment shader invocations of one frame, where the adapter
-/// supports pipeline-statistics queries.
+/// Vertex and fragment shader invocations of one frame of `scene` (or of
+/// its floor), where the adapter supports pipeline-statistics queries.
 pub fn invocations(
     ctx: &GpuContext,
     renderer: &mut Renderer,
     scene: &Scene,
     target: &OffscreenTarget,
+    floor: bool,
 ) -> Result<Option<Invocations>, RenderError> {
     if !ctx
         .device
@@ -162,6 +415,7 @@ pub fn invocations(
     let mut encoder = ctx.device.create_command_encoder(&Default::default());
     let options = PassOptions {
         statistics: Some((&set, 0)),
+        floor,
         ..Default::default()
     };
     renderer.encode(
@@ -182,4 +436,71 @@ pub fn invocations(
         vertex: v[0],
         fragment: v[1],
     }))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn each_round_holds_every_config_passes_times_in_sweeps() {
+        let order = round_order(3, 2, 0);
+        assert_eq!(order, vec![0, 1, 2, 0, 1, 2]);
+    }
+
+    #[test]
+    fn rounds_rotate_so_each_config_leads_equally_often() {
+        let mut leads = [0; 4];
+        for round in 0..12 {
+            let order = round_order(4, 3, round);
+            leads[order[0]] += 1;
+            let mut counts = [0; 4];
+            for c in order {
+                counts[c] += 1;
+            }
+            assert_eq!(counts, [3; 4], "round {round}");
+        }
+        assert_eq!(leads, [3; 4]);
+    }
+
+    #[test]
+    fn no_configs_give_an_empty_round() {
+        assert!(round_order(0, 5, 3).is_empty());
+    }
+
+    #[test]
+    fn a_row_whose_rounds_disagree_by_more_than_ten_percent_is_unstable() {
+        let samples = [1.0; 8];
+        let steady = Timing::from_samples(&samples, &[1.0, 1.02, 0.99, 1.05], TimeSource::CpuWall);
+        assert!(!steady.unstable(), "{steady:?}");
+        let drifting = Timing::from_samples(&samples, &[1.0, 1.0, 1.3, 1.3], TimeSource::CpuWall);
+        assert!(drifting.unstable(), "{drifting:?}");
+        let empty = Timing::from_samples(&[], &[], TimeSource::CpuWall);
+        assert!(empty.unstable(), "no rounds is no result: {empty:?}");
+    }
+
+    #[test]
+    fn warm_up_ends_when_two_rounds_agree_after_its_minimum_time() {
+        let schedule = Schedule {
+            passes: 1,
+            rounds: 1,
+            warmup_ms: 0.0,
+            max_warmup_rounds: 100,
+        };
+        let mut w = WarmUp::new(schedule);
+        for total in [10.0, 6.0, 4.0, 3.0] {
+            w.update(total, schedule);
+            assert!(!w.done, "still ramping at {total}");
+        }
+        w.update(3.05, schedule);
+        assert!(w.done);
+        let capped = Schedule {
+            max_warmup_rounds: 2,
+            ..schedule
+        };
+        let mut w = WarmUp::new(capped);
+        w.update(10.0, capped);
+        w.update(5.0, capped);
+        assert!(w.done, "the cap ends warm-up");
+    }
 }

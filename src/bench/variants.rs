@@ -69,14 +69,8 @@ pub fn compare(
         for (name, scene) in scenes()? {
             let (mut a, mut b) = (Vec::new(), Vec::new());
             for _ in 0..rounds {
-                a.push(
-                    timing::time_frames(ctx, &mut spec, &scene, &target, false, 2, frames)?
-                        .median_ms,
-                );
-                b.push(
-                    timing::time_frames(ctx, &mut uber, &scene, &target, false, 2, frames)?
-                        .median_ms,
-                );
+                a.push(timing::time_frames(ctx, &mut spec, &scene, &target, 2, frames)?.median_ms);
+                b.push(timing::time_frames(ctx, &mut uber, &scene, &target, 2, frames)?.median_ms);
             }
             a.sort_by(f64::total_cmp);
             b.sort_by(f64::total_cmp);

@@ -315,7 +315,7 @@ fn warm_up(
     {
         let mut pass = pass::begin(&mut encoder, &color, &depth, None);
         pass.set_pipeline(pipeline);
-        pass.set_bind_group(0, bind_group, &[]);
+        pass.set_bind_group(0, bind_group, &[0]);
         pass.set_vertex_buffer(0, vertices.slice(..));
         if key.features.vertex_colors {
             // Colours are 12 bytes a vertex: the zeros serve for both.

@@ -45,7 +45,11 @@ pub fn feature_key(scene: &Scene, program: Program) -> FeatureKey {
 /// The key under which a pipeline is cached: features a variant ignores
 /// are normalized away, so that, e.g., every lighting setup shares the one uber pipeline.
 pub fn cache_key(mut k: FeatureKey, mode: Specialization) -> FeatureKey {
-    if k.program == Program::Null || mode == Specialization::Uber {
+    if k.program == Program::Floor {
+        // The floor reads positions alone: no colour buffer either.
+        k.vertex_colors = false;
+    }
+    if k.program == Program::Floor || mode == Specialization::Uber {
         k.point_lights = 0;
         k.directional_lights = 0;
         k.ambient = false;

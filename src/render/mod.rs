@@ -49,6 +49,14 @@ pub enum RenderError {
         /// The device's max_buffer_size.
         max: u64,
     },
+    /// A pass asked for a uniform slot the renderer doesn't have.
+    #[error("uniform slot {slot} does not exist: the renderer has {slots}")]
+    NoSuchSlot {
+        /// The slot asked for.
+        slot: u32,
+        /// How many there are.
+        slots: u32,
+    },
     /// Reading the image back failed.
     #[error("reading the rendered image back failed: {0}")]
     Readback(String),

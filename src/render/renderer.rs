@@ -46,8 +46,13 @@ impl<'a> From<&'a super::OffscreenTarget> for RenderTarget<'a> {
 /// Options for one pass, used by the benchmark.
 #[derive(Default)]
 pub struct PassOptions<'a> {
-    /// Draw with the constant-colour fragment shader instead of the model.
-    pub null_fragment: bool,
+    /// Draw the scheme's floor ([`Program::Floor`]) instead of the model.
+    pub floor: bool,
+    /// Which uniform slot the pass reads, below [`UNIFORM_SLOTS`]. Passes
+    /// recorded into one submission need a slot each: a queue write is
+    /// applied before the submission runs, so two passes sharing a slot
+    /// would both see the later write.
+    pub slot: u32,
     /// Write the model's raw intensities, unclamped (use a float target).
     pub raw_intensities: bool,
     /// Timestamp writes at the start and end of the pass.
@@ -64,6 +69,21 @@ struct GpuMesh {
     colors: Option<wgpu::Buffer>,
     indices: wgpu::Buffer,
     index_count: u32,
+}
+
+/// Uniform slots in the renderer's one uniform buffer, each bound through a
+/// dynamic offset: how many differently configured passes one submission
+/// can hold.
+pub const UNIFORM_SLOTS: u32 = 64;
+
+/// The byte offset of uniform slot `slot` for slots of `size` bytes aligned
+/// to `alignment` (the device's `min_uniform_buffer_offset_alignment`).
+pub fn slot_offset(slot: u32, size: u64, alignment: u32) -> u64 {
+    u64::from(slot) * slot_stride(size, alignment)
+}
+
+fn slot_stride(size: u64, alignment: u32) -> u64 {
+    size.div_ceil(u64::from(alignment)) * u64::from(alignment)
 }
 
 /// The most rasterized area one frame may cost, in pixels: 2³², about
@@ -104,6 +124,8 @@ impl CostKey {
 pub struct Renderer {
     cache: PipelineCache,
     uniforms: wgpu::Buffer,
+    /// The device's uniform offset alignment.
+    alignment: u32,
     bind_group: wgpu::BindGroup,
     meshes: Vec<GpuMesh>,
     /// The last raster-cost estimate and what it was made for.
@@ -126,7 +148,7 @@ impl Renderer {
                 visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
                 ty: wgpu::BindingType::Buffer {
                     ty: wgpu::BufferBindingType::Uniform,
-                    has_dynamic_offset: false,
+                    has_dynamic_offset: true,
                     min_binding_size: wgpu::BufferSize::new(
                         std::mem::size_of::<FrameUniforms>() as u64
                     ),
@@ -139,9 +161,11 @@ impl Renderer {
             bind_group_layouts: &[Some(&layout)],
             immediate_size: 0,
         });
+        let alignment = device.limits().min_uniform_buffer_offset_alignment;
+        let size = std::mem::size_of::<FrameUniforms>() as u64;
         let uniforms = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("Renderer::uniforms"),
-            size: std::mem::size_of::<FrameUniforms>() as u64,
+            size: slot_offset(UNIFORM_SLOTS, size, alignment),
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
@@ -150,12 +174,17 @@ impl Renderer {
             layout: &layout,
             entries: &[wgpu::BindGroupEntry {
                 binding: 0,
-                resource: uniforms.as_entire_binding(),
+                resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+                    buffer: &uniforms,
+                    offset: 0,
+                    size: wgpu::BufferSize::new(size),
+                }),
             }],
         });
         Renderer {
             cache: PipelineCache::new(mode, pipeline_layout, bind_group.clone()),
             uniforms,
+            alignment,
             bind_group,
             meshes: Vec::new(),
             cost: None,
@@ -307,11 +336,19 @@ impl Renderer {
     ) -> Result<(), RenderError> {
         super::target::check_size(device, target.width, target.height)?;
         self.check_work(scene, target.width, target.height)?;
+        if options.slot >= UNIFORM_SLOTS {
+            return Err(RenderError::NoSuchSlot {
+                slot: options.slot,
+                slots: UNIFORM_SLOTS,
+            });
+        }
         let uniforms = FrameUniforms::new(scene, target.width as f32 / target.height as f32);
-        queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&uniforms));
+        let size = std::mem::size_of::<FrameUniforms>() as u64;
+        let offset = slot_offset(options.slot, size, self.alignment);
+        queue.write_buffer(&self.uniforms, offset, bytemuck::bytes_of(&uniforms));
         let mesh = self.mesh_index(device, scene.mesh(), scene.shading == Shading::Flat)?;
-        let program = if options.null_fragment {
-            Program::Null
+        let program = if options.floor {
+            Program::Floor
         } else {
             Program::Shaded(scene.shading)
         };
@@ -326,7 +363,8 @@ impl Renderer {
             options.timestamp_writes,
         );
         pass.set_pipeline(pipeline);
-        pass.set_bind_group(0, &self.bind_group, &[]);
+        // Below UNIFORM_SLOTS (checked above), so the offset fits in u32.
+        pass.set_bind_group(0, &self.bind_group, &[offset as u32]);
         pass.set_vertex_buffer(0, mesh.vertices.slice(..));
         if key.features.vertex_colors
             && let Some(colors) = &mesh.colors
@@ -356,7 +394,7 @@ impl Renderer {
         self.render_with(device, queue, scene, target, PassOptions::default())
     }
 
-    /// `render` with pass options (raw intensities, the null shader).
+    /// `render` with pass options (raw intensities, the floor).
     pub fn render_with(
         &mut self,
         device: &wgpu::Device,

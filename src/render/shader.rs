@@ -83,7 +83,7 @@ impl FeatureKey {
     pub fn describe(&self) -> String {
         let scheme = match self.program {
             Program::Shaded(s) => s.name(),
-            Program::Null => "null",
+            Program::Floor => "floor",
         };
         let terms: String = [
             (self.ambient, 'A'),
@@ -251,8 +251,10 @@ fn preprocess(
 pub enum Program {
     /// One of the interpolation schemes.
     Shaded(Shading),
-    /// Constant colour with the Phong vertex stage: the benchmark's floor.
-    Null,
+    /// The benchmark's floor: a position-only vertex stage and a constant
+    /// colour, on the same buffers and depth state as the scheme it is the
+    /// floor of.
+    Floor,
 }
 
 impl Program {
@@ -261,7 +263,7 @@ impl Program {
         Program::Shaded(Shading::Flat),
         Program::Shaded(Shading::Gouraud),
         Program::Shaded(Shading::Phong),
-        Program::Null,
+        Program::Floor,
     ];
 
     /// (vertex, fragment) entry point names.
@@ -273,7 +275,7 @@ impl Program {
                 ("vs_phong", "fs_phong")
             }
             Program::Shaded(Shading::Gouraud) => ("vs_gouraud", "fs_gouraud"),
-            Program::Null => ("vs_phong", "fs_null"),
+            Program::Floor => ("vs_floor", "fs_floor"),
         }
     }
 }
