@@ -68,3 +68,55 @@ fn an_untouched_viewer_asks_for_no_repaint_and_the_open_plot_for_a_bounded_one()
         "closing the section must stop the repaints"
     );
 }
+
+/// "Measure this scene" runs on a worker thread: frames keep coming while it
+/// runs (the progress bar is drawn part-way), it ends with a plot, and
+/// "auto" then picks from it.
+#[test]
+fn measure_this_scene_runs_beside_the_ui_and_auto_picks_from_it() {
+    let mut setup = egui_kittest::wgpu::default_wgpu_setup();
+    phong_lab::app::configure_wgpu(&mut setup);
+    let mut harness = Harness::builder()
+        .with_size(egui::vec2(1000.0, 700.0))
+        .wgpu_setup(setup)
+        .build_eframe(|cc| PhongApp::new(cc, Scene::seed()).expect("the app starts"));
+    settle(&mut harness);
+    harness.get_by_label("Accuracy").click();
+    settle(&mut harness);
+    // Below the panel's fold: clicked through accesskit, as a screen reader would.
+    harness.get_by_label("Measure this scene").click_accesskit();
+    let mut saw_progress = false;
+    let mut done = false;
+    for _ in 0..1200 {
+        harness.step();
+        if harness.query_by_label_contains("rows").is_some() {
+            saw_progress = true;
+        }
+        if harness
+            .query_by_label_contains("p99 error against GPU ms")
+            .is_some()
+        {
+            done = true;
+            break;
+        }
+        assert!(
+            harness.query_by_label_contains("stopped").is_none(),
+            "the measurement failed"
+        );
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    assert!(done, "the measurement never finished");
+    assert!(saw_progress, "no frame was drawn while the measurement ran");
+    harness.get_by_label("auto").click_accesskit();
+    harness.step();
+    harness.step();
+    assert!(
+        harness.query_by_label_contains("auto: ").is_some(),
+        "auto said nothing after a measurement"
+    );
+    assert!(
+        harness
+            .query_by_label_contains("measure this scene first")
+            .is_none()
+    );
+}

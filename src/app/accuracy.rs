@@ -1,10 +1,8 @@
 //! The viewer's "Accuracy" tools: live GPU time, the difference heat-map, the
-//! NaN / out-of-range overlay, and the "auto" pick from the bench's CSV.
+//! NaN / out-of-range overlay. ("Measure this scene" and the "auto" pick
+//! from it are in `measure.rs`.)
 
 use glam::DVec3;
-
-use crate::bench::sweep;
-use crate::scene::{ModelChoice, Shading};
 
 /// How many frames the frame-time plot shows.
 pub const HISTORY: usize = 240;
@@ -58,85 +56,4 @@ pub fn nan_overlay(raw: &[[f32; 4]], width: usize) -> (egui::ColorImage, usize) 
         .collect();
     let height = raw.len() / width.max(1);
     (egui::ColorImage::new([width, height], pixels), bad)
-}
-
-/// Why the "auto" button has no pick.
-#[derive(Debug, thiserror::Error)]
-pub enum AutoError {
-    /// The bench's CSV could not be read.
-    #[error("{}: {source}; run `phong-lab bench` first", path.display())]
-    Read {
-        /// The CSV's path.
-        path: std::path::PathBuf,
-        /// Why.
-        source: std::io::Error,
-    },
-    /// The CSV is malformed.
-    #[error("the bench's CSV: {0}")]
-    Csv(#[from] sweep::CsvError),
-    /// The CSV has no rows of this model.
-    #[error("the bench's CSV has no {0} rows")]
-    NoRows(&'static str),
-    /// Nothing swept meets the budget.
-    #[error("nothing the bench swept meets {budget} levels for {model} at n = {shininess}")]
-    NothingMeets {
-        /// The model's name.
-        model: &'static str,
-        /// The budget in levels.
-        budget: f64,
-        /// The shininess the pick was made for.
-        shininess: f32,
-    },
-}
-
-/// The bench's choice for a model kind, shininess and resolution, read from
-/// its CSV at `path`: (scheme, segments), or why there is none.
-pub fn auto_pick(
-    path: &std::path::Path,
-    model: ModelChoice,
-    shininess: f32,
-    size: (u32, u32),
-    budget: f64,
-) -> Result<(Shading, u32), AutoError> {
-    let csv = std::fs::read_to_string(path).map_err(|source| AutoError::Read {
-        path: path.to_path_buf(),
-        source,
-    })?;
-    let rows = sweep::parse_csv(&csv)?;
-    let name = model.name();
-    let candidates: Vec<&sweep::Row> = rows
-        .iter()
-        .filter(|r| r.model.name() == name && r.error.is_some())
-        .collect();
-    // The swept resolution and shininess nearest the viewer's.
-    let area = |(w, h): (u32, u32)| i64::from(w) * i64::from(h);
-    let Some(nearest_res) = candidates
-        .iter()
-        .map(|r| (r.width, r.height))
-        .min_by_key(|&res| (area(res) - area(size)).abs())
-    else {
-        return Err(AutoError::NoRows(name));
-    };
-    let log_distance = |n: f32| (n.max(0.01).ln() - shininess.max(0.01).ln()).abs();
-    let nearest_n = candidates
-        .iter()
-        .map(|r| r.shininess)
-        .min_by(|a, b| log_distance(*a).total_cmp(&log_distance(*b)))
-        .unwrap_or(shininess);
-    let pick = sweep::auto_picks(&rows, budget)
-        .into_iter()
-        .find(|p| p.model == name && p.resolution == nearest_res && p.shininess == nearest_n)
-        .and_then(|p| p.row);
-    match pick {
-        Some(sweep::Row {
-            scheme: sweep::Scheme::Shaded(shading),
-            segments,
-            ..
-        }) => Ok((shading, segments)),
-        _ => Err(AutoError::NothingMeets {
-            model: name,
-            budget,
-            shininess: nearest_n,
-        }),
-    }
 }

@@ -5,6 +5,8 @@
 //! dithering), so the viewer shows exactly the pixels `render` writes.
 
 pub mod accuracy;
+pub mod bench_page;
+pub mod measure;
 pub mod panel;
 pub mod prefetch;
 #[cfg(target_arch = "wasm32")]
@@ -24,9 +26,7 @@ use crate::render::target::DISPLAY_FORMAT;
 use crate::render::timer::GpuTimer;
 use crate::render::uniforms::FrameUniforms;
 use crate::render::{OffscreenTarget, RenderError, Renderer, context};
-use crate::scene::{
-    Camera, ModelChoice, OrbitCamera, Scene, Shading, assets, gltf_import, hard_cases,
-};
+use crate::scene::{Camera, OrbitCamera, Scene, Shading, assets, gltf_import, hard_cases};
 use panel::{HeatmapMode, Readout, ViewOptions};
 
 /// An offscreen target shown by egui.
@@ -107,6 +107,9 @@ pub struct PhongApp {
     home: Camera,
     /// The key whose neighbours were last handed to `Renderer::prebuild`.
     prebuilt_for: Option<crate::render::PipelineKey>,
+    /// "Measure this scene": asked for this frame, and the last one started.
+    measure_requested: bool,
+    measurement: Option<measure::Measurement>,
     /// Paths the native file dialog picked, from its thread.
     #[cfg(not(target_arch = "wasm32"))]
     dialog: Option<std::sync::mpsc::Receiver<std::path::PathBuf>>,
@@ -169,6 +172,8 @@ impl PhongApp {
             gpu_history: Default::default(),
             home: scene.camera,
             prebuilt_for: None,
+            measure_requested: false,
+            measurement: None,
             scene,
             #[cfg(not(target_arch = "wasm32"))]
             dialog: None,
@@ -587,32 +592,93 @@ impl PhongApp {
         }
     }
 
+    /// "auto": the cheapest scheme (and tessellation) within the budget,
+    /// from "Measure this scene" of this very scene.
     fn auto(&mut self) {
-        let model = match self.scene.model() {
-            ModelChoice::Sphere { .. } => ModelChoice::Sphere { segments: 64 },
-            _ => ModelChoice::Torus { segments: 64 },
-        };
-        let size = self
-            .main
+        let Some(m) = self
+            .measurement
             .as_ref()
-            .map_or((1280, 720), |v| (v.target.width, v.target.height));
-        let picked = accuracy::auto_pick(
-            std::path::Path::new(&self.view.bench_csv),
-            model,
-            self.scene.material.shininess,
-            size,
-            self.view.budget,
-        );
-        self.readout.auto_message = Some(match picked {
-            Ok((shading, segments)) => match self.scene.set_model(model.with_segments(segments)) {
-                Ok(()) => {
-                    self.scene.shading = shading;
-                    format!("auto: {} with {segments} segments", shading.name())
+            .filter(|m| !m.running() && m.error.is_none())
+        else {
+            self.readout.auto_message = Some("auto: measure this scene first".into());
+            return;
+        };
+        let Some((shading, segments)) = m.pick(self.view.budget) else {
+            let budget = self.view.budget;
+            self.readout.auto_message =
+                Some(format!("auto: nothing measured meets {budget} levels"));
+            return;
+        };
+        let model = self.scene.model();
+        let changed = match model.segments() {
+            Some(_) => self.scene.set_model(model.with_segments(segments)),
+            None => Ok(()),
+        };
+        self.readout.auto_message = Some(match changed {
+            Ok(()) => {
+                self.scene.shading = shading;
+                match model.segments() {
+                    Some(_) => format!("auto: {} with {segments} segments", shading.name()),
+                    None => format!("auto: {}", shading.name()),
                 }
-                Err(e) => format!("auto: {e}"),
-            },
-            Err(e) => e.to_string(),
+            }
+            Err(e) => format!("auto: {e}"),
         });
+    }
+
+    /// Starts a requested measurement on the viewer's device, and takes in
+    /// what a running one has sent.
+    fn update_measurement(&mut self, ctx: &egui::Context, frame: &eframe::Frame) {
+        if std::mem::take(&mut self.measure_requested)
+            && let Some(rs) = frame.wgpu_render_state()
+        {
+            let gpu = crate::render::GpuContext {
+                adapter: rs.adapter.clone(),
+                device: rs.device.clone(),
+                queue: rs.queue.clone(),
+            };
+            let size = self
+                .main
+                .as_ref()
+                .map_or((640, 480), |v| (v.target.width, v.target.height));
+            let wake = ctx.clone();
+            self.measurement = Some(measure::Measurement::start(
+                gpu,
+                &self.scene,
+                size,
+                self.view.budget,
+                move || wake.request_repaint(),
+            ));
+        }
+        let Some(m) = &mut self.measurement else {
+            return;
+        };
+        m.poll();
+        self.readout.measure = Some(measure_readout(m, &self.scene));
+    }
+}
+
+/// The panel's view of a measurement: the shaded rows as plot points, the
+/// frontier, the setting on screen marked.
+fn measure_readout(m: &measure::Measurement, scene: &Scene) -> panel::MeasureReadout {
+    let shaded: Vec<&crate::bench::sweep::Row> =
+        m.rows.iter().filter(|r| r.error.is_some()).collect();
+    let segments = scene.model().segments().unwrap_or(0);
+    panel::MeasureReadout {
+        label: m.label.clone(),
+        progress: m.progress,
+        points: shaded
+            .iter()
+            .map(|r| panel::MeasurePoint {
+                shading: r.scheme.shading(),
+                segments: r.segments,
+                ms: r.timing.median_ms,
+                p99: r.error.map_or(f64::NAN, |e| e.shading.p99),
+                current: r.scheme.shading() == scene.shading && r.segments == segments,
+            })
+            .collect(),
+        frontier: crate::bench::sweep::frontier(&shaded),
+        error: m.error.clone(),
     }
 }
 
@@ -665,6 +731,7 @@ impl PhongApp {
         if actions.auto {
             self.auto();
         }
+        self.measure_requested |= actions.measure;
         if let Some(i) = actions.open_model {
             self.current_model = Some(i);
             self.open_model(i);
@@ -835,6 +902,7 @@ impl eframe::App for PhongApp {
     fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
         let started = Instant::now();
         self.handle_files(ui.ctx());
+        self.update_measurement(&ui.ctx().clone(), frame);
         egui::Panel::left("parameters")
             .resizable(false)
             .show(ui, |ui| {

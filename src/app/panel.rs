@@ -48,8 +48,6 @@ pub struct ViewOptions {
     pub nan_overlay: bool,
     /// Error budget for the "auto" button, in 8-bit levels.
     pub budget: f64,
-    /// The bench CSV the "auto" button reads.
-    pub bench_csv: String,
     /// The path typed into the "Open" field.
     pub open_path: String,
     /// Weld and smooth imported meshes.
@@ -67,7 +65,6 @@ impl Default for ViewOptions {
             heatmap: HeatmapMode::Off,
             nan_overlay: false,
             budget: 2.0,
-            bench_csv: "bench-out/accuracy.csv".into(),
             open_path: String::new(),
             smooth_normals: false,
             accuracy_open: false,
@@ -87,6 +84,8 @@ pub struct PanelActions {
     pub hard_case: Option<usize>,
     /// "auto" was clicked.
     pub auto: bool,
+    /// "Measure this scene" was clicked.
+    pub measure: bool,
     /// A model of the viewer's list was picked (index into `Readout::models`).
     pub open_model: Option<usize>,
     /// "Open" was clicked for `ViewOptions::open_path`.
@@ -95,6 +94,36 @@ pub struct PanelActions {
     pub smooth_changed: bool,
     /// "Open file…" was clicked: the system's (or the browser's) file dialog.
     pub open_dialog: bool,
+}
+
+/// One measured configuration, for the plot.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MeasurePoint {
+    /// Its scheme.
+    pub shading: Shading,
+    /// Its tessellation (0 for the seed and files).
+    pub segments: u32,
+    /// GPU time per pass, median, in ms.
+    pub ms: f64,
+    /// Shading error p99 in levels.
+    pub p99: f64,
+    /// Whether it is the setting on screen.
+    pub current: bool,
+}
+
+/// What "Measure this scene" shows.
+#[derive(Clone, Debug, Default)]
+pub struct MeasureReadout {
+    /// What was measured ("Sphere at 800×600").
+    pub label: String,
+    /// (done, total) rows while running.
+    pub progress: Option<(usize, usize)>,
+    /// The measured configurations.
+    pub points: Vec<MeasurePoint>,
+    /// Indices into `points` of the frontier, fastest first.
+    pub frontier: Vec<usize>,
+    /// Why it stopped, if it failed.
+    pub error: Option<String>,
 }
 
 /// Read-only facts the panel displays.
@@ -120,6 +149,8 @@ pub struct Readout {
     pub nan_pixels: Option<usize>,
     /// The last message of the "auto" button.
     pub auto_message: Option<String>,
+    /// "Measure this scene": progress, then the result.
+    pub measure: Option<MeasureReadout>,
     /// The loaded hard case's name and expectation.
     pub hard_case: Option<(String, String)>,
     /// Models the picker lists after the built-ins (shipped assets, opened files).
@@ -525,10 +556,11 @@ fn accuracy_body(
     if let Some(n) = readout.nan_pixels {
         ui.label(format!("{n} pixels NaN, Inf or negative"));
     }
+    measure_ui(ui, readout, actions);
     ui.horizontal(|ui| {
         actions.auto |= ui
             .button("auto")
-            .on_hover_text("the bench's cheapest scheme and tessellation for the budget")
+            .on_hover_text("the measured cheapest scheme and tessellation within the budget")
             .clicked();
         ui.add(
             egui::DragValue::new(&mut view.budget)
@@ -540,6 +572,67 @@ fn accuracy_body(
     if let Some(m) = &readout.auto_message {
         ui.label(m);
     }
+}
+
+/// The "Measure this scene" button, its progress and its plot.
+fn measure_ui(ui: &mut Ui, readout: &Readout, actions: &mut PanelActions) {
+    let running = readout
+        .measure
+        .as_ref()
+        .is_some_and(|m| m.progress.is_some());
+    actions.measure |= ui
+        .add_enabled(!running, egui::Button::new("Measure this scene"))
+        .on_hover_text("GPU time and error against the f64 reference of every scheme (and tessellation) of this scene, at this size")
+        .clicked();
+    let Some(m) = &readout.measure else { return };
+    if let Some((done, total)) = m.progress {
+        let f = if total == 0 {
+            0.0
+        } else {
+            done as f32 / total as f32
+        };
+        ui.add(egui::ProgressBar::new(f).text(format!("{done}/{total} rows")));
+        return;
+    }
+    if let Some(e) = &m.error {
+        ui.colored_label(egui::Color32::from_rgb(255, 90, 90), e);
+        return;
+    }
+    ui.label(format!("{}: p99 error against GPU ms", m.label));
+    measure_plot(ui, m);
+}
+
+fn measure_plot(ui: &mut Ui, m: &MeasureReadout) {
+    use egui_plot::{Line, Plot, PlotPoints, Points};
+    // Log axes by hand: log10 of both; 0.1 levels stands in for 0.
+    let xy = |p: &MeasurePoint| [p.ms.max(1e-6).log10(), p.p99.max(0.1).log10()];
+    Plot::new("measure")
+        .height(160.0)
+        .x_axis_label("log10 GPU ms")
+        .y_axis_label("log10 p99 levels")
+        .legend(egui_plot::Legend::default())
+        .allow_drag(false)
+        .allow_zoom(false)
+        .allow_scroll(false)
+        .show(ui, |plot| {
+            for shading in Shading::ALL {
+                let pts: Vec<[f64; 2]> = m
+                    .points
+                    .iter()
+                    .filter(|p| p.shading == shading)
+                    .map(xy)
+                    .collect();
+                plot.points(Points::new(shading.name(), PlotPoints::from(pts)).radius(3.0));
+            }
+            let front: Vec<[f64; 2]> = m.frontier.iter().map(|&i| xy(&m.points[i])).collect();
+            plot.line(Line::new("frontier", PlotPoints::from(front)));
+            let current: Vec<[f64; 2]> = m.points.iter().filter(|p| p.current).map(xy).collect();
+            plot.points(
+                Points::new("on screen", PlotPoints::from(current))
+                    .radius(6.0)
+                    .filled(false),
+            );
+        });
 }
 
 fn status_section(ui: &mut Ui, readout: &Readout) {

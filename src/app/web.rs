@@ -50,7 +50,11 @@ pub fn start() {
             .start(
                 canvas,
                 options,
-                Box::new(|cc| Ok(Box::new(PhongApp::new(cc, Scene::seed())?))),
+                Box::new(|cc| {
+                    // `?bench=...`: the bench mode runs beside the viewer.
+                    super::bench_page::start(cc);
+                    Ok(Box::new(PhongApp::new(cc, Scene::seed())?))
+                }),
             )
             .await;
         let status = document.get_element_by_id("status");

@@ -6,7 +6,9 @@
 //     of the same scene and size;
 //   - a real click on "Gouraud" and a real drag on k_s change the pixels the
 //     expected way (again checked against native renders);
-//   - time to first frame, printed, against the 3 s goal.
+//   - time to first frame, printed, against the 3 s goal;
+//   - the bench mode (?bench=seed&shading=...) answers for each scheme with
+//     positive numbers in document.title, and a bad query with an error.
 import { chromium } from 'playwright-core';
 import { PNG } from 'pngjs';
 import { execFileSync } from 'node:child_process';
@@ -122,6 +124,32 @@ async function center(page, h, name) {
   const r = h.widgets[name];
   if (!r) throw new Error(`the panel did not report the "${name}" widget (it reported ${JSON.stringify(h.widgets)})`);
   return [r[0] + r[2] / 2, r[1] + r[3] / 2];
+}
+
+// The page's title once the bench mode has answered ("DONE {json}" or "ERROR ...").
+async function benchTitle(browser, query) {
+  const page = await browser.newPage({ viewport: { width: 1000, height: 640 }, deviceScaleFactor: 1 });
+  try {
+    await page.goto(`${url}/?${query}`);
+    await page.waitForFunction(() => /^(DONE|ERROR) /.test(document.title), null, { timeout: 120000 });
+    return await page.title();
+  } finally {
+    await page.close();
+  }
+}
+
+// The bench mode: 30 frames of the seed at 320x240 per scheme. Numbers are
+// printed, not judged: this machine is shared and SwiftShader is a CPU.
+async function benchPages(browser, run) {
+  for (const shading of ['flat', 'gouraud', 'phong']) {
+    const title = await benchTitle(browser, `bench=seed&shading=${shading}&w=320&h=240&frames=30`);
+    const ok = title.startsWith('DONE ');
+    const r = ok ? JSON.parse(title.slice(5)) : {};
+    check(ok && r.ms_per_frame > 0 && Number.isFinite(r.ms_per_frame) && r.frames === 30 && r.shading === shading
+      && run.backend.test(r.backend), `bench page, ${shading}: ${title.slice(0, 200)}`);
+  }
+  const bad = await benchTitle(browser, 'bench=seed&w=0');
+  check(/^ERROR \?w=0: /.test(bad), `a bad bench query names its key: "${bad}"`);
 }
 
 for (const run of RUNS) {
@@ -240,6 +268,7 @@ for (const run of RUNS) {
     h = await settle(page, (s) => s.triangles === 12);
     check(!h.error, `a dropped .glb loads: ${h.triangles} triangles (Box has 12)`);
     check(errors.length === 0, `no console errors${errors.length ? ': ' + errors.join(' | ') : ''}`);
+    await benchPages(browser, run);
   } catch (e) {
     check(false, `${run.name}: ${e.message}`);
   } finally {

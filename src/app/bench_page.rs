@@ -1,0 +1,459 @@
+//! The browser's bench mode: the page opened with
+//! `?bench=seed&shading=phong&w=640&h=480&frames=200` renders that scene
+//! `frames` times offscreen through the `Renderer`, on eframe's own device
+//! (WebGL2 needs the canvas to get one), then sets `document.title` to
+//! `DONE {json}`; a bad query sets `ERROR message`.
+//!
+//! Each frame finishes before the next starts: a one-pixel read-back is
+//! awaited after each, as a WebGL page would call `readPixels`. A map
+//! resolves only after control returns to the event loop, so the loop is
+//! asynchronous and yields with a `MessageChannel` post (not `setTimeout`,
+//! which clamps to 4 ms). What it measures is frame latency including that
+//! read-back, as a peer's synchronous `readPixels` loop does.
+//!
+//! The query parser is plain Rust, tested natively; the loop is the browser's.
+
+use crate::scene::limits;
+use crate::scene::{ModelChoice, Shading};
+
+/// What the bench page renders.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BenchRequest {
+    /// The scene's model.
+    pub model: ModelChoice,
+    /// The scheme.
+    pub shading: Shading,
+    /// Target width.
+    pub width: u32,
+    /// Target height.
+    pub height: u32,
+    /// Timed frames.
+    pub frames: u32,
+}
+
+/// The largest side the bench page renders: what WebGL2 guarantees at least
+/// (its MAX_TEXTURE_SIZE is 4096 or more on every implementation wgpu runs on).
+pub const MAX_SIDE: u32 = 4096;
+
+/// Most frames one page load times: 100,000 (over a minute even for a
+/// one-pixel frame; more is a typo).
+pub const MAX_FRAMES: u32 = 100_000;
+
+/// A query the bench page refuses, naming the key.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum QueryError {
+    /// A key the page does not know.
+    #[error(
+        "unknown query key '{0}' (the bench page takes bench, shading, w, h, frames, segments)"
+    )]
+    UnknownKey(String),
+    /// A value outside what its key takes.
+    #[error("?{key}={value}: {expected}")]
+    BadValue {
+        /// The key.
+        key: &'static str,
+        /// The value given.
+        value: String,
+        /// What it takes.
+        expected: String,
+    },
+}
+
+fn bad(key: &'static str, value: &str, expected: impl Into<String>) -> QueryError {
+    QueryError::BadValue {
+        key,
+        value: value.chars().take(64).collect(),
+        expected: expected.into(),
+    }
+}
+
+fn number(key: &'static str, value: &str, max: u32) -> Result<u32, QueryError> {
+    match value.parse::<u32>() {
+        Ok(v) if (1..=max).contains(&v) => Ok(v),
+        _ => Err(bad(
+            key,
+            value,
+            format!("expected a whole number from 1 to {max}"),
+        )),
+    }
+}
+
+/// The bench request in a page's query string (`?a=b&c=d`, with or without
+/// the `?`); `None` when it has no `bench` key (the ordinary viewer).
+pub fn parse(query: &str) -> Option<Result<BenchRequest, QueryError>> {
+    let pairs: Vec<(&str, &str)> = query
+        .trim_start_matches('?')
+        .split('&')
+        .filter(|p| !p.is_empty())
+        .map(|p| p.split_once('=').unwrap_or((p, "")))
+        .collect();
+    pairs
+        .iter()
+        .any(|(k, _)| *k == "bench")
+        .then(|| request(&pairs))
+}
+
+fn request(pairs: &[(&str, &str)]) -> Result<BenchRequest, QueryError> {
+    let mut r = BenchRequest {
+        model: ModelChoice::SeedTorus,
+        shading: Shading::Phong,
+        width: 640,
+        height: 480,
+        frames: 200,
+    };
+    let mut segments = None;
+    for &(key, value) in pairs {
+        match key {
+            "bench" => {
+                r.model = match value {
+                    "seed" => ModelChoice::SeedTorus,
+                    "sphere" => ModelChoice::Sphere { segments: 64 },
+                    "torus" => ModelChoice::Torus { segments: 64 },
+                    _ => return Err(bad("bench", value, "expected seed, sphere or torus")),
+                }
+            }
+            "shading" => {
+                r.shading = Shading::ALL
+                    .into_iter()
+                    .find(|s| s.name() == value)
+                    .ok_or_else(|| bad("shading", value, "expected flat, gouraud or phong"))?;
+            }
+            "w" => r.width = number("w", value, MAX_SIDE)?,
+            "h" => r.height = number("h", value, MAX_SIDE)?,
+            "frames" => r.frames = number("frames", value, MAX_FRAMES)?,
+            "segments" => {
+                let n = number("segments", value, limits::MAX_SEGMENTS)?;
+                limits::segments(n).map_err(|e| bad("segments", value, e.to_string()))?;
+                segments = Some(n);
+            }
+            other => return Err(QueryError::UnknownKey(other.chars().take(64).collect())),
+        }
+    }
+    if let Some(n) = segments {
+        if r.model.segments().is_none() {
+            return Err(bad(
+                "segments",
+                &n.to_string(),
+                "only bench=sphere and bench=torus have segments",
+            ));
+        }
+        r.model = r.model.with_segments(n);
+    }
+    Ok(r)
+}
+
+/// The page's result, as the JSON after `DONE `.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BenchResult {
+    /// Wall time of all timed frames over their count, in ms.
+    pub ms_per_frame: f64,
+    /// The median frame's wall time, in ms.
+    pub median_ms: f64,
+    /// Frames timed.
+    pub frames: u32,
+    /// The adapter and backend.
+    pub backend: String,
+    /// The model's name.
+    pub scene: &'static str,
+    /// The scheme.
+    pub shading: &'static str,
+    /// Target width.
+    pub width: u32,
+    /// Target height.
+    pub height: u32,
+    /// What the wall time is.
+    pub method: &'static str,
+    /// Median GPU time of the render pass from timestamp queries, where the
+    /// browser gives them (WebGPU's `timestamp-query`), else null.
+    pub gpu_ms_median: Option<f64>,
+    /// What to know about those timestamps.
+    pub timestamp_note: &'static str,
+}
+
+impl BenchResult {
+    /// The JSON the page puts after `DONE `.
+    pub fn to_json(&self) -> String {
+        serde_json::json!({
+            "ms_per_frame": self.ms_per_frame,
+            "median_ms": self.median_ms,
+            "frames": self.frames,
+            "backend": self.backend,
+            "scene": self.scene,
+            "shading": self.shading,
+            "width": self.width,
+            "height": self.height,
+            "method": self.method,
+            "gpu_ms_median": self.gpu_ms_median,
+            "timestamp_note": self.timestamp_note,
+        })
+        .to_string()
+    }
+}
+
+/// Said in every result.
+pub const METHOD: &str = "frame latency: render pass plus an awaited 1-pixel read-back per frame, \
+                          like a WebGL page's readPixels loop";
+
+/// Said with the GPU times.
+pub const TIMESTAMP_NOTE: &str =
+    "Chromium quantizes WebGPU timestamps (to 100 us without developer flags)";
+
+#[cfg(target_arch = "wasm32")]
+pub use web::start;
+
+#[cfg(target_arch = "wasm32")]
+mod web {
+    use wasm_bindgen::JsCast as _;
+    use wasm_bindgen::prelude::*;
+
+    use super::{BenchRequest, BenchResult, METHOD, TIMESTAMP_NOTE};
+    use crate::app::web::now_ms;
+    use crate::render::readback::AsyncRead;
+    use crate::render::renderer::{PassOptions, RenderTarget};
+    use crate::render::target::DISPLAY_FORMAT;
+    use crate::render::timer::GpuTimer;
+    use crate::render::{OffscreenTarget, Renderer};
+    use crate::scene::Scene;
+
+    /// Untimed frames first: pipeline creation and the driver's first-use costs.
+    const WARMUP: u32 = 10;
+
+    /// Reads the page's query; in bench mode, starts the loop on eframe's
+    /// device and reports into `document.title`.
+    pub fn start(cc: &eframe::CreationContext<'_>) {
+        let Some(window) = web_sys::window() else {
+            return;
+        };
+        let query = window.location().search().unwrap_or_default();
+        let Some(request) = super::parse(&query) else {
+            return;
+        };
+        let Some(rs) = cc.wgpu_render_state.as_ref() else {
+            return title("ERROR eframe started without its wgpu renderer");
+        };
+        let (device, queue) = (rs.device.clone(), rs.queue.clone());
+        let backend = crate::render::context::adapter_label(&rs.adapter.get_info());
+        wasm_bindgen_futures::spawn_local(async move {
+            let outcome = match request {
+                Ok(r) => run(&device, &queue, backend, r).await,
+                Err(e) => Err(e.to_string()),
+            };
+            match outcome {
+                Ok(result) => title(&format!("DONE {}", result.to_json())),
+                Err(e) => {
+                    log::error!("bench page: {e}");
+                    title(&format!("ERROR {e}"));
+                }
+            }
+        });
+    }
+
+    fn title(text: &str) {
+        if let Some(d) = web_sys::window().and_then(|w| w.document()) {
+            d.set_title(text);
+        }
+    }
+
+    /// Returns to the event loop once, through a `MessageChannel` post.
+    async fn yield_now(channel: &web_sys::MessageChannel) {
+        let promise = js_sys::Promise::new(&mut |resolve, _reject| {
+            let on_message = Closure::once_into_js(move || {
+                let _ = resolve.call0(&JsValue::NULL);
+            });
+            channel
+                .port1()
+                .set_onmessage(Some(on_message.unchecked_ref()));
+            let _ = channel.port2().post_message(&JsValue::NULL);
+        });
+        let _ = wasm_bindgen_futures::JsFuture::from(promise).await;
+    }
+
+    /// Yields until `read` has its bytes; an error after a failed map.
+    async fn await_read(
+        device: &wgpu::Device,
+        read: &AsyncRead,
+        channel: &web_sys::MessageChannel,
+    ) -> Result<Vec<u8>, String> {
+        loop {
+            if let Some(r) = read.collect(device) {
+                return r.map_err(|e| e.to_string());
+            }
+            yield_now(channel).await;
+        }
+    }
+
+    fn median(v: &mut [f64]) -> Option<f64> {
+        v.sort_by(f64::total_cmp);
+        v.get(v.len() / 2).copied()
+    }
+
+    async fn run(
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        backend: String,
+        r: BenchRequest,
+    ) -> Result<BenchResult, String> {
+        let mut scene = Scene::with_model(r.model).map_err(|e| e.to_string())?;
+        scene.shading = r.shading;
+        let mut renderer = Renderer::new(device);
+        let target = OffscreenTarget::new(device, r.width, r.height, DISPLAY_FORMAT)
+            .map_err(|e| e.to_string())?;
+        let pixel = AsyncRead::new(device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("bench page pixel"),
+            size: u64::from(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT),
+            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+            mapped_at_creation: false,
+        }));
+        let mut timer = GpuTimer::new(device, queue, 1);
+        let channel = web_sys::MessageChannel::new().map_err(|e| format!("{e:?}"))?;
+        let (mut wall, mut gpu) = (Vec::new(), Vec::new());
+        let mut timed_since = None;
+        for i in 0..WARMUP + r.frames {
+            if i == WARMUP {
+                timed_since = Some(now_ms());
+            }
+            let started = now_ms();
+            let mut encoder = device.create_command_encoder(&Default::default());
+            let options = PassOptions {
+                timestamp_writes: timer.as_ref().and_then(|t| t.writes(0)),
+                ..Default::default()
+            };
+            let timed = options.timestamp_writes.is_some();
+            renderer
+                .encode(
+                    device,
+                    queue,
+                    &mut encoder,
+                    &scene,
+                    &RenderTarget::from(&target),
+                    options,
+                )
+                .map_err(|e| e.to_string())?;
+            if timed && let Some(t) = &mut timer {
+                t.resolve(&mut encoder, 1);
+            }
+            encoder.copy_texture_to_buffer(
+                target.color.as_image_copy(),
+                wgpu::TexelCopyBufferInfo {
+                    buffer: pixel.buffer(),
+                    layout: wgpu::TexelCopyBufferLayout {
+                        offset: 0,
+                        bytes_per_row: None,
+                        rows_per_image: None,
+                    },
+                },
+                wgpu::Extent3d {
+                    width: 1,
+                    height: 1,
+                    depth_or_array_layers: 1,
+                },
+            );
+            queue.submit([encoder.finish()]);
+            if timed && let Some(t) = &timer {
+                t.start_read();
+            }
+            pixel.start();
+            await_read(device, &pixel, &channel).await?;
+            let ms = now_ms() - started;
+            // The timestamps were mapped with the pixel; take them if there.
+            let pass = timer
+                .as_ref()
+                .and_then(|t| t.collect(device))
+                .and_then(|v| v.first().copied());
+            if i >= WARMUP {
+                wall.push(ms);
+                gpu.extend(pass);
+            }
+        }
+        let total = now_ms() - timed_since.unwrap_or(0.0);
+        Ok(BenchResult {
+            ms_per_frame: total / f64::from(r.frames),
+            median_ms: median(&mut wall).unwrap_or(f64::NAN),
+            frames: r.frames,
+            backend,
+            scene: r.model.name(),
+            shading: r.shading.name(),
+            width: r.width,
+            height: r.height,
+            method: METHOD,
+            gpu_ms_median: median(&mut gpu),
+            timestamp_note: TIMESTAMP_NOTE,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn no_bench_key_is_the_ordinary_viewer() {
+        assert_eq!(parse(""), None);
+        assert_eq!(parse("?x=1"), None);
+    }
+
+    #[test]
+    fn the_issue_s_example_parses() {
+        let r = parse("?bench=seed&shading=gouraud&w=640&h=480&frames=200")
+            .unwrap()
+            .unwrap();
+        assert_eq!(
+            r,
+            BenchRequest {
+                model: ModelChoice::SeedTorus,
+                shading: Shading::Gouraud,
+                width: 640,
+                height: 480,
+                frames: 200,
+            }
+        );
+        let s = parse("bench=sphere&segments=128&shading=flat")
+            .unwrap()
+            .unwrap();
+        assert_eq!(s.model, ModelChoice::Sphere { segments: 128 });
+        assert_eq!(s.shading, Shading::Flat);
+    }
+
+    #[test]
+    fn the_result_is_json_with_the_fields_the_page_promises() {
+        let r = BenchResult {
+            ms_per_frame: 1.5,
+            median_ms: 1.25,
+            frames: 200,
+            backend: "SwiftShader (Gl)".into(),
+            scene: "seed",
+            shading: "phong",
+            width: 640,
+            height: 480,
+            method: METHOD,
+            gpu_ms_median: None,
+            timestamp_note: TIMESTAMP_NOTE,
+        };
+        let v: serde_json::Value = serde_json::from_str(&r.to_json()).unwrap();
+        assert_eq!(v["ms_per_frame"], 1.5);
+        assert_eq!(v["backend"], "SwiftShader (Gl)");
+        assert!(v["gpu_ms_median"].is_null());
+    }
+
+    #[test]
+    fn bad_queries_name_their_key() {
+        for (query, key) in [
+            ("?bench=teapot", "bench"),
+            ("?bench=seed&shading=blinn", "shading"),
+            ("?bench=seed&w=0", "w"),
+            ("?bench=seed&h=99999", "h"),
+            ("?bench=seed&frames=-3", "frames"),
+            ("?bench=seed&frames=1e9", "frames"),
+            ("?bench=seed&segments=64", "segments"),
+            ("?bench=torus&segments=2", "segments"),
+        ] {
+            let e = parse(query).unwrap().unwrap_err();
+            assert!(
+                e.to_string().starts_with(&format!("?{key}=")),
+                "{query}: {e}"
+            );
+        }
+        let e = parse("?bench=seed&frame=10").unwrap().unwrap_err();
+        assert_eq!(e, QueryError::UnknownKey("frame".into()));
+    }
+}

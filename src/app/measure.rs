@@ -1,0 +1,125 @@
+//! "Measure this scene": the bench's short sweep of the scene on screen, on
+//! a worker thread with its own `Renderer` on the viewer's device, so the UI
+//! stays responsive while it runs (on 2-core lavapipe the GPU is the CPU, so
+//! frames slow down, but none blocks on the sweep). The result is what the
+//! "auto" button picks from.
+
+use crate::bench::sweep::{self, Row, SweepConfig};
+use crate::render::GpuContext;
+use crate::scene::{Scene, Shading};
+
+/// What the worker sends back.
+enum Message {
+    /// Rows done so far, of all.
+    Progress(usize, usize),
+    /// The rows, or why the sweep stopped.
+    Done(Result<Vec<Row>, String>),
+}
+
+/// A measurement: running, or its result.
+pub struct Measurement {
+    /// The scene as it was when the measurement started (for the plot's label).
+    pub label: String,
+    /// (done, total) rows while running.
+    pub progress: Option<(usize, usize)>,
+    /// The rows, once done.
+    pub rows: Vec<Row>,
+    /// Why it stopped, if it failed.
+    pub error: Option<String>,
+    receiver: Option<std::sync::mpsc::Receiver<Message>>,
+}
+
+/// The sweep "Measure this scene" runs: the quick sweep's tessellations and
+/// schedule, at the viewport's size, at the scene's own shininess.
+pub fn config(scene: &Scene, size: (u32, u32), budget: f64) -> Result<SweepConfig, String> {
+    let mut c = SweepConfig::quick(budget)
+        .map_err(|e| e.to_string())?
+        .of_scene(scene.clone());
+    c.resolutions = vec![size];
+    c.shininess = vec![scene.material.shininess];
+    Ok(c)
+}
+
+impl Measurement {
+    /// Starts the sweep of `scene` at `size` on `gpu`'s device; `wake` is
+    /// called after each step so that the UI redraws only when there is news.
+    pub fn start(
+        gpu: GpuContext,
+        scene: &Scene,
+        size: (u32, u32),
+        budget: f64,
+        wake: impl Fn() + Send + 'static,
+    ) -> Self {
+        let label = format!("{} at {}×{}", scene.model().title(), size.0, size.1);
+        let (tx, rx) = std::sync::mpsc::channel();
+        let config = config(scene, size, budget);
+        let spawned = std::thread::Builder::new()
+            .name("measure".into())
+            .spawn(move || {
+                let result = config.and_then(|config| {
+                    let total = config.len();
+                    let mut done = 0;
+                    sweep::run(&gpu, &config, |_, rows| {
+                        done += rows;
+                        let _ = tx.send(Message::Progress(done, total));
+                        wake();
+                    })
+                    .map_err(|e| e.to_string())
+                });
+                let _ = tx.send(Message::Done(result));
+                wake();
+            });
+        let mut m = Measurement {
+            label,
+            progress: Some((0, 0)),
+            rows: Vec::new(),
+            error: None,
+            receiver: Some(rx),
+        };
+        if let Err(e) = spawned {
+            m.finish(Err(format!("could not start the measurement thread: {e}")));
+        }
+        m
+    }
+
+    fn finish(&mut self, result: Result<Vec<Row>, String>) {
+        self.progress = None;
+        self.receiver = None;
+        match result {
+            Ok(rows) => self.rows = rows,
+            Err(e) => self.error = Some(e),
+        }
+    }
+
+    /// Takes what the worker sent since the last call. Never blocks.
+    pub fn poll(&mut self) {
+        let Some(rx) = &self.receiver else { return };
+        let mut done = None;
+        while let Ok(m) = rx.try_recv() {
+            match m {
+                Message::Progress(d, t) => self.progress = Some((d, t)),
+                Message::Done(r) => done = Some(r),
+            }
+        }
+        if let Some(r) = done {
+            self.finish(r);
+        } else if matches!(
+            rx.try_recv(),
+            Err(std::sync::mpsc::TryRecvError::Disconnected)
+        ) {
+            self.finish(Err("the measurement thread stopped".into()));
+        }
+    }
+
+    /// Whether the sweep is still running.
+    pub fn running(&self) -> bool {
+        self.receiver.is_some()
+    }
+
+    /// The cheapest measured (scheme, segments) whose error meets `budget`.
+    pub fn pick(&self, budget: f64) -> Option<(Shading, u32)> {
+        let picks = sweep::auto_picks(&self.rows, budget);
+        let row = picks.into_iter().find_map(|p| p.row)?;
+        Some((row.scheme.shading(), row.segments))
+    }
+}
