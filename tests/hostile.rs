@@ -507,3 +507,123 @@ fn the_frame_cost_is_estimated_again_when_the_view_changes() {
         "{result:?}"
     );
 }
+
+/// A `.glb` of `n` small triangles on a grid over the unit square: large in
+/// bytes, cheap to rasterize (the whole grid covers about half its square).
+fn grid_of_triangles(n: usize) -> Vec<u8> {
+    let k = (n as f64).sqrt().ceil() as usize;
+    let d = 1.0 / k as f32;
+    let mut bin = Vec::with_capacity(n * 36);
+    for i in 0..n {
+        let (x, y) = ((i % k) as f32 * d, (i / k) as f32 * d);
+        for p in [[x, y, 0.0f32], [x + d, y, 0.0], [x, y + d, 0.0]] {
+            for c in p {
+                bin.extend_from_slice(&c.to_le_bytes());
+            }
+        }
+    }
+    let json = json!({
+        "asset": {"version": "2.0"},
+        "scenes": [{"nodes": [0]}],
+        "nodes": [{"mesh": 0}],
+        "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
+        "buffers": [{"byteLength": bin.len()}],
+        "bufferViews": [{"buffer": 0, "byteLength": bin.len()}],
+        "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3 * n, "type": "VEC3",
+            "min": [0, 0, 0], "max": [1, 1, 0]}],
+    });
+    glb(&serde_json::to_vec(&json).unwrap(), &bin)
+}
+
+/// Runs `cmd` to its end and returns its exit status, its stderr and its
+/// peak resident memory in bytes (`ru_maxrss` of this one child, from
+/// `wait4`; the kernel reports KiB).
+#[cfg(target_os = "linux")]
+fn run_with_peak(cmd: &mut std::process::Command) -> (i32, String, u64) {
+    use std::io::Read as _;
+    let mut child = cmd
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut err = String::new();
+    child
+        .stderr
+        .take()
+        .unwrap()
+        .read_to_string(&mut err)
+        .unwrap();
+    let (mut status, mut usage) = (0, unsafe { std::mem::zeroed::<libc::rusage>() });
+    // SAFETY: the child's own pid, not yet waited for; both out-pointers are valid.
+    let pid = unsafe { libc::wait4(child.id() as i32, &mut status, 0, &mut usage) };
+    assert_eq!(pid, child.id() as i32, "wait4 failed");
+    (status, err, usage.ru_maxrss as u64 * 1024)
+}
+
+/// What a load holds is bounded by what its budget counted: the process's
+/// peak memory while loading and rendering a 2-million-triangle file, less
+/// that of rendering the seed (the device, the driver, the binary), is a
+/// small multiple of the bytes the loader budgeted. And loading it (`bench
+/// --load`) fits in an address space of the budgeted bytes plus 1 GiB.
+#[cfg(target_os = "linux")]
+#[test]
+fn peak_memory_stays_within_a_small_multiple_of_the_budget() {
+    let n = 2_000_000;
+    let glb = grid_of_triangles(n);
+    let imported = gltf_import::load_bytes(&glb, "grid.glb", Resources::None, None).unwrap();
+    let budgeted = imported.budgeted_bytes;
+    drop(imported);
+    let dir = scratch("peak");
+    let path = dir.join("grid.glb");
+    std::fs::write(&path, &glb).unwrap();
+    let render = |scene: &str| {
+        let mut c = std::process::Command::new(env!("CARGO_BIN_EXE_phong-lab"));
+        c.args(["render", "--scene", scene, "--size", "64x64", "--out"])
+            .arg(dir.join("out.png"));
+        run_with_peak(&mut c)
+    };
+    let (status, err, base) = render("seed");
+    assert_eq!(status, 0, "{err}");
+    let (status, err, peak) = render(path.to_str().unwrap());
+    assert_eq!(status, 0, "{err}");
+    let ratio = (peak.saturating_sub(base)) as f64 / budgeted as f64;
+    eprintln!(
+        "{n} triangles: budgeted {budgeted} bytes; peak RSS {peak} bytes, the seed's {base}; \
+         (peak - seed) / budgeted = {ratio:.2}"
+    );
+    // The budget counts the file's bytes, the decoded attributes, the
+    // flattened mesh and two GPU copies; on lavapipe "GPU" memory is this
+    // process's memory, and uploads pass through staging copies. Measured
+    // 2026-12-14 on lavapipe: see docs/gltf.md. The bound leaves room
+    // for allocator slack, not for a second copy of everything.
+    assert!(
+        ratio <= 1.5,
+        "peak memory is {ratio:.2}× the budgeted bytes"
+    );
+
+    // The load alone, under an address-space limit (as `prlimit --as` would set).
+    let limit = budgeted + (1 << 30);
+    let mut c = std::process::Command::new(env!("CARGO_BIN_EXE_phong-lab"));
+    c.args(["bench", "--load"]).arg(&path);
+    // SAFETY: setrlimit is async-signal-safe; it runs in the child before exec.
+    unsafe {
+        use std::os::unix::process::CommandExt as _;
+        c.pre_exec(move || {
+            let r = libc::rlimit {
+                rlim_cur: limit,
+                rlim_max: limit,
+            };
+            if libc::setrlimit(libc::RLIMIT_AS, &r) == 0 {
+                Ok(())
+            } else {
+                Err(std::io::Error::last_os_error())
+            }
+        });
+    }
+    let (status, err, peak) = run_with_peak(&mut c);
+    eprintln!("bench --load under RLIMIT_AS {limit}: exit {status}, peak RSS {peak} bytes");
+    assert_eq!(
+        status, 0,
+        "the load did not fit in {limit} bytes of address space: {err}"
+    );
+}

@@ -51,6 +51,37 @@ impl Measurement {
         wake: impl Fn() + Send + 'static,
     ) -> Self {
         let label = format!("{} at {}×{}", scene.model().title(), size.0, size.1);
+        #[cfg(target_arch = "wasm32")]
+        {
+            // The page has one thread, and the sweep's reads block.
+            let _ = (gpu, budget, wake);
+            let mut m = Measurement {
+                label,
+                progress: None,
+                rows: Vec::new(),
+                error: None,
+                receiver: None,
+            };
+            m.finish(Err("not in the browser: the page has no worker threads \
+                          (use the bench page, docs/web.md)"
+                .into()));
+            m
+        }
+        #[cfg(not(target_arch = "wasm32"))]
+        {
+            Self::spawn(gpu, scene, size, budget, wake, label)
+        }
+    }
+
+    #[cfg(not(target_arch = "wasm32"))]
+    fn spawn(
+        gpu: GpuContext,
+        scene: &Scene,
+        size: (u32, u32),
+        budget: f64,
+        wake: impl Fn() + Send + 'static,
+        label: String,
+    ) -> Self {
         let (tx, rx) = std::sync::mpsc::channel();
         let config = config(scene, size, budget);
         let spawned = std::thread::Builder::new()

@@ -122,6 +122,7 @@ impl SweepConfig {
                 rounds: 9,
                 warmup_ms: 300.0,
                 max_warmup_rounds: 50,
+                max_warmup_ms: 3000.0,
             },
             budget,
         })
@@ -140,6 +141,7 @@ impl SweepConfig {
                 rounds: 3,
                 warmup_ms: 0.0,
                 max_warmup_rounds: 3,
+                max_warmup_ms: 1000.0,
             },
             budget,
         })

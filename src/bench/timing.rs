@@ -116,8 +116,11 @@ pub struct Schedule {
     /// Warm-up: at least this much wall time of untimed rounds...
     pub warmup_ms: f64,
     /// ...and until two rounds in a row agree within [`SETTLED`], but at
-    /// most this many rounds.
+    /// most this many rounds...
     pub max_warmup_rounds: usize,
+    /// ...or this much wall time (a software rasterizer's rounds of a
+    /// 4-million-triangle mesh take seconds each and may never agree).
+    pub max_warmup_ms: f64,
 }
 
 /// Two consecutive warm-up rounds whose total GPU times agree within 5%
@@ -264,14 +267,16 @@ impl WarmUp {
 
     /// After a warm-up round whose passes took `total` ms in all: done once
     /// [`Schedule::warmup_ms`] has passed and two rounds in a row agree
-    /// within [`SETTLED`], or after [`Schedule::max_warmup_rounds`].
+    /// within [`SETTLED`], or after [`Schedule::max_warmup_rounds`] or
+    /// [`Schedule::max_warmup_ms`].
     fn update(&mut self, total: f64, schedule: Schedule) {
         self.rounds += 1;
         let elapsed = self.started.elapsed().as_secs_f64() * 1e3;
         let before = self.last_total;
         let agree = before > 0.0 && ((total - before) / before).abs() <= SETTLED;
-        self.done =
-            self.rounds >= schedule.max_warmup_rounds || (elapsed >= schedule.warmup_ms && agree);
+        self.done = self.rounds >= schedule.max_warmup_rounds
+            || elapsed >= schedule.max_warmup_ms
+            || (elapsed >= schedule.warmup_ms && agree);
         self.last_total = total;
     }
 }
@@ -366,6 +371,7 @@ pub fn time_frames(
         rounds: frames,
         warmup_ms: 0.0,
         max_warmup_rounds: warmup,
+        max_warmup_ms: f64::INFINITY,
     };
     Ok(time_interleaved(ctx, renderer, target, &config, schedule)?[0])
 }
@@ -486,6 +492,7 @@ mod tests {
             rounds: 1,
             warmup_ms: 0.0,
             max_warmup_rounds: 100,
+            max_warmup_ms: f64::INFINITY,
         };
         let mut w = WarmUp::new(schedule);
         for total in [10.0, 6.0, 4.0, 3.0] {
@@ -502,5 +509,12 @@ mod tests {
         w.update(10.0, capped);
         w.update(5.0, capped);
         assert!(w.done, "the cap ends warm-up");
+        let timed_out = Schedule {
+            max_warmup_ms: 0.0,
+            ..schedule
+        };
+        let mut w = WarmUp::new(timed_out);
+        w.update(10.0, timed_out);
+        assert!(w.done, "the time cap ends warm-up");
     }
 }

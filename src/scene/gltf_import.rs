@@ -161,6 +161,8 @@ pub struct Imported {
     pub skipped_primitives: usize,
     /// Whether any primitive lacked normals (and got flat ones).
     pub flat_normals_added: bool,
+    /// The bytes the load counted against [`LOAD_BUDGET`] before allocating.
+    pub budgeted_bytes: u64,
 }
 
 /// Where external buffers are looked up.
@@ -256,6 +258,7 @@ fn load_inner(
         lights: Vec::new(),
         skipped_primitives: 0,
         flat_normals_added: false,
+        budgeted_bytes: budget.spent,
     };
     let raw_lights = flatten(&scene, &buffers, file, &mut out)?;
     if out.mesh.indices.is_empty() {

@@ -126,6 +126,36 @@ async function center(page, h, name) {
   return [r[0] + r[2] / 2, r[1] + r[3] / 2];
 }
 
+// Drops `bytes` on the canvas as a file called `name`, as a user dragging it in would.
+async function dropFile(page, name, bytes) {
+  await page.evaluate(([n, b64]) => {
+    const data = Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));
+    const dt = new DataTransfer();
+    dt.items.add(new File([data], n, { type: 'application/octet-stream' }));
+    const canvas = document.getElementById('phong_lab_canvas');
+    for (const type of ['dragenter', 'dragover', 'drop']) {
+      canvas.dispatchEvent(new DragEvent(type, { dataTransfer: dt, bubbles: true, cancelable: true }));
+    }
+  }, [name, bytes.toString('base64')]);
+}
+
+// tests/hostile.rs's first file: one triangle's buffer, and an accessor with
+// no bufferView, count 10^12, and one sparse value.
+function sparseBomb() {
+  const data = Buffer.alloc(36);
+  [0, 0, 0, 1, 0, 0, 0, 1, 0].forEach((v, i) => data.writeFloatLE(v, 4 * i));
+  return {
+    asset: { version: '2.0' }, scene: 0, scenes: [{ nodes: [0] }], nodes: [{ mesh: 0 }],
+    meshes: [{ primitives: [{ attributes: { POSITION: 0 } }] }],
+    buffers: [{ byteLength: 36, uri: `data:application/octet-stream;base64,${data.toString('base64')}` }],
+    bufferViews: [{ buffer: 0, byteOffset: 0, byteLength: 36 }],
+    accessors: [{
+      componentType: 5126, count: 1e12, type: 'VEC3', min: [0, 0, 0], max: [1, 1, 0],
+      sparse: { count: 1, indices: { bufferView: 0, componentType: 5125 }, values: { bufferView: 0 } },
+    }],
+  };
+}
+
 // The page's title once the bench mode has answered ("DONE {json}" or "ERROR ...").
 async function benchTitle(browser, query) {
   const page = await browser.newPage({ viewport: { width: 1000, height: 640 }, deviceScaleFactor: 1 });
@@ -165,14 +195,16 @@ for (const run of RUNS) {
   const errors = [];
   page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
   page.on('pageerror', (e) => errors.push(String(e)));
-  try {
+  let skipped = false;
+  viewer: try {
     if (run.optional) {
       await page.goto(`${url}/blank-for-adapter-probe`, { waitUntil: 'commit' }).catch(() => {});
       const adapter = await page.evaluate(async () =>
         !!(navigator.gpu && await navigator.gpu.requestAdapter().catch(() => null)));
       if (!adapter) {
         console.log(`skip ${run.name}: this Chromium gives no WebGPU adapter with these flags`);
-        continue;
+        skipped = true;
+        break viewer;
       }
       errors.length = 0;
     }
@@ -184,7 +216,7 @@ for (const run of RUNS) {
       else await page.waitForTimeout(50);
     }
     check(!!first, 'the viewer started and drew a frame within 30 s');
-    if (!first) continue;
+    if (!first) break viewer;
     console.log(`time to first frame (navigation start to the first frame with the torus): ${first.firstFrameMs.toFixed(0)} ms (goal 3000 ms)`);
     check(run.backend.test(first.backend), `the panel reports the backend: "${first.backend}"`);
 
@@ -240,7 +272,8 @@ for (const run of RUNS) {
           await chooser.setFiles(file);
           return;
         } catch (e) {
-          if (attempt === 3) throw e;
+          if (attempt === 5) throw e;
+          await settle(page);
         }
       }
     };
@@ -255,22 +288,30 @@ for (const run of RUNS) {
     check(!h.error, `a good file from the picker loads: ${h.triangles} triangles (Suzanne has 968)`);
 
     // A file dropped on the page goes to the same loader.
-    const box = readFileSync('assets/Box.glb').toString('base64');
-    await page.evaluate((b64) => {
-      const bytes = Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));
-      const dt = new DataTransfer();
-      dt.items.add(new File([bytes], 'Box.glb', { type: 'model/gltf-binary' }));
-      const canvas = document.getElementById('phong_lab_canvas');
-      for (const type of ['dragenter', 'dragover', 'drop']) {
-        canvas.dispatchEvent(new DragEvent(type, { dataTransfer: dt, bubbles: true, cancelable: true }));
-      }
-    }, box);
+    await dropFile(page, 'Box.glb', readFileSync('assets/Box.glb'));
     h = await settle(page, (s) => s.triangles === 12);
     check(!h.error, `a dropped .glb loads: ${h.triangles} triangles (Box has 12)`);
+
+    // A hostile file dropped on the page: 700 bytes whose sparse accessor
+    // asks for 10^12 vertices (it once aborted the page asking for 12 TB).
+    // The page keeps running, names the problem, and keeps the Box.
+    await dropFile(page, 'sparse_bomb.gltf', Buffer.from(JSON.stringify(sparseBomb())));
+    h = await settle(page, (s) => !!s.error);
+    check(/sparse_bomb\.gltf/.test(h.error) && /more than 20000000 triangles/.test(h.error),
+      `a dropped hostile file is refused by name: "${h.error}"`);
+    const framesBefore = h.frames;
+    await page.mouse.move(10, 10);
+    h = await settle(page, (s) => s.frames > framesBefore);
+    check(h.triangles === 12, `and the page still runs with the Box on screen (${h.triangles} triangles)`);
     check(errors.length === 0, `no console errors${errors.length ? ': ' + errors.join(' | ') : ''}`);
-    await benchPages(browser, run);
   } catch (e) {
     check(false, `${run.name}: ${e.message}`);
+  }
+  // The bench pages are their own page loads: checked whatever happened above.
+  try {
+    if (!skipped) await benchPages(browser, run);
+  } catch (e) {
+    check(false, `${run.name} bench page: ${e.message}`);
   } finally {
     await browser.close();
   }
