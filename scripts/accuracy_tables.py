@@ -42,6 +42,8 @@ if a.agree:
             continue
         ratios.append((float(o["gpu_ms_median"]) / float(r["gpu_ms_median"]), k))
     ratios.sort()
+    if not ratios:
+        raise SystemExit(f"no row is stable in both runs ({unstable} unstable in either)")
     within = sum(1 for q, _ in ratios if 1 / 1.10 <= q <= 1.10)
     print(f"{len(ratios)} rows stable in both runs ({unstable} left out as unstable in either)")
     print(f"second/first median: min {ratios[0][0]:.3f}, max {ratios[-1][0]:.3f}; "

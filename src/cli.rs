@@ -130,8 +130,9 @@ pub struct BenchArgs {
     #[arg(long, value_name = "FILE")]
     pub load: Option<PathBuf>,
     /// The scene to sweep and its parameters (as for `render`). Without
-    /// --scene the bench sweeps the sphere and the torus; --shading is
-    /// ignored (every scheme is swept) and --n sweeps that one shininess.
+    /// --scene the bench sweeps the sphere and the torus with the seed's
+    /// material and lights, and the other scene flags are not used; --shading
+    /// is never used (every scheme is swept); --n sweeps that one shininess.
     #[command(flatten)]
     pub scene: SceneArgs,
 }

@@ -510,6 +510,7 @@ fn the_frame_cost_is_estimated_again_when_the_view_changes() {
 
 /// A `.glb` of `n` small triangles on a grid over the unit square: large in
 /// bytes, cheap to rasterize (the whole grid covers about half its square).
+#[cfg(target_os = "linux")]
 fn grid_of_triangles(n: usize) -> Vec<u8> {
     let k = (n as f64).sqrt().ceil() as usize;
     let d = 1.0 / k as f32;
@@ -535,10 +536,12 @@ fn grid_of_triangles(n: usize) -> Vec<u8> {
     glb(&serde_json::to_vec(&json).unwrap(), &bin)
 }
 
-/// Runs `cmd` to its end and returns its exit status, its stderr and its
-/// peak resident memory in bytes (`ru_maxrss` of this one child, from
-/// `wait4`; the kernel reports KiB).
+/// Runs `cmd` to its end and returns its exit code (-1 if a signal ended
+/// it), its stderr and its peak resident memory in bytes (`ru_maxrss` of
+/// this one child, from `wait4`; the kernel reports KiB).
 #[cfg(target_os = "linux")]
+// Waited for with wait4, which std does not expose, to read its rusage.
+#[allow(clippy::zombie_processes)]
 fn run_with_peak(cmd: &mut std::process::Command) -> (i32, String, u64) {
     use std::io::Read as _;
     let mut child = cmd
@@ -554,54 +557,79 @@ fn run_with_peak(cmd: &mut std::process::Command) -> (i32, String, u64) {
         .read_to_string(&mut err)
         .unwrap();
     let (mut status, mut usage) = (0, unsafe { std::mem::zeroed::<libc::rusage>() });
-    // SAFETY: the child's own pid, not yet waited for; both out-pointers are valid.
-    let pid = unsafe { libc::wait4(child.id() as i32, &mut status, 0, &mut usage) };
-    assert_eq!(pid, child.id() as i32, "wait4 failed");
-    (status, err, usage.ru_maxrss as u64 * 1024)
+    loop {
+        // SAFETY: the child's own pid, not yet waited for; both out-pointers are valid.
+        let pid = unsafe { libc::wait4(child.id() as i32, &mut status, 0, &mut usage) };
+        if pid == child.id() as i32 {
+            break;
+        }
+        let e = std::io::Error::last_os_error();
+        assert_eq!(e.kind(), std::io::ErrorKind::Interrupted, "wait4: {e}");
+    }
+    let code = if libc::WIFEXITED(status) {
+        libc::WEXITSTATUS(status)
+    } else {
+        -1
+    };
+    (code, err, usage.ru_maxrss as u64 * 1024)
+}
+
+/// The 2-million-triangle grid, written once per test into its own folder.
+#[cfg(target_os = "linux")]
+fn grid_file(name: &str) -> (PathBuf, u64) {
+    let glb = grid_of_triangles(2_000_000);
+    let imported = gltf_import::load_bytes(&glb, "grid.glb", Resources::None, None).unwrap();
+    let dir = scratch(name);
+    let path = dir.join("grid.glb");
+    std::fs::write(&path, &glb).unwrap();
+    (path, imported.budgeted_bytes)
 }
 
 /// What a load holds is bounded by what its budget counted: the process's
 /// peak memory while loading and rendering a 2-million-triangle file, less
 /// that of rendering the seed (the device, the driver, the binary), is a
-/// small multiple of the bytes the loader budgeted. And loading it (`bench
-/// --load`) fits in an address space of the budgeted bytes plus 1 GiB.
+/// fraction of the bytes the loader budgeted.
 #[cfg(target_os = "linux")]
 #[test]
-fn peak_memory_stays_within_a_small_multiple_of_the_budget() {
-    let n = 2_000_000;
-    let glb = grid_of_triangles(n);
-    let imported = gltf_import::load_bytes(&glb, "grid.glb", Resources::None, None).unwrap();
-    let budgeted = imported.budgeted_bytes;
-    drop(imported);
-    let dir = scratch("peak");
-    let path = dir.join("grid.glb");
-    std::fs::write(&path, &glb).unwrap();
+fn peak_memory_stays_within_what_the_budget_counted() {
+    let (path, budgeted) = grid_file("peak");
+    let dir = path.parent().unwrap().to_path_buf();
     let render = |scene: &str| {
         let mut c = std::process::Command::new(env!("CARGO_BIN_EXE_phong-lab"));
         c.args(["render", "--scene", scene, "--size", "64x64", "--out"])
             .arg(dir.join("out.png"));
         run_with_peak(&mut c)
     };
-    let (status, err, base) = render("seed");
-    assert_eq!(status, 0, "{err}");
-    let (status, err, peak) = render(path.to_str().unwrap());
-    assert_eq!(status, 0, "{err}");
+    let (code, err, base) = render("seed");
+    assert_eq!(code, 0, "{err}");
+    let (code, err, peak) = render(path.to_str().unwrap());
+    assert_eq!(code, 0, "{err}");
     let ratio = (peak.saturating_sub(base)) as f64 / budgeted as f64;
     eprintln!(
-        "{n} triangles: budgeted {budgeted} bytes; peak RSS {peak} bytes, the seed's {base}; \
+        "2000000 triangles: budgeted {budgeted} bytes; peak RSS {peak} bytes, the seed's {base}; \
          (peak - seed) / budgeted = {ratio:.2}"
     );
+    let _ = std::fs::remove_dir_all(&dir);
     // The budget counts the file's bytes, the decoded attributes, the
-    // flattened mesh and two GPU copies; on lavapipe "GPU" memory is this
-    // process's memory, and uploads pass through staging copies. Measured
-    // 2026-12-14 on lavapipe: see docs/gltf.md. The bound leaves room
-    // for allocator slack, not for a second copy of everything.
+    // flattened mesh and two GPU copies (smooth and flat, though one render
+    // uploads only one); on lavapipe "GPU" memory is this process's memory.
+    // Measured 2026-12-14 on lavapipe, debug build: 0.36 (864 MB budgeted,
+    // 314 MB over the seed's 582 MB peak). The bound is twice that: room for
+    // allocator and driver slack, not for another copy of the mesh (a second
+    // CPU copy of the flattened mesh alone would add 0.17).
     assert!(
-        ratio <= 1.5,
+        ratio <= 0.75,
         "peak memory is {ratio:.2}× the budgeted bytes"
     );
+}
 
-    // The load alone, under an address-space limit (as `prlimit --as` would set).
+/// Loading the same file (`bench --load`, no GPU) fits in an address space
+/// of the budgeted bytes plus 1 GiB, as `prlimit --as` would set it: an
+/// allocation past the budget would abort the process instead.
+#[cfg(target_os = "linux")]
+#[test]
+fn a_load_fits_an_address_space_of_its_budget_plus_a_gibibyte() {
+    let (path, budgeted) = grid_file("rlimit");
     let limit = budgeted + (1 << 30);
     let mut c = std::process::Command::new(env!("CARGO_BIN_EXE_phong-lab"));
     c.args(["bench", "--load"]).arg(&path);
@@ -620,10 +648,11 @@ fn peak_memory_stays_within_a_small_multiple_of_the_budget() {
             }
         });
     }
-    let (status, err, peak) = run_with_peak(&mut c);
-    eprintln!("bench --load under RLIMIT_AS {limit}: exit {status}, peak RSS {peak} bytes");
+    let (code, err, peak) = run_with_peak(&mut c);
+    eprintln!("bench --load under RLIMIT_AS {limit}: exit {code}, peak RSS {peak} bytes");
+    let _ = std::fs::remove_dir_all(path.parent().unwrap());
     assert_eq!(
-        status, 0,
+        code, 0,
         "the load did not fit in {limit} bytes of address space: {err}"
     );
 }

@@ -166,6 +166,9 @@ pub struct BenchResult {
     /// Median GPU time of the render pass from timestamp queries, where the
     /// browser gives them (WebGPU's `timestamp-query`), else null.
     pub gpu_ms_median: Option<f64>,
+    /// Frames whose timestamps were read (a frame whose timestamp read was
+    /// still under way when it started goes untimed on the GPU).
+    pub gpu_samples: usize,
     /// What to know about those timestamps.
     pub timestamp_note: &'static str,
 }
@@ -184,6 +187,7 @@ impl BenchResult {
             "height": self.height,
             "method": self.method,
             "gpu_ms_median": self.gpu_ms_median,
+            "gpu_samples": self.gpu_samples,
             "timestamp_note": self.timestamp_note,
         })
         .to_string()
@@ -268,23 +272,105 @@ mod web {
         let _ = wasm_bindgen_futures::JsFuture::from(promise).await;
     }
 
-    /// Yields until `read` has its bytes; an error after a failed map.
-    async fn await_read(
-        device: &wgpu::Device,
-        read: &AsyncRead,
-        channel: &web_sys::MessageChannel,
-    ) -> Result<Vec<u8>, String> {
-        loop {
-            if let Some(r) = read.collect(device) {
-                return r.map_err(|e| e.to_string());
-            }
-            yield_now(channel).await;
-        }
-    }
-
     fn median(v: &mut [f64]) -> Option<f64> {
         v.sort_by(f64::total_cmp);
         v.get(v.len() / 2).copied()
+    }
+
+    /// What one frame needs: the scene, its renderer and target, the
+    /// one-pixel read-back, the timer, and the channel to yield through.
+    struct Frame {
+        scene: Scene,
+        renderer: Renderer,
+        target: OffscreenTarget,
+        pixel: AsyncRead,
+        timer: Option<GpuTimer>,
+        channel: web_sys::MessageChannel,
+    }
+
+    impl Frame {
+        fn new(
+            device: &wgpu::Device,
+            queue: &wgpu::Queue,
+            r: &BenchRequest,
+        ) -> Result<Self, String> {
+            let mut scene = Scene::with_model(r.model).map_err(|e| e.to_string())?;
+            scene.shading = r.shading;
+            Ok(Frame {
+                scene,
+                renderer: Renderer::new(device),
+                target: OffscreenTarget::new(device, r.width, r.height, DISPLAY_FORMAT)
+                    .map_err(|e| e.to_string())?,
+                pixel: AsyncRead::new(device.create_buffer(&wgpu::BufferDescriptor {
+                    label: Some("bench page pixel"),
+                    size: u64::from(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT),
+                    usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+                    mapped_at_creation: false,
+                })),
+                timer: GpuTimer::new(device, queue, 1),
+                channel: web_sys::MessageChannel::new().map_err(|e| format!("{e:?}"))?,
+            })
+        }
+
+        /// Records the pass (timed where the timer is free) and the copy of
+        /// one pixel, and submits them.
+        fn submit(&mut self, device: &wgpu::Device, queue: &wgpu::Queue) -> Result<(), String> {
+            let mut encoder = device.create_command_encoder(&Default::default());
+            let options = PassOptions {
+                timestamp_writes: self.timer.as_ref().and_then(|t| t.writes(0)),
+                ..Default::default()
+            };
+            let timed = options.timestamp_writes.is_some();
+            let target = RenderTarget::from(&self.target);
+            self.renderer
+                .encode(device, queue, &mut encoder, &self.scene, &target, options)
+                .map_err(|e| e.to_string())?;
+            if timed && let Some(t) = &mut self.timer {
+                t.resolve(&mut encoder, 1);
+            }
+            let one = wgpu::Extent3d {
+                width: 1,
+                height: 1,
+                depth_or_array_layers: 1,
+            };
+            let layout = wgpu::TexelCopyBufferLayout {
+                offset: 0,
+                bytes_per_row: None,
+                rows_per_image: None,
+            };
+            let dst = wgpu::TexelCopyBufferInfo {
+                buffer: self.pixel.buffer(),
+                layout,
+            };
+            encoder.copy_texture_to_buffer(self.target.color.as_image_copy(), dst, one);
+            queue.submit([encoder.finish()]);
+            if timed && let Some(t) = &self.timer {
+                t.start_read();
+            }
+            self.pixel.start();
+            Ok(())
+        }
+
+        /// One frame, waited for: its wall time, and its GPU time where read.
+        async fn run(
+            &mut self,
+            device: &wgpu::Device,
+            queue: &wgpu::Queue,
+        ) -> Result<(f64, Option<f64>), String> {
+            let started = now_ms();
+            self.submit(device, queue)?;
+            loop {
+                if let Some(r) = self.pixel.collect(device) {
+                    r.map_err(|e| e.to_string())?;
+                    break;
+                }
+                yield_now(&self.channel).await;
+            }
+            let ms = now_ms() - started;
+            // The timestamps were mapped beside the pixel: taken if there.
+            let gpu = self.timer.as_ref().and_then(|t| t.collect(device));
+            Ok((ms, gpu.and_then(|v| v.first().copied())))
+        }
     }
 
     async fn run(
@@ -293,79 +379,18 @@ mod web {
         backend: String,
         r: BenchRequest,
     ) -> Result<BenchResult, String> {
-        let mut scene = Scene::with_model(r.model).map_err(|e| e.to_string())?;
-        scene.shading = r.shading;
-        let mut renderer = Renderer::new(device);
-        let target = OffscreenTarget::new(device, r.width, r.height, DISPLAY_FORMAT)
-            .map_err(|e| e.to_string())?;
-        let pixel = AsyncRead::new(device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("bench page pixel"),
-            size: u64::from(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT),
-            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-            mapped_at_creation: false,
-        }));
-        let mut timer = GpuTimer::new(device, queue, 1);
-        let channel = web_sys::MessageChannel::new().map_err(|e| format!("{e:?}"))?;
-        let (mut wall, mut gpu) = (Vec::new(), Vec::new());
-        let mut timed_since = None;
-        for i in 0..WARMUP + r.frames {
-            if i == WARMUP {
-                timed_since = Some(now_ms());
-            }
-            let started = now_ms();
-            let mut encoder = device.create_command_encoder(&Default::default());
-            let options = PassOptions {
-                timestamp_writes: timer.as_ref().and_then(|t| t.writes(0)),
-                ..Default::default()
-            };
-            let timed = options.timestamp_writes.is_some();
-            renderer
-                .encode(
-                    device,
-                    queue,
-                    &mut encoder,
-                    &scene,
-                    &RenderTarget::from(&target),
-                    options,
-                )
-                .map_err(|e| e.to_string())?;
-            if timed && let Some(t) = &mut timer {
-                t.resolve(&mut encoder, 1);
-            }
-            encoder.copy_texture_to_buffer(
-                target.color.as_image_copy(),
-                wgpu::TexelCopyBufferInfo {
-                    buffer: pixel.buffer(),
-                    layout: wgpu::TexelCopyBufferLayout {
-                        offset: 0,
-                        bytes_per_row: None,
-                        rows_per_image: None,
-                    },
-                },
-                wgpu::Extent3d {
-                    width: 1,
-                    height: 1,
-                    depth_or_array_layers: 1,
-                },
-            );
-            queue.submit([encoder.finish()]);
-            if timed && let Some(t) = &timer {
-                t.start_read();
-            }
-            pixel.start();
-            await_read(device, &pixel, &channel).await?;
-            let ms = now_ms() - started;
-            // The timestamps were mapped with the pixel; take them if there.
-            let pass = timer
-                .as_ref()
-                .and_then(|t| t.collect(device))
-                .and_then(|v| v.first().copied());
-            if i >= WARMUP {
-                wall.push(ms);
-                gpu.extend(pass);
-            }
+        let mut frame = Frame::new(device, queue, &r)?;
+        for _ in 0..WARMUP {
+            frame.run(device, queue).await?;
         }
-        let total = now_ms() - timed_since.unwrap_or(0.0);
+        let (mut wall, mut gpu) = (Vec::new(), Vec::new());
+        let started = now_ms();
+        for _ in 0..r.frames {
+            let (ms, pass) = frame.run(device, queue).await?;
+            wall.push(ms);
+            gpu.extend(pass);
+        }
+        let total = now_ms() - started;
         Ok(BenchResult {
             ms_per_frame: total / f64::from(r.frames),
             median_ms: median(&mut wall).unwrap_or(f64::NAN),
@@ -376,6 +401,7 @@ mod web {
             width: r.width,
             height: r.height,
             method: METHOD,
+            gpu_samples: gpu.len(),
             gpu_ms_median: median(&mut gpu),
             timestamp_note: TIMESTAMP_NOTE,
         })
@@ -427,6 +453,7 @@ mod tests {
             height: 480,
             method: METHOD,
             gpu_ms_median: None,
+            gpu_samples: 0,
             timestamp_note: TIMESTAMP_NOTE,
         };
         let v: serde_json::Value = serde_json::from_str(&r.to_json()).unwrap();

@@ -8,7 +8,8 @@ use crate::bench::sweep::{self, Row, SweepConfig};
 use crate::render::GpuContext;
 use crate::scene::{Scene, Shading};
 
-/// What the worker sends back.
+/// What the worker sends back (the browser has no worker).
+#[cfg_attr(target_arch = "wasm32", allow(dead_code))]
 enum Message {
     /// Rows done so far, of all.
     Progress(usize, usize),
@@ -18,8 +19,10 @@ enum Message {
 
 /// A measurement: running, or its result.
 pub struct Measurement {
-    /// The scene as it was when the measurement started (for the plot's label).
+    /// What was measured ("Sphere at 800×600"), for the plot's label.
     pub label: String,
+    /// What the result holds for: the model kind, the material and the size.
+    measured: Fingerprint,
     /// (done, total) rows while running.
     pub progress: Option<(usize, usize)>,
     /// The rows, once done.
@@ -29,14 +32,43 @@ pub struct Measurement {
     receiver: Option<std::sync::mpsc::Receiver<Message>>,
 }
 
-/// The sweep "Measure this scene" runs: the quick sweep's tessellations and
-/// schedule, at the viewport's size, at the scene's own shininess.
+/// What a measurement's pick depends on: the model kind (not its
+/// tessellation, which the sweep varies), the material, the lights and the
+/// target size. The camera may move: it changes the error little and the
+/// pick less.
+#[derive(Clone, Debug, PartialEq)]
+struct Fingerprint {
+    model: &'static str,
+    material: crate::scene::Material,
+    lights: Vec<crate::scene::Light>,
+    size: (u32, u32),
+}
+
+impl Fingerprint {
+    fn of(scene: &Scene, size: (u32, u32)) -> Self {
+        Fingerprint {
+            model: scene.model().name(),
+            material: scene.material,
+            lights: scene.lights.clone(),
+            size,
+        }
+    }
+}
+
+/// The sweep "Measure this scene" runs: the quick sweep's schedule and
+/// tessellations plus the one on screen, at the viewport's size, at the
+/// scene's own shininess.
 pub fn config(scene: &Scene, size: (u32, u32), budget: f64) -> Result<SweepConfig, String> {
     let mut c = SweepConfig::quick(budget)
         .map_err(|e| e.to_string())?
         .of_scene(scene.clone());
     c.resolutions = vec![size];
     c.shininess = vec![scene.material.shininess];
+    if let Some(n) = scene.model().segments() {
+        c.segments.push(n);
+        c.segments.sort_unstable();
+        c.segments.dedup();
+    }
     Ok(c)
 }
 
@@ -57,6 +89,7 @@ impl Measurement {
             let _ = (gpu, budget, wake);
             let mut m = Measurement {
                 label,
+                measured: Fingerprint::of(scene, size),
                 progress: None,
                 rows: Vec::new(),
                 error: None,
@@ -102,6 +135,7 @@ impl Measurement {
             });
         let mut m = Measurement {
             label,
+            measured: Fingerprint::of(scene, size),
             progress: Some((0, 0)),
             rows: Vec::new(),
             error: None,
@@ -145,6 +179,12 @@ impl Measurement {
     /// Whether the sweep is still running.
     pub fn running(&self) -> bool {
         self.receiver.is_some()
+    }
+
+    /// Whether the result holds for `scene` at `size` (the same model kind,
+    /// material, lights and size as measured).
+    pub fn holds_for(&self, scene: &Scene, size: (u32, u32)) -> bool {
+        self.measured == Fingerprint::of(scene, size)
     }
 
     /// The cheapest measured (scheme, segments) whose error meets `budget`.

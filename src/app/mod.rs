@@ -626,6 +626,13 @@ impl PhongApp {
         });
     }
 
+    /// The main viewport's size in pixels (640×480 before the first frame).
+    fn viewport_size(&self) -> (u32, u32) {
+        self.main
+            .as_ref()
+            .map_or((640, 480), |v| (v.target.width, v.target.height))
+    }
+
     /// Starts a requested measurement on the viewer's device, and takes in
     /// what a running one has sent.
     fn update_measurement(&mut self, ctx: &egui::Context, frame: &eframe::Frame) {
@@ -637,10 +644,7 @@ impl PhongApp {
                 device: rs.device.clone(),
                 queue: rs.queue.clone(),
             };
-            let size = self
-                .main
-                .as_ref()
-                .map_or((640, 480), |v| (v.target.width, v.target.height));
+            let size = self.viewport_size();
             let wake = ctx.clone();
             self.measurement = Some(measure::Measurement::start(
                 gpu,

@@ -363,8 +363,6 @@ impl Bench<'_> {
 
     /// Every case of one geometry, timed against each other in interleaved rounds.
     fn geometry(&mut self, scene: &Scene, references: &References) -> Result<Vec<Row>, BenchError> {
-        let (ctx, config) = (self.ctx, self.config);
-        let (width, height) = (self.target.width, self.target.height);
         let cases = self.cases(scene);
         let configs: Vec<Config> = cases
             .iter()
@@ -374,11 +372,11 @@ impl Bench<'_> {
             })
             .collect();
         let timings = timing::time_interleaved(
-            ctx,
+            self.ctx,
             &mut self.renderer,
             &self.target,
             &configs,
-            config.schedule,
+            self.config.schedule,
         )?;
         let floor_of = |shading: Shading| {
             cases
@@ -386,44 +384,59 @@ impl Bench<'_> {
                 .position(|c| c.scheme == Scheme::Floor(shading))
                 .map(|i| timings[i])
         };
+        cases
+            .iter()
+            .zip(&timings)
+            .map(|(case, &timing)| {
+                let floor = floor_of(case.scheme.shading()).unwrap_or(timing);
+                self.row(scene, case, timing, floor, references)
+            })
+            .collect()
+    }
+
+    /// One case's row: its times, its invocations and, for a scheme, its
+    /// image's error against the reference.
+    fn row(
+        &mut self,
+        scene: &Scene,
+        case: &Case,
+        timing: Timing,
+        floor: Timing,
+        references: &References,
+    ) -> Result<Row, BenchError> {
+        let s = &case.scene;
         let model = scene.model();
-        let mut rows = Vec::with_capacity(cases.len());
-        for (case, timing) in cases.iter().zip(&timings) {
-            let s = &case.scene;
-            let floor = case.scheme.shading();
-            let mut r = Row {
-                scheme: case.scheme,
-                model,
-                segments: model.segments().unwrap_or(0),
-                triangles: scene.mesh().triangle_count(),
-                shininess: f32::NAN,
-                width,
-                height,
-                timing: *timing,
-                floor: floor_of(floor).unwrap_or(*timing),
-                invocations: timing::invocations(
-                    ctx,
-                    &mut self.renderer,
-                    s,
-                    &self.target,
-                    case.is_floor(),
-                )?,
-                reference: references.kind,
-                error: None,
-                reference_pixels: references.pixels,
-                highlight_peak_error: f64::NAN,
-            };
-            if let Scheme::Shaded(_) = case.scheme {
-                let n = s.material.shininess;
-                let image = self.image(s)?;
-                let reference = &references.images[&n.to_bits()];
-                r.shininess = n;
-                r.error = Some(metric::compare(&image, reference));
-                r.highlight_peak_error = (peak(&image) - peak(reference)).abs();
-            }
-            rows.push(r);
+        let mut r = Row {
+            scheme: case.scheme,
+            model,
+            segments: model.segments().unwrap_or(0),
+            triangles: scene.mesh().triangle_count(),
+            shininess: f32::NAN,
+            width: self.target.width,
+            height: self.target.height,
+            timing,
+            floor,
+            invocations: timing::invocations(
+                self.ctx,
+                &mut self.renderer,
+                s,
+                &self.target,
+                case.is_floor(),
+            )?,
+            reference: references.kind,
+            error: None,
+            reference_pixels: references.pixels,
+            highlight_peak_error: f64::NAN,
+        };
+        if let Scheme::Shaded(_) = case.scheme {
+            let n = s.material.shininess;
+            let image = self.image(s)?;
+            let reference = &references.images[&n.to_bits()];
+            r.shininess = n;
+            r.error = Some(metric::compare(&image, reference));
+            r.highlight_peak_error = (peak(&image) - peak(reference)).abs();
         }
-        Ok(rows)
+        Ok(r)
     }
 
     fn image(&mut self, scene: &Scene) -> Result<metric::CoverageImage, BenchError> {
@@ -536,7 +549,7 @@ pub fn csv(rows: &[Row]) -> String {
     let mut out = String::from(
         "scheme,model,segments,triangles,shininess,width,height,gpu_ms_median,gpu_ms_p10,gpu_ms_p90,\
          round_spread,unstable,time_source,floor_ms,floor_p10,floor_p90,ratio_to_floor,below_floor,\
-         reference,shading_pixels,shading_mean_levels,shading_p99_levels,shading_max_levels,\
+         reference,reference_pixels,shading_pixels,shading_mean_levels,shading_p99_levels,shading_max_levels,\
          geometric_pixels,geometric_fraction,highlight_peak_error_levels,highlight_captured,\
          vertex_invocations,fragment_invocations\n",
     );
@@ -550,7 +563,7 @@ pub fn csv(rows: &[Row]) -> String {
         let t = &r.timing;
         let _ = writeln!(
             out,
-            "{},{},{},{},{},{},{},{:.5},{:.5},{:.5},{:.4},{},{},{:.5},{:.5},{:.5},{:.4},{},{},{},{},{},{},{},{},{},{},{vi},{fi}",
+            "{},{},{},{},{},{},{},{:.5},{:.5},{:.5},{:.6},{},{},{:.5},{:.5},{:.5},{:.4},{},{},{},{},{},{},{},{},{},{},{},{vi},{fi}",
             r.scheme.name(),
             r.model.name(),
             r.segments,
@@ -570,6 +583,7 @@ pub fn csv(rows: &[Row]) -> String {
             r.ratio(),
             r.below_floor(),
             r.reference.name(),
+            r.reference_pixels,
             opt(has, e.shading.count.to_string()),
             opt(has, format!("{:.4}", e.shading.mean)),
             opt(has, format!("{:.3}", e.shading.p99)),
@@ -876,7 +890,7 @@ const COLUMNS: [&str; 23] = [
     "shading_max_levels",
     "geometric_pixels",
     "highlight_peak_error_levels",
-    "geometric_fraction",
+    "reference_pixels",
 ];
 
 /// One CSV line, read by column name.
@@ -972,15 +986,6 @@ impl Cells<'_> {
         }
     }
 
-    /// reference_pixels is not in the CSV: recover it from the written fraction.
-    fn reference_pixels(&self, error: Option<Comparison>) -> usize {
-        let Some(e) = error else { return 0 };
-        match self.text("geometric_fraction").parse::<f64>() {
-            Ok(frac) if frac > 0.0 => (e.geometric_pixels() as f64 / frac).round() as usize,
-            _ => e.shading.count,
-        }
-    }
-
     fn row(&self) -> Result<Row, CsvError> {
         let scheme = Scheme::from_name(self.text("scheme"))
             .ok_or_else(|| self.bad("scheme", "expected flat, gouraud, phong or floor-SCHEME"))?;
@@ -1005,13 +1010,13 @@ impl Cells<'_> {
             invocations: None,
             reference: self.reference()?,
             error,
-            reference_pixels: self.reference_pixels(error),
+            reference_pixels: self.num("reference_pixels")? as usize,
             highlight_peak_error: shaded(self.num("highlight_peak_error_levels"))?,
         })
     }
 }
 
-/// Reads a CSV written by [`csv`] back into rows (for the viewer's "auto" button).
+/// Reads a CSV written by [`csv`] back into rows (the tests read the bench's output this way).
 pub fn parse_csv(text: &str) -> Result<Vec<Row>, CsvError> {
     let mut lines = text.lines();
     let names: Vec<&str> = lines.next().ok_or(CsvError::Empty)?.split(',').collect();

@@ -64,7 +64,7 @@ impl Timing {
 
     fn from_samples(samples: &[f64], round_medians: &[f64], source: TimeSource) -> Self {
         let sorted = sorted(samples);
-        let rounds = sorted_nonzero(round_medians);
+        let rounds = sorted_positive(round_medians);
         Timing {
             median_ms: percentile(&sorted, 0.5),
             p10_ms: percentile(&sorted, 0.1),
@@ -91,19 +91,25 @@ fn sorted(v: &[f64]) -> Vec<f64> {
     s
 }
 
-/// Round medians, with zeros (a timer that rounds a tiny pass to nothing)
-/// kept out of the ratio's denominator.
-fn sorted_nonzero(v: &[f64]) -> Vec<f64> {
-    let s: Vec<f64> = sorted(v).into_iter().filter(|&x| x > 0.0).collect();
-    if s.is_empty() { vec![f64::NAN] } else { s }
+/// Round medians, sorted; any round at zero or below (a timer that rounds a
+/// tiny pass to nothing) makes the spread NaN, that is unstable: such a row
+/// is quantization, not a time.
+fn sorted_positive(v: &[f64]) -> Vec<f64> {
+    if v.is_empty() || v.iter().any(|x| x.is_nan() || *x <= 0.0) {
+        return vec![f64::NAN];
+    }
+    sorted(v)
 }
 
+/// The `q` quantile of sorted samples, interpolated between the two nearest
+/// ranks (so the median of an even count is the mean of the middle two).
 fn percentile(sorted: &[f64], q: f64) -> f64 {
     if sorted.is_empty() {
         return f64::NAN;
     }
-    let i = ((q * (sorted.len() - 1) as f64).round() as usize).min(sorted.len() - 1);
-    sorted[i]
+    let at = q.clamp(0.0, 1.0) * (sorted.len() - 1) as f64;
+    let (lo, hi) = (at.floor() as usize, at.ceil() as usize);
+    sorted[lo] + (sorted[hi] - sorted[lo]) * (at - lo as f64)
 }
 
 /// How configurations are timed against each other.
@@ -127,15 +133,33 @@ pub struct Schedule {
 /// count as settled (a clock still ramping up moves them more than that).
 pub const SETTLED: f64 = 0.05;
 
-/// The order of configurations within round `round`: `passes` sweeps over
-/// all `configs`, each sweep A, B, C, ... rotated by the round's number, so
-/// that clock and thermal drift reach every configuration alike and none
-/// always runs first or after the same neighbour.
+/// The order of configurations within round `round`: `passes` sweeps, each
+/// of every configuration once, each sweep in its own order (a fixed
+/// pseudo-random permutation of round and sweep), so that clock and thermal
+/// drift reach every configuration alike and none always runs first or
+/// after the same neighbour (a buffer switch, say). The same arguments give
+/// the same order.
 pub fn round_order(configs: usize, passes: usize, round: usize) -> Vec<usize> {
-    let shift = if configs == 0 { 0 } else { round % configs };
     (0..passes)
-        .flat_map(|_| (0..configs).map(move |c| (c + shift) % configs))
+        .flat_map(|sweep| permutation(configs, (round * passes + sweep) as u64))
         .collect()
+}
+
+/// A Fisher–Yates shuffle of `0..n` driven by a SplitMix64 stream from `seed`.
+fn permutation(n: usize, seed: u64) -> Vec<usize> {
+    let mut state = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ 0xD1B5_4A32_D192_ED03;
+    let mut next = || {
+        state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    };
+    let mut p: Vec<usize> = (0..n).collect();
+    for i in (1..n).rev() {
+        p.swap(i, (next() % (i as u64 + 1)) as usize);
+    }
+    p
 }
 
 /// One configuration to time: a scene, drawn with its scheme or its floor.
@@ -213,25 +237,30 @@ pub fn time_interleaved(
             slots: UNIFORM_SLOTS,
         });
     }
-    let capacity = (configs.len() * schedule.passes) as u32;
-    let timers = [0, 1].map(|_| GpuTimer::new(&ctx.device, &ctx.queue, capacity));
-    let rounds = match timers {
-        [Some(a), Some(b)] => gpu_rounds(ctx, renderer, target, configs, schedule, [a, b])?,
-        _ => cpu_rounds(ctx, renderer, target, configs, schedule)?,
-    };
-    let source = if timers_exist(ctx) {
-        TimeSource::GpuTimestamps
-    } else {
-        TimeSource::CpuWall
+    let passes = configs.len() * schedule.passes;
+    if schedule.passes == 0 || passes > MAX_PASSES_PER_ROUND as usize {
+        return Err(RenderError::TooManyPasses {
+            passes: passes as u64,
+            max: MAX_PASSES_PER_ROUND,
+        });
+    }
+    let timers = [0, 1].map(|_| GpuTimer::new(&ctx.device, &ctx.queue, passes as u32));
+    let (rounds, source) = match timers {
+        [Some(a), Some(b)] => (
+            gpu_rounds(ctx, renderer, target, configs, schedule, [a, b])?,
+            TimeSource::GpuTimestamps,
+        ),
+        _ => (
+            cpu_rounds(ctx, renderer, target, configs, schedule)?,
+            TimeSource::CpuWall,
+        ),
     };
     Ok(summarize(configs.len(), &rounds, source))
 }
 
-fn timers_exist(ctx: &GpuContext) -> bool {
-    ctx.device
-        .features()
-        .contains(wgpu::Features::TIMESTAMP_QUERY)
-}
+/// Most passes one round may hold: a timestamp pair each, and a query set
+/// holds at most 4,096 queries (wgpu's `QUERY_SET_MAX_QUERIES`).
+pub const MAX_PASSES_PER_ROUND: u32 = 2048;
 
 /// Per configuration: every timed pass, and each round's median.
 fn summarize(configs: usize, rounds: &[RoundTimes], source: TimeSource) -> Vec<Timing> {
@@ -311,7 +340,9 @@ fn gpu_rounds(
         };
         let ms = timers[slot].read_blocking(&ctx.device, Some(index))?;
         if warm.done {
-            timed.push(by_config(configs.len(), &order, &ms));
+            if timed.len() < schedule.rounds {
+                timed.push(by_config(configs.len(), &order, &ms));
+            }
         } else {
             warm.update(ms.iter().sum(), schedule);
         }
@@ -336,8 +367,8 @@ fn cpu_rounds(
         let mut times = vec![Vec::new(); configs.len()];
         for c in round_order(configs.len(), 1, round) {
             let order = vec![c; schedule.passes];
-            let started = Instant::now();
             let encoder = record_round(ctx, renderer, target, configs, &order, None)?;
+            let started = Instant::now();
             readback::wait(&ctx.device, Some(ctx.queue.submit([encoder.finish()])))?;
             times[c].push(started.elapsed().as_secs_f64() * 1e3 / schedule.passes as f64);
         }
@@ -449,24 +480,52 @@ mod tests {
     use super::*;
 
     #[test]
-    fn each_round_holds_every_config_passes_times_in_sweeps() {
-        let order = round_order(3, 2, 0);
-        assert_eq!(order, vec![0, 1, 2, 0, 1, 2]);
+    fn each_sweep_of_a_round_holds_every_config_once() {
+        for round in 0..20 {
+            let order = round_order(15, 4, round);
+            assert_eq!(order.len(), 60);
+            for sweep in order.chunks(15) {
+                let mut seen = sweep.to_vec();
+                seen.sort_unstable();
+                assert_eq!(seen, (0..15).collect::<Vec<_>>(), "round {round}");
+            }
+        }
+        assert_eq!(
+            round_order(15, 4, 7),
+            round_order(15, 4, 7),
+            "deterministic"
+        );
     }
 
     #[test]
-    fn rounds_rotate_so_each_config_leads_equally_often() {
-        let mut leads = [0; 4];
-        for round in 0..12 {
-            let order = round_order(4, 3, round);
+    fn no_config_always_leads_or_always_follows_the_same_neighbour() {
+        // The bench's 15 configurations over its 9 rounds of 4 sweeps.
+        let (configs, passes, rounds) = (15, 4, 9);
+        let mut leads = vec![0; configs];
+        let mut before: Vec<std::collections::HashSet<usize>> = vec![Default::default(); configs];
+        for round in 0..rounds {
+            let order = round_order(configs, passes, round);
             leads[order[0]] += 1;
-            let mut counts = [0; 4];
-            for c in order {
-                counts[c] += 1;
+            for w in order.windows(2) {
+                before[w[1]].insert(w[0]);
             }
-            assert_eq!(counts, [3; 4], "round {round}");
         }
-        assert_eq!(leads, [3; 4]);
+        assert!(
+            leads.iter().all(|&n| n <= 3),
+            "one config leads too often: {leads:?}"
+        );
+        // Each follows many different neighbours, not one (a plain rotation gives 1 or 2).
+        for (c, b) in before.iter().enumerate() {
+            assert!(b.len() >= 8, "config {c} follows only {b:?}");
+        }
+    }
+
+    #[test]
+    fn the_median_of_an_even_count_is_the_mean_of_the_middle_two() {
+        assert_eq!(percentile(&[1.0, 2.0, 3.0, 10.0], 0.5), 2.5);
+        assert_eq!(percentile(&[1.0, 3.0], 0.5), 2.0);
+        assert_eq!(percentile(&[4.0], 0.9), 4.0);
+        assert!(percentile(&[], 0.5).is_nan());
     }
 
     #[test]
@@ -483,6 +542,12 @@ mod tests {
         assert!(drifting.unstable(), "{drifting:?}");
         let empty = Timing::from_samples(&[], &[], TimeSource::CpuWall);
         assert!(empty.unstable(), "no rounds is no result: {empty:?}");
+        let quantized =
+            Timing::from_samples(&samples, &[0.0, 0.0, 0.0, 0.001], TimeSource::CpuWall);
+        assert!(
+            quantized.unstable(),
+            "rounds at zero are quantization: {quantized:?}"
+        );
     }
 
     #[test]

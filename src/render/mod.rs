@@ -57,6 +57,14 @@ pub enum RenderError {
         /// How many there are.
         slots: u32,
     },
+    /// A timed round with more passes than one query set can time (or none).
+    #[error("a timed round of {passes} passes: it must hold 1 to {max}")]
+    TooManyPasses {
+        /// Passes asked for.
+        passes: u64,
+        /// The most one round holds.
+        max: u32,
+    },
     /// Reading the image back failed.
     #[error("reading the rendered image back failed: {0}")]
     Readback(String),
