@@ -6,8 +6,9 @@ usage: scripts/accuracy_tables.py ACCURACY.CSV [--ratios-only] [--width W --heig
 
 One table per model at one resolution and shininess: each scheme against
 the tessellation, with GPU time (ms, unless --ratios-only) and its ratio to
-the scheme's floor, and the shading and geometric error figures. An
-unstable row's time is marked "!".
+the scheme's floor, and the shading and geometric error figures. A time
+unstable from round to round is marked "!", a ratio to the floor that is
+unstable "~".
 
 --agree compares two runs row by row: the ratio of their medians, over the
 rows both runs call stable.
@@ -71,6 +72,7 @@ for model in models:
                                       f"{float(r['gpu_ms_p90']):.3f}) | {float(r['floor_ms']):.3f} |")
         hp = r["highlight_peak_error_levels"]
         cap = "yes" if r["highlight_captured"] == "true" else "no"
-        print(f"| {r['segments']} | {r['triangles']} | {r['scheme']} |{t} {float(r['ratio_to_floor']):.2f}{mark if a.ratios_only else ''} | "
+        rmark = "~" if r["ratio_unstable"] == "true" else ""
+        print(f"| {r['segments']} | {r['triangles']} | {r['scheme']} |{t} {float(r['ratio_to_floor']):.2f}{rmark} | "
               f"{float(r['shading_p99_levels']):.1f} | {float(r['shading_max_levels']):.0f} | {r['geometric_pixels']} | "
               f"{float(hp):.0f} ({cap}) |")

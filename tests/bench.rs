@@ -12,21 +12,30 @@ use phong_lab::render::target::DISPLAY_FORMAT;
 use phong_lab::render::{OffscreenTarget, RenderError, Renderer};
 use phong_lab::scene::{ModelChoice, Scene, Shading};
 
-#[test]
-fn quick_bench_writes_a_well_formed_csv_and_plot() {
-    let dir = std::env::temp_dir().join(format!("phong-lab-bench-{}", std::process::id()));
+/// Runs `phong-lab bench --quick ARGS --out DIR` into a fresh folder named
+/// after `name`; returns the folder, the CSV and stdout. Fails on an error exit.
+fn quick_bench(name: &str, args: &[&str]) -> (std::path::PathBuf, String, String) {
+    let dir = std::env::temp_dir().join(format!("phong-lab-{name}-{}", std::process::id()));
     let o = Command::new(env!("CARGO_BIN_EXE_phong-lab"))
-        .args(["bench", "--quick", "--out", dir.to_str().unwrap()])
+        .args(["bench", "--quick"])
+        .args(args)
+        .args(["--out", dir.to_str().unwrap()])
         .env("RUST_LOG", "off")
         .output()
         .unwrap();
-    let stdout = String::from_utf8_lossy(&o.stdout);
+    let stdout = String::from_utf8_lossy(&o.stdout).into_owned();
     assert!(
         o.status.success(),
         "{}\n{stdout}",
         String::from_utf8_lossy(&o.stderr)
     );
     let csv = std::fs::read_to_string(dir.join("accuracy.csv")).unwrap();
+    (dir, csv, stdout)
+}
+
+#[test]
+fn quick_bench_writes_a_well_formed_csv_and_plot() {
+    let (dir, csv, stdout) = quick_bench("bench", &[]);
     let mut lines = csv.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
     for col in [
@@ -40,6 +49,8 @@ fn quick_bench_writes_a_well_formed_csv_and_plot() {
         "unstable",
         "floor_ms",
         "ratio_to_floor",
+        "ratio_spread",
+        "ratio_unstable",
         "below_floor",
         "reference",
         "shading_mean_levels",
@@ -104,21 +115,8 @@ fn quick_bench_writes_a_well_formed_csv_and_plot() {
 /// scheme's floor and rows, measured against the mesh's own f64 reference.
 #[test]
 fn quick_bench_of_a_file_measures_against_the_mesh_reference() {
-    let dir = std::env::temp_dir().join(format!("phong-lab-bench-file-{}", std::process::id()));
     let model = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/spot.glb");
-    let o = Command::new(env!("CARGO_BIN_EXE_phong-lab"))
-        .args(["bench", "--quick", "--scene", model, "--n", "32"])
-        .args(["--out", dir.to_str().unwrap()])
-        .env("RUST_LOG", "off")
-        .output()
-        .unwrap();
-    let stdout = String::from_utf8_lossy(&o.stdout);
-    assert!(
-        o.status.success(),
-        "{}\n{stdout}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-    let csv = std::fs::read_to_string(dir.join("accuracy.csv")).unwrap();
+    let (_, csv, stdout) = quick_bench("bench-file", &["--scene", model, "--n", "32"]);
     let rows = phong_lab::bench::sweep::parse_csv(&csv).unwrap();
     // One mesh × 1 size × 3 schemes × (the one n given + floor).
     assert_eq!(rows.len(), 3 * 2, "{csv}");

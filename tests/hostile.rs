@@ -350,6 +350,12 @@ fn coincident(n: usize) -> Vec<u8> {
             }
         }
     }
+    positions_glb(&bin, [-50.0, -50.0, 0.0], [50.0, 50.0, 0.0])
+}
+
+/// A `.glb` of one non-indexed primitive whose positions are `bin` (f32
+/// triples) within `min`..`max`.
+fn positions_glb(bin: &[u8], min: [f32; 3], max: [f32; 3]) -> Vec<u8> {
     let json = json!({
         "asset": {"version": "2.0"},
         "scenes": [{"nodes": [0]}],
@@ -357,10 +363,10 @@ fn coincident(n: usize) -> Vec<u8> {
         "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
         "buffers": [{"byteLength": bin.len()}],
         "bufferViews": [{"buffer": 0, "byteLength": bin.len()}],
-        "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3 * n, "type": "VEC3",
-            "min": [-50, -50, 0], "max": [50, 50, 0]}],
+        "accessors": [{"bufferView": 0, "componentType": 5126, "count": bin.len() / 12,
+            "type": "VEC3", "min": min, "max": max}],
     });
-    glb(&serde_json::to_vec(&json).unwrap(), &bin)
+    glb(&serde_json::to_vec(&json).unwrap(), bin)
 }
 
 #[test]
@@ -523,17 +529,8 @@ fn grid_of_triangles(n: usize) -> Vec<u8> {
             }
         }
     }
-    let json = json!({
-        "asset": {"version": "2.0"},
-        "scenes": [{"nodes": [0]}],
-        "nodes": [{"mesh": 0}],
-        "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
-        "buffers": [{"byteLength": bin.len()}],
-        "bufferViews": [{"buffer": 0, "byteLength": bin.len()}],
-        "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3 * n, "type": "VEC3",
-            "min": [0, 0, 0], "max": [1, 1, 0]}],
-    });
-    glb(&serde_json::to_vec(&json).unwrap(), &bin)
+    // (k - 1)·d + d may round a hair past 1: the bounds leave room.
+    positions_glb(&bin, [0.0, 0.0, 0.0], [1.0 + d, 1.0 + d, 0.0])
 }
 
 /// Runs `cmd` to its end and returns its exit code (-1 if a signal ended

@@ -10,6 +10,17 @@ use egui_kittest::kittest::Queryable;
 use phong_lab::app::{PLOT_INTERVAL, PhongApp};
 use phong_lab::scene::Scene;
 
+/// The whole viewer on the seed, on its own device description (timestamps
+/// where the adapter has them), in a 1000×700 window.
+fn viewer() -> Harness<'static, PhongApp> {
+    let mut setup = egui_kittest::wgpu::default_wgpu_setup();
+    phong_lab::app::configure_wgpu(&mut setup);
+    Harness::builder()
+        .with_size(egui::vec2(1000.0, 700.0))
+        .wgpu_setup(setup)
+        .build_eframe(|cc| PhongApp::new(cc, Scene::seed()).expect("the app starts"))
+}
+
 fn repaint_delay(harness: &Harness<'_, PhongApp>) -> Duration {
     harness.output().viewport_output[&egui::ViewportId::ROOT].repaint_delay
 }
@@ -36,13 +47,7 @@ fn settle(harness: &mut Harness<'_, PhongApp>) -> Duration {
 
 #[test]
 fn an_untouched_viewer_asks_for_no_repaint_and_the_open_plot_for_a_bounded_one() {
-    // The viewer's own device description (timestamps where the adapter has them).
-    let mut setup = egui_kittest::wgpu::default_wgpu_setup();
-    phong_lab::app::configure_wgpu(&mut setup);
-    let mut harness = Harness::builder()
-        .with_size(egui::vec2(1000.0, 700.0))
-        .wgpu_setup(setup)
-        .build_eframe(|cc| PhongApp::new(cc, Scene::seed()).expect("the app starts"));
+    let mut harness = viewer();
     let idle = settle(&mut harness);
     assert_eq!(
         idle,
@@ -74,12 +79,7 @@ fn an_untouched_viewer_asks_for_no_repaint_and_the_open_plot_for_a_bounded_one()
 /// "auto" then picks from it.
 #[test]
 fn measure_this_scene_runs_beside_the_ui_and_auto_picks_from_it() {
-    let mut setup = egui_kittest::wgpu::default_wgpu_setup();
-    phong_lab::app::configure_wgpu(&mut setup);
-    let mut harness = Harness::builder()
-        .with_size(egui::vec2(1000.0, 700.0))
-        .wgpu_setup(setup)
-        .build_eframe(|cc| PhongApp::new(cc, Scene::seed()).expect("the app starts"));
+    let mut harness = viewer();
     settle(&mut harness);
     harness.get_by_label("Accuracy").click();
     settle(&mut harness);

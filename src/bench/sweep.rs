@@ -199,6 +199,8 @@ pub struct Row {
     /// The floor of this row's scheme, same geometry and size, timed in the
     /// same rounds.
     pub floor: Timing,
+    /// p90/p10 of this row's per-round ratio to its floor (1 for a floor).
+    pub ratio_spread: f64,
     /// Shader invocations, where supported.
     pub invocations: Option<Invocations>,
     /// What the error is measured against.
@@ -227,6 +229,12 @@ impl Row {
     /// Time as a ratio to the row's floor.
     pub fn ratio(&self) -> f64 {
         self.timing.median_ms / self.floor.median_ms
+    }
+
+    /// Whether the row's ratio to its floor moves by more than
+    /// [`UNSTABLE_SPREAD`] from round to round.
+    pub fn ratio_unstable(&self) -> bool {
+        timing::too_spread(self.ratio_spread)
     }
 
     /// Whether the row is faster than its floor by more than both spreads:
@@ -371,7 +379,7 @@ impl Bench<'_> {
                 floor: c.is_floor(),
             })
             .collect();
-        let timings = timing::time_interleaved(
+        let measured = timing::time_interleaved(
             self.ctx,
             &mut self.renderer,
             &self.target,
@@ -382,14 +390,16 @@ impl Bench<'_> {
             cases
                 .iter()
                 .position(|c| c.scheme == Scheme::Floor(shading))
-                .map(|i| timings[i])
         };
-        cases
-            .iter()
-            .zip(&timings)
-            .map(|(case, &timing)| {
-                let floor = floor_of(case.scheme.shading()).unwrap_or(timing);
-                self.row(scene, case, timing, floor, references)
+        (0..cases.len())
+            .map(|i| {
+                let f = floor_of(cases[i].scheme.shading()).unwrap_or(i);
+                let spread =
+                    timing::ratio_spread(&measured.round_medians[i], &measured.round_medians[f]);
+                let (timing, floor) = (measured.timings[i], measured.timings[f]);
+                let mut row = self.row(scene, &cases[i], timing, floor, references)?;
+                row.ratio_spread = spread;
+                Ok(row)
             })
             .collect()
     }
@@ -416,6 +426,7 @@ impl Bench<'_> {
             height: self.target.height,
             timing,
             floor,
+            ratio_spread: f64::NAN,
             invocations: timing::invocations(
                 self.ctx,
                 &mut self.renderer,
@@ -512,8 +523,10 @@ pub fn run(
 pub fn verdict(rows: &[Row]) -> String {
     let unstable = rows.iter().filter(|r| r.timing.unstable()).count();
     let share = unstable as f64 / rows.len().max(1) as f64;
+    let ratios = rows.iter().filter(|r| r.ratio_unstable()).count();
     let mut out = format!(
-        "{unstable} of {} rows unstable (round medians' p90/p10 > {UNSTABLE_SPREAD}).\n",
+        "{unstable} of {} rows unstable (round medians' p90/p10 > {UNSTABLE_SPREAD}); \
+         {ratios} with a ratio to the floor that moves that much from round to round.\n",
         rows.len()
     );
     if share > MAX_UNSTABLE_SHARE {
@@ -548,7 +561,8 @@ pub fn verdict(rows: &[Row]) -> String {
 pub fn csv(rows: &[Row]) -> String {
     let mut out = String::from(
         "scheme,model,segments,triangles,shininess,width,height,gpu_ms_median,gpu_ms_p10,gpu_ms_p90,\
-         round_spread,unstable,time_source,floor_ms,floor_p10,floor_p90,ratio_to_floor,below_floor,\
+         round_spread,unstable,time_source,floor_ms,floor_p10,floor_p90,ratio_to_floor,ratio_spread,\
+         ratio_unstable,below_floor,\
          reference,reference_pixels,shading_pixels,shading_mean_levels,shading_p99_levels,shading_max_levels,\
          geometric_pixels,geometric_fraction,highlight_peak_error_levels,highlight_captured,\
          vertex_invocations,fragment_invocations\n",
@@ -563,7 +577,7 @@ pub fn csv(rows: &[Row]) -> String {
         let t = &r.timing;
         let _ = writeln!(
             out,
-            "{},{},{},{},{},{},{},{:.5},{:.5},{:.5},{:.6},{},{},{:.5},{:.5},{:.5},{:.4},{},{},{},{},{},{},{},{},{},{},{},{vi},{fi}",
+            "{},{},{},{},{},{},{},{:.5},{:.5},{:.5},{:.6},{},{},{:.5},{:.5},{:.5},{:.4},{:.6},{},{},{},{},{},{},{},{},{},{},{},{},{vi},{fi}",
             r.scheme.name(),
             r.model.name(),
             r.segments,
@@ -581,6 +595,8 @@ pub fn csv(rows: &[Row]) -> String {
             r.floor.p10_ms,
             r.floor.p90_ms,
             r.ratio(),
+            r.ratio_spread,
+            r.ratio_unstable(),
             r.below_floor(),
             r.reference.name(),
             r.reference_pixels,
@@ -867,7 +883,7 @@ pub enum CsvError {
 }
 
 /// The columns [`parse_csv`] reads, by name.
-const COLUMNS: [&str; 23] = [
+const COLUMNS: [&str; 24] = [
     "scheme",
     "model",
     "segments",
@@ -884,6 +900,7 @@ const COLUMNS: [&str; 23] = [
     "floor_p10",
     "floor_p90",
     "reference",
+    "ratio_spread",
     "shading_pixels",
     "shading_mean_levels",
     "shading_p99_levels",
@@ -1007,6 +1024,7 @@ impl Cells<'_> {
             height: self.num("height")? as u32,
             timing: self.timing()?,
             floor: self.floor()?,
+            ratio_spread: self.num("ratio_spread")?,
             invocations: None,
             reference: self.reference()?,
             error,

@@ -51,15 +51,17 @@ pub struct Timing {
 /// stable: 10%, the agreement the bench's targets ask of two runs.
 pub const UNSTABLE_SPREAD: f64 = 1.10;
 
+/// Whether a p90/p10 spread is past [`UNSTABLE_SPREAD`]; NaN (no rounds, or
+/// a timer that read zero) counts as past it.
+pub fn too_spread(spread: f64) -> bool {
+    use std::cmp::Ordering::{Equal, Less};
+    !matches!(spread.partial_cmp(&UNSTABLE_SPREAD), Some(Less | Equal))
+}
+
 impl Timing {
     /// Whether the rounds disagree by more than [`UNSTABLE_SPREAD`].
     pub fn unstable(&self) -> bool {
-        // NaN (no rounds, or a timer that read zero) counts as unstable.
-        use std::cmp::Ordering::{Equal, Less};
-        !matches!(
-            self.round_spread.partial_cmp(&UNSTABLE_SPREAD),
-            Some(Less | Equal)
-        )
+        too_spread(self.round_spread)
     }
 
     fn from_samples(samples: &[f64], round_medians: &[f64], source: TimeSource) -> Self {
@@ -217,7 +219,7 @@ fn by_config(configs: usize, order: &[usize], ms: &[f64]) -> RoundTimes {
 }
 
 /// Times `configs` against each other in interleaved rounds (see
-/// [`round_order`]) and returns one [`Timing`] per configuration.
+/// [`round_order`]): one [`Timing`] per configuration, and its round medians.
 ///
 /// With timestamps, every round is one submission of back-to-back passes
 /// with a timestamp pair each, and the next round is submitted before the
@@ -230,7 +232,7 @@ pub fn time_interleaved(
     target: &OffscreenTarget,
     configs: &[Config],
     schedule: Schedule,
-) -> Result<Vec<Timing>, RenderError> {
+) -> Result<Measured, RenderError> {
     if configs.len() > UNIFORM_SLOTS as usize {
         return Err(RenderError::NoSuchSlot {
             slot: configs.len() as u32 - 1,
@@ -263,17 +265,47 @@ pub fn time_interleaved(
 pub const MAX_PASSES_PER_ROUND: u32 = 2048;
 
 /// Per configuration: every timed pass, and each round's median.
-fn summarize(configs: usize, rounds: &[RoundTimes], source: TimeSource) -> Vec<Timing> {
-    (0..configs)
+fn summarize(configs: usize, rounds: &[RoundTimes], source: TimeSource) -> Measured {
+    let round_medians: Vec<Vec<f64>> = (0..configs)
         .map(|c| {
-            let samples: Vec<f64> = rounds.iter().flat_map(|r| r[c].iter().copied()).collect();
-            let medians: Vec<f64> = rounds
+            rounds
                 .iter()
                 .map(|r| percentile(&sorted(&r[c]), 0.5))
-                .collect();
-            Timing::from_samples(&samples, &medians, source)
+                .collect()
         })
-        .collect()
+        .collect();
+    let timings = (0..configs)
+        .map(|c| {
+            let samples: Vec<f64> = rounds.iter().flat_map(|r| r[c].iter().copied()).collect();
+            Timing::from_samples(&samples, &round_medians[c], source)
+        })
+        .collect();
+    Measured {
+        timings,
+        round_medians,
+    }
+}
+
+/// What [`time_interleaved`] measured: one [`Timing`] per configuration,
+/// and each configuration's median in each timed round.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Measured {
+    /// Per configuration, in the order given.
+    pub timings: Vec<Timing>,
+    /// Per configuration, its median in each round.
+    pub round_medians: Vec<Vec<f64>>,
+}
+
+/// p90/p10 of a row's per-round ratio to its floor (each round's median over
+/// the floor's median in the same round): how far the ratio, not the time,
+/// moves from round to round. NaN where a round has no positive time.
+pub fn ratio_spread(row: &[f64], floor: &[f64]) -> f64 {
+    let ratios: Vec<f64> = row.iter().zip(floor).map(|(r, f)| r / f).collect();
+    let s = sorted_positive(&ratios);
+    if ratios.iter().any(|x| !x.is_finite()) {
+        return f64::NAN;
+    }
+    percentile(&s, 0.9) / percentile(&s, 0.1)
 }
 
 /// Warm-up's state: untimed rounds until the times settle.
@@ -404,7 +436,7 @@ pub fn time_frames(
         max_warmup_rounds: warmup,
         max_warmup_ms: f64::INFINITY,
     };
-    Ok(time_interleaved(ctx, renderer, target, &config, schedule)?[0])
+    Ok(time_interleaved(ctx, renderer, target, &config, schedule)?.timings[0])
 }
 
 /// A resolve buffer and a buffer to read it back through, `count` u64s each.
@@ -518,6 +550,16 @@ mod tests {
         for (c, b) in before.iter().enumerate() {
             assert!(b.len() >= 8, "config {c} follows only {b:?}");
         }
+    }
+
+    #[test]
+    fn a_ratio_can_be_steady_while_the_clock_drifts() {
+        // Both the row and its floor slow down by 40% in the later rounds.
+        let floor = [1.0, 1.0, 1.4, 1.4, 1.0];
+        let row = [2.0, 2.02, 2.8, 2.78, 1.99];
+        assert!(ratio_spread(&row, &floor) < 1.02);
+        assert!(ratio_spread(&[1.0, 2.0], &[1.0, 1.0]) > 1.5);
+        assert!(ratio_spread(&[1.0, 1.0], &[0.0, 1.0]).is_nan());
     }
 
     #[test]
