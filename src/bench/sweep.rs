@@ -222,6 +222,10 @@ pub const HIGHLIGHT_TOLERANCE: f64 = 8.0;
 /// well-tessellated torus at 1280×720 differs on ~0.1%).
 pub const GEOMETRIC_BUDGET: f64 = 0.005;
 
+/// How far under its floor a row may come before it is a measurement bug,
+/// beyond both spreads: 1%, the resolution the ratios are quoted to.
+pub const FLOOR_RESOLUTION: f64 = 0.01;
+
 /// Most unstable rows, as a share of all, for a run to count as a result.
 pub const MAX_UNSTABLE_SHARE: f64 = 0.05;
 
@@ -237,10 +241,14 @@ impl Row {
         timing::too_spread(self.ratio_spread)
     }
 
-    /// Whether the row is faster than its floor by more than both spreads:
-    /// its p90 under the floor's p10. That is a measurement bug.
+    /// Whether the row is faster than its floor by more than both spreads
+    /// (its p90 under the floor's p10) and by more than the 1% the ratios
+    /// are quoted to: that is a measurement bug. (On the H100 a row and its
+    /// floor can both have spreads of a few 0.01%, and a Gouraud pass that
+    /// costs what its floor costs came out 0.01% under it.)
     pub fn below_floor(&self) -> bool {
-        matches!(self.scheme, Scheme::Shaded(_)) && self.timing.p90_ms < self.floor.p10_ms
+        matches!(self.scheme, Scheme::Shaded(_))
+            && self.timing.p90_ms < self.floor.p10_ms * (1.0 - FLOOR_RESOLUTION)
     }
 
     /// Whether the highlight's peak is within `HIGHLIGHT_TOLERANCE` levels.
