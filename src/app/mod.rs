@@ -595,6 +595,7 @@ impl PhongApp {
     /// "auto": the cheapest scheme (and tessellation) within the budget,
     /// from "Measure this scene" of this very scene.
     fn auto(&mut self) {
+        let size = self.viewport_size();
         let Some(m) = self
             .measurement
             .as_ref()
@@ -603,6 +604,13 @@ impl PhongApp {
             self.readout.auto_message = Some("auto: measure this scene first".into());
             return;
         };
+        if !m.holds_for(&self.scene, size) {
+            self.readout.auto_message = Some(
+                "auto: the measurement was of another model, material, light or size; measure again"
+                    .into(),
+            );
+            return;
+        }
         let Some((shading, segments)) = m.pick(self.view.budget) else {
             let budget = self.view.budget;
             self.readout.auto_message =

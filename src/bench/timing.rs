@@ -384,7 +384,7 @@ fn gpu_rounds(
 
 /// The fallback without timestamps: per round and configuration, its passes
 /// in one submission, timed on the CPU from submit to the one wait at its
-/// end, divided by the passes. Configurations rotate from round to round.
+/// end, divided by the passes, configurations in each round's own order.
 fn cpu_rounds(
     ctx: &GpuContext,
     renderer: &mut Renderer,

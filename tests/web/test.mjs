@@ -297,7 +297,10 @@ for (const run of RUNS) {
     // The page keeps running, names the problem, and keeps the Box.
     await dropFile(page, 'sparse_bomb.gltf', Buffer.from(JSON.stringify(sparseBomb())));
     h = await settle(page, (s) => !!s.error);
-    check(/sparse_bomb\.gltf/.test(h.error) && /more than 20000000 triangles/.test(h.error),
+    // Natively the loader's own count check refuses it; in the browser (32-bit
+    // usize) the JSON parser already refuses a count past usize, naming it.
+    check(/sparse_bomb\.gltf/.test(h.error)
+      && /more than 20000000 triangles|accessors\[0\]\.count/.test(h.error),
       `a dropped hostile file is refused by name: "${h.error}"`);
     const framesBefore = h.frames;
     await page.mouse.move(10, 10);
