@@ -237,3 +237,40 @@ fn uniform_slots_sit_on_the_alignment() {
     assert_eq!(slot_offset(3, 768, 256), 3 * 768);
     assert_eq!(slot_offset(2, 1, 64), 128);
 }
+
+/// "Measure this scene" (the viewer's worker-thread sweep) holds for the
+/// scene it measured and not for another: the camera may move, but another
+/// material, light or size asks for a new measurement.
+#[test]
+fn a_measurement_holds_for_its_own_scene_only() {
+    use phong_lab::app::measure::Measurement;
+    let ctx = common::gpu();
+    let gpu = phong_lab::render::GpuContext {
+        adapter: ctx.adapter.clone(),
+        device: ctx.device.clone(),
+        queue: ctx.queue.clone(),
+    };
+    let scene = Scene::seed();
+    let mut m = Measurement::start(gpu, &scene, (64, 48), 2.0, || {});
+    for _ in 0..600 {
+        m.poll();
+        if !m.running() {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+    assert!(!m.running() && m.error.is_none(), "{:?}", m.error);
+    // One geometry × 3 schemes × (the scene's shininess + floor).
+    assert_eq!(m.rows.len(), 6);
+    assert!(m.holds_for(&scene, (64, 48)));
+    let mut moved = scene.clone();
+    moved.camera.eye.x += 1.0;
+    assert!(m.holds_for(&moved, (64, 48)), "the camera may move");
+    let mut other = scene.clone();
+    other.material.kd = glam::Vec3::new(0.9, 0.1, 0.1);
+    assert!(!m.holds_for(&other, (64, 48)), "another material");
+    let mut lit = scene.clone();
+    lit.lights[0].vector.x += 5.0;
+    assert!(!m.holds_for(&lit, (64, 48)), "another light");
+    assert!(!m.holds_for(&scene, (65, 48)), "another size");
+}
