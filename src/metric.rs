@@ -140,4 +140,45 @@ mod tests {
         assert_eq!(c.shading.count, 7);
         assert_eq!(c.shading.max, 0.0);
     }
+
+    #[test]
+    fn p99_is_the_value_at_the_99th_percentile_rank() {
+        // Errors 1, 2, ..., 100 levels: the 99th of 100 is 99, the mean 50.5.
+        let reference = flat(100, 0.0);
+        let image: CoverageImage = (1..=100)
+            .map(|e| Some(DVec3::splat(e as f64 / 255.0)))
+            .collect();
+        let c = compare(&image, &reference);
+        assert!((c.shading.p99 - 99.0).abs() < 1e-9, "{:?}", c.shading);
+        assert!((c.shading.mean - 50.5).abs() < 1e-9, "{:?}", c.shading);
+        assert!((c.shading.max - 100.0).abs() < 1e-9, "{:?}", c.shading);
+    }
+
+    #[test]
+    fn geometric_pixels_count_both_sides() {
+        let c = Comparison {
+            only_in_image: 3,
+            only_in_reference: 2,
+            ..Default::default()
+        };
+        assert_eq!(c.geometric_pixels(), 5);
+    }
+
+    #[test]
+    fn coverage_is_alpha_past_the_midpoint() {
+        // RGBA8: alpha 127 and below is uncovered, 128 and above covered.
+        let img =
+            image::RgbaImage::from_raw(3, 1, vec![9, 9, 9, 127, 9, 9, 9, 128, 9, 9, 9, 0]).unwrap();
+        let c = from_rgba8(&img);
+        assert_eq!(
+            c.iter().map(Option::is_some).collect::<Vec<_>>(),
+            [false, true, false]
+        );
+        // Float: alpha 0.5 and below is uncovered.
+        let f = from_rgba32f(&[[0.2, 0.2, 0.2, 0.5], [0.2, 0.2, 0.2, 0.51]]);
+        assert_eq!(
+            f.iter().map(Option::is_some).collect::<Vec<_>>(),
+            [false, true]
+        );
+    }
 }

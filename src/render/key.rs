@@ -80,3 +80,68 @@ impl PipelineKey {
         Self::new(feature_key(scene, program), mode, format)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::{Attenuation, Light};
+    use glam::Vec3;
+
+    fn with_lights(points: usize, directionals: usize) -> Scene {
+        let mut s = Scene::seed();
+        s.lights = (0..points)
+            .map(|_| Light::point(Vec3::X, Vec3::ONE))
+            .collect();
+        s.lights
+            .extend((0..directionals).map(|_| Light::directional(Vec3::Y, Vec3::ONE)));
+        s
+    }
+
+    fn key(s: &Scene) -> FeatureKey {
+        feature_key(s, Program::Shaded(s.shading))
+    }
+
+    #[test]
+    fn light_counts_are_per_kind_and_point_lights_come_first_under_the_cap() {
+        let k = key(&with_lights(2, 1));
+        assert_eq!((k.point_lights, k.directional_lights), (2, 1));
+        // 12 point lights leave room for 4 of 6 directional ones (16 in all).
+        let k = key(&with_lights(12, 6));
+        assert_eq!((k.point_lights, k.directional_lights), (12, 4));
+    }
+
+    #[test]
+    fn attenuation_is_compiled_in_only_when_on_and_a_point_light_exists() {
+        let mut s = with_lights(1, 0);
+        assert!(!key(&s).attenuation, "off");
+        s.attenuation = Attenuation::from_coefficients([0.01, 0.001]);
+        assert!(key(&s).attenuation, "on, with a point light");
+        let mut d = with_lights(0, 1);
+        d.attenuation = s.attenuation;
+        assert!(!key(&d).attenuation, "on, but only a directional light");
+    }
+
+    #[test]
+    fn the_cache_key_keeps_what_a_variant_compiles_and_drops_the_rest() {
+        let mut k = key(&with_lights(2, 1));
+        k.vertex_colors = true;
+        let spec = cache_key(k, Specialization::Specialized);
+        assert_eq!(spec, k, "a specialized scheme keeps every feature");
+        let uber = cache_key(k, Specialization::Uber);
+        assert_eq!(
+            (uber.point_lights, uber.specular, uber.vertex_colors),
+            (0, false, true)
+        );
+        let floor = cache_key(
+            FeatureKey {
+                program: Program::Floor,
+                ..k
+            },
+            Specialization::Specialized,
+        );
+        assert_eq!(
+            (floor.point_lights, floor.diffuse, floor.vertex_colors),
+            (0, false, false)
+        );
+    }
+}
