@@ -279,4 +279,23 @@ mod tests {
         assert_eq!(specular_power(0.0, 16.0), 0.0);
         assert_eq!(specular_power(1.0 + 1e-7, 1e4), 1.0);
     }
+
+    #[test]
+    fn attenuation_is_one_over_one_plus_kl_d_plus_kq_d_squared() {
+        // d = (3, 4, 0): distance 5; 1 / (1 + 0.1·5 + 0.01·25) = 1 / 1.75.
+        let a = attenuation(DVec3::new(3.0, 4.0, 0.0), [0.1, 0.01]);
+        assert!((a - 1.0 / 1.75).abs() < 1e-12, "{a}");
+        assert_eq!(attenuation(DVec3::ZERO, [0.1, 0.01]), 1.0);
+        assert_eq!(attenuation(DVec3::new(0.0, 2.0, 0.0), [0.0, 0.0]), 1.0);
+        // The WGSL's guard: past 1e18 the limit, 0; at 1e18 still the formula.
+        assert_eq!(attenuation(DVec3::new(2e18, 0.0, 0.0), [0.0, 0.0]), 0.0);
+        assert_eq!(attenuation(DVec3::new(1e18, 0.0, 0.0), [0.0, 0.0]), 1.0);
+    }
+
+    #[test]
+    fn safe_normalize_treats_1e_minus_30_and_below_as_no_direction() {
+        // The threshold the WGSL uses: at or below it, no direction.
+        assert_eq!(safe_normalize(DVec3::new(1e-30, 0.0, 0.0)), DVec3::ZERO);
+        assert_eq!(safe_normalize(DVec3::new(2e-30, 0.0, 0.0)), DVec3::X);
+    }
 }
