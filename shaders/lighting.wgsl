@@ -6,6 +6,9 @@
 //   I = Ia*ka + sum over lights of Ip * (kd * max(N.L, 0) + ks * max(R.V, 0)^n)
 //   L = normalize(light - p), V = normalize(eye - p), R = reflect(-L, N)
 //
+// Under Blinn-Phong (BLINN) the specular cosine is N.H, H = normalize(L + V),
+// with the same n: no exponent conversion.
+//
 // All vectors are in view space, where the eye sits at the origin.
 //
 // This file is specialized before compilation (src/render/shader.rs):
@@ -42,7 +45,7 @@ struct Frame {
     // x: the shininess exponent n; y, z: linear and quadratic attenuation.
     params: vec4<f32>,
     // x: point lights, y: directional lights (lights[x..x+y]), z: term flags
-    // (1 ambient, 2 diffuse, 4 specular, 8 attenuation; read by the uber variant only).
+    // (1 ambient, 2 diffuse, 4 specular, 8 attenuation, 16 Blinn-Phong; read by the uber variant only).
     counts: vec4<u32>,
     lights: array<Light, 16>,
 }
@@ -68,7 +71,7 @@ fn safe_normalize(v: vec3<f32>) -> vec3<f32> {
 }
 
 #if SPECULAR
-// max(R.V, 0)^n with the conventions of the reference.
+// max(R.V, 0)^n (or max(N.H, 0)^n) with the conventions of the reference.
 fn specular_power(r_dot_v: f32, n: f32) -> f32 {
     // Guard: dot products of unit vectors can round above 1; a base above 1
     // raised to n = 1e4 would blow up.
@@ -89,6 +92,22 @@ fn specular_power(r_dot_v: f32, n: f32) -> f32 {
         return 0.0;
     }
     return pow(rv, n);
+}
+#endif
+
+#if SPECULAR
+// The cosine the lobe is raised on, for unit n, v, l (or zero).
+fn specular_cosine(n: vec3<f32>, v: vec3<f32>, l: vec3<f32>) -> f32 {
+    var cosine: f32;
+#if BLINN
+    // Guard (case: L = -V, the light straight behind the point as the eye
+    // sees it): L + V is zero and H has no direction; safe_normalize gives
+    // the zero vector, so N.H = 0, never a NaN from normalize(0).
+    cosine = dot(n, safe_normalize(l + v));
+#else
+    cosine = dot(reflect(-l, n), v);
+#endif
+    return cosine;
 }
 #endif
 
@@ -122,8 +141,7 @@ fn light_term(n: vec3<f32>, v: vec3<f32>, l: vec3<f32>, radiance: vec3<f32>, tin
         c += frame.kd.rgb * tint * n_dot_l;
 #endif
 #if SPECULAR
-        let r = reflect(-l, n);
-        c += frame.ks.rgb * specular_power(dot(r, v), frame.params.x);
+        c += frame.ks.rgb * specular_power(specular_cosine(n, v, l), frame.params.x);
 #endif
     }
     return radiance * c;

@@ -11,7 +11,7 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 use glam::Vec3;
 
 use crate::bench::BenchOptions;
-use crate::model::Terms;
+use crate::model::{SpecularModel, Terms};
 use crate::render::shader::ShaderError;
 use crate::scene::limits::{self, LimitError};
 use crate::scene::{
@@ -153,6 +153,7 @@ impl BenchArgs {
                 None
             },
             shininess: self.scene.n,
+            specular: self.scene.specular.map(Into::into),
             lookahead: crate::app::prefetch::neighbours,
         })
     }
@@ -317,6 +318,24 @@ impl From<ShadingArg> for Shading {
     }
 }
 
+/// The specular model, as a flag value.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum SpecularArg {
+    /// max(R·V, 0)^n.
+    Phong,
+    /// max(N·H, 0)^n, H = normalize(L + V).
+    Blinn,
+}
+
+impl From<SpecularArg> for SpecularModel {
+    fn from(s: SpecularArg) -> Self {
+        match s {
+            SpecularArg::Phong => SpecularModel::Phong,
+            SpecularArg::Blinn => SpecularModel::Blinn,
+        }
+    }
+}
+
 /// A scene and every panel parameter. Unset flags keep the seed's values.
 #[derive(Args, Debug, Clone)]
 pub struct SceneArgs {
@@ -335,6 +354,11 @@ pub struct SceneArgs {
     /// The interpolation scheme.
     #[arg(long, value_enum, default_value_t = ShadingArg::Phong)]
     pub shading: ShadingArg,
+    /// The specular model: phong, max(R·V, 0)^n, or blinn, max(N·H, 0)^n
+    /// with the same n (about 4n gives a highlight like Phong's at n).
+    /// Default: phong. `bench` sweeps both unless it is given.
+    #[arg(long, value_enum)]
+    pub specular: Option<SpecularArg>,
     /// Ambient reflectance k_a, as r,g,b (each 0 to 1000) [seed: 0.25,0.25,0.85].
     #[arg(long, value_name = "R,G,B", value_parser = parse_coefficient, allow_hyphen_values = true)]
     pub ka: Option<Vec3>,
@@ -441,6 +465,9 @@ impl SceneArgs {
         m.kd = self.kd.unwrap_or(m.kd);
         m.ks = self.ks.unwrap_or(m.ks);
         m.shininess = self.n.unwrap_or(m.shininess);
+        if let Some(specular) = self.specular {
+            m.specular = specular.into();
+        }
         s.ambient = self.ia.unwrap_or(s.ambient);
         self.add_lights(&mut s)?;
         if let Some(k) = self.attenuation {

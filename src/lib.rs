@@ -22,13 +22,23 @@ pub mod reference;
 pub mod render;
 pub mod scene;
 
-/// The fuzz target's body (`fuzz/`): bytes to scene, which must return, never panic.
-pub fn fuzz_gltf_bytes(data: &[u8]) -> Result<scene::Scene, scene::gltf_import::LoadError> {
-    scene::gltf_import::load_bytes(
+/// The fuzz targets' body (`fuzz/`): bytes to scene, which must return, never
+/// panic, within a load budget of `limit` bytes.
+pub fn fuzz_gltf_bytes_within(
+    data: &[u8],
+    limit: u64,
+) -> Result<scene::Scene, scene::gltf_import::LoadError> {
+    scene::gltf_import::load_bytes_within(
         data,
         "fuzz input",
         scene::gltf_import::Resources::None,
         None,
+        limit,
     )
     .map(scene::Scene::from_import)
+}
+
+/// [`fuzz_gltf_bytes_within`] under the desktop's own budget.
+pub fn fuzz_gltf_bytes(data: &[u8]) -> Result<scene::Scene, scene::gltf_import::LoadError> {
+    fuzz_gltf_bytes_within(data, scene::gltf_import::LOAD_BUDGET)
 }

@@ -6,7 +6,9 @@ mod common;
 
 use std::process::Command;
 
+use phong_lab::bench::sweep::SweepConfig;
 use phong_lab::bench::timing;
+use phong_lab::model::SpecularModel;
 use phong_lab::render::renderer::{PassOptions, RenderTarget, UNIFORM_SLOTS, slot_offset};
 use phong_lab::render::target::DISPLAY_FORMAT;
 use phong_lab::render::{OffscreenTarget, RenderError, Renderer};
@@ -133,6 +135,34 @@ fn quick_bench_of_a_file_measures_against_the_mesh_reference() {
         }
     }
     assert!(stdout.contains("rows unstable"), "{stdout}");
+    // --specular blinn: the rows are Blinn-Phong's, each against the f64
+    // reference of the same model (Phong's image against Phong's N·H
+    // reference would be off by tens of levels at the highlight).
+    let (_, csv, _) = quick_bench(
+        "bench-blinn",
+        &["--scene", model, "--n", "32", "--specular", "blinn"],
+    );
+    let rows = phong_lab::bench::sweep::parse_csv(&csv).unwrap();
+    assert_eq!(rows.len(), 3 * 2, "{csv}");
+    for r in rows.iter().filter(|r| r.error.is_some()) {
+        assert_eq!(r.specular, SpecularModel::Blinn, "{r:?}");
+        if r.scheme.shading() == Shading::Phong {
+            assert!(r.error.unwrap().shading.p99 <= 1.0, "{r:?}");
+        }
+    }
+}
+
+/// The full sweep has Blinn-Phong as one more dimension; the quick sweep
+/// CI runs does not (it stays as short as it was).
+#[test]
+fn the_full_sweep_crosses_both_specular_models_and_the_quick_one_does_not() {
+    let full = SweepConfig::full(2.0).unwrap();
+    let quick = SweepConfig::quick(2.0).unwrap();
+    assert_eq!(full.specular, SpecularModel::ALL.to_vec());
+    assert_eq!(quick.specular, vec![SpecularModel::Phong]);
+    // Per geometry and size: 3 floors + 3 schemes × 2 models × 4 n.
+    assert_eq!(full.len(), 2 * 7 * 2 * (3 + 3 * 2 * 4));
+    assert_eq!(quick.len(), 2 * 3 * 3 * 3);
 }
 
 /// The floor draws what its scheme draws: the same vertex and fragment

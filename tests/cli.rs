@@ -254,6 +254,13 @@ fn shader_command_prints_the_specialized_variant() {
     assert!(!diffuse_only.contains("pow("));
     let seed = glsl(&[]);
     assert!(seed.contains("[ADS]") && seed.contains("pow("));
+    // --specular blinn: the key says so, and the variant has no reflect().
+    let blinn = glsl(&["--specular", "blinn"]);
+    assert!(blinn.contains("[ADS] blinn"), "{blinn}");
+    assert!(!blinn.contains("reflect(") && seed.contains("reflect("));
+    let o = phong_lab(&["render", "--specular", "cook-torrance"]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success() && err.contains("--specular"), "{err}");
     for emit in ["wgsl", "spirv-asm"] {
         let o = phong_lab(&["shader", "--emit", emit]);
         assert!(o.status.success());

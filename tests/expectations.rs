@@ -6,7 +6,7 @@ mod common;
 
 use glam::{DVec3, Vec3};
 use phong_lab::metric::{self, compare};
-use phong_lab::model::Terms;
+use phong_lab::model::{SpecularModel, Terms};
 use phong_lab::scene::{Camera, Light, Mesh, Scene, Shading};
 
 /// Odd, so that one pixel's centre is exactly the image centre.
@@ -60,6 +60,34 @@ fn the_specular_lobe_is_ks_ip_cos_to_the_n() {
             assert!(
                 relative <= 1e-3,
                 "{} n = {n}: GPU {got}, expected k_s·I_p·cos^n = {expected} ({relative:.2e} off)",
+                shading.name()
+            );
+        }
+    }
+}
+
+#[test]
+fn the_blinn_phong_lobe_is_ks_ip_cos_of_the_half_angle_to_the_n() {
+    let ctx = common::gpu();
+    // L is 30° on one side of N, V 55° on the other: H bisects them, 12.5°
+    // from N, so N·H = cos 12.5° at the centre pixel (Phong's R·V is cos 25°).
+    let (alpha, beta): (f64, f64) = (30.0, 55.0);
+    let cos = ((beta - alpha) / 2.0).to_radians().cos();
+    for n in [1.0, 4.0, 16.0, 64.0] {
+        let mut scene = mirror_plane(alpha, beta);
+        scene.material.shininess = n as f32;
+        scene.material.specular = SpecularModel::Blinn;
+        let expected = 1.0 * 0.7 * cos.powf(n);
+        for shading in Shading::ALL {
+            scene.shading = shading;
+            let image = common::render_raw_f32(ctx, &scene, SIDE, SIDE);
+            let got = f64::from(image[CENTRE][0]);
+            // The 10⁻³ of the Phong lobe above, for the same reasons; R·V's
+            // cos^n instead is 7–99% off here.
+            let relative = (got - expected).abs() / expected;
+            assert!(
+                relative <= 1e-3,
+                "{} n = {n}: GPU {got}, expected k_s·I_p·cos^n(θ/2) = {expected} ({relative:.2e} off)",
                 shading.name()
             );
         }

@@ -282,3 +282,136 @@ fn bunny_loads_and_its_bounds_frame_the_camera() {
     );
     let _ = metric::ErrorStats::default();
 }
+
+/// Hand-made files of constructs the glTF 2.0 spec allows and the gltf
+/// crate refused (`tests/gltf_valid/make.py`; the Khronos validator reports
+/// each with zero errors): each loads with its quad's two triangles at
+/// their positions.
+#[test]
+fn every_spec_valid_construct_loads_with_its_geometry() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/gltf_valid");
+    let expected = std::fs::read_to_string(dir.join("expected.txt")).unwrap();
+    let mut n = 0;
+    for line in expected.lines() {
+        let (file, triangles) = line.split_once('\t').unwrap();
+        let imported =
+            gltf_import::load_file(&dir.join(file), None).unwrap_or_else(|e| panic!("{file}: {e}"));
+        let m = &imported.mesh;
+        assert_eq!(
+            m.triangle_count(),
+            triangles.parse::<usize>().unwrap(),
+            "{file}"
+        );
+        let mut corners: Vec<[i32; 3]> = m
+            .positions
+            .iter()
+            .map(|p| p.to_array().map(|c| c as i32))
+            .collect();
+        corners.sort_unstable();
+        corners.dedup();
+        assert_eq!(
+            corners,
+            [[0, 0, 0], [0, 1, 0], [1, 0, 0], [1, 1, 0]],
+            "{file}"
+        );
+        if file == "accessor_without_buffer_view.gltf" {
+            // Its NORMAL accessor has no bufferView: zeros, as the spec says.
+            assert!(m.normals.iter().all(|v| *v == glam::Vec3::ZERO), "{file}");
+        }
+        n += 1;
+    }
+    assert_eq!(n, 4);
+}
+
+/// A real file's load, its scene under `like`'s camera and lights, and the
+/// render at 320×240 in `shading`.
+fn render_like(
+    ctx: &phong_lab::render::GpuContext,
+    bytes: &[u8],
+    like: &Scene,
+    shading: Shading,
+) -> (usize, metric::CoverageImage) {
+    let imported = gltf_import::load_bytes(bytes, "file", Resources::None, None).unwrap();
+    let triangles = imported.mesh.triangle_count();
+    let mut scene = Scene::from_import(imported);
+    scene.camera = like.camera;
+    scene.lights = like.lights.clone();
+    scene.shading = shading;
+    (
+        triangles,
+        metric::from_rgba8(&common::render_rgba8(ctx, &scene, 320, 240)),
+    )
+}
+
+/// Files written by the real optimizers from the shipped models
+/// (`tests/gltf_real/README.md` has the commands): `KHR_mesh_quantization`
+/// from gltfpack (16-bit positions under a node scale, 8-bit normals) and
+/// from gltf-transform (16-bit normalized both) render like their source.
+#[test]
+fn quantized_files_render_like_their_source() {
+    let ctx = common::gpu();
+    let real = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/gltf_real");
+    for (file, source) in [
+        ("suzanne.gltfpack.glb", assets::BUILTIN[0].1),
+        ("spot.quantize.glb", assets::BUILTIN[1].1),
+    ] {
+        let quantized = std::fs::read(real.join(file)).unwrap();
+        let original = Scene::from_import(
+            gltf_import::load_bytes(source, "source", Resources::None, None).unwrap(),
+        );
+        for shading in Shading::ALL {
+            let (tris, image) = render_like(ctx, &quantized, &original, shading);
+            let (src_tris, reference) = render_like(ctx, source, &original, shading);
+            assert_eq!(tris, src_tris, "{file}");
+            let c = metric::compare(&image, &reference);
+            eprintln!("{file} {}: {c:?}", shading.name());
+            // Positions move by at most half a quantization step (gltfpack:
+            // 1.7·10⁻⁴ of an 11-unit model; 16 bits normalized: 3·10⁻⁵ of
+            // its extent), 10⁻³ px here: a pixel centre that close to an
+            // edge may flip, so ≤ 0.1% of the covered pixels.
+            assert!(
+                c.geometric_pixels() * 1000 <= c.shading.count,
+                "{file} {}: {c:?}",
+                shading.name()
+            );
+            // A normal of 8-bit components is up to 0.45° off. The seed's
+            // lobe (k_s·I_p = 0.7, n = 16) changes by at most
+            // 0.7·16·sin θ·cos¹⁵ θ ≤ 2.7 per radian, 0.021 (5.5 levels)
+            // for 0.45°: max 6. Most pixels change by less than one
+            // rounding step, so p99 ≤ 1.5 (one 8-bit flip, not two) and
+            // mean ≤ 0.5. Measured: max 3, p99 1, mean ≤ 0.27. Flat's face
+            // normal comes from the moved positions, off by the position
+            // error over the triangle's size: unbounded for a sliver (spot
+            // has a triangle per pixel here; measured max 9, suzanne 127
+            // where a pixel centre sits on an edge), so Flat is held to
+            // the mean and p99 only (measured 0.11 and 1).
+            match shading {
+                Shading::Flat => assert!(
+                    c.shading.p99 <= 1.5 && c.shading.mean <= 0.5,
+                    "{file} flat: {c:?}"
+                ),
+                _ => assert!(
+                    c.shading.max <= 6.0 && c.shading.p99 <= 1.5 && c.shading.mean <= 0.5,
+                    "{file} {}: {c:?}",
+                    shading.name()
+                ),
+            }
+        }
+    }
+}
+
+/// Compressed meshes not decoded yet are refused by the extension's name.
+#[test]
+fn compressed_files_are_refused_by_the_extension_they_require() {
+    let real = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/gltf_real");
+    for (file, extension) in [
+        ("suzanne.gltfpack-c.glb", "EXT_meshopt_compression"),
+        ("suzanne.draco.glb", "KHR_draco_mesh_compression"),
+    ] {
+        let err = gltf_import::load_file(&real.join(file), None)
+            .err()
+            .unwrap()
+            .to_string();
+        assert!(err.contains(extension) && err.contains(file), "{err}");
+    }
+}

@@ -7,7 +7,7 @@ mod common;
 
 use glam::{DVec3, Vec3};
 use phong_lab::metric::{self, CoverageImage, compare};
-use phong_lab::model::NormalHandling;
+use phong_lab::model::{NormalHandling, SpecularModel};
 use phong_lab::reference::{analytic, raycast};
 use phong_lab::render::GpuContext;
 use phong_lab::scene::hard_cases::{self, HardCase};
@@ -84,16 +84,30 @@ fn each_scheme(name: &str, mut f: impl FnMut(Shading, &Scene, &CoverageImage)) {
     }
 }
 
+/// The case's scene in each scheme under each specular model: the
+/// reference comparison holds for Phong's R·V and Blinn-Phong's N·H alike.
 fn assert_matches_reference(name: &str, tolerance: f64) {
-    each_scheme(name, |shading, scene, img| {
-        let e = p99_error(img, &reference(scene));
-        eprintln!("{name} ({}): p99 {e:.2e}", shading.name());
-        assert!(
-            e <= tolerance,
-            "{name} ({}): p99 error {e:.2e} > {tolerance:.0e}",
-            shading.name()
-        );
-    });
+    let ctx = common::gpu();
+    for specular in SpecularModel::ALL {
+        for shading in Shading::ALL {
+            let mut scene = (case(name).build)().unwrap();
+            scene.shading = shading;
+            scene.material.specular = specular;
+            let img = raw(ctx, &scene);
+            assert!(
+                covered(&img) > 0,
+                "{name} ({}): nothing drawn",
+                shading.name()
+            );
+            let e = p99_error(&img, &reference(&scene));
+            let what = format!("{name} ({}, {})", shading.name(), specular.name());
+            eprintln!("{what}: p99 {e:.2e}");
+            assert!(
+                e <= tolerance,
+                "{what}: p99 error {e:.2e} > {tolerance:.0e}"
+            );
+        }
+    }
 }
 
 fn assert_all_ambient(name: &str, schemes: &[Shading]) {
@@ -117,16 +131,21 @@ fn assert_all_ambient(name: &str, schemes: &[Shading]) {
 fn every_case_in_every_scheme_is_finite_and_non_negative() {
     let ctx = common::gpu();
     for c in hard_cases::all() {
-        for shading in Shading::ALL {
+        for (shading, specular) in Shading::ALL
+            .into_iter()
+            .flat_map(|s| SpecularModel::ALL.map(|m| (s, m)))
+        {
             let mut scene = (c.build)().unwrap();
             scene.shading = shading;
+            scene.material.specular = specular;
             // raw() asserts finiteness and sign of every pixel.
             let img = raw(ctx, &scene);
             assert!(
                 covered(&img) > 0,
-                "{} ({}): nothing drawn",
+                "{} ({}, {}): nothing drawn",
                 c.name,
-                shading.name()
+                shading.name(),
+                specular.name()
             );
         }
         assert!(!c.expect.is_empty());
@@ -580,4 +599,28 @@ fn the_light_on_the_surface_case_puts_it_exactly_on_a_vertex() {
     let img = raw(ctx, &s);
     let ambient = (s.ambient * s.material.ka).as_dvec3();
     assert!(img.iter().flatten().any(|p| p.x > ambient.x + 0.05));
+}
+
+#[test]
+fn the_light_straight_behind_gives_blinn_phong_no_half_vector() {
+    assert_matches_reference("L = −V", RAW_TOLERANCE);
+    each_scheme("L = −V", |shading, scene, img| {
+        let m = &scene.material;
+        let ambient = (scene.ambient * m.ka).as_dvec3();
+        // Gouraud and Phong light the turned normals head on (N·L = 1) and
+        // N·H is at most ~1e-2 off the plane's centre pixel: (1e-2)^16 is
+        // nothing. Flat lights its face normal, turned from the light:
+        // ambient alone.
+        let expected = match shading {
+            Shading::Flat => ambient,
+            _ => ambient + (m.kd * scene.lights[0].radiance()).as_dvec3(),
+        };
+        for p in img.iter().flatten() {
+            assert!(
+                (*p - expected).abs().max_element() < RAW_TOLERANCE,
+                "{}: {p} vs {expected}",
+                shading.name()
+            );
+        }
+    });
 }

@@ -5,6 +5,7 @@ use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use glam::Vec3;
 use phong_lab::app::panel::{Readout, ViewOptions, keep_valid, panel_ui};
+use phong_lab::model::SpecularModel;
 use phong_lab::scene::{ModelChoice, Scene, Shading, hard_cases, limits};
 
 fn readout() -> Readout {
@@ -52,6 +53,18 @@ fn clicking_a_scheme_changes_the_scene() {
     harness.get_by_label("Gouraud").click();
     harness.run();
     assert_eq!(harness.state().shading, Shading::Gouraud);
+}
+
+#[test]
+fn clicking_blinn_phong_switches_the_specular_model_and_shows_the_note() {
+    let mut harness = harness(Scene::seed());
+    harness.run();
+    assert_eq!(harness.state().material.specular, SpecularModel::Phong);
+    assert!(harness.query_by_label_contains("about 4n").is_none());
+    harness.get_by_label("Blinn-Phong (N·H)").click();
+    harness.run();
+    assert_eq!(harness.state().material.specular, SpecularModel::Blinn);
+    assert!(harness.query_by_label_contains("about 4n").is_some());
 }
 
 /// Regression: `view --ka 50,0,0` showed k_a = 10 on the first frame, because

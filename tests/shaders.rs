@@ -3,6 +3,7 @@
 
 use std::mem::{offset_of, size_of};
 
+use phong_lab::model::SpecularModel;
 use phong_lab::render::feature_key;
 use phong_lab::render::shader::{self, FeatureKey, Program, Specialization};
 use phong_lab::render::uniforms::{FrameUniforms, GpuLight, Vertex};
@@ -23,6 +24,9 @@ fn reachable_keys() -> Vec<FeatureKey> {
                     ambient: on(0),
                     diffuse: on(1),
                     specular: on(2),
+                    // Parity, not an eighth bit: Blinn-Phong meets every
+                    // combination of the others without doubling the keys.
+                    blinn: bits.count_ones() % 2 == 1,
                     attenuation: on(3),
                     vertex_colors: on(4),
                     double_sided: on(5),
@@ -123,6 +127,31 @@ fn a_diffuse_only_variant_has_no_specular_math() {
     // The uber shader keeps the specular code behind a runtime branch.
     let uber = shader::compose(&key, Specialization::Uber).unwrap();
     assert!(uber.contains("pow(") && uber.contains("frame.counts.z & 4u"));
+}
+
+#[test]
+fn each_specular_model_compiles_only_its_own_cosine() {
+    // Keys the public way, from the seed with each specular model.
+    let mut scene = Scene::seed();
+    let phong = feature_key(&scene, Program::Shaded(Shading::Phong));
+    scene.material.specular = SpecularModel::Blinn;
+    let blinn = feature_key(&scene, Program::Shaded(Shading::Phong));
+    assert!(blinn.blinn && !phong.blinn);
+    let text = |k: &FeatureKey| code(&shader::compose(k, Specialization::Specialized).unwrap());
+    let (p, b) = (text(&phong), text(&blinn));
+    assert!(p.contains("reflect(") && !p.contains("safe_normalize(l + v)"));
+    assert!(b.contains("safe_normalize(l + v)") && !b.contains("reflect("));
+    let glsl = fragment_glsl(&blinn);
+    assert!(
+        !glsl.contains("reflect(") && glsl.contains("pow("),
+        "{glsl}"
+    );
+    // With k_s = 0 there is no specular term, and so no Blinn bit.
+    scene.material.ks = glam::Vec3::ZERO;
+    assert!(!feature_key(&scene, Program::Shaded(Shading::Phong)).blinn);
+    // The uber shader holds both, behind the Blinn bit of counts.z.
+    let uber = shader::compose(&blinn, Specialization::Uber).unwrap();
+    assert!(uber.contains("reflect(") && uber.contains("frame.counts.z & 16u"));
 }
 
 #[test]

@@ -57,13 +57,14 @@ impl Fingerprint {
 
 /// The sweep "Measure this scene" runs: the quick sweep's schedule and
 /// tessellations plus the one on screen, at the viewport's size, at the
-/// scene's own shininess.
+/// scene's own shininess and specular model.
 pub fn config(scene: &Scene, size: (u32, u32), budget: f64) -> Result<SweepConfig, String> {
     let mut c = SweepConfig::quick(budget)
         .map_err(|e| e.to_string())?
         .of_scene(scene.clone());
     c.resolutions = vec![size];
     c.shininess = vec![scene.material.shininess];
+    c.specular = vec![scene.material.specular];
     if let Some(n) = scene.model().segments() {
         c.segments.push(n);
         c.segments.sort_unstable();

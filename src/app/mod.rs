@@ -242,12 +242,9 @@ impl PhongApp {
         Viewport::ensure(&mut self.main, rs, width, height)?;
         if self.view.split {
             Viewport::ensure(&mut self.second, rs, width, height)?;
-            let (gouraud, phong) = (
-                with_shading(&self.scene, Shading::Gouraud),
-                with_shading(&self.scene, Shading::Phong),
-            );
-            self.draw(rs, &gouraud, Which::Main, true)?;
-            self.draw(rs, &phong, Which::Second, false)?;
+            let [left, right] = self.view.halves.map(|h| h.apply(&self.scene));
+            self.draw(rs, &left, Which::Main, true)?;
+            self.draw(rs, &right, Which::Second, false)?;
         } else {
             let scene = self.scene.clone();
             self.draw(rs, &scene, Which::Main, true)?;
@@ -836,7 +833,7 @@ impl PhongApp {
             if self.view.split
                 && let Some(second) = &self.second
             {
-                paint_split(painter, image_rect, second.id, self.view.split_at);
+                paint_split(painter, image_rect, second.id, &self.view);
             }
         }
         if self.view.nan_overlay
@@ -882,7 +879,14 @@ impl PhongApp {
 
 /// The split view's right half (the second image from `split_at` on), the
 /// divider line and the two labels.
-fn paint_split(painter: &egui::Painter, image_rect: egui::Rect, second: egui::TextureId, s: f32) {
+fn paint_split(
+    painter: &egui::Painter,
+    image_rect: egui::Rect,
+    second: egui::TextureId,
+    view: &panel::ViewOptions,
+) {
+    let s = view.split_at;
+    let [left_label, right_label] = view.halves.map(|h| h.label());
     let right = egui::Rect::from_min_max(
         egui::pos2(image_rect.min.x + s * image_rect.width(), image_rect.min.y),
         image_rect.max,
@@ -897,14 +901,14 @@ fn paint_split(painter: &egui::Painter, image_rect: egui::Rect, second: egui::Te
     painter.text(
         image_rect.min + egui::vec2(8.0, 8.0),
         egui::Align2::LEFT_TOP,
-        "Gouraud",
+        left_label,
         egui::FontId::default(),
         egui::Color32::WHITE,
     );
     painter.text(
         egui::pos2(image_rect.max.x - 8.0, image_rect.min.y + 8.0),
         egui::Align2::RIGHT_TOP,
-        "Phong",
+        right_label,
         egui::FontId::default(),
         egui::Color32::WHITE,
     );

@@ -8,6 +8,7 @@
 use egui::Ui;
 use glam::Vec3;
 
+use crate::model::SpecularModel;
 use crate::scene::limits::{MAX_COEFFICIENT, MAX_LIGHTS, MAX_SHININESS, MIN_SEGMENTS};
 use crate::scene::{
     Attenuation, Light, LightKind, ModelChoice, Scene, SceneError, Shading, hard_cases, seed,
@@ -35,11 +36,51 @@ pub enum HeatmapMode {
     VsReference,
 }
 
+/// One half of the split view: a scheme and a specular model; the rest of
+/// the scene is the panel's.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Half {
+    /// The interpolation scheme.
+    pub shading: Shading,
+    /// The specular model.
+    pub specular: SpecularModel,
+}
+
+impl Half {
+    /// `scene` with this half's scheme and specular model.
+    pub fn apply(self, scene: &Scene) -> Scene {
+        let mut s = scene.clone();
+        s.shading = self.shading;
+        s.material.specular = self.specular;
+        s
+    }
+
+    /// The label painted on the half: "Gouraud" or "Gouraud, Blinn-Phong".
+    pub fn label(self) -> String {
+        let scheme = shading_title(self.shading);
+        match self.specular {
+            SpecularModel::Phong => scheme.to_string(),
+            SpecularModel::Blinn => format!("{scheme}, Blinn-Phong"),
+        }
+    }
+}
+
+/// The scheme's name in the panel.
+pub fn shading_title(s: Shading) -> &'static str {
+    match s {
+        Shading::Flat => "Flat",
+        Shading::Gouraud => "Gouraud",
+        Shading::Phong => "Phong",
+    }
+}
+
 /// How the viewport shows the scene; not part of the scene.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ViewOptions {
-    /// Gouraud on the left, Phong on the right.
+    /// Two settings side by side: `halves[0]` left, `halves[1]` right.
     pub split: bool,
+    /// What each half shows; Gouraud | Phong by default.
+    pub halves: [Half; 2],
     /// Where the divider sits, as a fraction of the width.
     pub split_at: f32,
     /// The difference heat-map.
@@ -61,6 +102,16 @@ impl Default for ViewOptions {
     fn default() -> Self {
         ViewOptions {
             split: false,
+            halves: [
+                Half {
+                    shading: Shading::Gouraud,
+                    specular: SpecularModel::Phong,
+                },
+                Half {
+                    shading: Shading::Phong,
+                    specular: SpecularModel::Phong,
+                },
+            ],
             split_at: 0.5,
             heatmap: HeatmapMode::Off,
             nan_overlay: false,
@@ -252,11 +303,7 @@ fn shading_section(ui: &mut Ui, scene: &mut Scene) {
     ui.label("Interpolation");
     ui.horizontal(|ui| {
         for s in Shading::ALL {
-            let name = match s {
-                Shading::Flat => "Flat",
-                Shading::Gouraud => "Gouraud",
-                Shading::Phong => "Phong",
-            };
+            let name = shading_title(s);
             let r = ui.selectable_value(&mut scene.shading, s, name);
             track(ui, name, r.rect);
         }
@@ -285,12 +332,27 @@ fn material_section(ui: &mut Ui, scene: &mut Scene) {
                 .prefix("n = "),
         );
     });
+    specular_picker(ui, &mut m.specular);
     ui.horizontal(|ui| {
         ui.checkbox(&mut scene.terms.ambient, "ambient");
         ui.checkbox(&mut scene.terms.diffuse, "diffuse");
         ui.checkbox(&mut scene.terms.specular, "specular");
     });
     ui.checkbox(&mut scene.double_sided, "double-sided");
+}
+
+/// Phong's R·V or Blinn-Phong's N·H, with the note on the exponent.
+fn specular_picker(ui: &mut Ui, specular: &mut SpecularModel) {
+    ui.horizontal(|ui| {
+        ui.label("specular");
+        for m in SpecularModel::ALL {
+            let r = ui.selectable_value(specular, m, m.title());
+            track(ui, m.title(), r.rect);
+        }
+    });
+    if *specular == SpecularModel::Blinn {
+        ui.small("same n, no conversion: about 4n gives a highlight like Phong's at n");
+    }
 }
 
 /// One light's kind, colour and vector; returns whether "remove" was clicked.
@@ -533,6 +595,27 @@ fn gpu_time_plot(ui: &mut Ui, readout: &Readout) {
         .show(ui, |p| p.line(egui_plot::Line::new("GPU ms", points)));
 }
 
+/// One half's scheme and specular model.
+fn half_picker(ui: &mut Ui, i: usize, side: &str, half: &mut Half) {
+    ui.horizontal(|ui| {
+        ui.label(side);
+        egui::ComboBox::from_id_salt(("half scheme", i))
+            .selected_text(shading_title(half.shading))
+            .show_ui(ui, |ui| {
+                for s in Shading::ALL {
+                    ui.selectable_value(&mut half.shading, s, shading_title(s));
+                }
+            });
+        egui::ComboBox::from_id_salt(("half specular", i))
+            .selected_text(half.specular.title())
+            .show_ui(ui, |ui| {
+                for m in SpecularModel::ALL {
+                    ui.selectable_value(&mut half.specular, m, m.title());
+                }
+            });
+    });
+}
+
 fn accuracy_body(
     ui: &mut Ui,
     view: &mut ViewOptions,
@@ -540,7 +623,20 @@ fn accuracy_body(
     actions: &mut PanelActions,
 ) {
     gpu_time_plot(ui, readout);
-    ui.checkbox(&mut view.split, "split: Gouraud | Phong (drag the divider)");
+    let [left, right] = view.halves;
+    ui.checkbox(
+        &mut view.split,
+        format!(
+            "split: {} | {} (drag the divider)",
+            left.label(),
+            right.label()
+        ),
+    );
+    if view.split {
+        for (i, (half, side)) in view.halves.iter_mut().zip(["left", "right"]).enumerate() {
+            half_picker(ui, i, side, half);
+        }
+    }
     ui.horizontal(|ui| {
         ui.label("heat-map");
         ui.selectable_value(&mut view.heatmap, HeatmapMode::Off, "off");

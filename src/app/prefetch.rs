@@ -5,8 +5,8 @@ use crate::render::PipelineKey;
 use crate::render::shader::{FeatureKey, MAX_LIGHTS, Program, Specialization};
 use crate::scene::Shading;
 
-/// The keys one panel edit away from `key`: k_s switched on or off, the two
-/// other schemes, one point light more, attenuation switched. The viewer
+/// The keys one panel edit away from `key`: k_s switched on or off, the
+/// other specular model, the two other schemes, one point light more, attenuation switched. The viewer
 /// builds these ahead so that such an edit finds its pipeline ready.
 pub fn neighbours(key: PipelineKey, mode: Specialization) -> Vec<PipelineKey> {
     let f = key.features;
@@ -24,6 +24,12 @@ pub fn neighbours(key: PipelineKey, mode: Specialization) -> Vec<PipelineKey> {
         specular: !f.specular,
         ..f
     });
+    if f.specular {
+        push(FeatureKey {
+            blinn: !f.blinn,
+            ..f
+        });
+    }
     for s in Shading::ALL {
         if s != shading {
             push(FeatureKey {

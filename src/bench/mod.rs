@@ -33,6 +33,8 @@ pub struct BenchOptions {
     pub scene: Option<Scene>,
     /// Sweep this one shininess instead of the sweep's list.
     pub shininess: Option<f32>,
+    /// Sweep this one specular model instead of the sweep's list.
+    pub specular: Option<crate::model::SpecularModel>,
     /// The viewer's build-ahead policy, for `--variants`' hitch measurement
     /// (the viewer sits above the bench, so its caller hands it down).
     pub lookahead: Lookahead,
@@ -151,6 +153,9 @@ fn sweep_config(args: &BenchOptions) -> Result<sweep::SweepConfig, BenchError> {
     }
     if let Some(n) = args.shininess {
         config.shininess = vec![n];
+    }
+    if let Some(m) = args.specular {
+        config.specular = vec![m];
     }
     Ok(config)
 }

@@ -11,7 +11,7 @@ use crate::scene::{ModelChoice, Scene, Shading};
 
 use super::BenchError;
 use super::timing::{self, Config, Invocations, Schedule, Timing, UNSTABLE_SPREAD};
-use crate::model::NormalHandling;
+use crate::model::{NormalHandling, SpecularModel};
 use crate::reference::{analytic, raycast};
 use crate::scene::SceneError;
 
@@ -28,6 +28,8 @@ pub struct SweepConfig {
     pub segments: Vec<u32>,
     /// Shininess exponents.
     pub shininess: Vec<f32>,
+    /// Specular models, each at every shininess.
+    pub specular: Vec<SpecularModel>,
     /// Resolutions.
     pub resolutions: Vec<(u32, u32)>,
     /// How the configurations of one geometry are timed against each other.
@@ -116,6 +118,7 @@ impl SweepConfig {
             schemes: Shading::ALL.to_vec(),
             segments: vec![8, 16, 32, 64, 128, 512, 2048],
             shininess: vec![4.0, 16.0, 128.0, 1024.0],
+            specular: SpecularModel::ALL.to_vec(),
             resolutions: vec![(1280, 720), (1920, 1080)],
             schedule: Schedule {
                 passes: 4,
@@ -135,6 +138,7 @@ impl SweepConfig {
             schemes: Shading::ALL.to_vec(),
             segments: vec![8, 32, 128],
             shininess: vec![16.0, 128.0],
+            specular: vec![SpecularModel::Phong],
             resolutions: vec![(640, 360)],
             schedule: Schedule {
                 passes: 2,
@@ -164,9 +168,9 @@ impl SweepConfig {
     }
 
     /// Rows measured: per geometry and size, each scheme's floor and each
-    /// scheme × shininess.
+    /// scheme × specular model × shininess.
     pub fn len(&self) -> usize {
-        let per = self.schemes.len() * (self.shininess.len() + 1);
+        let per = self.schemes.len() * (self.specular.len() * self.shininess.len() + 1);
         let geometries: usize = self.scenes.iter().map(|s| self.geometries(s)).sum();
         geometries * self.resolutions.len() * per
     }
@@ -190,6 +194,8 @@ pub struct Row {
     pub triangles: usize,
     /// Shininess (NaN for a floor, whose colour is constant).
     pub shininess: f32,
+    /// The specular model (a floor's is its scene's, and means nothing).
+    pub specular: SpecularModel,
     /// Target width.
     pub width: u32,
     /// Target height.
@@ -279,10 +285,14 @@ fn peak(image: &metric::CoverageImage) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// The references of one scene at one size, one image per shininess.
+/// A reference image's key: the specular model and the shininess's bits.
+type Lobe = (SpecularModel, u32);
+
+/// The references of one scene at one size, one image per specular model
+/// and shininess.
 struct References {
     kind: Reference,
-    images: HashMap<u32, metric::CoverageImage>,
+    images: HashMap<Lobe, metric::CoverageImage>,
     pixels: usize,
 }
 
@@ -295,34 +305,34 @@ impl References {
         width: u32,
         height: u32,
     ) -> Result<Self, BenchError> {
-        let with_n = |n: f32| {
-            let mut s = scene.clone();
-            s.material.shininess = n;
-            s
-        };
-        let (kind, images): (Reference, HashMap<u32, metric::CoverageImage>) = match scene.surface()
-        {
-            Some(surface) => {
-                let hits = analytic::cast(surface, scene, width, height)?;
-                let images = config
-                    .shininess
-                    .iter()
-                    .map(|&n| (n.to_bits(), hits.shade(&with_n(n))));
-                (Reference::Analytic, images.collect())
-            }
-            None => {
-                let hits = raycast::cast(scene, width, height);
-                let shade = |s: &Scene| {
-                    let (m, l) = (s.reference_material(), s.reference_lighting());
-                    hits.shade(Shading::Phong, &m, &l, NormalHandling::Renormalize)
-                };
-                let images = config
-                    .shininess
-                    .iter()
-                    .map(|&n| (n.to_bits(), shade(&with_n(n))));
-                (Reference::Mesh, images.collect())
-            }
-        };
+        let lobes: Vec<(Lobe, Scene)> = config
+            .specular
+            .iter()
+            .flat_map(|&m| config.shininess.iter().map(move |&n| (m, n)))
+            .map(|(m, n)| {
+                let mut s = scene.clone();
+                s.material.shininess = n;
+                s.material.specular = m;
+                ((m, n.to_bits()), s)
+            })
+            .collect();
+        let (kind, images): (Reference, HashMap<Lobe, metric::CoverageImage>) =
+            match scene.surface() {
+                Some(surface) => {
+                    let hits = analytic::cast(surface, scene, width, height)?;
+                    let images = lobes.iter().map(|(k, s)| (*k, hits.shade(s)));
+                    (Reference::Analytic, images.collect())
+                }
+                None => {
+                    let hits = raycast::cast(scene, width, height);
+                    let shade = |s: &Scene| {
+                        let (m, l) = (s.reference_material(), s.reference_lighting());
+                        hits.shade(Shading::Phong, &m, &l, NormalHandling::Renormalize)
+                    };
+                    let images = lobes.iter().map(|(k, s)| (*k, shade(s)));
+                    (Reference::Mesh, images.collect())
+                }
+            };
         let pixels = images
             .values()
             .next()
@@ -356,7 +366,8 @@ impl Case {
 }
 
 impl Bench<'_> {
-    /// Each scheme's floor, then its shininess values, for one geometry.
+    /// Each scheme's floor, then its specular models × shininess values,
+    /// for one geometry.
     fn cases(&self, scene: &Scene) -> Vec<Case> {
         let mut cases = Vec::new();
         for &shading in &self.config.schemes {
@@ -366,12 +377,15 @@ impl Bench<'_> {
                 scheme: Scheme::Floor(shading),
                 scene: s.clone(),
             });
-            for &n in &self.config.shininess {
-                s.material.shininess = n;
-                cases.push(Case {
-                    scheme: Scheme::Shaded(shading),
-                    scene: s.clone(),
-                });
+            for &specular in &self.config.specular {
+                for &n in &self.config.shininess {
+                    s.material.shininess = n;
+                    s.material.specular = specular;
+                    cases.push(Case {
+                        scheme: Scheme::Shaded(shading),
+                        scene: s.clone(),
+                    });
+                }
             }
         }
         cases
@@ -430,6 +444,7 @@ impl Bench<'_> {
             segments: model.segments().unwrap_or(0),
             triangles: scene.mesh().triangle_count(),
             shininess: f32::NAN,
+            specular: s.material.specular,
             width: self.target.width,
             height: self.target.height,
             timing,
@@ -450,7 +465,7 @@ impl Bench<'_> {
         if let Scheme::Shaded(_) = case.scheme {
             let n = s.material.shininess;
             let image = self.image(s)?;
-            let reference = &references.images[&n.to_bits()];
+            let reference = &references.images[&(s.material.specular, n.to_bits())];
             r.shininess = n;
             r.error = Some(metric::compare(&image, reference));
             r.highlight_peak_error = (peak(&image) - peak(reference)).abs();
@@ -552,9 +567,10 @@ pub fn verdict(rows: &[Row]) -> String {
     for r in below {
         let _ = writeln!(
             out,
-            "MEASUREMENT BUG: {} {} n={} {}x{} takes {:.4} ms (p90), under its floor's p10 {:.4} ms",
+            "MEASUREMENT BUG: {} {} {} n={} {}x{} takes {:.4} ms (p90), under its floor's p10 {:.4} ms",
             describe(r.model),
             r.scheme.name(),
+            r.specular.name(),
             r.shininess,
             r.width,
             r.height,
@@ -568,7 +584,7 @@ pub fn verdict(rows: &[Row]) -> String {
 /// The CSV: one row per configuration, explicit column names.
 pub fn csv(rows: &[Row]) -> String {
     let mut out = String::from(
-        "scheme,model,segments,triangles,shininess,width,height,gpu_ms_median,gpu_ms_p10,gpu_ms_p90,\
+        "scheme,model,segments,triangles,shininess,specular,width,height,gpu_ms_median,gpu_ms_p10,gpu_ms_p90,\
          round_spread,unstable,time_source,floor_ms,floor_p10,floor_p90,ratio_to_floor,ratio_spread,\
          ratio_unstable,below_floor,\
          reference,reference_pixels,shading_pixels,shading_mean_levels,shading_p99_levels,shading_max_levels,\
@@ -585,12 +601,13 @@ pub fn csv(rows: &[Row]) -> String {
         let t = &r.timing;
         let _ = writeln!(
             out,
-            "{},{},{},{},{},{},{},{:.5},{:.5},{:.5},{:.6},{},{},{:.5},{:.5},{:.5},{:.4},{:.6},{},{},{},{},{},{},{},{},{},{},{},{},{vi},{fi}",
+            "{},{},{},{},{},{},{},{},{:.5},{:.5},{:.5},{:.6},{},{},{:.5},{:.5},{:.5},{:.4},{:.6},{},{},{},{},{},{},{},{},{},{},{},{},{vi},{fi}",
             r.scheme.name(),
             r.model.name(),
             r.segments,
             r.triangles,
             opt(has, format!("{}", r.shininess)),
+            opt(has, r.specular.name().to_string()),
             r.width,
             r.height,
             t.median_ms,
@@ -624,11 +641,11 @@ pub fn csv(rows: &[Row]) -> String {
 /// The markdown table; an unstable row's time is marked with "!".
 pub fn markdown(rows: &[Row]) -> String {
     let mut out = String::from(
-        "| model | res | segs | tris | scheme | n | GPU ms (p10–p90) | × floor | shade mean | p99 | max | geom px | highlight |\n\
-         |---|---|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---|\n",
+        "| model | res | segs | tris | scheme | specular | n | GPU ms (p10–p90) | × floor | shade mean | p99 | max | geom px | highlight |\n\
+         |---|---|---:|---:|---|---|---:|---:|---:|---:|---:|---:|---:|---|\n",
     );
     for r in rows {
-        let (mean, p99, max, geom, hl, n) = match r.error {
+        let (mean, p99, max, geom, hl, n, spec) = match r.error {
             Some(e) => (
                 format!("{:.2}", e.shading.mean),
                 format!("{:.1}", e.shading.p99),
@@ -640,13 +657,14 @@ pub fn markdown(rows: &[Row]) -> String {
                     format!("no ({:.0})", r.highlight_peak_error)
                 },
                 format!("{}", r.shininess),
+                r.specular.name(),
             ),
             None => Default::default(),
         };
         let mark = if r.timing.unstable() { "!" } else { "" };
         let _ = writeln!(
             out,
-            "| {} | {}×{} | {} | {} | {} | {} | {:.4}{mark} ({:.4}–{:.4}) | {:.2} | {mean} | {p99} | {max} | {geom} | {hl} |",
+            "| {} | {}×{} | {} | {} | {} | {spec} | {} | {:.4}{mark} ({:.4}–{:.4}) | {:.2} | {mean} | {p99} | {max} | {geom} | {hl} |",
             r.model.name(),
             r.width,
             r.height,
@@ -672,6 +690,8 @@ pub struct Pick {
     pub resolution: (u32, u32),
     /// Shininess.
     pub shininess: f32,
+    /// The specular model.
+    pub specular: SpecularModel,
     /// The pick (None if nothing meets the budget).
     pub row: Option<Row>,
     /// The cheapest shaded configuration of all for this model and size.
@@ -684,7 +704,13 @@ pub fn auto_picks(rows: &[Row], budget: f64) -> Vec<Pick> {
     let mut picks = Vec::new();
     let mut seen = Vec::new();
     for r in rows.iter().filter(|r| r.error.is_some()) {
-        let key = (r.model.name(), r.width, r.height, r.shininess.to_bits());
+        let key = (
+            r.model.name(),
+            r.width,
+            r.height,
+            r.specular,
+            r.shininess.to_bits(),
+        );
         if seen.contains(&key) {
             continue;
         }
@@ -694,6 +720,7 @@ pub fn auto_picks(rows: &[Row], budget: f64) -> Vec<Pick> {
             .filter(|o| {
                 o.error.is_some()
                     && o.model.name() == r.model.name()
+                    && o.specular == r.specular
                     && (o.width, o.height) == (r.width, r.height)
             })
             .collect();
@@ -711,6 +738,7 @@ pub fn auto_picks(rows: &[Row], budget: f64) -> Vec<Pick> {
             model: r.model.name(),
             resolution: (r.width, r.height),
             shininess: r.shininess,
+            specular: r.specular,
             row,
             cheapest,
         });
@@ -731,8 +759,9 @@ pub fn picks_text(picks: &[Pick], budget: f64) -> String {
             Some(r) => {
                 let _ = writeln!(
                     out,
-                    "  {} {w}×{h} n={}: {} with {} segments, {:.3} ms ({:.2}× the cheapest setting, {} {} segs, {:.3} ms)",
+                    "  {} {w}×{h} {} n={}: {} with {} segments, {:.3} ms ({:.2}× the cheapest setting, {} {} segs, {:.3} ms)",
                     p.model,
+                    p.specular.name(),
                     p.shininess,
                     r.scheme.name(),
                     r.segments,
@@ -746,8 +775,10 @@ pub fn picks_text(picks: &[Pick], budget: f64) -> String {
             None => {
                 let _ = writeln!(
                     out,
-                    "  {} {w}×{h} n={}: nothing swept meets the budget",
-                    p.model, p.shininess
+                    "  {} {w}×{h} {} n={}: nothing swept meets the budget",
+                    p.model,
+                    p.specular.name(),
+                    p.shininess
                 );
             }
         }
@@ -836,11 +867,16 @@ pub fn plot(rows: &[Row], path: &Path) -> Result<(), BenchError> {
             (Shading::Phong, RGBColor(30, 150, 60)),
         ] {
             let scheme = Scheme::Shaded(shading);
+            // Phong's lobe filled, Blinn-Phong's hollow.
+            let style = move |r: &Row| match r.specular {
+                SpecularModel::Phong => color.filled(),
+                SpecularModel::Blinn => color.stroke_width(2),
+            };
             chart
                 .draw_series(
                     pts.iter()
                         .filter(|r| r.scheme == scheme)
-                        .map(|r| Circle::new((r.timing.median_ms, y(r)), 4, color.filled())),
+                        .map(|r| Circle::new((r.timing.median_ms, y(r)), 4, style(r))),
                 )
                 .map_err(plot_error(path))?
                 .label(shading.name())
@@ -993,6 +1029,17 @@ impl Cells<'_> {
         })
     }
 
+    /// Older CSVs have no specular column: their rows are Phong's.
+    fn specular(&self) -> Result<SpecularModel, CsvError> {
+        match self.text("specular") {
+            "" => Ok(SpecularModel::Phong),
+            t => SpecularModel::ALL
+                .into_iter()
+                .find(|m| m.name() == t)
+                .ok_or_else(|| self.bad("specular", "expected phong or blinn")),
+        }
+    }
+
     fn reference(&self) -> Result<Reference, CsvError> {
         [Reference::Analytic, Reference::Mesh]
             .into_iter()
@@ -1028,6 +1075,7 @@ impl Cells<'_> {
             segments: model.segments().unwrap_or(0),
             triangles: self.num("triangles")? as usize,
             shininess: shaded(self.num("shininess"))? as f32,
+            specular: self.specular()?,
             width: self.num("width")? as u32,
             height: self.num("height")? as u32,
             timing: self.timing()?,
@@ -1053,6 +1101,9 @@ pub fn parse_csv(text: &str) -> Result<Vec<Row>, CsvError> {
             .position(|h| *h == column)
             .ok_or(CsvError::MissingColumn(column))?;
         header.insert(column, k);
+    }
+    if let Some(k) = names.iter().position(|h| *h == "specular") {
+        header.insert("specular", k);
     }
     lines
         .enumerate()

@@ -4,9 +4,54 @@
 //! made there too.
 //!
 //! `I = Ia·ka + Ip·(kd·max(N·L, 0) + ks·max(R·V, 0)^n)`, with
-//! `L = normalize(light − p)`, `V = normalize(eye − p)`, `R = reflect(−L, N)`.
+//! `L = normalize(light − p)`, `V = normalize(eye − p)`, `R = reflect(−L, N)`;
+//! under Blinn-Phong the specular cosine is `N·H`, `H = normalize(L + V)`,
+//! with the same n.
 
 use glam::DVec3;
+
+/// Which cosine the specular lobe raises to the n-th power.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+pub enum SpecularModel {
+    /// Phong: `max(R·V, 0)^n`, `R = reflect(−L, N)`.
+    #[default]
+    Phong,
+    /// Blinn-Phong: `max(N·H, 0)^n`, `H = normalize(L + V)` (OpenGL's fixed
+    /// pipeline, three.js's MeshPhongMaterial). No exponent conversion:
+    /// about 4n gives a highlight like Phong's at n.
+    Blinn,
+}
+
+impl SpecularModel {
+    /// Both, in the order the panel lists them.
+    pub const ALL: [SpecularModel; 2] = [SpecularModel::Phong, SpecularModel::Blinn];
+
+    /// The name on the command line, in links and in the bench's tables.
+    pub fn name(self) -> &'static str {
+        match self {
+            SpecularModel::Phong => "phong",
+            SpecularModel::Blinn => "blinn",
+        }
+    }
+
+    /// The name the panel shows.
+    pub fn title(self) -> &'static str {
+        match self {
+            SpecularModel::Phong => "Phong (R·V)",
+            SpecularModel::Blinn => "Blinn-Phong (N·H)",
+        }
+    }
+
+    /// The cosine the lobe is raised on, for unit `n`, `v`, `l` (or zero).
+    /// Under Blinn-Phong, L = −V has no half vector: `safe_normalize` gives
+    /// zero, so N·H = 0 (no highlight), as in the WGSL.
+    pub fn cosine(self, n: DVec3, v: DVec3, l: DVec3) -> f64 {
+        match self {
+            SpecularModel::Phong => reflect(-l, n).dot(v),
+            SpecularModel::Blinn => n.dot(safe_normalize(l + v)),
+        }
+    }
+}
 
 /// Reflection coefficients and the shininess exponent.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -19,6 +64,8 @@ pub struct Material {
     pub ks: DVec3,
     /// Shininess exponent n.
     pub shininess: f64,
+    /// Which cosine the specular lobe is raised on.
+    pub specular: SpecularModel,
 }
 
 /// A light as the reference sees it, in the same space as the surface point.
@@ -170,8 +217,7 @@ fn light_term(n: DVec3, v: DVec3, dir: DVec3, tint: DVec3, m: &Material, terms: 
             c += m.kd * tint * n_dot_l;
         }
         if terms.specular {
-            let r = reflect(-dir, n);
-            c += m.ks * specular_power(r.dot(v), m.shininess);
+            c += m.ks * specular_power(m.specular.cosine(n, v, dir), m.shininess);
         }
     }
     c
@@ -198,6 +244,7 @@ mod tests {
                 kd: DVec3::splat(1.0),
                 ks: DVec3::splat(1.0),
                 shininess: 16.0,
+                specular: SpecularModel::Phong,
             },
             Lighting {
                 ambient: DVec3::ZERO,
@@ -297,5 +344,64 @@ mod tests {
         // The threshold the WGSL uses: at or below it, no direction.
         assert_eq!(safe_normalize(DVec3::new(1e-30, 0.0, 0.0)), DVec3::ZERO);
         assert_eq!(safe_normalize(DVec3::new(2e-30, 0.0, 0.0)), DVec3::X);
+    }
+
+    #[test]
+    fn the_vertex_tint_scales_ambient_and_diffuse_but_not_specular() {
+        // Head on (N·L = R·V = 1): c = I_a·k_a·t + k_d·t + k_s, per channel.
+        let (mut m, mut l) = setup();
+        m.ka = DVec3::splat(0.4);
+        l.ambient = DVec3::splat(0.5);
+        let tint = DVec3::new(0.5, 1.0, 0.25);
+        let c = phong_tinted(
+            DVec3::ZERO,
+            DVec3::Z,
+            tint,
+            &m,
+            &l,
+            NormalHandling::Renormalize,
+        );
+        let expected = DVec3::splat(0.5 * 0.4) * tint + tint + DVec3::ONE;
+        assert!(
+            (c - expected).abs().max_element() < 1e-12,
+            "{c} vs {expected}"
+        );
+    }
+
+    #[test]
+    fn blinn_phong_raises_the_half_vector_cosine() {
+        // Eye on the normal, light 40° off it: H lies 20° off N, so
+        // N·H = cos 20° (Phong's R·V would be cos 40°).
+        let (mut m, mut l) = setup();
+        m.kd = DVec3::ZERO;
+        m.shininess = 8.0;
+        m.specular = SpecularModel::Blinn;
+        let a = 40f64.to_radians();
+        l.lights = vec![RefLight::Directional {
+            direction: DVec3::new(a.sin(), 0.0, a.cos()),
+            color: DVec3::ONE,
+        }];
+        let c = phong(DVec3::ZERO, DVec3::Z, &m, &l, NormalHandling::Renormalize);
+        let expected = (a / 2.0).cos().powi(8);
+        assert!((c.x - expected).abs() < 1e-12, "{} vs {expected}", c.x);
+        m.specular = SpecularModel::Phong;
+        let c = phong(DVec3::ZERO, DVec3::Z, &m, &l, NormalHandling::Renormalize);
+        assert!((c.x - a.cos().powi(8)).abs() < 1e-12, "{}", c.x);
+    }
+
+    #[test]
+    fn blinn_phong_has_no_half_vector_when_the_light_faces_the_eye() {
+        // L = −V: L + V is zero, so N·H is 0, not NaN, for every n.
+        let n = DVec3::new(0.0, 0.6, 0.8);
+        let l = DVec3::new(0.0, 0.0, 1.0);
+        assert_eq!(SpecularModel::Blinn.cosine(n, -l, l), 0.0);
+        assert_eq!(
+            specular_power(SpecularModel::Blinn.cosine(n, -l, l), 0.0),
+            1.0
+        );
+        assert_eq!(
+            specular_power(SpecularModel::Blinn.cosine(n, -l, l), 16.0),
+            0.0
+        );
     }
 }

@@ -3,6 +3,7 @@
 //! frame (key → pipeline → pass).
 
 use super::shader::{FeatureKey, MAX_LIGHTS, Program, Specialization};
+use crate::model::SpecularModel;
 use crate::scene::{LightKind, Scene};
 
 /// What a pipeline is built for: the scene's features and the target format.
@@ -34,6 +35,7 @@ pub fn feature_key(scene: &Scene, program: Program) -> FeatureKey {
         ambient: terms.ambient,
         diffuse: terms.diffuse,
         specular: terms.specular,
+        blinn: terms.specular && scene.material.specular == SpecularModel::Blinn,
         attenuation: scene.attenuation.coefficients().is_some() && point_lights > 0,
         vertex_colors: scene.uses_vertex_colors(),
         double_sided: scene.double_sided,
@@ -55,6 +57,7 @@ pub fn cache_key(mut k: FeatureKey, mode: Specialization) -> FeatureKey {
         k.ambient = false;
         k.diffuse = false;
         k.specular = false;
+        k.blinn = false;
         k.attenuation = false;
     }
     k

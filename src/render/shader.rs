@@ -31,6 +31,8 @@ pub struct FeatureKey {
     pub diffuse: bool,
     /// The specular term.
     pub specular: bool,
+    /// The specular term is Blinn-Phong's N·H, not Phong's R·V.
+    pub blinn: bool,
     /// Distance attenuation of point lights.
     pub attenuation: bool,
     /// Per-vertex colours multiply k_a and k_d.
@@ -53,6 +55,7 @@ impl FeatureKey {
             ambient: true,
             diffuse: true,
             specular: true,
+            blinn: false,
             attenuation: false,
             vertex_colors: false,
             double_sided: false,
@@ -69,6 +72,7 @@ impl FeatureKey {
             (self.ambient, "AMBIENT"),
             (self.diffuse, "DIFFUSE"),
             (self.specular, "SPECULAR"),
+            (self.specular && self.blinn, "BLINN"),
             (self.attenuation && self.point_lights > 0, "ATTENUATION"),
             (self.vertex_colors, "VERTEX_COLORS"),
             (self.double_sided, "DOUBLE_SIDED"),
@@ -94,6 +98,7 @@ impl FeatureKey {
         .filter_map(|(on, t)| on.then_some(t))
         .collect();
         let extra: String = [
+            (self.specular && self.blinn, " blinn"),
             (self.attenuation, " atten"),
             (self.vertex_colors, " vcol"),
             (self.double_sided, " 2-sided"),
@@ -128,6 +133,7 @@ fn runtime_condition(name: &str) -> Option<&'static str> {
         "DIFFUSE" => "(frame.counts.z & 2u) != 0u",
         "SPECULAR" => "(frame.counts.z & 4u) != 0u",
         "ATTENUATION" => "(frame.counts.z & 8u) != 0u",
+        "BLINN" => "(frame.counts.z & 16u) != 0u",
         "POINT_LIGHTS" => "frame.counts.x > 0u",
         "DIRECTIONAL_LIGHTS" => "frame.counts.y > 0u",
         _ => return None,

@@ -42,7 +42,7 @@ pub struct FrameUniforms {
     /// x: shininess n; y, z: linear and quadratic attenuation; w: padding.
     pub params: [f32; 4],
     /// x: point lights; y: directional lights; z: term flags
-    /// (1 ambient, 2 diffuse, 4 specular, 8 attenuation); w: padding.
+    /// (1 ambient, 2 diffuse, 4 specular, 8 attenuation, 16 Blinn-Phong); w: padding.
     pub counts: [u32; 4],
     /// Point lights first, then directional lights.
     pub lights: [GpuLight; MAX_LIGHTS],
@@ -91,7 +91,8 @@ impl FrameUniforms {
         let flags = u32::from(terms.ambient)
             | (u32::from(terms.diffuse) << 1)
             | (u32::from(terms.specular) << 2)
-            | (u32::from(attenuation.is_some()) << 3);
+            | (u32::from(attenuation.is_some()) << 3)
+            | (u32::from(m.specular == crate::model::SpecularModel::Blinn) << 4);
         FrameUniforms {
             clip_from_local: t.clip_from_local.to_cols_array_2d(),
             view_from_local: t.view_from_local.to_cols_array_2d(),

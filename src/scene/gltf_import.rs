@@ -22,8 +22,11 @@ use glam::{Mat3, Mat4, Vec3};
 use super::{Light, LightKind, Mesh, read};
 
 /// Extensions a file may require that phong-lab honours (or may ignore safely).
-pub const SUPPORTED_REQUIRED_EXTENSIONS: &[&str] =
-    &["KHR_lights_punctual", "KHR_materials_specular"];
+pub const SUPPORTED_REQUIRED_EXTENSIONS: &[&str] = &[
+    "KHR_lights_punctual",
+    "KHR_materials_specular",
+    "KHR_mesh_quantization",
+];
 
 /// Largest file or external buffer read (bytes).
 pub const MAX_FILE_BYTES: u64 = 1 << 30;
@@ -202,9 +205,22 @@ pub fn load_bytes(
     resources: Resources,
     scene_index: Option<usize>,
 ) -> Result<Imported, LoadError> {
+    load_bytes_within(bytes, file, resources, scene_index, LOAD_BUDGET)
+}
+
+/// [`load_bytes`] with a budget of `limit` bytes instead of [`LOAD_BUDGET`]:
+/// the structured fuzz target loads under a small one, so that any
+/// allocation past it shows as a bug.
+pub fn load_bytes_within(
+    bytes: &[u8],
+    file: &str,
+    resources: Resources,
+    scene_index: Option<usize>,
+    limit: u64,
+) -> Result<Imported, LoadError> {
     // The gltf crate panics on some malformed input; turn that into an error.
     let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-        load_inner(bytes, file, resources, scene_index)
+        load_inner(bytes, file, resources, scene_index, limit)
     }));
     match result {
         Ok(r) => r,
@@ -227,6 +243,7 @@ fn load_inner(
     file: &str,
     resources: Resources,
     scene_index: Option<usize>,
+    limit: u64,
 ) -> Result<Imported, LoadError> {
     let invalid = invalid_in(file);
     if let Some(json) = json_text(bytes)
@@ -237,7 +254,6 @@ fn load_inner(
             json.len()
         )));
     }
-    check_raw_indices(bytes).map_err(|e| invalid(e.0))?;
     let gltf = parse_document(bytes, file)?;
     let doc = &gltf.document;
     check_required_extensions(doc).map_err(|e| invalid(e.0))?;
@@ -245,7 +261,7 @@ fn load_inner(
     let scene = pick_scene(doc, scene_index, &parent).map_err(|e| invalid(e.0))?;
     // Everything the load will hold, from the JSON's own 64-bit numbers,
     // before a byte of it is allocated.
-    let mut budget = Budget::new(LOAD_BUDGET);
+    let mut budget = Budget::new(limit);
     plan(doc, &scene, &mut budget).map_err(|e| invalid(e.0))?;
     let buffers = load_buffers(doc, gltf.blob.as_deref(), file, &resources, &mut budget)?;
     check_views_and_accessors(doc, &buffers, file)?;
@@ -312,16 +328,10 @@ const INDEX_PROPERTIES: &[&str] = &[
 /// Every integer in the JSON that is an index fits in u32. gltf-json reads
 /// indices with `as u32`, so 2³² would silently become index 0. `extras`
 /// (the application's own data) is not looked into.
-fn check_raw_indices(bytes: &[u8]) -> Result<(), Invalid> {
-    let Some(text) = json_text(bytes) else {
-        return Ok(()); // A malformed container: the parser says so.
-    };
-    let Ok(value) = serde_json::from_slice::<serde_json::Value>(text) else {
-        return Ok(()); // Not JSON: the parser says so.
-    };
+fn check_raw_indices(value: &serde_json::Value) -> Result<(), Invalid> {
     // Iterative, so deep nesting can't overflow the stack. Each entry: the
     // value, and whether its integers are indices.
-    let mut stack: Vec<(&str, bool, &serde_json::Value)> = vec![("", false, &value)];
+    let mut stack: Vec<(&str, bool, &serde_json::Value)> = vec![("", false, value)];
     while let Some((key, is_index, v)) = stack.pop() {
         match v {
             serde_json::Value::Number(n)
@@ -435,16 +445,110 @@ fn plan(doc: &gltf::Document, scene: &gltf::Scene, budget: &mut Budget) -> Resul
     Ok(())
 }
 
-/// Parses the JSON (and GLB container), then validates it with the gltf
-/// crate once phong-lab's own checks have made that safe.
+/// Writes every integral number as an integer (outside `extras`): the
+/// spec's JSON numbers are numbers, so `"count": 3.0` is the integer 3, but
+/// gltf-json's serde types refuse it. Non-integral numbers stay (1.5 is not
+/// an index, and serde says so); floats fields read integers alike.
+fn integral_floats_to_integers(value: &mut serde_json::Value) {
+    // 2⁵³: beyond it an f64 holds only integers, and its exact value may
+    // not be what the file wrote.
+    const EXACT: f64 = 9_007_199_254_740_992.0;
+    let mut stack = vec![value];
+    while let Some(v) = stack.pop() {
+        match v {
+            serde_json::Value::Number(n) => {
+                if let Some(f) = n
+                    .as_f64()
+                    .filter(|f| n.is_f64() && f.fract() == 0.0 && f.abs() <= EXACT)
+                {
+                    *n = if f < 0.0 {
+                        (f as i64).into()
+                    } else {
+                        (f as u64).into()
+                    };
+                }
+            }
+            serde_json::Value::Array(items) => stack.extend(items.iter_mut()),
+            serde_json::Value::Object(map) => stack.extend(
+                map.iter_mut()
+                    .filter(|(k, _)| k.as_str() != "extras")
+                    .map(|(_, v)| v),
+            ),
+            _ => {}
+        }
+    }
+}
+
+/// The JSON as the spec reads it, in the form gltf-json's types accept:
+/// integral numbers as integers, and no animations (phong-lab draws the
+/// rest pose; a channel may lack its `node`, which the spec allows and
+/// gltf-json's types do not).
+fn normalize(value: &mut serde_json::Value) {
+    integral_floats_to_integers(value);
+    if let Some(root) = value.as_object_mut() {
+        root.remove("animations");
+    }
+}
+
+/// What gltf-json's validation reports that the glTF 2.0 spec allows, or
+/// that phong-lab checks itself: an accessor with neither `bufferView` nor
+/// `sparse` is all zeros (read as such by [`read_vec3`]); a required
+/// extension the crate doesn't know is phong-lab's to judge
+/// ([`check_required_extensions`] names it, or reads it).
+fn spec_allows(path: &gltf::json::Path, error: &gltf::json::validation::Error) -> bool {
+    use gltf::json::validation::Error as E;
+    let p = path.as_str();
+    let zeros =
+        matches!(error, E::Missing) && p.starts_with("accessors[") && p.ends_with("].bufferView");
+    let extension = matches!(error, E::Unsupported) && p.starts_with("extensionsRequired[");
+    zeros || extension
+}
+
+/// gltf-json's validation, less what the spec allows ([`spec_allows`]).
+fn validate(json: &gltf::json::Root) -> Result<(), Invalid> {
+    use gltf::json::validation::Validate;
+    let mut first = None;
+    json.validate(json, gltf::json::Path::new, &mut |path, error| {
+        let path = path();
+        if first.is_none() && !spec_allows(&path, &error) {
+            first = Some(format!("{path}: {error}"));
+        }
+    });
+    first.map_or(Ok(()), |e| {
+        Err(Invalid(format!("not a valid glTF 2.0 file: {e}")))
+    })
+}
+
+/// A file's JSON text and its GLB binary chunk, if any.
+type Chunks<'a> = (std::borrow::Cow<'a, [u8]>, Option<Vec<u8>>);
+
+/// The JSON and the binary chunk, of a `.glb` or a `.gltf`.
+fn container(bytes: &[u8]) -> Result<Chunks<'_>, gltf::Error> {
+    if bytes.starts_with(b"glTF") {
+        let glb = gltf::Glb::from_slice(bytes)?;
+        Ok((glb.json, glb.bin.map(|b| b.into_owned())))
+    } else {
+        Ok((std::borrow::Cow::Borrowed(bytes), None))
+    }
+}
+
+/// Parses the JSON (and GLB container), normalizes it ([`normalize`]),
+/// runs phong-lab's own checks, then validates it with the gltf crate's
+/// rules less what the spec allows.
 fn parse_document(bytes: &[u8], file: &str) -> Result<gltf::Gltf, LoadError> {
-    let parse = |e: gltf::Error| LoadError::Parse {
+    let parse = |reason: String| LoadError::Parse {
         file: file.to_string(),
-        reason: e.to_string(),
+        reason,
     };
-    let unvalidated = gltf::Gltf::from_slice_without_validation(bytes).map_err(parse)?;
-    let blob = unvalidated.blob;
-    let json = unvalidated.document.into_json();
+    let invalid = invalid_in(file);
+    let (text, blob) = container(bytes).map_err(|e| parse(e.to_string()))?;
+    let mut value: serde_json::Value =
+        serde_json::from_slice(&text).map_err(|e| parse(format!("JSON error: {e}")))?;
+    drop(text);
+    normalize(&mut value);
+    check_raw_indices(&value).map_err(|e| invalid(e.0))?;
+    let json: gltf::json::Root = serde_path_to_error::deserialize(value)
+        .map_err(|e| parse(format!("{}: {}", e.path(), e.inner())))?;
     // gltf-json's validation indexes a primitive's POSITION accessor without
     // a bounds check (gltf-json 1.4.1, mesh.rs:151) and panics on a dangling
     // index, which the fuzzer found; and in the browser's build (panic =
@@ -453,8 +557,9 @@ fn parse_document(bytes: &[u8], file: &str) -> Result<gltf::Gltf, LoadError> {
         file: file.to_string(),
         reason,
     })?;
+    validate(&json).map_err(|e| invalid(e.0))?;
     Ok(gltf::Gltf {
-        document: gltf::Document::from_json(json).map_err(parse)?,
+        document: gltf::Document::from_json_without_validation(json),
         blob,
     })
 }
@@ -926,19 +1031,24 @@ fn check_attribute_types(prim: &gltf::Primitive) -> Result<(), Invalid> {
             a.dimensions()
         )
     };
+    // KHR_mesh_quantization: positions in bytes or shorts, normalized or
+    // not; normals in normalized signed bytes or shorts.
     if let Some(a) = prim.get(&gltf::Semantic::Positions)
-        && (a.data_type(), a.dimensions()) != (T::F32, D::Vec3)
+        && !(a.dimensions() == D::Vec3
+            && matches!(a.data_type(), T::F32 | T::I8 | T::U8 | T::I16 | T::U16))
     {
         return Err(Invalid(format!(
-            "POSITION {}; expected F32 Vec3 (quantized positions are not supported)",
+            "POSITION {}; expected a Vec3 of F32, or of I8, U8, I16 or U16 (KHR_mesh_quantization)",
             describe(&a)
         )));
     }
     if let Some(a) = prim.get(&gltf::Semantic::Normals)
-        && (a.data_type(), a.dimensions()) != (T::F32, D::Vec3)
+        && !(a.dimensions() == D::Vec3
+            && (a.data_type() == T::F32
+                || (a.normalized() && matches!(a.data_type(), T::I8 | T::I16))))
     {
         return Err(Invalid(format!(
-            "NORMAL {}; expected F32 Vec3",
+            "NORMAL {}; expected a Vec3 of F32, or of normalized I8 or I16 (KHR_mesh_quantization)",
             describe(&a)
         )));
     }
@@ -1019,8 +1129,11 @@ fn read_attributes(
         .ok_or_else(no_position)?
         .index();
     let fresh = !decoded.vec3.contains_key(&pos_index);
+    let position = prim
+        .get(&gltf::Semantic::Positions)
+        .ok_or_else(no_position)?;
     let positions = cached(&mut decoded.vec3, pos_index, || {
-        Some(reader.read_positions()?.map(Vec3::from_array).collect())
+        read_vec3(&position, buffers)
     })
     .ok_or_else(no_position)?;
     let count = positions.len();
@@ -1040,9 +1153,7 @@ fn read_attributes(
         }
     };
     let normals = match prim.get(&gltf::Semantic::Normals) {
-        Some(a) => cached(&mut decoded.vec3, a.index(), || {
-            Some(reader.read_normals()?.map(Vec3::from_array).collect())
-        }),
+        Some(a) => cached(&mut decoded.vec3, a.index(), || read_vec3(&a, buffers)),
         None => None,
     };
     if let Some(n) = &normals {
@@ -1087,6 +1198,44 @@ fn read_attributes(
         normals,
         colors,
         indices,
+    })
+}
+
+/// A quantized component as a float: normalized integers map to [0, 1]
+/// (unsigned) or [−1, 1] (signed, the most negative value clamped to −1),
+/// as glTF 2.0 §3.11 and `KHR_mesh_quantization` define; others as they are.
+fn dequantize(c: f32, max: f32, normalized: bool) -> f32 {
+    if normalized { (c / max).max(-1.0) } else { c }
+}
+
+/// Reads a Vec3 accessor as f32 vectors, whatever its component type
+/// (`KHR_mesh_quantization`'s bytes and shorts, normalized or not, or
+/// floats), with its sparse values; one without `bufferView` or `sparse`
+/// is all zeros, as the spec says. None if its data can't be reached (its
+/// views were checked before, so that is a malformed file).
+fn read_vec3(a: &gltf::Accessor, buffers: &[Bytes]) -> Option<Vec<Vec3>> {
+    use gltf::accessor::{DataType as T, Iter};
+    if a.view().is_none() && a.sparse().is_none() {
+        return Some(vec![Vec3::ZERO; a.count()]);
+    }
+    let get = |b: gltf::Buffer| buffers.get(b.index()).map(|v| &v[..]);
+    let normalized = a.normalized();
+    macro_rules! quantized {
+        ($t:ty, $max:expr) => {
+            Iter::<[$t; 3]>::new(a.clone(), get)?
+                .map(|v| Vec3::from_array(v.map(|c| dequantize(c as f32, $max, normalized))))
+                .collect()
+        };
+    }
+    Some(match a.data_type() {
+        T::F32 => Iter::<[f32; 3]>::new(a.clone(), get)?
+            .map(Vec3::from_array)
+            .collect(),
+        T::I8 => quantized!(i8, 127.0),
+        T::U8 => quantized!(u8, 255.0),
+        T::I16 => quantized!(i16, 32767.0),
+        T::U16 => quantized!(u16, 65535.0),
+        T::U32 => return None,
     })
 }
 

@@ -283,6 +283,23 @@ pub fn all() -> Vec<HardCase> {
             },
         },
         HardCase {
+            name: "L = −V",
+            expect: "Blinn-Phong with the light straight behind the point as the eye sees it \
+                     (normals turned to face the light): L + V = 0 has no half vector; N·H is 0, \
+                     never NaN, and Phong's R·V is −1",
+            build: || {
+                let mut s = with_mesh(Scene::seed(), Mesh::plane(20.0, 8));
+                let mut m = (**s.mesh()).clone();
+                m.normals.iter_mut().for_each(|n| *n = -Vec3::Z);
+                s = with_mesh(s, m);
+                // The seed's eye at (0, 0, 25) looks down −z at the plane's
+                // centre vertex: there V = +z and L = −z exactly.
+                s.lights = vec![Light::directional(-Vec3::Z, seed::light_color())];
+                s.material.specular = crate::model::SpecularModel::Blinn;
+                Ok(s)
+            },
+        },
+        HardCase {
             name: "Gouraud convexity",
             expect: "Gouraud: each pixel lies within its triangle's vertex intensities",
             build: || sphere(12),

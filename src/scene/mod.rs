@@ -61,6 +61,8 @@ pub struct Material {
     pub ks: Vec3,
     /// Shininess exponent n.
     pub shininess: f32,
+    /// Which cosine the specular lobe is raised on (Phong's R·V or Blinn's N·H).
+    pub specular: model::SpecularModel,
 }
 
 /// What kind of light a [`Light`] is.
@@ -352,6 +354,7 @@ impl Scene {
                 kd: seed::ALBEDO,
                 ks: seed::SPECULAR,
                 shininess: seed::SHININESS,
+                specular: model::SpecularModel::Phong,
             },
             lights: vec![Light::point(seed::LIGHT_POSITION, seed::light_color())],
             attenuation: Attenuation::Off,
@@ -521,6 +524,7 @@ impl Scene {
             kd: m.kd.as_dvec3(),
             ks: m.ks.as_dvec3(),
             shininess: m.shininess as f64,
+            specular: m.specular,
         }
     }
 

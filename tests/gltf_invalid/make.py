@@ -74,8 +74,8 @@ case("two_parents.gltf", "node 2 has two parents (nodes 0 and 1)", doc(x=two_par
 def no_position(d):
     d["meshes"][0]["primitives"][0]["attributes"] = {"NORMAL": 0}
 case("missing_position.gltf", "POSITION", doc(x=no_position))
-def required(d): d["extensionsRequired"] = ["KHR_draco_mesh_compression"]; d["extensionsUsed"] = ["KHR_draco_mesh_compression"]
-case("required_extension.gltf", "KHR_draco_mesh_compression", doc(x=required))
+def required(d): d["extensionsRequired"] = ["KHR_texture_basisu"]; d["extensionsUsed"] = ["KHR_texture_basisu"]
+case("required_extension.gltf", "KHR_texture_basisu", doc(x=required))
 def bad_uri(d): d["buffers"][0]["uri"] = "data:application/octet-stream;base64,@@@not base64@@@"
 case("bad_data_uri.gltf", "data URI is not valid base64", doc(x=bad_uri))
 def short(d): d["buffers"][0]["byteLength"] = 1000
