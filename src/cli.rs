@@ -14,8 +14,11 @@ use crate::bench::BenchOptions;
 use crate::model::{SpecularModel, Terms};
 use crate::render::shader::ShaderError;
 use crate::scene::limits::{self, LimitError};
+use crate::scene::link;
+use crate::scene::state::{ModelRef, State, StateError};
 use crate::scene::{
-    Attenuation, Field, Light, LightKind, ModelChoice, Scene, SceneError, Shading, gltf_import,
+    Attenuation, Field, Light, LightKind, ModelChoice, Scene, SceneError, Shading, assets,
+    gltf_import,
 };
 
 /// A command line that names something phong-lab can't do.
@@ -49,6 +52,30 @@ pub enum CliError {
     /// The SPIR-V disassembler refused the module.
     #[error("SPIR-V disassembly failed: {0}")]
     Disassembly(String),
+    /// `--link` or `--preset` can't be used.
+    #[error("{flag}: {source}")]
+    State {
+        /// --link or --preset.
+        flag: &'static str,
+        /// What is wrong.
+        source: StateError,
+    },
+    /// A link or preset names a model the command line can't supply.
+    #[error("{flag}: {reason}")]
+    StateModel {
+        /// --link or --preset.
+        flag: &'static str,
+        /// What is missing.
+        reason: String,
+    },
+    /// The preset file can't be read.
+    #[error("--preset {path}: {reason}")]
+    PresetFile {
+        /// The file.
+        path: String,
+        /// The OS error.
+        reason: String,
+    },
 }
 
 /// A flag's value that can't be read or is outside its limit.
@@ -76,6 +103,7 @@ fn flag_of(field: Field) -> &'static str {
         Field::LightVector(_) | Field::LightColor(_) => "--point-light/--dir-light",
         Field::Attenuation => "--attenuation",
         Field::Segments => "--segments",
+        Field::Camera => "--camera-eye/--camera-target/--fov",
     }
 }
 
@@ -109,6 +137,30 @@ pub enum Command {
     /// Measure GPU time and error against the f64 reference across schemes,
     /// tessellation, shininess and resolution.
     Bench(BenchArgs),
+    /// Print the link fragment of a scene (for `#…` after the web page's
+    /// address, or `--link` on render and view).
+    Link(LinkArgs),
+}
+
+/// `phong-lab link`'s flags.
+#[derive(Args, Debug)]
+pub struct LinkArgs {
+    /// The scene and its parameters.
+    #[command(flatten)]
+    pub scene: SceneArgs,
+    /// Print the preset (JSON) instead of the link.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// What `phong-lab link` prints: the fragment (or the preset) of the scene.
+pub fn link_text(args: &LinkArgs) -> Result<String, CliError> {
+    let state = State::of(&args.scene.build()?);
+    Ok(if args.json {
+        state.to_json() + "\n"
+    } else {
+        format!("{}\n", link::encode(&state))
+    })
 }
 
 /// `phong-lab bench`'s flags.
@@ -407,7 +459,55 @@ pub struct SceneArgs {
     /// Ignore a glTF file's vertex colours (the panel's "file colours" off).
     #[arg(long)]
     pub no_vertex_colors: bool,
+    /// The camera's eye, as x,y,z [seed: 0,0,25; a file: framed on its bounds].
+    #[arg(long, value_name = "X,Y,Z", value_parser = parse_position, allow_hyphen_values = true)]
+    pub camera_eye: Option<Vec3>,
+    /// The point the camera looks at, as x,y,z [seed: 0,0,0].
+    #[arg(long, value_name = "X,Y,Z", value_parser = parse_position, allow_hyphen_values = true)]
+    pub camera_target: Option<Vec3>,
+    /// The vertical field of view in degrees, 1 to 179 [seed: 75].
+    #[arg(long, value_name = "DEG", allow_hyphen_values = true)]
+    pub fov: Option<f32>,
+    /// The whole scene from a link fragment (`phong-lab link` prints one;
+    /// the web page's address ends in one). Takes no other scene flag but
+    /// --scene FILE, which supplies a file the link names.
+    #[arg(long, value_name = "FRAGMENT", conflicts_with_all = STATE_CONFLICTS, allow_hyphen_values = true)]
+    pub link: Option<String>,
+    /// The whole scene from a preset file (JSON, saved by the panel or
+    /// `phong-lab link --json`). Takes no other scene flag but --scene FILE.
+    #[arg(long, value_name = "FILE", conflicts_with_all = STATE_CONFLICTS, conflicts_with = "link")]
+    pub preset: Option<PathBuf>,
 }
+
+/// The scene flags a link or preset replaces (all but --scene, which
+/// supplies the file a link names, and --gltf-scene/--smooth-normals, which
+/// the link holds too: they come from it).
+const STATE_CONFLICTS: [&str; 24] = [
+    "gltf_scene",
+    "smooth_normals",
+    "segments",
+    "shading",
+    "specular",
+    "ka",
+    "kd",
+    "ks",
+    "n",
+    "ia",
+    "light_pos",
+    "light_color",
+    "light_kind",
+    "point_light",
+    "dir_light",
+    "attenuation",
+    "no_ambient",
+    "no_diffuse",
+    "no_specular",
+    "double_sided",
+    "no_vertex_colors",
+    "camera_eye",
+    "camera_target",
+    "fov",
+];
 
 /// A light kind, as a flag value.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -458,6 +558,9 @@ pub struct RenderArgs {
 impl SceneArgs {
     /// The scene these flags describe, or an error naming the flag at fault.
     pub fn build(&self) -> Result<Scene, CliError> {
+        if let Some((flag, state)) = self.state()? {
+            return self.from_state(flag, &state);
+        }
         let mut s = self.base()?;
         s.shading = self.shading.into();
         let m = &mut s.material;
@@ -480,8 +583,100 @@ impl SceneArgs {
         };
         s.double_sided = self.double_sided;
         s.vertex_colors = !self.no_vertex_colors;
+        self.set_camera(&mut s)?;
         s.validate()?;
         Ok(s)
+    }
+
+    /// --camera-eye, --camera-target and --fov over the scene's camera.
+    fn set_camera(&self, s: &mut Scene) -> Result<(), CliError> {
+        let c = &mut s.camera;
+        c.eye = self.camera_eye.unwrap_or(c.eye);
+        c.target = self.camera_target.unwrap_or(c.target);
+        c.fov_y_deg = self.fov.unwrap_or(c.fov_y_deg);
+        limits::camera(c).map_err(|e| CliError::Scene {
+            flag: "--camera-eye/--camera-target/--fov",
+            source: SceneError {
+                field: Field::Camera,
+                source: e,
+            },
+        })
+    }
+
+    /// The state --link or --preset gives, if either is.
+    fn state(&self) -> Result<Option<(&'static str, State)>, CliError> {
+        if let Some(l) = &self.link {
+            let state = link::decode(l).map_err(|source| CliError::State {
+                flag: "--link",
+                source,
+            })?;
+            return Ok(Some(("--link", state)));
+        }
+        let Some(path) = &self.preset else {
+            return Ok(None);
+        };
+        let shown = gltf_import::printable(&path.display().to_string());
+        let text =
+            crate::scene::read::read_regular(path, 1 << 20).map_err(|e| CliError::PresetFile {
+                path: shown.clone(),
+                reason: e.to_string(),
+            })?;
+        let state = State::from_json(&String::from_utf8_lossy(&text)).map_err(|source| {
+            CliError::State {
+                flag: "--preset",
+                source,
+            }
+        })?;
+        Ok(Some(("--preset", state)))
+    }
+
+    /// The scene of `state`, its model built, loaded from the shipped
+    /// assets, or from --scene FILE (which must be the file it names; a
+    /// different file is used with a warning on stderr).
+    fn from_state(&self, flag: &'static str, state: &State) -> Result<Scene, CliError> {
+        let model = state.model();
+        let missing = |reason: String| CliError::StateModel { flag, reason };
+        let loaded = match model {
+            ModelRef::Asset { index, smoothed } => {
+                let (name, bytes) = assets::BUILTIN.get(index).ok_or_else(|| {
+                    missing(format!("names built-in model {index}, and there is none"))
+                })?;
+                let mut imported =
+                    gltf_import::load_bytes(bytes, name, gltf_import::Resources::None, None)?;
+                if smoothed {
+                    imported.smooth();
+                }
+                Some(Scene::from_import(imported))
+            }
+            ModelRef::File(id) => {
+                let SceneName::File(path) = &self.scene else {
+                    return Err(missing(format!(
+                        "shows {}; give that file with --scene FILE",
+                        model.describe()
+                    )));
+                };
+                let mut imported = gltf_import::load_file(path, None)?;
+                if !imported.source.same_file(id) {
+                    eprintln!(
+                        "warning: {} is not the file the link was made with ({} bytes, hash {:016x}; the link's: {} bytes, {:016x})",
+                        gltf_import::printable(&path.display().to_string()),
+                        imported.source.bytes,
+                        imported.source.hash,
+                        id.bytes,
+                        id.hash
+                    );
+                }
+                if id.smoothed {
+                    imported.smooth();
+                }
+                Some(Scene::from_import(imported))
+            }
+            ModelRef::Edited => return Err(missing(format!("shows {}", model.describe()))),
+            _ => None,
+        };
+        state
+            .scene(loaded)
+            .map_err(|source| CliError::State { flag, source })
     }
 
     /// The model with the seed's (or the file's) material, lights and camera.
@@ -491,7 +686,7 @@ impl SceneArgs {
             SceneName::File(path) => {
                 let mut imported = gltf_import::load_file(path, self.gltf_scene)?;
                 if self.smooth_normals {
-                    imported.mesh = gltf_import::smooth_normals(&imported.mesh);
+                    imported.smooth();
                 }
                 let scene = Scene::from_import(imported);
                 scene.validate().map_err(|source| CliError::FileValues {

@@ -25,15 +25,20 @@ fn main() -> ExitCode {
     let matches = Cli::command().get_matches();
     let cli = Cli::from_arg_matches(&matches).unwrap_or_else(|e| e.exit());
     // `bench` sweeps the sphere and the torus unless --scene names a scene.
-    let bench_scene = matches
-        .subcommand_matches("bench")
-        .is_some_and(|m| m.value_source("scene") == Some(clap::parser::ValueSource::CommandLine));
+    let bench_scene = matches.subcommand_matches("bench").is_some_and(|m| {
+        ["scene", "link", "preset"]
+            .iter()
+            .any(|id| m.value_source(id) == Some(clap::parser::ValueSource::CommandLine))
+    });
     let result = match cli.command {
         None => phong_lab::app::run_native(phong_lab::scene::Scene::seed()),
         Some(Command::View(args)) => view(&args),
         Some(Command::Render(args)) => render(&args),
         Some(Command::Bench(args)) => bench(&args, bench_scene),
         Some(Command::Shader(args)) => phong_lab::cli::shader_text(&args)
+            .map(|text| print!("{text}"))
+            .map_err(anyhow::Error::from),
+        Some(Command::Link(args)) => phong_lab::cli::link_text(&args)
             .map(|text| print!("{text}"))
             .map_err(anyhow::Error::from),
     };

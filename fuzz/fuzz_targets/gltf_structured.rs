@@ -142,7 +142,7 @@ fn accessor(a: &Accessor, views: usize) -> Value {
             "count": s.count.value(),
             "indices": {
                 "bufferView": pick(s.indices_view, views),
-                "componentType": [5121, 5123, 5125, 5126][s.indices_type as usize % 4],
+                "componentType": ([5121, 5123, 5125, 5126][s.indices_type as usize % 4]),
             },
             "values": { "bufferView": pick(s.values_view, views) },
         });

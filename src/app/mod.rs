@@ -430,7 +430,7 @@ impl PhongApp {
 
     fn show_import(&mut self, mut imported: gltf_import::Imported, name: &str) {
         if self.view.smooth_normals {
-            imported.mesh = gltf_import::smooth_normals(&imported.mesh);
+            imported.smooth();
         }
         let shading = self.scene.shading;
         let mut scene = Scene::from_import(imported);

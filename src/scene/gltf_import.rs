@@ -166,6 +166,17 @@ pub struct Imported {
     pub flat_normals_added: bool,
     /// The bytes the load counted against [`LOAD_BUDGET`] before allocating.
     pub budgeted_bytes: u64,
+    /// The file, by size and content (what a link names it by).
+    pub source: super::state::FileId,
+}
+
+impl Imported {
+    /// Welds the mesh and gives it smooth normals ([`smooth_normals`]),
+    /// noting it in `source`.
+    pub fn smooth(&mut self) {
+        self.mesh = smooth_normals(&self.mesh);
+        self.source.smoothed = true;
+    }
 }
 
 /// Where external buffers are looked up.
@@ -275,6 +286,7 @@ fn load_inner(
         skipped_primitives: 0,
         flat_normals_added: false,
         budgeted_bytes: budget.spent,
+        source: super::state::FileId::of(bytes),
     };
     let raw_lights = flatten(&scene, &buffers, file, &mut out)?;
     if out.mesh.indices.is_empty() {

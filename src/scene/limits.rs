@@ -150,6 +150,39 @@ pub fn direction(v: Vec3) -> Result<Vec3, LimitError> {
     }
 }
 
+/// Widest and narrowest vertical field of view accepted, in degrees.
+pub const FOV_RANGE: (f32, f32) = (1.0, 179.0);
+
+/// A camera that can look: eye and target positions (finite, within
+/// `MAX_COORDINATE`), apart; a field of view in [`FOV_RANGE`]; 0 < near < far.
+pub fn camera(c: &super::Camera) -> Result<(), LimitError> {
+    position(c.eye)?;
+    position(c.target)?;
+    if direction(c.eye - c.target).is_err() {
+        return Err(LimitError::OutOfRange {
+            value: format!("eye {} at target {}", c.eye, c.target),
+            min: "an eye apart".into(),
+            max: "from its target".into(),
+        });
+    }
+    let (lo, hi) = FOV_RANGE;
+    if !(lo..=hi).contains(&finite(c.fov_y_deg)?) {
+        return Err(LimitError::OutOfRange {
+            value: format!("fov {}", c.fov_y_deg),
+            min: lo.to_string(),
+            max: hi.to_string(),
+        });
+    }
+    if !(finite(c.near)? > 0.0 && finite(c.far)? > c.near) {
+        return Err(LimitError::OutOfRange {
+            value: format!("near {} and far {}", c.near, c.far),
+            min: "0 < near".into(),
+            max: "near < far".into(),
+        });
+    }
+    Ok(())
+}
+
 /// A procedural model's segment count: in `MIN_SEGMENTS..=MAX_SEGMENTS`.
 pub fn segments(s: u32) -> Result<u32, LimitError> {
     if (MIN_SEGMENTS..=MAX_SEGMENTS).contains(&s) {

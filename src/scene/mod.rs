@@ -9,9 +9,11 @@ pub mod cost;
 pub mod gltf_import;
 pub mod hard_cases;
 pub mod limits;
+pub mod link;
 pub mod mesh;
 pub mod read;
 pub mod seed;
+pub mod state;
 pub mod surface;
 
 pub use camera::{Camera, OrbitCamera};
@@ -273,6 +275,8 @@ pub enum Field {
     Attenuation,
     /// A procedural model's tessellation.
     Segments,
+    /// The camera.
+    Camera,
 }
 
 impl std::fmt::Display for Field {
@@ -288,6 +292,7 @@ impl std::fmt::Display for Field {
             Field::LightColor(i) => write!(f, "light {i}'s intensity"),
             Field::Attenuation => write!(f, "the attenuation"),
             Field::Segments => write!(f, "the segment count"),
+            Field::Camera => write!(f, "the camera"),
         }
     }
 }
@@ -318,6 +323,9 @@ pub struct Scene {
     surface: Option<Surface>,
     /// Which model `mesh` was built from.
     model: ModelChoice,
+    /// The file the mesh was loaded from, as it was loaded (none for
+    /// procedural and edited meshes).
+    file: Option<state::FileId>,
     /// Object to world transform.
     pub world_from_local: Mat4,
     /// Reflection coefficients.
@@ -348,6 +356,7 @@ impl Scene {
             mesh: Arc::new(mesh),
             surface: ModelChoice::SeedTorus.surface(),
             model: ModelChoice::SeedTorus,
+            file: None,
             world_from_local: Mat4::IDENTITY,
             material: Material {
                 ka: seed::ALBEDO,
@@ -385,6 +394,7 @@ impl Scene {
         self.mesh = Arc::new(model.build()?);
         self.surface = model.surface();
         self.model = model;
+        self.file = None;
         Ok(())
     }
 
@@ -394,6 +404,12 @@ impl Scene {
         self.mesh = Arc::new(mesh);
         self.surface = surface;
         self.model = ModelChoice::Imported;
+        self.file = None;
+    }
+
+    /// The file the mesh was loaded from, if it was loaded and not edited since.
+    pub fn file(&self) -> Option<state::FileId> {
+        self.file
     }
 
     /// The mesh.
@@ -446,6 +462,7 @@ impl Scene {
     pub fn from_import(imported: gltf_import::Imported) -> Self {
         let mut s = Scene::seed();
         s.set_mesh(imported.mesh, None);
+        s.file = Some(imported.source);
         s.material.ka = Vec3::ONE;
         s.material.kd = Vec3::ONE;
         if let Some(ks) = imported.specular {

@@ -1,0 +1,290 @@
+//! A [`State`] as a URL fragment and back: `v1&key=value&…`, only the
+//! values that differ from the seed's, floats in Rust's shortest
+//! round-tripping form (so a round trip is bit-exact).
+//!
+//! Keys: `m` model (`sphere:64`, `torus:8`, `asset:1`, `file:BYTES:HASH`,
+//! a trailing `:s` for smoothed, `edited`), `sh` scheme, `sp` specular
+//! model, `ka` `kd` `ks` `ia` (r,g,b), `n`, `t` terms (letters of ADS), `l`
+//! lights (`p|d:x,y,z:r,g,b[:intensity]`, `;` between lights), `at`
+//! attenuation (kl,kq), `ds` double-sided, `vc` vertex colours (0/1), `eye`,
+//! `tgt`, `fov`, `clip` (near,far), `xf` the object transform (16 floats,
+//! column-major).
+
+use std::fmt::Write as _;
+
+use super::state::{
+    FileId, LightState, ModelRef, ShadingName, SpecularName, State, StateError, VERSION,
+};
+
+fn floats(v: &[f32]) -> String {
+    v.iter().map(f32::to_string).collect::<Vec<_>>().join(",")
+}
+
+fn model(m: ModelRef) -> String {
+    let smooth = |s: bool| if s { ":s" } else { "" };
+    match m {
+        ModelRef::Seed => "seed".into(),
+        ModelRef::Sphere { segments } => format!("sphere:{segments}"),
+        ModelRef::Torus { segments } => format!("torus:{segments}"),
+        ModelRef::Asset { index, smoothed } => format!("asset:{index}{}", smooth(smoothed)),
+        ModelRef::File(id) => format!("file:{}:{:016x}{}", id.bytes, id.hash, smooth(id.smoothed)),
+        ModelRef::Edited => "edited".into(),
+    }
+}
+
+fn light(l: &LightState) -> String {
+    let kind = if l.directional { 'd' } else { 'p' };
+    let mut out = format!("{kind}:{}:{}", floats(&l.vector), floats(&l.color));
+    if l.intensity != 1.0 {
+        let _ = write!(out, ":{}", l.intensity);
+    }
+    out
+}
+
+/// The fragment of `state`, without the `#`.
+pub fn encode(state: &State) -> String {
+    let mut parts = vec![format!("v{VERSION}")];
+    let mut put = |k: &str, v: Option<String>| {
+        if let Some(v) = v {
+            parts.push(format!("{k}={v}"));
+        }
+    };
+    put("m", state.model.map(model));
+    put("sh", state.shading.map(|s| format!("{s:?}").to_lowercase()));
+    put(
+        "sp",
+        state.specular.map(|s| format!("{s:?}").to_lowercase()),
+    );
+    put("ka", state.ka.map(|v| floats(&v)));
+    put("kd", state.kd.map(|v| floats(&v)));
+    put("ks", state.ks.map(|v| floats(&v)));
+    put("n", state.n.map(|n| n.to_string()));
+    put("ia", state.ia.map(|v| floats(&v)));
+    put("t", state.terms.clone());
+    put(
+        "l",
+        state
+            .lights
+            .as_ref()
+            .map(|l| l.iter().map(light).collect::<Vec<_>>().join(";")),
+    );
+    put("at", state.attenuation.map(|v| floats(&v)));
+    put("ds", state.double_sided.map(|b| u8::from(b).to_string()));
+    put("vc", state.vertex_colors.map(|b| u8::from(b).to_string()));
+    put("eye", state.eye.map(|v| floats(&v)));
+    put("tgt", state.target.map(|v| floats(&v)));
+    put("fov", state.fov.map(|f| f.to_string()));
+    put("clip", state.clip.map(|v| floats(&v)));
+    put("xf", state.transform.map(|v| floats(&v)));
+    parts.join("&")
+}
+
+/// `%XX` escapes decoded (a fragment copied through a tool may have them).
+fn percent_decoded(s: &str) -> String {
+    let b = s.as_bytes();
+    let mut out = Vec::with_capacity(b.len());
+    let mut i = 0;
+    while i < b.len() {
+        let hex = |c: u8| (c as char).to_digit(16);
+        match (
+            b[i],
+            b.get(i + 1).copied().and_then(hex),
+            b.get(i + 2).copied().and_then(hex),
+        ) {
+            (b'%', Some(h), Some(l)) => {
+                out.push((h * 16 + l) as u8);
+                i += 3;
+            }
+            (c, _, _) => {
+                out.push(c);
+                i += 1;
+            }
+        }
+    }
+    String::from_utf8_lossy(&out).into_owned()
+}
+
+/// One key's value, parsed; errors name the key and what was expected.
+struct Value<'a> {
+    key: &'a str,
+    text: &'a str,
+}
+
+impl Value<'_> {
+    fn bad(&self, expected: &'static str) -> StateError {
+        StateError::BadValue {
+            key: self.key.into(),
+            value: self.text.into(),
+            expected,
+        }
+    }
+
+    fn floats<const N: usize>(
+        &self,
+        text: &str,
+        expected: &'static str,
+    ) -> Result<[f32; N], StateError> {
+        let parts: Vec<&str> = text.split(',').collect();
+        if parts.len() != N {
+            return Err(self.bad(expected));
+        }
+        let mut out = [0.0; N];
+        for (o, p) in out.iter_mut().zip(parts) {
+            *o = p.parse().map_err(|_| self.bad(expected))?;
+        }
+        Ok(out)
+    }
+
+    fn vec3(&self) -> Result<[f32; 3], StateError> {
+        self.floats(self.text, "three numbers x,y,z")
+    }
+
+    fn bool(&self) -> Result<bool, StateError> {
+        match self.text {
+            "0" => Ok(false),
+            "1" => Ok(true),
+            _ => Err(self.bad("0 or 1")),
+        }
+    }
+
+    fn model(&self) -> Result<ModelRef, StateError> {
+        let expected =
+            "seed, sphere:N, torus:N, asset:I, file:BYTES:HASH (each may end in :s) or edited";
+        let mut parts: Vec<&str> = self.text.split(':').collect();
+        let smoothed = parts.len() > 1 && parts.last() == Some(&"s");
+        if smoothed {
+            parts.pop();
+        }
+        let num = |s: &str| s.parse::<u64>().map_err(|_| self.bad(expected));
+        Ok(match parts.as_slice() {
+            ["seed"] if !smoothed => ModelRef::Seed,
+            ["edited"] if !smoothed => ModelRef::Edited,
+            ["sphere", n] if !smoothed => ModelRef::Sphere {
+                segments: num(n)? as u32,
+            },
+            ["torus", n] if !smoothed => ModelRef::Torus {
+                segments: num(n)? as u32,
+            },
+            ["asset", i] => ModelRef::Asset {
+                index: num(i)? as usize,
+                smoothed,
+            },
+            ["file", bytes, hash] => ModelRef::File(FileId {
+                bytes: num(bytes)?,
+                hash: u64::from_str_radix(hash, 16).map_err(|_| self.bad(expected))?,
+                smoothed,
+            }),
+            _ => return Err(self.bad(expected)),
+        })
+    }
+
+    fn lights(&self) -> Result<Vec<LightState>, StateError> {
+        let expected = "lights p|d:x,y,z:r,g,b[:intensity] separated by ;";
+        if self.text.is_empty() {
+            return Ok(Vec::new());
+        }
+        self.text
+            .split(';')
+            .map(|l| {
+                let parts: Vec<&str> = l.split(':').collect();
+                let directional = match parts.first() {
+                    Some(&"p") => false,
+                    Some(&"d") => true,
+                    _ => return Err(self.bad(expected)),
+                };
+                let (vector, color, intensity) = match parts.as_slice() {
+                    [_, v, c] => (*v, *c, "1"),
+                    [_, v, c, i] => (*v, *c, *i),
+                    _ => return Err(self.bad(expected)),
+                };
+                Ok(LightState {
+                    directional,
+                    vector: self.floats(vector, expected)?,
+                    color: self.floats(color, expected)?,
+                    intensity: intensity.parse().map_err(|_| self.bad(expected))?,
+                })
+            })
+            .collect()
+    }
+
+    fn name<T>(&self, names: &[(&str, T)], expected: &'static str) -> Result<T, StateError>
+    where
+        T: Copy,
+    {
+        names
+            .iter()
+            .find(|(n, _)| *n == self.text)
+            .map(|(_, v)| *v)
+            .ok_or_else(|| self.bad(expected))
+    }
+}
+
+/// Sets one key of `state` from its value.
+fn set(state: &mut State, v: &Value) -> Result<(), StateError> {
+    let shadings = [
+        ("flat", ShadingName::Flat),
+        ("gouraud", ShadingName::Gouraud),
+        ("phong", ShadingName::Phong),
+    ];
+    let speculars = [
+        ("phong", SpecularName::Phong),
+        ("blinn", SpecularName::Blinn),
+    ];
+    let num = |v: &Value| v.text.parse::<f32>().map_err(|_| v.bad("a number"));
+    match v.key {
+        "m" => state.model = Some(v.model()?),
+        "sh" => state.shading = Some(v.name(&shadings, "flat, gouraud or phong")?),
+        "sp" => state.specular = Some(v.name(&speculars, "phong or blinn")?),
+        "ka" => state.ka = Some(v.vec3()?),
+        "kd" => state.kd = Some(v.vec3()?),
+        "ks" => state.ks = Some(v.vec3()?),
+        "n" => state.n = Some(num(v)?),
+        "ia" => state.ia = Some(v.vec3()?),
+        "t" if v.text.len() <= 3 && v.text.chars().all(|c| "ADS".contains(c)) => {
+            state.terms = Some(v.text.into())
+        }
+        "t" => return Err(v.bad("a subset of the letters A, D, S")),
+        "l" => state.lights = Some(v.lights()?),
+        "at" => state.attenuation = Some(v.floats(v.text, "two numbers kl,kq")?),
+        "ds" => state.double_sided = Some(v.bool()?),
+        "vc" => state.vertex_colors = Some(v.bool()?),
+        "eye" => state.eye = Some(v.vec3()?),
+        "tgt" => state.target = Some(v.vec3()?),
+        "fov" => state.fov = Some(num(v)?),
+        "clip" => state.clip = Some(v.floats(v.text, "two numbers near,far")?),
+        "xf" => state.transform = Some(v.floats(v.text, "16 numbers, column-major")?),
+        other => return Err(StateError::UnknownKey(other.into())),
+    }
+    Ok(())
+}
+
+/// The state in `fragment` (with or without its leading `#`). Values are
+/// parsed here; whether they are within the scene's limits is
+/// [`State::apply`]'s to say.
+pub fn decode(fragment: &str) -> Result<State, StateError> {
+    let text = percent_decoded(fragment.trim().trim_start_matches('#'));
+    let mut parts = text.split('&');
+    let version = parts.next().unwrap_or("");
+    let Some(number) = version.strip_prefix('v') else {
+        return Err(StateError::NoVersion(text.chars().take(40).collect()));
+    };
+    if number != VERSION.to_string() {
+        return Err(StateError::Version {
+            found: number.chars().take(20).collect(),
+        });
+    }
+    let mut state = State {
+        version: VERSION,
+        ..State::default()
+    };
+    let mut seen: Vec<&str> = Vec::new();
+    for part in parts.filter(|p| !p.is_empty()) {
+        let (key, value) = part.split_once('=').unwrap_or((part, ""));
+        if seen.contains(&key) {
+            return Err(StateError::Repeated(key.into()));
+        }
+        seen.push(key);
+        set(&mut state, &Value { key, text: value })?;
+    }
+    Ok(state)
+}

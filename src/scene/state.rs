@@ -1,0 +1,484 @@
+//! The whole scene as a link and as a preset: one [`State`], two codecs.
+//!
+//! A link is a URL fragment, `v1&sh=gouraud&n=128&m=sphere:8`: every value
+//! that differs from the seed's, each float in the shortest form that reads
+//! back to the same bits, so that a round trip is exact. A preset is the
+//! same `State` as JSON. A file can't travel in either: the state names a
+//! built-in model, or says "your file" with its size and content hash, and
+//! whoever opens it supplies the file and is told whether it matches.
+
+use glam::{Mat4, Vec3};
+use serde::{Deserialize, Serialize};
+
+use super::{
+    Attenuation, Camera, Light, LightKind, ModelChoice, Scene, SceneError, Shading, assets, limits,
+};
+use crate::model::{SpecularModel, Terms};
+
+/// The link and preset format's version; a link of another is refused.
+pub const VERSION: u32 = 1;
+
+/// A loaded file, by size and content: enough to tell whether a file given
+/// later is the same one.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub struct FileId {
+    /// The file's length in bytes.
+    pub bytes: u64,
+    /// FNV-1a (64-bit) of its bytes.
+    pub hash: u64,
+    /// Its mesh was welded and given smooth normals on load.
+    #[serde(default)]
+    pub smoothed: bool,
+}
+
+impl FileId {
+    /// The id of `bytes` as loaded (not smoothed).
+    pub fn of(bytes: &[u8]) -> Self {
+        let mut hash = 0xcbf2_9ce4_8422_2325u64;
+        for b in bytes {
+            hash ^= u64::from(*b);
+            hash = hash.wrapping_mul(0x0100_0000_01b3);
+        }
+        FileId {
+            bytes: bytes.len() as u64,
+            hash,
+            smoothed: false,
+        }
+    }
+
+    /// Whether `other` is the same file (smoothing aside).
+    pub fn same_file(self, other: FileId) -> bool {
+        (self.bytes, self.hash) == (other.bytes, other.hash)
+    }
+}
+
+/// Which model a state shows.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase", tag = "kind")]
+pub enum ModelRef {
+    /// The seed torus.
+    Seed,
+    /// The UV sphere at a tessellation.
+    Sphere {
+        /// Segments.
+        segments: u32,
+    },
+    /// The torus at a tessellation.
+    Torus {
+        /// Segments.
+        segments: u32,
+    },
+    /// One of the built-in models, by its index in [`assets::BUILTIN`].
+    Asset {
+        /// Its index.
+        index: usize,
+        /// Smoothed on load.
+        #[serde(default)]
+        smoothed: bool,
+    },
+    /// A file the user opened: it must be given again.
+    File(FileId),
+    /// A mesh built by hand or edited (a hard case): no link can carry it.
+    Edited,
+}
+
+impl ModelRef {
+    /// The model `scene` shows.
+    pub fn of(scene: &Scene) -> Self {
+        match (scene.model(), scene.file()) {
+            (ModelChoice::SeedTorus, _) => ModelRef::Seed,
+            (ModelChoice::Sphere { segments }, _) => ModelRef::Sphere { segments },
+            (ModelChoice::Torus { segments }, _) => ModelRef::Torus { segments },
+            (ModelChoice::Imported, Some(id)) => assets::BUILTIN
+                .iter()
+                .position(|(_, bytes)| FileId::of(bytes).same_file(id))
+                .map_or(ModelRef::File(id), |index| ModelRef::Asset {
+                    index,
+                    smoothed: id.smoothed,
+                }),
+            (ModelChoice::Imported, None) => ModelRef::Edited,
+        }
+    }
+
+    /// The procedural model it names, if it names one.
+    pub fn procedural(self) -> Option<ModelChoice> {
+        match self {
+            ModelRef::Seed => Some(ModelChoice::SeedTorus),
+            ModelRef::Sphere { segments } => Some(ModelChoice::Sphere { segments }),
+            ModelRef::Torus { segments } => Some(ModelChoice::Torus { segments }),
+            _ => None,
+        }
+    }
+
+    /// How the panel and the command line describe it.
+    pub fn describe(self) -> String {
+        match self {
+            ModelRef::Seed => "the seed torus".into(),
+            ModelRef::Sphere { segments } => format!("the UV sphere at {segments} segments"),
+            ModelRef::Torus { segments } => format!("the torus at {segments} segments"),
+            ModelRef::Asset { index, .. } => assets::BUILTIN
+                .get(index)
+                .map_or_else(|| format!("built-in model {index}"), |(n, _)| (*n).into()),
+            ModelRef::File(id) => format!(
+                "your file ({} bytes, content hash {:016x})",
+                id.bytes, id.hash
+            ),
+            ModelRef::Edited => "an edited mesh (a hard case), which no link can carry".into(),
+        }
+    }
+}
+
+/// One light, as a state holds it.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct LightState {
+    /// Point or directional.
+    pub directional: bool,
+    /// Position, or direction towards the light.
+    pub vector: [f32; 3],
+    /// Colour.
+    pub color: [f32; 3],
+    /// Intensity.
+    pub intensity: f32,
+}
+
+impl From<&Light> for LightState {
+    fn from(l: &Light) -> Self {
+        LightState {
+            directional: l.kind == LightKind::Directional,
+            vector: l.vector.to_array(),
+            color: l.color.to_array(),
+            intensity: l.intensity,
+        }
+    }
+}
+
+impl From<LightState> for Light {
+    fn from(l: LightState) -> Self {
+        Light {
+            kind: if l.directional {
+                LightKind::Directional
+            } else {
+                LightKind::Point
+            },
+            vector: Vec3::from_array(l.vector),
+            color: Vec3::from_array(l.color),
+            intensity: l.intensity,
+        }
+    }
+}
+
+/// Everything the panel sets, each value present only where it differs
+/// from the seed's.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct State {
+    /// The format's version ([`VERSION`]).
+    pub version: u32,
+    /// The model (absent: the seed torus).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub model: Option<ModelRef>,
+    /// Flat, Gouraud or Phong.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shading: Option<ShadingName>,
+    /// Phong's or Blinn-Phong's lobe.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub specular: Option<SpecularName>,
+    /// k_a.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ka: Option<[f32; 3]>,
+    /// k_d.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub kd: Option<[f32; 3]>,
+    /// k_s.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ks: Option<[f32; 3]>,
+    /// n.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub n: Option<f32>,
+    /// I_a.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ia: Option<[f32; 3]>,
+    /// The term switches, as letters: "ADS" is all three.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub terms: Option<String>,
+    /// The lights.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lights: Option<Vec<LightState>>,
+    /// (k_l, k_q).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub attenuation: Option<[f32; 2]>,
+    /// Back faces lit.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub double_sided: Option<bool>,
+    /// A file's vertex colours used.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub vertex_colors: Option<bool>,
+    /// The camera's eye.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub eye: Option<[f32; 3]>,
+    /// The point the camera looks at.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub target: Option<[f32; 3]>,
+    /// The vertical field of view in degrees.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fov: Option<f32>,
+    /// The near and far planes.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub clip: Option<[f32; 2]>,
+    /// The object transform, column-major (hard cases set one).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub transform: Option<[f32; 16]>,
+}
+
+/// A scheme's name in a state.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ShadingName {
+    /// Flat.
+    Flat,
+    /// Gouraud.
+    Gouraud,
+    /// Phong.
+    Phong,
+}
+
+/// A specular model's name in a state.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum SpecularName {
+    /// R·V.
+    Phong,
+    /// N·H.
+    Blinn,
+}
+
+impl From<Shading> for ShadingName {
+    fn from(s: Shading) -> Self {
+        match s {
+            Shading::Flat => ShadingName::Flat,
+            Shading::Gouraud => ShadingName::Gouraud,
+            Shading::Phong => ShadingName::Phong,
+        }
+    }
+}
+
+impl From<ShadingName> for Shading {
+    fn from(s: ShadingName) -> Self {
+        match s {
+            ShadingName::Flat => Shading::Flat,
+            ShadingName::Gouraud => Shading::Gouraud,
+            ShadingName::Phong => Shading::Phong,
+        }
+    }
+}
+
+impl From<SpecularModel> for SpecularName {
+    fn from(s: SpecularModel) -> Self {
+        match s {
+            SpecularModel::Phong => SpecularName::Phong,
+            SpecularModel::Blinn => SpecularName::Blinn,
+        }
+    }
+}
+
+impl From<SpecularName> for SpecularModel {
+    fn from(s: SpecularName) -> Self {
+        match s {
+            SpecularName::Phong => SpecularModel::Phong,
+            SpecularName::Blinn => SpecularModel::Blinn,
+        }
+    }
+}
+
+/// Why a link or preset can't be used. Each names what is wrong.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum StateError {
+    /// Not a link of this format.
+    #[error("the link does not start with a version (v{VERSION}&…): '{0}'")]
+    NoVersion(String),
+    /// Another version of the format.
+    #[error("the link is of version {found}; this phong-lab reads version {VERSION}")]
+    Version {
+        /// The version found.
+        found: String,
+    },
+    /// A key this version doesn't have.
+    #[error("the link has an unknown key '{0}'")]
+    UnknownKey(String),
+    /// A key given twice.
+    #[error("the link gives '{0}' twice")]
+    Repeated(String),
+    /// A value that doesn't parse.
+    #[error("the link's '{key}' is '{value}', not {expected}")]
+    BadValue {
+        /// The key.
+        key: String,
+        /// The value.
+        value: String,
+        /// What it should be.
+        expected: &'static str,
+    },
+    /// A preset file that isn't one.
+    #[error("not a phong-lab preset: {0}")]
+    Json(String),
+    /// A value outside the scene's limits.
+    #[error("the link's scene: {0}")]
+    Scene(#[from] SceneError),
+    /// A camera that can't look.
+    #[error("the link's camera: {0}")]
+    Camera(String),
+}
+
+/// `a` if it differs (bit for bit) from `seed`.
+fn differs<T: PartialEq + Copy>(a: T, seed: T) -> Option<T> {
+    (a != seed).then_some(a)
+}
+
+/// "ADS", "AD", "" …: the switched-on terms.
+fn term_letters(t: Terms) -> String {
+    [(t.ambient, 'A'), (t.diffuse, 'D'), (t.specular, 'S')]
+        .into_iter()
+        .filter_map(|(on, c)| on.then_some(c))
+        .collect()
+}
+
+impl State {
+    /// The state of `scene`: its values that differ from the seed's.
+    pub fn of(scene: &Scene) -> Self {
+        let seed = Scene::seed();
+        let (m, sm) = (&scene.material, &seed.material);
+        let bits3 = |v: Vec3| v.to_array().map(f32::to_bits);
+        let v3 = |a: Vec3, b: Vec3| (bits3(a) != bits3(b)).then(|| a.to_array());
+        let lights: Vec<LightState> = scene.lights.iter().map(LightState::from).collect();
+        let seed_lights: Vec<LightState> = seed.lights.iter().map(LightState::from).collect();
+        let model = ModelRef::of(scene);
+        let (c, sc) = (&scene.camera, &seed.camera);
+        State {
+            version: VERSION,
+            model: differs(model, ModelRef::Seed),
+            shading: differs(scene.shading, seed.shading).map(Into::into),
+            specular: differs(m.specular, sm.specular).map(Into::into),
+            ka: v3(m.ka, sm.ka),
+            kd: v3(m.kd, sm.kd),
+            ks: v3(m.ks, sm.ks),
+            n: (m.shininess.to_bits() != sm.shininess.to_bits()).then_some(m.shininess),
+            ia: v3(scene.ambient, seed.ambient),
+            terms: differs(scene.terms, seed.terms).map(term_letters),
+            lights: (lights != seed_lights).then_some(lights),
+            attenuation: scene.attenuation.coefficients(),
+            double_sided: differs(scene.double_sided, seed.double_sided),
+            vertex_colors: differs(scene.vertex_colors, seed.vertex_colors),
+            eye: v3(c.eye, sc.eye),
+            target: v3(c.target, sc.target),
+            fov: (c.fov_y_deg.to_bits() != sc.fov_y_deg.to_bits()).then_some(c.fov_y_deg),
+            clip: ((c.near, c.far) != (sc.near, sc.far)).then_some([c.near, c.far]),
+            transform: (scene.world_from_local != Mat4::IDENTITY)
+                .then(|| scene.world_from_local.to_cols_array()),
+        }
+    }
+
+    /// The model this state shows.
+    pub fn model(&self) -> ModelRef {
+        self.model.unwrap_or(ModelRef::Seed)
+    }
+
+    /// Applies every value but the model to `scene` (which holds the model's
+    /// mesh already), then checks the result against the limits.
+    pub fn apply(&self, scene: &mut Scene) -> Result<(), StateError> {
+        let seed = Scene::seed();
+        let v = |o: Option<[f32; 3]>, d: Vec3| o.map_or(d, Vec3::from_array);
+        scene.shading = self.shading.map_or(seed.shading, Into::into);
+        let m = &mut scene.material;
+        m.specular = self.specular.map_or(seed.material.specular, Into::into);
+        m.ka = v(self.ka, seed.material.ka);
+        m.kd = v(self.kd, seed.material.kd);
+        m.ks = v(self.ks, seed.material.ks);
+        m.shininess = self.n.unwrap_or(seed.material.shininess);
+        scene.ambient = v(self.ia, seed.ambient);
+        scene.terms = match &self.terms {
+            Some(t) => parse_terms(t)?,
+            None => seed.terms,
+        };
+        scene.lights = match &self.lights {
+            Some(l) => l.iter().copied().map(Light::from).collect(),
+            None => seed.lights.clone(),
+        };
+        scene.attenuation = self
+            .attenuation
+            .map_or(Attenuation::Off, Attenuation::from_coefficients);
+        scene.double_sided = self.double_sided.unwrap_or(seed.double_sided);
+        scene.vertex_colors = self.vertex_colors.unwrap_or(seed.vertex_colors);
+        scene.camera = self.camera(seed.camera)?;
+        scene.world_from_local = self
+            .transform
+            .map_or(Mat4::IDENTITY, |t| Mat4::from_cols_array(&t));
+        if !scene.world_from_local.is_finite() {
+            return Err(StateError::BadValue {
+                key: "xf".into(),
+                value: format!("{:?}", self.transform),
+                expected: "16 finite numbers",
+            });
+        }
+        scene.validate()?;
+        Ok(())
+    }
+
+    /// The camera: the state's values over `seed`'s, checked.
+    fn camera(&self, seed: Camera) -> Result<Camera, StateError> {
+        let [near, far] = self.clip.unwrap_or([seed.near, seed.far]);
+        let c = Camera {
+            eye: self.eye.map_or(seed.eye, Vec3::from_array),
+            target: self.target.map_or(seed.target, Vec3::from_array),
+            fov_y_deg: self.fov.unwrap_or(seed.fov_y_deg),
+            near,
+            far,
+        };
+        limits::camera(&c).map_err(|e| StateError::Camera(e.to_string()))?;
+        Ok(c)
+    }
+
+    /// The scene this state describes around a procedural model, or with
+    /// `mesh` (a built-in model's or the user's file, already loaded).
+    pub fn scene(&self, mesh: Option<Scene>) -> Result<Scene, StateError> {
+        let mut scene = match (self.model().procedural(), mesh) {
+            (Some(model), _) => Scene::with_model(model)?,
+            (None, Some(s)) => s,
+            (None, None) => Scene::seed(),
+        };
+        self.apply(&mut scene)?;
+        Ok(scene)
+    }
+
+    /// As a preset file: pretty JSON.
+    pub fn to_json(&self) -> String {
+        serde_json::to_string_pretty(self).unwrap_or_default()
+    }
+
+    /// From a preset file.
+    pub fn from_json(text: &str) -> Result<Self, StateError> {
+        let s: State = serde_json::from_str(text).map_err(|e| StateError::Json(e.to_string()))?;
+        if s.version != VERSION {
+            return Err(StateError::Version {
+                found: s.version.to_string(),
+            });
+        }
+        Ok(s)
+    }
+}
+
+/// "ADS" → all three terms; any subset of those letters, each once.
+fn parse_terms(t: &str) -> Result<Terms, StateError> {
+    let bad = || StateError::BadValue {
+        key: "t".into(),
+        value: t.into(),
+        expected: "a subset of the letters A, D, S",
+    };
+    if t.chars().any(|c| !"ADS".contains(c)) || t.len() > 3 {
+        return Err(bad());
+    }
+    Ok(Terms {
+        ambient: t.contains('A'),
+        diffuse: t.contains('D'),
+        specular: t.contains('S'),
+    })
+}
