@@ -559,7 +559,7 @@ impl SceneArgs {
     /// The scene these flags describe, or an error naming the flag at fault.
     pub fn build(&self) -> Result<Scene, CliError> {
         if let Some((flag, state)) = self.state()? {
-            return self.from_state(flag, &state);
+            return self.scene_of_state(flag, &state);
         }
         let mut s = self.base()?;
         s.shading = self.shading.into();
@@ -633,7 +633,7 @@ impl SceneArgs {
     /// The scene of `state`, its model built, loaded from the shipped
     /// assets, or from --scene FILE (which must be the file it names; a
     /// different file is used with a warning on stderr).
-    fn from_state(&self, flag: &'static str, state: &State) -> Result<Scene, CliError> {
+    fn scene_of_state(&self, flag: &'static str, state: &State) -> Result<Scene, CliError> {
         let model = state.model();
         let missing = |reason: String| CliError::StateModel { flag, reason };
         let loaded = match model {

@@ -26,7 +26,12 @@ fn everything_changed() -> Scene {
     let m = &mut s.material;
     m.specular = SpecularModel::Blinn;
     m.ka = Vec3::new(0.1, 1.0 / 3.0, 7e-8);
-    m.kd = Vec3::new(0.2, 0.30000001, 999.99994);
+    // 0.3 one ulp up, and the float just under 1000.
+    m.kd = Vec3::new(
+        0.2,
+        f32::from_bits(0.3f32.to_bits() + 1),
+        f32::from_bits(1000f32.to_bits() - 1),
+    );
     m.ks = Vec3::new(f32::MIN_POSITIVE, 0.5, 2.0 / 3.0);
     m.shininess = 127.77777;
     s.ambient = Vec3::new(0.0, 0.123_456_79, 1.0);

@@ -9,6 +9,7 @@ pub mod bench_page;
 pub mod measure;
 pub mod panel;
 pub mod prefetch;
+mod share;
 #[cfg(target_arch = "wasm32")]
 pub mod web;
 
@@ -110,6 +111,8 @@ pub struct PhongApp {
     /// "Measure this scene": asked for this frame, and the last one started.
     measure_requested: bool,
     measurement: Option<measure::Measurement>,
+    /// A link or preset that names the user's file, waiting for it.
+    pending_link: Option<crate::scene::state::State>,
     /// Paths the native file dialog picked, from its thread.
     #[cfg(not(target_arch = "wasm32"))]
     dialog: Option<std::sync::mpsc::Receiver<std::path::PathBuf>>,
@@ -121,11 +124,29 @@ pub struct PhongApp {
     web: WebState,
 }
 
+impl PhongApp {
+    /// The scene on screen.
+    pub fn scene(&self) -> &Scene {
+        &self.scene
+    }
+
+    /// The scene's link fragment, as of the last frame.
+    pub fn link(&self) -> &str {
+        &self.readout.link
+    }
+
+    /// What the last link or preset said.
+    pub fn link_note(&self) -> Option<&str> {
+        self.readout.link_note.as_deref()
+    }
+}
+
 /// The browser's side of the app state.
 #[cfg(target_arch = "wasm32")]
 #[derive(Default)]
 struct WebState {
     picked: web::Picked,
+    address: web::Address,
     frames: u64,
     first_frame_ms: Option<f64>,
 }
@@ -174,6 +195,7 @@ impl PhongApp {
             prebuilt_for: None,
             measure_requested: false,
             measurement: None,
+            pending_link: None,
             scene,
             #[cfg(not(target_arch = "wasm32"))]
             dialog: None,
@@ -435,6 +457,7 @@ impl PhongApp {
         let shading = self.scene.shading;
         let mut scene = Scene::from_import(imported);
         scene.shading = shading;
+        self.take_pending_link(&mut scene);
         // A file's own values outside the limits: say so, keep the scene on screen.
         if let Err(e) = scene.validate() {
             self.readout.error = Some(format!("{name}: the file's {e}"));
@@ -536,6 +559,19 @@ impl PhongApp {
         {
             let picked = std::mem::take(&mut *self.web.picked.borrow_mut());
             for (name, bytes) in picked {
+                if name.to_ascii_lowercase().ends_with(".json") {
+                    match &bytes {
+                        Ok(b) if b.len() <= 1 << 20 => {
+                            self.open_preset_text(&String::from_utf8_lossy(b), &name)
+                        }
+                        Ok(_) => {
+                            self.readout.link_note =
+                                Some(format!("{name}: more than 1 MiB, not a preset"))
+                        }
+                        Err(e) => self.readout.link_note = Some(e.to_string()),
+                    }
+                    continue;
+                }
                 let result = bytes
                     .map_err(|e| gltf_import::LoadError::Io {
                         file: name.clone(),
@@ -585,7 +621,7 @@ impl PhongApp {
         }
         #[cfg(target_arch = "wasm32")]
         {
-            web::open_file_dialog(&self.web.picked, ctx);
+            web::open_file_dialog(&self.web.picked, ctx, ".glb,.gltf");
         }
     }
 
@@ -762,6 +798,7 @@ impl PhongApp {
         if actions.open_dialog {
             self.open_dialog(ctx);
         }
+        self.share_actions(ctx, &actions);
     }
 
     fn open_hard_case(&mut self, i: usize) {
@@ -933,6 +970,7 @@ impl eframe::App for PhongApp {
             .frame(egui::Frame::NONE.fill(egui::Color32::BLACK))
             .show(ui, |ui| self.viewport(ui, frame))
             .inner;
+        self.update_link(ui.ctx());
         self.after_frame(frame);
         self.readout.frame_ms = started.elapsed().as_secs_f32() * 1000.0;
         #[cfg(target_arch = "wasm32")]

@@ -96,6 +96,8 @@ pub struct ViewOptions {
     /// Whether the Accuracy section was open on the last frame (its plot
     /// needs frames; nothing else does).
     pub accuracy_open: bool,
+    /// The preset file's path (desktop).
+    pub preset_path: String,
 }
 
 impl Default for ViewOptions {
@@ -119,6 +121,7 @@ impl Default for ViewOptions {
             open_path: String::new(),
             smooth_normals: false,
             accuracy_open: false,
+            preset_path: "phong-lab-preset.json".into(),
         }
     }
 }
@@ -145,6 +148,12 @@ pub struct PanelActions {
     pub smooth_changed: bool,
     /// "Open file…" was clicked: the system's (or the browser's) file dialog.
     pub open_dialog: bool,
+    /// "Copy link" was clicked.
+    pub copy_link: bool,
+    /// "Save preset" was clicked (to `ViewOptions::preset_path` on the desktop).
+    pub save_preset: bool,
+    /// "Open preset" was clicked.
+    pub open_preset: bool,
 }
 
 /// One measured configuration, for the plot.
@@ -210,6 +219,11 @@ pub struct Readout {
     pub model_name: String,
     /// Files loading in the background.
     pub loading: Vec<String>,
+    /// The scene's link fragment (without `#`).
+    pub link: String,
+    /// What the last link or preset said (a file it needs, whether the one
+    /// given matches, why it was refused).
+    pub link_note: Option<String>,
 }
 
 /// sRGB decoding of a display value in [0, 1].
@@ -768,9 +782,45 @@ pub fn panel_ui(
     let accuracy = egui::CollapsingHeader::new("Accuracy")
         .show(ui, |ui| accuracy_body(ui, view, readout, &mut actions));
     view.accuracy_open = accuracy.body_returned.is_some();
+    share_section(ui, view, readout, &mut actions);
     status_section(ui, readout);
     keep_valid(scene, previous);
     actions
+}
+
+/// The link of the whole state, and presets.
+fn share_section(
+    ui: &mut Ui,
+    view: &mut ViewOptions,
+    readout: &Readout,
+    actions: &mut PanelActions,
+) {
+    egui::CollapsingHeader::new("Share").show(ui, |ui| {
+        ui.horizontal(|ui| {
+            actions.copy_link |= ui
+                .button("Copy link")
+                .on_hover_text("the whole scene as a link: scheme, material, lights, model, camera")
+                .clicked();
+            let shown: String = readout.link.chars().take(28).collect();
+            let more = if readout.link.chars().count() > 28 {
+                "…"
+            } else {
+                ""
+            };
+            ui.monospace(format!("#{shown}{more}"))
+                .on_hover_text(&readout.link);
+        });
+        if let Some(note) = &readout.link_note {
+            ui.label(note);
+        }
+        ui.horizontal(|ui| {
+            if !cfg!(target_arch = "wasm32") {
+                ui.add(egui::TextEdit::singleline(&mut view.preset_path).desired_width(150.0));
+            }
+            actions.save_preset |= ui.button("Save preset").clicked();
+            actions.open_preset |= ui.button("Open preset").clicked();
+        });
+    });
 }
 
 /// Undoes this frame's edits if they left a valid scene invalid. (A scene

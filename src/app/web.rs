@@ -53,7 +53,11 @@ pub fn start() {
                 Box::new(|cc| {
                     // `?bench=...`: the bench mode runs beside the viewer.
                     super::bench_page::start(cc);
-                    Ok(Box::new(PhongApp::new(cc, Scene::seed())?))
+                    let mut app = PhongApp::new(cc, Scene::seed())?;
+                    if let Some(fragment) = page_fragment() {
+                        app.open_link(&fragment);
+                    }
+                    Ok(Box::new(app))
                 }),
             )
             .await;
@@ -77,7 +81,7 @@ pub fn start() {
 
 /// Opens the browser's file dialog; the chosen files arrive in `picked`,
 /// and a repaint is requested so an idle viewer loads them at once.
-pub fn open_file_dialog(picked: &Picked, ctx: &egui::Context) {
+pub fn open_file_dialog(picked: &Picked, ctx: &egui::Context, accept: &str) {
     let Some(document) = web_sys::window().and_then(|w| w.document()) else {
         return;
     };
@@ -88,7 +92,7 @@ pub fn open_file_dialog(picked: &Picked, ctx: &egui::Context) {
         return;
     };
     input.set_type("file");
-    input.set_accept(".glb,.gltf");
+    input.set_accept(accept);
     let picked = picked.clone();
     let ctx = ctx.clone();
     let target = input.clone();
@@ -189,4 +193,81 @@ pub fn now_ms() -> f64 {
     web_sys::window()
         .and_then(|w| w.performance())
         .map_or(0.0, |p| p.now())
+}
+
+/// The page address's fragment, without `#`, if it has one.
+fn page_fragment() -> Option<String> {
+    let hash = web_sys::window()?.location().hash().ok()?;
+    let fragment = hash.trim_start_matches('#');
+    (!fragment.is_empty()).then(|| fragment.to_string())
+}
+
+/// The page's address (origin and path, no query) with `link` as its fragment.
+pub fn page_address(link: &str) -> String {
+    let base = web_sys::window()
+        .map(|w| w.location())
+        .and_then(|l| Some(format!("{}{}", l.origin().ok()?, l.pathname().ok()?)))
+        .unwrap_or_default();
+    format!("{base}#{link}")
+}
+
+/// The fragment last written to the address bar, and when.
+#[derive(Default)]
+pub struct Address {
+    written: String,
+    at_ms: f64,
+}
+
+/// Least time between two address updates: browsers limit how often
+/// `history.replaceState` may be called (Safari: 100 calls in 30 s).
+const ADDRESS_INTERVAL_MS: f64 = 350.0;
+
+/// Keeps the address bar's fragment at `link` without a history entry per
+/// change: `replaceState`, at most every [`ADDRESS_INTERVAL_MS`]; a change
+/// within that wakes the UI once more to write it.
+pub fn keep_address(address: &mut Address, link: &str, ctx: &egui::Context) {
+    if address.written == link {
+        return;
+    }
+    let now = now_ms();
+    let wait = address.at_ms + ADDRESS_INTERVAL_MS - now;
+    if wait > 0.0 {
+        ctx.request_repaint_after(std::time::Duration::from_millis(wait.ceil() as u64));
+        return;
+    }
+    let Some(history) = web_sys::window().and_then(|w| w.history().ok()) else {
+        return;
+    };
+    let url = format!("#{link}");
+    if history
+        .replace_state_with_url(&JsValue::NULL, "", Some(&url))
+        .is_ok()
+    {
+        address.written = link.to_string();
+        address.at_ms = now;
+    }
+}
+
+/// Offers `bytes` as a download named `name`.
+pub fn download(name: &str, mime: &str, bytes: &[u8]) -> Result<(), String> {
+    let fail = |e: JsValue| format!("the browser refused the download: {e:?}");
+    let document = web_sys::window()
+        .and_then(|w| w.document())
+        .ok_or("no document")?;
+    let array = js_sys::Array::new();
+    array.push(&js_sys::Uint8Array::from(bytes));
+    let options = web_sys::BlobPropertyBag::new();
+    options.set_type(mime);
+    let blob =
+        web_sys::Blob::new_with_u8_array_sequence_and_options(&array, &options).map_err(fail)?;
+    let url = web_sys::Url::create_object_url_with_blob(&blob).map_err(fail)?;
+    let anchor = document
+        .create_element("a")
+        .map_err(fail)?
+        .unchecked_into::<web_sys::HtmlAnchorElement>();
+    anchor.set_href(&url);
+    anchor.set_download(name);
+    anchor.click();
+    let _ = web_sys::Url::revoke_object_url(&url);
+    Ok(())
 }

@@ -52,6 +52,18 @@ impl FileId {
     }
 }
 
+/// The built-in models' ids, hashed once.
+fn builtin_ids() -> &'static [FileId] {
+    static IDS: std::sync::OnceLock<Vec<FileId>> = std::sync::OnceLock::new();
+    IDS.get_or_init(|| assets::BUILTIN.iter().map(|(_, b)| FileId::of(b)).collect())
+}
+
+/// The seed scene, built once: what a state is the difference from.
+fn seed() -> &'static Scene {
+    static SEED: std::sync::OnceLock<Scene> = std::sync::OnceLock::new();
+    SEED.get_or_init(Scene::seed)
+}
+
 /// Which model a state shows.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase", tag = "kind")]
@@ -89,9 +101,9 @@ impl ModelRef {
             (ModelChoice::SeedTorus, _) => ModelRef::Seed,
             (ModelChoice::Sphere { segments }, _) => ModelRef::Sphere { segments },
             (ModelChoice::Torus { segments }, _) => ModelRef::Torus { segments },
-            (ModelChoice::Imported, Some(id)) => assets::BUILTIN
+            (ModelChoice::Imported, Some(id)) => builtin_ids()
                 .iter()
-                .position(|(_, bytes)| FileId::of(bytes).same_file(id))
+                .position(|b| b.same_file(id))
                 .map_or(ModelRef::File(id), |index| ModelRef::Asset {
                     index,
                     smoothed: id.smoothed,
@@ -345,7 +357,7 @@ fn term_letters(t: Terms) -> String {
 impl State {
     /// The state of `scene`: its values that differ from the seed's.
     pub fn of(scene: &Scene) -> Self {
-        let seed = Scene::seed();
+        let seed = seed();
         let (m, sm) = (&scene.material, &seed.material);
         let bits3 = |v: Vec3| v.to_array().map(f32::to_bits);
         let v3 = |a: Vec3, b: Vec3| (bits3(a) != bits3(b)).then(|| a.to_array());
@@ -385,7 +397,7 @@ impl State {
     /// Applies every value but the model to `scene` (which holds the model's
     /// mesh already), then checks the result against the limits.
     pub fn apply(&self, scene: &mut Scene) -> Result<(), StateError> {
-        let seed = Scene::seed();
+        let seed = seed();
         let v = |o: Option<[f32; 3]>, d: Vec3| o.map_or(d, Vec3::from_array);
         scene.shading = self.shading.map_or(seed.shading, Into::into);
         let m = &mut scene.material;
