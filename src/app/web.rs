@@ -163,6 +163,14 @@ pub fn publish(app: &PhongApp, ctx: &egui::Context, viewport: Option<egui::Rect>
         JsValue::from_f64(f64::from(ctx.pixels_per_point())),
     );
     set("shading", app.scene.shading.name().into());
+    set("link", app.readout.link.clone().into());
+    set(
+        "linkNote",
+        app.readout
+            .link_note
+            .clone()
+            .map_or(JsValue::NULL, JsValue::from),
+    );
     set("ks", JsValue::from_f64(f64::from(app.scene.material.ks.x)));
     set(
         "triangles",

@@ -182,6 +182,36 @@ async function benchPages(browser, run) {
   check(/^ERROR \?w=0: /.test(bad), `a bad bench query names its key: "${bad}"`);
 }
 
+// Links: a page opened with a fragment shows that scene, an edit rewrites
+// the address's fragment (no history entry), a bad fragment says why.
+async function linkPages(browser) {
+  const page = await browser.newPage({ viewport: { width: 1000, height: 640 }, deviceScaleFactor: 1 });
+  try {
+    await page.goto(`${url}/#v1&sh=gouraud&n=128`);
+    let h = await settle(page, (s) => s.viewport && s.link !== undefined);
+    check(h.shading === 'gouraud' && h.link === 'v1&sh=gouraud&n=128',
+      `a link opens its scene: ${h.shading}, "${h.link}"`);
+    const historyBefore = await page.evaluate(() => history.length);
+    const [cx, cy] = await center(page, h, 'Flat');
+    await page.mouse.click(cx, cy);
+    h = await settle(page, (s) => s.shading === 'flat');
+    await page.waitForTimeout(600);
+    await page.mouse.move(20, 20);
+    h = await settle(page);
+    const hash = await page.evaluate(() => location.hash);
+    const historyAfter = await page.evaluate(() => history.length);
+    check(hash === '#v1&sh=flat&n=128' && historyAfter === historyBefore,
+      `an edit rewrites the address without a history entry: "${hash}", history ${historyBefore} -> ${historyAfter}`);
+    await page.goto(`${url}/#v9&n=3`);
+    await page.reload();
+    h = await settle(page, (s) => s.viewport && s.linkNote);
+    check(/version 9/.test(h.linkNote) && /showing the seed/.test(h.linkNote) && h.shading === 'phong',
+      `a bad link says why and shows the seed: "${h.linkNote}"`);
+  } finally {
+    await page.close();
+  }
+}
+
 for (const run of RUNS) {
   console.log(`\n== ${run.name} ==`);
   const browser = await chromium.launch({
@@ -310,7 +340,12 @@ for (const run of RUNS) {
   } catch (e) {
     check(false, `${run.name}: ${e.message}`);
   }
-  // The bench pages are their own page loads: checked whatever happened above.
+  // The bench and link pages are their own page loads: checked whatever happened above.
+  try {
+    if (!skipped) await linkPages(browser);
+  } catch (e) {
+    check(false, `${run.name} link pages: ${e.message}`);
+  }
   try {
     if (!skipped) await benchPages(browser, run);
   } catch (e) {
