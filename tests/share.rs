@@ -3,6 +3,8 @@
 //! shows the seed, a link of the user's file waits for that file and says
 //! whether the one opened matches, and a saved preset opens to the same state.
 
+mod common;
+
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use phong_lab::app::PhongApp;
@@ -116,8 +118,9 @@ fn a_saved_preset_opens_to_the_same_state() {
     let saved = h.state().link().to_string();
     h.get_by_label("Share").click();
     h.run_steps(2);
+    // The panel's text fields in order: the model's path, the preset's, the picture's.
     let field = || egui::accesskit::Role::TextInput;
-    h.query_all_by_role(field()).last().unwrap().click();
+    h.query_all_by_role(field()).nth(1).unwrap().click();
     h.run_steps(1);
     h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::A);
     h.query_all_by_role(field())
@@ -135,5 +138,45 @@ fn a_saved_preset_opens_to_the_same_state() {
     h.get_by_label("Open preset").click();
     h.run_steps(3);
     assert_eq!(h.state().link(), saved, "{:?}", h.state().link_note());
+    let _ = std::fs::remove_file(&path);
+}
+
+#[test]
+fn save_image_writes_what_the_viewport_shows_at_its_own_pixels() {
+    let path = std::env::temp_dir().join(format!("phong-lab-picture-{}.png", std::process::id()));
+    let _ = std::fs::remove_file(&path);
+    let mut h = viewer();
+    h.run_steps(2);
+    h.get_by_label("Share").click();
+    h.run_steps(2);
+    let field = || egui::accesskit::Role::TextInput;
+    h.query_all_by_role(field()).nth(2).unwrap().click();
+    h.run_steps(1);
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::A);
+    h.query_all_by_role(field())
+        .nth(2)
+        .unwrap()
+        .type_text(path.to_str().unwrap());
+    h.run_steps(2);
+    h.get_by_label("Save to path").click();
+    for _ in 0..100 {
+        h.run_steps(1);
+        if path.exists() {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    let saved = image::open(&path)
+        .expect("the picture was written")
+        .to_rgba8();
+    // The viewport's own pixels: the same as rendering the scene at that size.
+    let (w, hgt) = saved.dimensions();
+    assert!(w > 300 && hgt > 300, "{w}x{hgt}");
+    let ctx = common::gpu();
+    let expected = common::render_rgba8(ctx, h.state().scene(), w, hgt);
+    assert!(
+        saved == expected,
+        "the saved picture differs from the render at {w}x{hgt}"
+    );
     let _ = std::fs::remove_file(&path);
 }

@@ -8,6 +8,7 @@ pub mod accuracy;
 pub mod bench_page;
 pub mod measure;
 pub mod panel;
+pub mod picture;
 pub mod prefetch;
 mod share;
 #[cfg(target_arch = "wasm32")]
@@ -113,6 +114,15 @@ pub struct PhongApp {
     measurement: Option<measure::Measurement>,
     /// A link or preset that names the user's file, waiting for it.
     pending_link: Option<crate::scene::state::State>,
+    /// "Save image": asked for this frame, and the picture being read back.
+    picture_requested: Option<picture::Destination>,
+    picture: Option<picture::PictureRead>,
+    /// The last heat-map and NaN overlay, as painted (for the picture).
+    heat_image: Option<egui::ColorImage>,
+    overlay_image: Option<egui::ColorImage>,
+    /// The save dialog's answer, from its thread.
+    #[cfg(not(target_arch = "wasm32"))]
+    picture_note: Option<std::sync::mpsc::Receiver<String>>,
     /// Paths the native file dialog picked, from its thread.
     #[cfg(not(target_arch = "wasm32"))]
     dialog: Option<std::sync::mpsc::Receiver<std::path::PathBuf>>,
@@ -196,6 +206,12 @@ impl PhongApp {
             measure_requested: false,
             measurement: None,
             pending_link: None,
+            picture_requested: None,
+            picture: None,
+            heat_image: None,
+            overlay_image: None,
+            #[cfg(not(target_arch = "wasm32"))]
+            picture_note: None,
             scene,
             #[cfg(not(target_arch = "wasm32"))]
             dialog: None,
@@ -325,6 +341,7 @@ impl PhongApp {
                 Ok(reference) => {
                     let (img, mean, max) = accuracy::heatmap(&image, &reference, width as usize);
                     self.readout.heat = Some((mean, max));
+                    self.heat_image = Some(img.clone());
                     set_texture(ctx, &mut self.heat, "heatmap", img);
                 }
                 Err(why) => {
@@ -370,6 +387,7 @@ impl PhongApp {
             let pixels = raw.read_rgba32f(&rs.device, &rs.queue)?;
             let (img, bad) = accuracy::nan_overlay(&pixels, width as usize);
             self.readout.nan_pixels = Some(bad);
+            self.overlay_image = Some(img.clone());
             set_texture(ctx, &mut self.overlay, "nan_overlay", img);
         }
         Ok(())
@@ -832,6 +850,12 @@ impl PhongApp {
         if let Err(e) = self.draw_all(ui.ctx(), rs, width, height) {
             self.readout.error = Some(e.to_string());
         }
+        if let Some(destination) = self.picture_requested.take() {
+            self.start_picture(rs, destination);
+        }
+        self.poll_picture(ui.ctx(), rs);
+        #[cfg(not(target_arch = "wasm32"))]
+        self.poll_picture_note();
         let image_rect =
             egui::Rect::from_min_size(rect.min, egui::vec2(width as f32, height as f32) / ppp);
         self.paint(ui.painter(), image_rect);

@@ -98,6 +98,8 @@ pub struct ViewOptions {
     pub accuracy_open: bool,
     /// The preset file's path (desktop).
     pub preset_path: String,
+    /// The picture's path (desktop; the dialog's fallback).
+    pub image_path: String,
 }
 
 impl Default for ViewOptions {
@@ -122,6 +124,7 @@ impl Default for ViewOptions {
             smooth_normals: false,
             accuracy_open: false,
             preset_path: "phong-lab-preset.json".into(),
+            image_path: "phong-lab.png".into(),
         }
     }
 }
@@ -154,6 +157,10 @@ pub struct PanelActions {
     pub save_preset: bool,
     /// "Open preset" was clicked.
     pub open_preset: bool,
+    /// "Save image…" was clicked (the dialog; the browser's download).
+    pub save_image: bool,
+    /// "Save to path" was clicked (`ViewOptions::image_path`).
+    pub save_image_to_path: bool,
 }
 
 /// One measured configuration, for the plot.
@@ -820,6 +827,19 @@ fn share_section(
             actions.save_preset |= ui.button("Save preset").clicked();
             actions.open_preset |= ui.button("Open preset").clicked();
         });
+        ui.horizontal(|ui| {
+            actions.save_image |= ui
+                .button("Save image…")
+                .on_hover_text("what the viewport shows, at its own pixels, as a PNG")
+                .clicked();
+            if !cfg!(target_arch = "wasm32") {
+                ui.add(egui::TextEdit::singleline(&mut view.image_path).desired_width(110.0));
+                actions.save_image_to_path |= ui.button("Save to path").clicked();
+            }
+        });
+        if super::picture::is_composite(view.split, view.heatmap, view.nan_overlay) {
+            ui.small("the image is the composite on screen (split halves, heat-map, overlay), without the labels");
+        }
     });
 }
 

@@ -135,6 +135,20 @@ impl PhongApp {
         if actions.open_preset {
             self.open_preset(ctx);
         }
+        use super::picture::Destination;
+        if actions.save_image {
+            self.picture_requested = Some(if cfg!(target_arch = "wasm32") {
+                Destination::Download
+            } else {
+                Destination::Dialog
+            });
+            ctx.request_repaint();
+        }
+        if actions.save_image_to_path {
+            self.picture_requested =
+                Some(Destination::Path(self.view.image_path.trim().to_string()));
+            ctx.request_repaint();
+        }
     }
 
     #[cfg(not(target_arch = "wasm32"))]

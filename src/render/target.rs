@@ -80,12 +80,13 @@ impl OffscreenTarget {
         })
     }
 
-    /// Copies the colour texture back to the CPU, rows tightly packed.
-    pub fn read_bytes(
+    /// Copies the colour texture into a new `MAP_READ` buffer, rows padded
+    /// to wgpu's alignment: (buffer, submission, packed row bytes, padded row bytes).
+    fn copy_out(
         &self,
         device: &wgpu::Device,
         queue: &wgpu::Queue,
-    ) -> Result<Vec<u8>, RenderError> {
+    ) -> Result<(wgpu::Buffer, wgpu::SubmissionIndex, u32, u32), RenderError> {
         let bpp = self
             .format
             .block_copy_size(None)
@@ -114,13 +115,37 @@ impl OffscreenTarget {
             self.color.size(),
         );
         let index = queue.submit([encoder.finish()]);
+        Ok((buffer, index, row, padded))
+    }
+
+    /// Copies the colour texture back to the CPU, rows tightly packed.
+    pub fn read_bytes(
+        &self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+    ) -> Result<Vec<u8>, RenderError> {
+        let (buffer, index, row, padded) = self.copy_out(device, queue)?;
         let data = super::readback::read_blocking(device, &buffer, Some(index))?;
-        let mut out = Vec::with_capacity((row * self.height) as usize);
-        for r in 0..self.height as usize {
-            let start = r * padded as usize;
-            out.extend_from_slice(&data[start..start + row as usize]);
-        }
-        Ok(out)
+        Ok(unpad(&data, row, padded, self.height))
+    }
+
+    /// Starts reading the colour texture back without waiting: the viewer
+    /// collects it on a later frame ([`PendingRead::collect`]).
+    pub fn start_read(
+        &self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+    ) -> Result<PendingRead, RenderError> {
+        let (buffer, _, row, padded) = self.copy_out(device, queue)?;
+        let read = super::readback::AsyncRead::new(buffer);
+        read.start();
+        Ok(PendingRead {
+            read,
+            row,
+            padded,
+            width: self.width,
+            height: self.height,
+        })
     }
 
     /// Reads an `Rgba8Unorm` target as an image.
@@ -154,5 +179,36 @@ impl OffscreenTarget {
         }
         let bytes = self.read_bytes(device, queue)?;
         Ok(bytemuck::pod_collect_to_vec::<u8, [f32; 4]>(&bytes))
+    }
+}
+
+/// Rows of `padded` bytes cut to their first `row` bytes.
+fn unpad(data: &[u8], row: u32, padded: u32, height: u32) -> Vec<u8> {
+    let mut out = Vec::with_capacity((row * height) as usize);
+    for r in 0..height as usize {
+        let start = r * padded as usize;
+        out.extend_from_slice(&data[start..start + row as usize]);
+    }
+    out
+}
+
+/// A target's pixels on their way back ([`OffscreenTarget::start_read`]).
+pub struct PendingRead {
+    read: super::readback::AsyncRead,
+    row: u32,
+    padded: u32,
+    /// The target's width.
+    pub width: u32,
+    /// The target's height.
+    pub height: u32,
+}
+
+impl PendingRead {
+    /// The pixels, rows tightly packed, once the copy has arrived; `None`
+    /// until then. Never blocks.
+    pub fn collect(&self, device: &wgpu::Device) -> Option<Result<Vec<u8>, RenderError>> {
+        self.read
+            .collect(device)
+            .map(|r| r.map(|data| unpad(&data, self.row, self.padded, self.height)))
     }
 }

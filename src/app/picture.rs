@@ -1,0 +1,286 @@
+//! "Save image": what the viewport shows, at its own pixels, as a PNG. The
+//! targets are read back asynchronously (the browser resolves a read only
+//! after the frame returns), composed on the CPU as the viewport paints
+//! them (the heat-map; else the main image with the split's right half; the
+//! NaN overlay over either), then written: through the file dialog or to
+//! the path field on the desktop, as a download in the browser.
+
+use image::RgbaImage;
+
+use crate::render::target::PendingRead;
+
+use super::PhongApp;
+use super::panel::HeatmapMode;
+
+/// Where the picture goes once it is composed.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Destination {
+    /// The desktop's save dialog.
+    Dialog,
+    /// A path typed in the panel.
+    Path(String),
+    /// The browser's download.
+    Download,
+}
+
+/// A picture on its way: the reads under way, what has arrived, and the
+/// CPU-side layers captured when it was asked for.
+pub struct PictureRead {
+    main: PendingRead,
+    second: Option<(PendingRead, f32)>,
+    got_main: Option<RgbaImage>,
+    got_second: Option<RgbaImage>,
+    heat: Option<egui::ColorImage>,
+    overlay: Option<egui::ColorImage>,
+    destination: Destination,
+}
+
+/// One image from the viewport's layers, as `paint` draws them: `heat`
+/// replaces the picture; else `second` shows from `split_at` of the width
+/// on (a column whose centre lies past the divider, as nearest filtering
+/// samples it); `overlay` is drawn over either with its alpha.
+pub fn compose(
+    main: &RgbaImage,
+    second: Option<(&RgbaImage, f32)>,
+    heat: Option<&egui::ColorImage>,
+    overlay: Option<&egui::ColorImage>,
+) -> RgbaImage {
+    let (w, h) = main.dimensions();
+    let mut out = main.clone();
+    if let Some((second, split_at)) = second.filter(|(s, _)| s.dimensions() == (w, h)) {
+        for (x, y, p) in out.enumerate_pixels_mut() {
+            if x as f32 + 0.5 >= split_at * w as f32 {
+                *p = *second.get_pixel(x, y);
+            }
+        }
+    }
+    let same = |c: &egui::ColorImage| c.size == [w as usize, h as usize];
+    if let Some(heat) = heat.filter(|c| same(c)) {
+        for (i, p) in out.pixels_mut().enumerate() {
+            let c = heat.pixels[i];
+            *p = image::Rgba([c.r(), c.g(), c.b(), 255]);
+        }
+    }
+    if let Some(overlay) = overlay.filter(|c| same(c)) {
+        for (i, p) in out.pixels_mut().enumerate() {
+            // egui's colours are premultiplied: over = src + (1 − a)·dst.
+            let c = overlay.pixels[i];
+            let keep = 255 - u16::from(c.a());
+            let over =
+                |s: u8, d: u8| (u16::from(s) + (u16::from(d) * keep + 127) / 255).min(255) as u8;
+            *p = image::Rgba([over(c.r(), p[0]), over(c.g(), p[1]), over(c.b(), p[2]), 255]);
+        }
+    }
+    out
+}
+
+/// The PNG file of `image`.
+pub fn png(image: &RgbaImage) -> Result<Vec<u8>, String> {
+    let mut bytes = std::io::Cursor::new(Vec::new());
+    image
+        .write_to(&mut bytes, image::ImageFormat::Png)
+        .map_err(|e| e.to_string())?;
+    Ok(bytes.into_inner())
+}
+
+/// Whether the picture is more than the plain main image, for the panel's note.
+pub fn is_composite(split: bool, heatmap: HeatmapMode, nan_overlay: bool) -> bool {
+    split || heatmap != HeatmapMode::Off || nan_overlay
+}
+
+impl PhongApp {
+    /// Starts reading the viewport's targets back for a picture.
+    pub(super) fn start_picture(
+        &mut self,
+        rs: &eframe::egui_wgpu::RenderState,
+        destination: Destination,
+    ) {
+        let Some(main) = &self.main else {
+            self.readout.link_note = Some("no image yet: the viewport has not drawn".into());
+            return;
+        };
+        let started = main.target.start_read(&rs.device, &rs.queue).and_then(|m| {
+            let heat_on = self.view.heatmap != HeatmapMode::Off;
+            let second = match (&self.second, self.view.split && !heat_on) {
+                (Some(s), true) => Some((
+                    s.target.start_read(&rs.device, &rs.queue)?,
+                    self.view.split_at,
+                )),
+                _ => None,
+            };
+            Ok((m, second))
+        });
+        match started {
+            Ok((main, second)) => {
+                self.picture = Some(PictureRead {
+                    main,
+                    second,
+                    got_main: None,
+                    got_second: None,
+                    heat: (self.view.heatmap != HeatmapMode::Off)
+                        .then(|| self.heat_image.clone())
+                        .flatten(),
+                    overlay: self
+                        .view
+                        .nan_overlay
+                        .then(|| self.overlay_image.clone())
+                        .flatten(),
+                    destination,
+                });
+                self.readout.link_note = Some("reading the picture back…".into());
+            }
+            Err(e) => self.readout.link_note = Some(format!("image not saved: {e}")),
+        }
+    }
+
+    /// Collects a picture's reads; once all have arrived, composes and writes it.
+    pub(super) fn poll_picture(
+        &mut self,
+        ctx: &egui::Context,
+        rs: &eframe::egui_wgpu::RenderState,
+    ) {
+        let Some(p) = &mut self.picture else { return };
+        let as_image =
+            |r: &PendingRead, bytes: Vec<u8>| RgbaImage::from_raw(r.width, r.height, bytes);
+        let mut failed = None;
+        if p.got_main.is_none() {
+            match p.main.collect(&rs.device) {
+                Some(Ok(bytes)) => p.got_main = as_image(&p.main, bytes),
+                Some(Err(e)) => failed = Some(e.to_string()),
+                None => {}
+            }
+        }
+        if let (Some((read, _)), None) = (&p.second, &p.got_second) {
+            match read.collect(&rs.device) {
+                Some(Ok(bytes)) => p.got_second = as_image(read, bytes),
+                Some(Err(e)) => failed = Some(e.to_string()),
+                None => {}
+            }
+        }
+        if let Some(e) = failed {
+            self.picture = None;
+            self.readout.link_note = Some(format!("image not saved: {e}"));
+            return;
+        }
+        let ready = p.got_main.is_some() && (p.second.is_none() || p.got_second.is_some());
+        if !ready {
+            // The map resolves on a later poll: come back next frame.
+            ctx.request_repaint();
+            return;
+        }
+        let Some(p) = self.picture.take() else { return };
+        let Some(main) = &p.got_main else { return };
+        let second = p
+            .got_second
+            .as_ref()
+            .zip(p.second.as_ref().map(|(_, s)| *s));
+        let image = compose(main, second, p.heat.as_ref(), p.overlay.as_ref());
+        let note = match png(&image) {
+            Ok(bytes) => self.write_picture(ctx, bytes, p.destination),
+            Err(e) => format!("image not saved: {e}"),
+        };
+        self.readout.link_note = Some(note);
+    }
+
+    #[cfg(not(target_arch = "wasm32"))]
+    fn write_picture(
+        &mut self,
+        ctx: &egui::Context,
+        bytes: Vec<u8>,
+        destination: Destination,
+    ) -> String {
+        match destination {
+            Destination::Path(path) => match std::fs::write(&path, &bytes) {
+                Ok(()) => format!(
+                    "image saved to {}",
+                    crate::scene::gltf_import::printable(&path)
+                ),
+                Err(e) => format!(
+                    "image not saved: {}: {e}",
+                    crate::scene::gltf_import::printable(&path)
+                ),
+            },
+            Destination::Dialog | Destination::Download => {
+                let (tx, rx) = std::sync::mpsc::channel();
+                let ctx = ctx.clone();
+                // The dialog blocks its own thread, never the UI's.
+                std::thread::spawn(move || {
+                    let chosen = rfd::FileDialog::new()
+                        .add_filter("PNG", &["png"])
+                        .set_file_name("phong-lab.png")
+                        .save_file();
+                    let note = match chosen {
+                        Some(path) => match std::fs::write(&path, &bytes) {
+                            Ok(()) => format!("image saved to {}", path.display()),
+                            Err(e) => format!("image not saved: {}: {e}", path.display()),
+                        },
+                        None => "no file chosen (or no file dialog here): type a path and use \"Save to path\"".into(),
+                    };
+                    let _ = tx.send(note);
+                    ctx.request_repaint();
+                });
+                self.picture_note = Some(rx);
+                "choosing where to save the image…".into()
+            }
+        }
+    }
+
+    #[cfg(target_arch = "wasm32")]
+    fn write_picture(
+        &mut self,
+        _ctx: &egui::Context,
+        bytes: Vec<u8>,
+        _destination: Destination,
+    ) -> String {
+        match super::web::download("phong-lab.png", "image/png", &bytes) {
+            Ok(()) => "image downloaded as phong-lab.png".into(),
+            Err(e) => format!("image not saved: {e}"),
+        }
+    }
+
+    /// The save dialog's answer, once it has one.
+    #[cfg(not(target_arch = "wasm32"))]
+    pub(super) fn poll_picture_note(&mut self) {
+        if let Some(rx) = &self.picture_note
+            && let Ok(note) = rx.try_recv()
+        {
+            self.readout.link_note = Some(note);
+            self.picture_note = None;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn solid(w: u32, h: u32, v: u8) -> RgbaImage {
+        RgbaImage::from_pixel(w, h, image::Rgba([v, v, v, 255]))
+    }
+
+    #[test]
+    fn the_split_takes_the_columns_past_the_divider_from_the_second_image() {
+        let out = compose(
+            &solid(10, 2, 10),
+            Some((&solid(10, 2, 200), 0.3)),
+            None,
+            None,
+        );
+        // Column centres 0.5, 1.5, 2.5 are left of 3.0; 3.5 on are right.
+        let row: Vec<u8> = (0..10).map(|x| out.get_pixel(x, 1)[0]).collect();
+        assert_eq!(row, [10, 10, 10, 200, 200, 200, 200, 200, 200, 200]);
+    }
+
+    #[test]
+    fn the_heat_map_replaces_the_picture_and_the_overlay_blends_over_it() {
+        let heat = egui::ColorImage::new([4, 1], vec![egui::Color32::from_rgb(0, 0, 255); 4]);
+        let mut overlay = egui::ColorImage::new([4, 1], vec![egui::Color32::TRANSPARENT; 4]);
+        overlay.pixels[2] = egui::Color32::from_rgb(255, 0, 255);
+        let out = compose(&solid(4, 1, 50), None, Some(&heat), Some(&overlay));
+        assert_eq!(out.get_pixel(0, 0).0, [0, 0, 255, 255]);
+        assert_eq!(out.get_pixel(2, 0).0, [255, 0, 255, 255]);
+        // Layers of another size (a resize between frames) are left out.
+        let out = compose(&solid(5, 1, 50), None, Some(&heat), None);
+        assert_eq!(out.get_pixel(0, 0).0, [50, 50, 50, 255]);
+    }
+}
