@@ -10,6 +10,7 @@ pub mod measure;
 pub mod panel;
 pub mod picture;
 pub mod prefetch;
+mod recover;
 mod share;
 #[cfg(target_arch = "wasm32")]
 pub mod web;
@@ -123,18 +124,44 @@ pub struct PhongApp {
     /// The save dialog's answer, from its thread.
     #[cfg(not(target_arch = "wasm32"))]
     picture_note: Option<std::sync::mpsc::Receiver<String>>,
+    /// The device's loss, once it happens; whether to start again on a new
+    /// device then (the real viewer does; tests don't), and whether it has.
+    lost: context::LostFlag,
+    recover: bool,
+    recovering: bool,
+    /// Where each file opened from disk came from, by content hash (a
+    /// restart after a lost device reopens the one on screen).
+    #[cfg(not(target_arch = "wasm32"))]
+    file_paths: std::collections::HashMap<u64, std::path::PathBuf>,
     /// Paths the native file dialog picked, from its thread.
     #[cfg(not(target_arch = "wasm32"))]
     dialog: Option<std::sync::mpsc::Receiver<std::path::PathBuf>>,
     /// Files loading on worker threads: (name, where the result comes).
     #[cfg(not(target_arch = "wasm32"))]
-    loading: Vec<(String, std::sync::mpsc::Receiver<LoadResult>)>,
+    loading: Vec<(
+        String,
+        std::path::PathBuf,
+        std::sync::mpsc::Receiver<LoadResult>,
+    )>,
     /// The browser's picked and dropped files, and what the test reads.
     #[cfg(target_arch = "wasm32")]
     web: WebState,
 }
 
 impl PhongApp {
+    /// Starts a new viewer on a new device with the same scene when the
+    /// device is lost (the real viewer's policy; without it the app only
+    /// says so, which is what the tests need).
+    pub fn recovering_from_lost_devices(mut self) -> Self {
+        self.recover = true;
+        self
+    }
+
+    /// What the lost device said, if it was lost.
+    pub fn device_lost(&self) -> Option<String> {
+        self.lost_reason()
+    }
+
     /// The scene on screen.
     pub fn scene(&self) -> &Scene {
         &self.scene
@@ -212,6 +239,14 @@ impl PhongApp {
             overlay_image: None,
             #[cfg(not(target_arch = "wasm32"))]
             picture_note: None,
+            lost: {
+                let ctx = cc.egui_ctx.clone();
+                context::watch_lost(&rs.device, move || ctx.request_repaint())
+            },
+            recover: false,
+            recovering: false,
+            #[cfg(not(target_arch = "wasm32"))]
+            file_paths: Default::default(),
             scene,
             #[cfg(not(target_arch = "wasm32"))]
             dialog: None,
@@ -508,33 +543,37 @@ impl PhongApp {
         let (tx, rx) = std::sync::mpsc::channel();
         let name = file_label(path);
         let (path, ctx) = (path.to_path_buf(), ctx.clone());
+        let worker_path = path.clone();
         let spawned = std::thread::Builder::new()
             .name("phong-lab load".into())
             .spawn(move || {
-                let _ = tx.send(gltf_import::load_file(&path, None));
+                let _ = tx.send(gltf_import::load_file(&worker_path, None));
                 ctx.request_repaint();
             });
         match spawned {
-            Ok(_) => self.loading.push((name, rx)),
+            Ok(_) => self.loading.push((name, path, rx)),
             Err(e) => self.readout.error = Some(format!("could not start a load: {e}")),
         }
-        self.readout.loading = self.loading.iter().map(|(n, _)| n.clone()).collect();
+        self.readout.loading = self.loading.iter().map(|(n, _, _)| n.clone()).collect();
     }
 
     /// Takes the loads that have finished into the list (the last one is shown).
     #[cfg(not(target_arch = "wasm32"))]
     fn collect_loads(&mut self) {
         let mut done = Vec::new();
-        self.loading.retain(|(name, rx)| match rx.try_recv() {
+        self.loading.retain(|(name, path, rx)| match rx.try_recv() {
             Ok(result) => {
-                done.push((name.clone(), result));
+                done.push((name.clone(), path.clone(), result));
                 false
             }
             Err(std::sync::mpsc::TryRecvError::Empty) => true,
             Err(std::sync::mpsc::TryRecvError::Disconnected) => false,
         });
-        self.readout.loading = self.loading.iter().map(|(n, _)| n.clone()).collect();
-        for (name, result) in done {
+        self.readout.loading = self.loading.iter().map(|(n, _, _)| n.clone()).collect();
+        for (name, path, result) in done {
+            if let Ok(imported) = &result {
+                self.file_paths.insert(imported.source.hash, path);
+            }
             self.open_loaded(result, name);
         }
     }
@@ -977,6 +1016,10 @@ fn paint_split(
 
 impl eframe::App for PhongApp {
     fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
+        if let Some(reason) = self.lost_reason() {
+            self.lost_ui(ui, &reason);
+            return;
+        }
         let started = Instant::now();
         self.handle_files(ui.ctx());
         self.update_measurement(&ui.ctx().clone(), frame);
@@ -1050,7 +1093,7 @@ pub fn run_native(scene: Scene) -> anyhow::Result<()> {
     eframe::run_native(
         "phong-lab",
         options,
-        Box::new(move |cc| Ok(Box::new(PhongApp::new(cc, scene)?))),
+        Box::new(move |cc| Ok(Box::new(PhongApp::new(cc, scene)?.recovering_from_lost_devices()))),
     )
     .map_err(|e| {
         anyhow::anyhow!(

@@ -53,7 +53,7 @@ pub fn start() {
                 Box::new(|cc| {
                     // `?bench=...`: the bench mode runs beside the viewer.
                     super::bench_page::start(cc);
-                    let mut app = PhongApp::new(cc, Scene::seed())?;
+                    let mut app = PhongApp::new(cc, Scene::seed())?.recovering_from_lost_devices();
                     if let Some(fragment) = page_fragment() {
                         app.open_link(&fragment);
                     }

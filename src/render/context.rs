@@ -95,3 +95,22 @@ pub fn adapter_label(info: &wgpu::AdapterInfo) -> String {
 pub fn install_error_handler(device: &wgpu::Device) {
     device.on_uncaptured_error(Arc::new(|e| log::error!("uncaptured wgpu error: {e}")));
 }
+
+/// What a lost device said, once it is lost: set by wgpu's device-lost
+/// callback, read by the viewer each frame.
+pub type LostFlag = Arc<std::sync::Mutex<Option<String>>>;
+
+/// Watches `device` for loss (a driver reset, the browser's GPU watchdog):
+/// the returned flag holds the reason once it happens, and `wake` is called
+/// so that an idle viewer draws the message at once.
+pub fn watch_lost(device: &wgpu::Device, wake: impl Fn() + Send + 'static) -> LostFlag {
+    let flag: LostFlag = Arc::default();
+    let set = flag.clone();
+    device.set_device_lost_callback(move |reason, message| {
+        if let Ok(mut lost) = set.lock() {
+            *lost = Some(format!("{reason:?}: {message}"));
+        }
+        wake();
+    });
+    flag
+}
