@@ -120,3 +120,51 @@ fn measure_this_scene_runs_beside_the_ui_and_auto_picks_from_it() {
             .is_none()
     );
 }
+
+/// The heat-map and the NaN overlay read back asynchronously: they arrive
+/// a few frames after they are switched on, and once they have, the app is
+/// as idle as with the section open (no read restarts until the scene changes).
+#[test]
+fn the_heat_map_and_the_overlay_arrive_without_blocking_and_the_app_then_waits() {
+    let mut harness = viewer();
+    settle(&mut harness);
+    harness.get_by_label("Gouraud").click();
+    harness.get_by_label("Accuracy").click();
+    settle(&mut harness);
+    harness
+        .get_by_label("NaN / out-of-range overlay")
+        .click_accesskit();
+    // The overlay first: the heat-map's readout, once shown, moves the
+    // checkbox down within the frame of a click.
+    harness.step();
+    harness.get_by_label("vs Phong").click_accesskit();
+    let mut arrived = false;
+    for _ in 0..200 {
+        harness.step();
+        if harness.query_by_label_contains("error: mean").is_some()
+            && harness
+                .query_by_label_contains("pixels NaN, Inf or negative")
+                .is_some()
+        {
+            arrived = true;
+            break;
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    assert!(
+        arrived,
+        "the heat-map's and the overlay's readouts never came"
+    );
+    // Gouraud against Phong differs: the heat-map has something to show.
+    let label = harness
+        .query_by_label_contains("error: mean")
+        .map(|n| format!("{n:?}"))
+        .unwrap_or_default();
+    assert!(!label.contains("error: mean 0.00, max 0.0"), "{label}");
+    assert!(harness.query_by_label_contains("0 pixels NaN").is_some());
+    let waiting = settle(&mut harness);
+    assert!(
+        waiting >= PLOT_INTERVAL / 2,
+        "with both layers shown and nothing changing, the app should wait, not poll: {waiting:?}"
+    );
+}

@@ -6,6 +6,7 @@
 
 pub mod accuracy;
 pub mod bench_page;
+mod layers;
 pub mod measure;
 pub mod panel;
 pub mod picture;
@@ -21,13 +22,11 @@ use web_time::Instant;
 
 use eframe::egui_wgpu;
 
-use crate::metric::{self, CoverageImage};
-use crate::reference::analytic;
+use crate::metric::CoverageImage;
 use crate::render::renderer::{PassOptions, RenderTarget};
 use crate::render::shader::Program;
 use crate::render::target::DISPLAY_FORMAT;
 use crate::render::timer::GpuTimer;
-use crate::render::uniforms::FrameUniforms;
 use crate::render::{OffscreenTarget, RenderError, Renderer, context};
 use crate::scene::{Camera, OrbitCamera, Scene, Shading, assets, gltf_import, hard_cases};
 use panel::{HeatmapMode, Readout, ViewOptions};
@@ -118,6 +117,8 @@ pub struct PhongApp {
     /// "Save image": asked for this frame, and the picture being read back.
     picture_requested: Option<picture::Destination>,
     picture: Option<picture::PictureRead>,
+    /// The heat-map's and overlay's reads under way.
+    layers: layers::Layers,
     /// The last heat-map and NaN overlay, as painted (for the picture).
     heat_image: Option<egui::ColorImage>,
     overlay_image: Option<egui::ColorImage>,
@@ -235,6 +236,7 @@ impl PhongApp {
             pending_link: None,
             picture_requested: None,
             picture: None,
+            layers: Default::default(),
             heat_image: None,
             overlay_image: None,
             #[cfg(not(target_arch = "wasm32"))]
@@ -330,128 +332,9 @@ impl PhongApp {
             self.readout.gpu_ms = self.gpu_history.iter().copied().collect();
         }
 
-        // The browser has no blocking read-back (a map resolves only after
-        // the frame returns to the event loop), so the two views that read
-        // pixels back each frame are desktop-only.
-        if cfg!(target_arch = "wasm32")
-            && (self.view.heatmap != HeatmapMode::Off || self.view.nan_overlay)
-        {
-            self.view.heatmap = HeatmapMode::Off;
-            self.view.nan_overlay = false;
-            self.readout.auto_message = Some(
-                "the heat-map and the NaN overlay read pixels back each frame: desktop only".into(),
-            );
-        }
         self.heatmap(ctx, rs, width, height)?;
         self.nan_overlay(ctx, rs, width, height)?;
         Ok(())
-    }
-
-    /// The difference heat-map of the main image against Phong or the f64
-    /// reference (a blocking read-back: desktop only).
-    fn heatmap(
-        &mut self,
-        ctx: &egui::Context,
-        rs: &egui_wgpu::RenderState,
-        width: u32,
-        height: u32,
-    ) -> Result<(), RenderError> {
-        self.readout.heat = None;
-        if self.view.heatmap != HeatmapMode::Off {
-            let main = self.main.as_ref().expect("ensured above");
-            let image = metric::from_rgba8(&main.target.read_rgba8(&rs.device, &rs.queue)?);
-            let reference = match self.view.heatmap {
-                HeatmapMode::VsReference => self.analytic_reference(width, height),
-                _ => {
-                    Viewport::ensure(&mut self.second, rs, width, height)?;
-                    let phong = with_shading(&self.scene, Shading::Phong);
-                    self.draw(rs, &phong, Which::Second, false)?;
-                    let second = self.second.as_ref().expect("ensured above");
-                    Ok(metric::from_rgba8(
-                        &second.target.read_rgba8(&rs.device, &rs.queue)?,
-                    ))
-                }
-            };
-            match reference {
-                Ok(reference) => {
-                    let (img, mean, max) = accuracy::heatmap(&image, &reference, width as usize);
-                    self.readout.heat = Some((mean, max));
-                    self.heat_image = Some(img.clone());
-                    set_texture(ctx, &mut self.heat, "heatmap", img);
-                }
-                Err(why) => {
-                    self.readout.auto_message = Some(format!("no f64 reference: {why}"));
-                    self.view.heatmap = HeatmapMode::Off;
-                }
-            }
-        }
-
-        Ok(())
-    }
-
-    /// The NaN / out-of-range overlay: the raw intensities, unclamped, with
-    /// NaN, Inf and negative pixels painted magenta.
-    fn nan_overlay(
-        &mut self,
-        ctx: &egui::Context,
-        rs: &egui_wgpu::RenderState,
-        width: u32,
-        height: u32,
-    ) -> Result<(), RenderError> {
-        self.readout.nan_pixels = None;
-        if self.view.nan_overlay {
-            if self
-                .raw
-                .as_ref()
-                .is_none_or(|t| t.width != width || t.height != height)
-            {
-                self.raw = Some(OffscreenTarget::new(
-                    &rs.device,
-                    width,
-                    height,
-                    wgpu::TextureFormat::Rgba32Float,
-                )?);
-            }
-            let raw = self.raw.as_ref().expect("created above");
-            let options = PassOptions {
-                raw_intensities: true,
-                ..Default::default()
-            };
-            self.renderer
-                .render_with(&rs.device, &rs.queue, &self.scene, &raw.into(), options)?;
-            let pixels = raw.read_rgba32f(&rs.device, &rs.queue)?;
-            let (img, bad) = accuracy::nan_overlay(&pixels, width as usize);
-            self.readout.nan_pixels = Some(bad);
-            self.overlay_image = Some(img.clone());
-            set_texture(ctx, &mut self.overlay, "nan_overlay", img);
-        }
-        Ok(())
-    }
-
-    /// The analytic f64 reference at this size (of the scene's own
-    /// surface, if it has one), recomputed only when the scene's uniforms,
-    /// surface or size change.
-    fn analytic_reference(
-        &mut self,
-        width: u32,
-        height: u32,
-    ) -> Result<CoverageImage, analytic::Unavailable> {
-        let mut key = bytemuck::bytes_of(&FrameUniforms::new(
-            &self.scene,
-            width as f32 / height as f32,
-        ))
-        .to_vec();
-        key.extend_from_slice(&width.to_le_bytes());
-        key.extend_from_slice(&height.to_le_bytes());
-        key.extend_from_slice(format!("{:?}", self.scene.surface()).as_bytes());
-        if let Some((k, img)) = &self.reference
-            && *k == key
-        {
-            return Ok(img.clone());
-        }
-        let img = analytic::reference_image(&self.scene, width, height)?;
-        self.reference = Some((key, img.clone()));
-        Ok(img)
     }
 
     fn handle_orbit(&mut self, ui: &egui::Ui, response: &egui::Response) {

@@ -261,6 +261,9 @@ pub const TRACKED_WIDGETS: &[&str] = &[
     "k_d scale",
     "k_s scale",
     "Open file",
+    "Accuracy",
+    "vs Phong",
+    "NaN overlay",
 ];
 
 fn track(ui: &Ui, name: &str, rect: egui::Rect) {
@@ -661,7 +664,8 @@ fn accuracy_body(
     ui.horizontal(|ui| {
         ui.label("heat-map");
         ui.selectable_value(&mut view.heatmap, HeatmapMode::Off, "off");
-        ui.selectable_value(&mut view.heatmap, HeatmapMode::VsPhong, "vs Phong");
+        let r = ui.selectable_value(&mut view.heatmap, HeatmapMode::VsPhong, "vs Phong");
+        track(ui, "vs Phong", r.rect);
         ui.selectable_value(&mut view.heatmap, HeatmapMode::VsReference, "vs f64");
     });
     if let Some((mean, max)) = readout.heat {
@@ -669,7 +673,8 @@ fn accuracy_body(
             "error: mean {mean:.2}, max {max:.1} levels (16+ = yellow, cyan = coverage)"
         ));
     }
-    ui.checkbox(&mut view.nan_overlay, "NaN / out-of-range overlay");
+    let r = ui.checkbox(&mut view.nan_overlay, "NaN / out-of-range overlay");
+    track(ui, "NaN overlay", r.rect);
     if let Some(n) = readout.nan_pixels {
         ui.label(format!("{n} pixels NaN, Inf or negative"));
     }
@@ -788,6 +793,7 @@ pub fn panel_ui(
     cases_section(ui, readout, &mut actions);
     let accuracy = egui::CollapsingHeader::new("Accuracy")
         .show(ui, |ui| accuracy_body(ui, view, readout, &mut actions));
+    track(ui, "Accuracy", accuracy.header_response.rect);
     view.accuracy_open = accuracy.body_returned.is_some();
     share_section(ui, view, readout, &mut actions);
     status_section(ui, readout);

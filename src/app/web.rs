@@ -3,7 +3,7 @@
 //!
 //! Everything else (panel, renderer, loader) is the desktop's code. What the
 //! browser can't do is named in the panel: it has no blocking GPU read-back,
-//! so the heat-map and the NaN overlay stay desktop-only.
+//! so the heat-map and the NaN overlay read back asynchronously (`layers.rs`).
 
 use std::cell::RefCell;
 use std::rc::Rc;
@@ -164,6 +164,22 @@ pub fn publish(app: &PhongApp, ctx: &egui::Context, viewport: Option<egui::Rect>
     );
     set("shading", app.scene.shading.name().into());
     set("link", app.readout.link.clone().into());
+    if let Some((mean, max)) = app.readout.heat {
+        let a = js_sys::Array::new();
+        a.push(&JsValue::from_f64(mean));
+        a.push(&JsValue::from_f64(max));
+        set("heat", a.into());
+    }
+    if let Some(n) = app.readout.nan_pixels {
+        set("nanPixels", JsValue::from_f64(n as f64));
+    }
+    set(
+        "message",
+        app.readout
+            .auto_message
+            .clone()
+            .map_or(JsValue::NULL, JsValue::from),
+    );
     set(
         "linkNote",
         app.readout

@@ -336,6 +336,23 @@ for (const run of RUNS) {
     await page.mouse.move(10, 10);
     h = await settle(page, (s) => s.frames > framesBefore);
     check(h.triangles === 12, `and the page still runs with the Box on screen (${h.triangles} triangles)`);
+
+    // The heat-map and the NaN overlay read back asynchronously in the
+    // browser too: Gouraud against Phong on the seed.
+    [cx, cy] = await center(page, h, 'Gouraud');
+    await page.mouse.click(cx, cy);
+    [cx, cy] = await center(page, h, 'Accuracy');
+    await page.mouse.click(cx, cy);
+    h = await settle(page, (s) => !!s.widgets['NaN overlay']);
+    [cx, cy] = await center(page, h, 'NaN overlay');
+    await page.mouse.click(cx, cy);
+    h = await settle(page, (s) => s.nanPixels !== undefined || !!s.message);
+    [cx, cy] = await center(page, h, 'vs Phong');
+    await page.mouse.click(cx, cy);
+    h = await settle(page, (s) => !!s.heat);
+    check(h.heat[1] > 0, `the heat-map arrives in the browser: mean ${h.heat[0].toFixed(2)}, max ${h.heat[1].toFixed(1)} levels`);
+    check(h.nanPixels === 0 || /EXT_color_buffer_float/.test(h.message ?? ''),
+      `the NaN overlay arrives (${h.nanPixels} pixels flagged) or says why not: "${h.message ?? ''}"`);
     check(errors.length === 0, `no console errors${errors.length ? ': ' + errors.join(' | ') : ''}`);
   } catch (e) {
     check(false, `${run.name}: ${e.message}`);
