@@ -316,3 +316,108 @@ fn the_command_line_refuses_bad_links_and_mixing_with_flags() {
         "{err}"
     );
 }
+
+/// `render --link "$(phong-lab link FLAGS)"` gives bit for bit the pixels of
+/// `render FLAGS`, for flag sets that together cover every parameter.
+#[test]
+fn a_link_renders_exactly_as_the_flags_it_was_made_from() {
+    let spot = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/spot.glb");
+    let sets: &[&[&str]] = &[
+        &[
+            "--scene",
+            "torus",
+            "--segments",
+            "20",
+            "--shading",
+            "flat",
+            "--specular",
+            "blinn",
+        ],
+        &[
+            "--ka",
+            "0.1,0.2,0.3",
+            "--kd",
+            "0.4,0.5,0.6",
+            "--ks",
+            "0.7,0.8,0.9",
+            "--n",
+            "33.3",
+            "--ia",
+            "0.05,0.1,0.2",
+        ],
+        &[
+            "--light-pos",
+            "5,6,7",
+            "--light-color",
+            "0.9,0.1,0.5",
+            "--point-light",
+            "1,2,3@0.2,0.2,0.2",
+            "--dir-light",
+            "0,1,1",
+            "--attenuation",
+            "0.01,0.001",
+        ],
+        &[
+            "--no-ambient",
+            "--no-specular",
+            "--double-sided",
+            "--light-kind",
+            "directional",
+            "--shading",
+            "gouraud",
+        ],
+        &[
+            "--camera-eye",
+            "3,4,20",
+            "--camera-target",
+            "1,0,0",
+            "--fov",
+            "50",
+            "--no-diffuse",
+        ],
+        &[
+            "--scene",
+            spot,
+            "--no-vertex-colors",
+            "--smooth-normals",
+            "--shading",
+            "gouraud",
+        ],
+    ];
+    let dir = std::env::temp_dir().join(format!("phong-lab-linkset-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for (i, flags) in sets.iter().enumerate() {
+        let o = phong_lab(&[&["link"][..], flags].concat());
+        assert!(
+            o.status.success(),
+            "{flags:?}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        let link = String::from_utf8(o.stdout).unwrap().trim().to_string();
+        let (a, b) = (
+            dir.join(format!("{i}-link.png")),
+            dir.join(format!("{i}-flags.png")),
+        );
+        let render = |args: &[&str], out: &std::path::Path| {
+            let o = phong_lab(
+                &[
+                    &["render", "--size", "80x60", "--out", out.to_str().unwrap()][..],
+                    args,
+                ]
+                .concat(),
+            );
+            assert!(
+                o.status.success(),
+                "{args:?}: {}",
+                String::from_utf8_lossy(&o.stderr)
+            );
+            image::open(out).unwrap().to_rgba8()
+        };
+        let from_link = render(&["--link", &link], &a);
+        let from_flags = render(flags, &b);
+        assert!(
+            from_link == from_flags,
+            "{flags:?} → {link}: the pixels differ"
+        );
+    }
+}

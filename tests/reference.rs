@@ -4,7 +4,7 @@ mod common;
 
 use glam::{DVec3, DVec4};
 use phong_lab::metric::{self, compare};
-use phong_lab::model::{self, NormalHandling};
+use phong_lab::model::{self, NormalHandling, SpecularModel};
 use phong_lab::reference::raycast;
 use phong_lab::scene::{ModelChoice, Scene, Shading};
 
@@ -46,20 +46,30 @@ fn over_three(gpu: &metric::CoverageImage, reference: &metric::CoverageImage) ->
         .count()
 }
 
-fn gpu_vs_reference(shading: Shading) -> (metric::Comparison, usize) {
+fn gpu_vs_reference(shading: Shading, specular: SpecularModel) -> (metric::Comparison, usize) {
     let ctx = common::gpu();
     let mut scene = Scene::seed();
     scene.shading = shading;
+    scene.material.specular = specular;
     let gpu = metric::from_rgba8(&common::render_rgba8(ctx, &scene, W, H));
     let reference = common::reference(&scene, W, H);
     (compare(&gpu, &reference), over_three(&gpu, &reference))
 }
 
+/// The seed in `shading` under each specular model, held to the same
+/// bounds: the arithmetic above does not depend on which cosine is raised.
 fn check(shading: Shading) {
-    let (c, over) = gpu_vs_reference(shading);
+    for specular in SpecularModel::ALL {
+        check_one(shading, specular);
+    }
+}
+
+fn check_one(shading: Shading, specular: SpecularModel) {
+    let (c, over) = gpu_vs_reference(shading, specular);
     eprintln!(
-        "{}: {} pixels, mean {:.3}, p99 {:.1}, max {:.1} levels, {over} over 3; coverage differs on {} pixels",
+        "{} ({}): {} pixels, mean {:.3}, p99 {:.1}, max {:.1} levels, {over} over 3; coverage differs on {} pixels",
         shading.name(),
+        specular.name(),
         c.shading.count,
         c.shading.mean,
         c.shading.p99,

@@ -184,6 +184,7 @@ impl PhongApp {
 #[derive(Default)]
 struct WebState {
     picked: web::Picked,
+    file_input: web::FileInput,
     address: web::Address,
     frames: u64,
     first_frame_ms: Option<f64>,
@@ -925,6 +926,8 @@ impl eframe::App for PhongApp {
         self.readout.frame_ms = started.elapsed().as_secs_f32() * 1000.0;
         #[cfg(target_arch = "wasm32")]
         {
+            let open = panel::widget_rect(ui.ctx(), "Open file");
+            web::place_file_input(&mut self.web.file_input, &self.web.picked, ui.ctx(), open);
             self.web.frames += 1;
             if drawn.is_some() && self.web.first_frame_ms.is_none() {
                 self.web.first_frame_ms = Some(web::now_ms());

@@ -93,10 +93,25 @@ pub fn open_file_dialog(picked: &Picked, ctx: &egui::Context, accept: &str) {
     };
     input.set_type("file");
     input.set_accept(accept);
+    let on_change = read_on_change(&input, picked, ctx);
+    input.set_onchange(Some(on_change.as_ref().unchecked_ref()));
+    // The input lives as long as the page: one small closure per dialog.
+    on_change.forget();
+    input.click();
+}
+
+/// The closure that reads the files `input` was given into `picked` and
+/// wakes the UI; the input is emptied after, so picking the same file
+/// again is a change too.
+fn read_on_change(
+    input: &web_sys::HtmlInputElement,
+    picked: &Picked,
+    ctx: &egui::Context,
+) -> Closure<dyn FnMut()> {
     let picked = picked.clone();
     let ctx = ctx.clone();
     let target = input.clone();
-    let on_change = Closure::<dyn FnMut()>::new(move || {
+    Closure::<dyn FnMut()>::new(move || {
         let Some(files) = target.files() else { return };
         for i in 0..files.length() {
             let Some(file) = files.get(i) else { continue };
@@ -127,11 +142,83 @@ pub fn open_file_dialog(picked: &Picked, ctx: &egui::Context, accept: &str) {
                 ctx.request_repaint();
             });
         }
-    });
-    input.set_onchange(Some(on_change.as_ref().unchecked_ref()));
-    // The input lives as long as the page: one small closure per dialog.
-    on_change.forget();
-    input.click();
+        // The files are held above; emptied, the same file picked again is a change.
+        target.set_value("");
+    })
+}
+
+/// The page's own file input, laid transparently over the panel's "Open
+/// file…" button, so that the user's click lands on the input itself.
+///
+/// Why: the button used to call `click()` on a detached input from inside
+/// eframe's frame callback (a `requestAnimationFrame` after the pointer
+/// event), not inside the user's click. A file chooser needs the click's
+/// transient user activation, which Chromium consumes when a chooser opens;
+/// whether the frame that handles the next click still runs inside a fresh
+/// activation depends on timing. That is the likely cause of the known bug
+/// (after one chooser closed, the next click often opened nothing), not a
+/// proven one: in two instrumented runs today (2026-12-14) it did not
+/// happen at all. A click on a real input in the page opens its chooser by
+/// the browser's own rules, whatever the frame timing, so the cause is
+/// removed rather than worked around.
+#[derive(Default)]
+pub struct FileInput {
+    input: Option<web_sys::HtmlInputElement>,
+    placed: Option<egui::Rect>,
+}
+
+/// Puts the page's file input over `rect` (the button, in CSS pixels of the
+/// canvas), creating it the first time; hides it while the button isn't drawn.
+pub fn place_file_input(
+    slot: &mut FileInput,
+    picked: &Picked,
+    ctx: &egui::Context,
+    rect: Option<egui::Rect>,
+) {
+    if slot.placed == rect && slot.input.is_some() {
+        return;
+    }
+    let Some(document) = web_sys::window().and_then(|w| w.document()) else {
+        return;
+    };
+    if slot.input.is_none() {
+        let Ok(input) = document
+            .create_element("input")
+            .map(|e| e.unchecked_into::<web_sys::HtmlInputElement>())
+        else {
+            return;
+        };
+        input.set_type("file");
+        input.set_accept(".glb,.gltf,.json");
+        input.set_title("Open a .glb or .gltf file (or a .json preset)");
+        let on_change = read_on_change(&input, picked, ctx);
+        input.set_onchange(Some(on_change.as_ref().unchecked_ref()));
+        on_change.forget();
+        if let Some(body) = document.body() {
+            let _ = body.append_child(&input);
+        }
+        slot.input = Some(input);
+    }
+    let Some(input) = &slot.input else { return };
+    let (left, top) = document
+        .get_element_by_id(CANVAS_ID)
+        .map(|c| {
+            let r = c.get_bounding_client_rect();
+            (r.left(), r.top())
+        })
+        .unwrap_or((0.0, 0.0));
+    let style = match rect {
+        Some(r) => format!(
+            "position:fixed;left:{}px;top:{}px;width:{}px;height:{}px;opacity:0;cursor:pointer;margin:0;padding:0;z-index:10",
+            left + f64::from(r.min.x),
+            top + f64::from(r.min.y),
+            r.width(),
+            r.height()
+        ),
+        None => "display:none".into(),
+    };
+    let _ = input.set_attribute("style", &style);
+    slot.placed = rect;
 }
 
 /// What the browser test reads each frame from `window.phongLab`: the

@@ -191,6 +191,10 @@ async function linkPages(browser) {
     let h = await settle(page, (s) => s.viewport && s.link !== undefined);
     check(h.shading === 'gouraud' && h.link === 'v1&sh=gouraud&n=128',
       `a link opens its scene: ${h.shading}, "${h.link}"`);
+    const [, , w, hgt] = h.viewport;
+    const cLink = compare(await shot(page, h), nativeRender(w, hgt, ['--link', 'v1&sh=gouraud&n=128']));
+    check(cLink.disagreeing <= MAX_DISAGREEING && cLink.mean <= MAX_MEAN,
+      `the link's page matches render --link of the same fragment: ${describe(cLink)}`);
     const historyBefore = await page.evaluate(() => history.length);
     const [cx, cy] = await center(page, h, 'Flat');
     await page.mouse.click(cx, cy);
@@ -287,10 +291,9 @@ for (const run of RUNS) {
 
     // A real click on "Open file…" and the browser's file chooser: a bad file
     // shows its error and the scene stays; a good one loads.
-    // Known bug, not fixed: after one file chooser has closed, the next click
-    // on "Open file…" often does not open a chooser (seen on both backends;
-    // the second pick below needs a second click in most runs). A user would
-    // click again, and so does the test, printing a note when it had to.
+    // The button is covered by the page's own file input (src/app/web.rs,
+    // FileInput), so the real click opens the chooser itself: every pick,
+    // the second included, must open on the first click.
     const pick = async (file) => {
       const [x, y] = await center(page, h, 'Open file');
       for (let attempt = 1; ; attempt++) {
@@ -298,7 +301,7 @@ for (const run of RUNS) {
         await page.mouse.click(x, y);
         try {
           const chooser = await opened;
-          if (attempt > 1) console.log(`note: the file chooser for ${file} opened on click ${attempt}`);
+          check(attempt === 1, `the file chooser for ${file} opened on the first click (click ${attempt})`);
           await chooser.setFiles(file);
           return;
         } catch (e) {
@@ -338,7 +341,9 @@ for (const run of RUNS) {
     check(h.triangles === 12, `and the page still runs with the Box on screen (${h.triangles} triangles)`);
 
     // The heat-map and the NaN overlay read back asynchronously in the
-    // browser too: Gouraud against Phong on the seed.
+    // browser too: Gouraud against Phong (the section needs a taller page).
+    await page.setViewportSize({ width: 1000, height: 900 });
+    h = await settle(page);
     [cx, cy] = await center(page, h, 'Gouraud');
     await page.mouse.click(cx, cy);
     [cx, cy] = await center(page, h, 'Accuracy');
