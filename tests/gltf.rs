@@ -400,18 +400,75 @@ fn quantized_files_render_like_their_source() {
     }
 }
 
-/// Compressed meshes not decoded yet are refused by the extension's name.
+/// Draco is not decoded: refused by the extension's name.
 #[test]
-fn compressed_files_are_refused_by_the_extension_they_require() {
+fn draco_files_are_refused_by_the_extension_they_require() {
     let real = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/gltf_real");
-    for (file, extension) in [
-        ("suzanne.gltfpack-c.glb", "EXT_meshopt_compression"),
-        ("suzanne.draco.glb", "KHR_draco_mesh_compression"),
-    ] {
-        let err = gltf_import::load_file(&real.join(file), None)
-            .err()
-            .unwrap()
-            .to_string();
-        assert!(err.contains(extension) && err.contains(file), "{err}");
+    let file = "suzanne.draco.glb";
+    let err = gltf_import::load_file(&real.join(file), None)
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(
+        err.contains("KHR_draco_mesh_compression") && err.contains(file),
+        "{err}"
+    );
+}
+
+/// `EXT_meshopt_compression` from gltfpack: `-c` (attribute and triangle
+/// codecs, no filters) decodes to exactly the mesh gltfpack writes without
+/// `-c` from the same source; `-cc` (octahedral normals, exponential
+/// positions) renders like its uncompressed twin.
+#[test]
+fn meshopt_files_decode_to_what_gltfpack_wrote_uncompressed() {
+    let real = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/gltf_real");
+    let load =
+        |f: &str| gltf_import::load_file(&real.join(f), None).unwrap_or_else(|e| panic!("{e}"));
+    let (c, plain) = (load("suzanne.gltfpack-c.glb"), load("suzanne.gltfpack.glb"));
+    // The triangle codec keeps each triangle and its winding, not which
+    // corner comes first (meshoptimizer's encoder rotates them): compare
+    // each triangle from its smallest index.
+    let canonical = |ix: &[u32]| -> Vec<[u32; 3]> {
+        ix.chunks_exact(3)
+            .map(|t| {
+                let k = (0..3).min_by_key(|&k| t[k]).unwrap_or(0);
+                [t[k], t[(k + 1) % 3], t[(k + 2) % 3]]
+            })
+            .collect()
+    };
+    assert_eq!(canonical(&c.mesh.indices), canonical(&plain.mesh.indices));
+    let bits = |v: &[glam::Vec3]| {
+        v.iter()
+            .map(|p| p.to_array().map(f32::to_bits))
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(bits(&c.mesh.positions), bits(&plain.mesh.positions));
+    assert_eq!(bits(&c.mesh.normals), bits(&plain.mesh.normals));
+    // With filters: lossy by design, within what the filters keep.
+    let ctx = common::gpu();
+    let filtered = std::fs::read(real.join("spot.gltfpack-cc-vpf.glb")).unwrap();
+    let twin = std::fs::read(real.join("spot.gltfpack-vpf.glb")).unwrap();
+    let like =
+        Scene::from_import(gltf_import::load_bytes(&twin, "twin", Resources::None, None).unwrap());
+    for shading in [Shading::Gouraud, Shading::Phong] {
+        let (_, a) = render_like(ctx, &filtered, &like, shading);
+        let (_, b) = render_like(ctx, &twin, &like, shading);
+        let cmp = metric::compare(&a, &b);
+        eprintln!("spot -cc {}: {cmp:?}", shading.name());
+        // The octahedral filter re-encodes every 8-bit normal, each up to
+        // one step (0.45°) off: at most 5.5 levels on the lobe's steepest
+        // slope (the quantized files' max 6, above); off the highlight,
+        // diffuse moves by at most 0.7·sin(0.45°)·255 = 1.4 levels, plus
+        // one rounding flip: p99 ≤ 3, mean ≤ 0.5. Measured: max 5, p99 2,
+        // mean 0.40 (Gouraud).
+        assert!(
+            cmp.shading.max <= 6.0 && cmp.shading.p99 <= 3.0 && cmp.shading.mean <= 0.5,
+            "{}: {cmp:?}",
+            shading.name()
+        );
+        assert!(
+            cmp.geometric_pixels() * 1000 <= cmp.shading.count,
+            "{cmp:?}"
+        );
     }
 }

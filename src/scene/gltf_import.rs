@@ -23,6 +23,7 @@ use super::{Light, LightKind, Mesh, read};
 
 /// Extensions a file may require that phong-lab honours (or may ignore safely).
 pub const SUPPORTED_REQUIRED_EXTENSIONS: &[&str] = &[
+    "EXT_meshopt_compression",
     "KHR_lights_punctual",
     "KHR_materials_specular",
     "KHR_mesh_quantization",
@@ -265,7 +266,7 @@ fn load_inner(
             json.len()
         )));
     }
-    let gltf = parse_document(bytes, file)?;
+    let (gltf, compression) = parse_document(bytes, file)?;
     let doc = &gltf.document;
     check_required_extensions(doc).map_err(|e| invalid(e.0))?;
     let parent = check_hierarchy(doc).map_err(|e| invalid(e.0))?;
@@ -274,7 +275,14 @@ fn load_inner(
     // before a byte of it is allocated.
     let mut budget = Budget::new(limit);
     plan(doc, &scene, &mut budget).map_err(|e| invalid(e.0))?;
-    let buffers = load_buffers(doc, gltf.blob.as_deref(), file, &resources, &mut budget)?;
+    let buffers = load_buffers(
+        doc,
+        gltf.blob.as_deref(),
+        file,
+        &resources,
+        &mut budget,
+        &compression,
+    )?;
     check_views_and_accessors(doc, &buffers, file)?;
     let mut out = Imported {
         mesh: Mesh {
@@ -547,7 +555,7 @@ fn container(bytes: &[u8]) -> Result<Chunks<'_>, gltf::Error> {
 /// Parses the JSON (and GLB container), normalizes it ([`normalize`]),
 /// runs phong-lab's own checks, then validates it with the gltf crate's
 /// rules less what the spec allows.
-fn parse_document(bytes: &[u8], file: &str) -> Result<gltf::Gltf, LoadError> {
+fn parse_document(bytes: &[u8], file: &str) -> Result<(gltf::Gltf, Compression), LoadError> {
     let parse = |reason: String| LoadError::Parse {
         file: file.to_string(),
         reason,
@@ -559,6 +567,8 @@ fn parse_document(bytes: &[u8], file: &str) -> Result<gltf::Gltf, LoadError> {
     drop(text);
     normalize(&mut value);
     check_raw_indices(&value).map_err(|e| invalid(e.0))?;
+    let compression =
+        Compression::of(&value, bytes.starts_with(b"glTF")).map_err(|e| invalid(e.0))?;
     let json: gltf::json::Root = serde_path_to_error::deserialize(value)
         .map_err(|e| parse(format!("{}: {}", e.path(), e.inner())))?;
     // gltf-json's validation indexes a primitive's POSITION accessor without
@@ -570,9 +580,107 @@ fn parse_document(bytes: &[u8], file: &str) -> Result<gltf::Gltf, LoadError> {
         reason,
     })?;
     validate(&json).map_err(|e| invalid(e.0))?;
-    Ok(gltf::Gltf {
+    let gltf = gltf::Gltf {
         document: gltf::Document::from_json_without_validation(json),
         blob,
+    };
+    Ok((gltf, compression))
+}
+
+/// A buffer view compressed with `EXT_meshopt_compression`: where its
+/// compressed bytes are and how to decode them.
+struct Compressed {
+    view: usize,
+    buffer: usize,
+    offset: u64,
+    length: u64,
+    stride: u64,
+    count: u64,
+    mode: super::meshopt::Mode,
+    filter: super::meshopt::Filter,
+}
+
+/// The file's meshopt-compressed views, and the buffers that only hold
+/// their decoded data (placeholders with no bytes of their own).
+#[derive(Default)]
+struct Compression {
+    views: Vec<Compressed>,
+    placeholders: HashSet<usize>,
+}
+
+impl Compression {
+    /// Read from the JSON, before the typed parse (gltf-json keeps unknown
+    /// extensions only as raw values).
+    fn of(value: &serde_json::Value, glb: bool) -> Result<Self, Invalid> {
+        const EXT: &str = "EXT_meshopt_compression";
+        let list = |k: &str| {
+            value
+                .get(k)
+                .and_then(|v| v.as_array())
+                .cloned()
+                .unwrap_or_default()
+        };
+        let buffers = list("buffers");
+        let mut out = Compression::default();
+        for (i, b) in buffers.iter().enumerate() {
+            if b.pointer(&format!("/extensions/{EXT}/fallback"))
+                .and_then(|f| f.as_bool())
+                == Some(true)
+            {
+                out.placeholders.insert(i);
+            }
+        }
+        for (i, v) in list("bufferViews").iter().enumerate() {
+            let Some(ext) = v.pointer(&format!("/extensions/{EXT}")) else {
+                continue;
+            };
+            let c = compressed(i, ext)?;
+            let parent = v.get("buffer").and_then(|b| b.as_u64()).unwrap_or(0) as usize;
+            // A parent with no bytes of its own (no URI, and not a GLB's
+            // chunk 0) is filled by decoding.
+            let has_bytes = buffers
+                .get(parent)
+                .is_some_and(|b| b.get("uri").is_some() || (glb && parent == 0));
+            if !has_bytes {
+                out.placeholders.insert(parent);
+            }
+            out.views.push(c);
+        }
+        Ok(out)
+    }
+}
+
+/// One view's `EXT_meshopt_compression` object, checked as the extension requires.
+fn compressed(view: usize, ext: &serde_json::Value) -> Result<Compressed, Invalid> {
+    use super::meshopt::{Filter, Mode};
+    let bad = |what: &str| {
+        Invalid(format!(
+            "buffer view {view}: EXT_meshopt_compression {what}"
+        ))
+    };
+    let num = |k: &str| ext.get(k).and_then(|v| v.as_u64());
+    let mode = match ext.get("mode").and_then(|m| m.as_str()) {
+        Some("ATTRIBUTES") => Mode::Attributes,
+        Some("TRIANGLES") => Mode::Triangles,
+        Some("INDICES") => Mode::Indices,
+        _ => return Err(bad("has no mode ATTRIBUTES, TRIANGLES or INDICES")),
+    };
+    let filter = match ext.get("filter").and_then(|m| m.as_str()) {
+        None | Some("NONE") => Filter::None,
+        Some("OCTAHEDRAL") => Filter::Octahedral,
+        Some("QUATERNION") => Filter::Quaternion,
+        Some("EXPONENTIAL") => Filter::Exponential,
+        Some(_) => return Err(bad("has an unknown filter")),
+    };
+    Ok(Compressed {
+        view,
+        buffer: num("buffer").ok_or_else(|| bad("has no buffer"))? as usize,
+        offset: num("byteOffset").unwrap_or(0),
+        length: num("byteLength").ok_or_else(|| bad("has no byteLength"))?,
+        stride: num("byteStride").ok_or_else(|| bad("has no byteStride"))?,
+        count: num("count").ok_or_else(|| bad("has no count"))?,
+        mode,
+        filter,
     })
 }
 
@@ -835,6 +943,7 @@ fn load_buffers(
     file: &str,
     resources: &Resources,
     budget: &mut Budget,
+    compression: &Compression,
 ) -> Result<Vec<Bytes>, LoadError> {
     let invalid = invalid_in(file);
     let blob: Option<Bytes> = blob.map(Arc::from);
@@ -845,7 +954,23 @@ fn load_buffers(
     }
     let mut files: HashMap<std::path::PathBuf, Bytes> = HashMap::new();
     let mut out = Vec::new();
+    let mut placeholders: Vec<(usize, Vec<u8>)> = Vec::new();
     for b in doc.buffers() {
+        if compression.placeholders.contains(&b.index()) {
+            // Zeros until the compressed views are decoded into it.
+            let len = b.length() as u64;
+            budget
+                .spend(len, || {
+                    format!(
+                        "buffer {} (decoded from EXT_meshopt_compression)",
+                        b.index()
+                    )
+                })
+                .map_err(|e| invalid(e.0))?;
+            placeholders.push((b.index(), vec![0; len as usize]));
+            out.push(Bytes::from(Vec::new()));
+            continue;
+        }
         let data = match b.source() {
             gltf::buffer::Source::Bin => blob.clone().ok_or_else(|| {
                 invalid(format!(
@@ -870,7 +995,72 @@ fn load_buffers(
         }
         out.push(data);
     }
+    for c in &compression.views {
+        decode_view(doc, c, &out, &mut placeholders).map_err(|e| invalid(e.0))?;
+    }
+    for (i, data) in placeholders {
+        out[i] = Bytes::from(data);
+    }
     Ok(out)
+}
+
+/// Decodes one compressed view into its placeholder parent (a view whose
+/// parent has bytes of its own is read from those, as any loader would).
+fn decode_view(
+    doc: &gltf::Document,
+    c: &Compressed,
+    buffers: &[Bytes],
+    placeholders: &mut [(usize, Vec<u8>)],
+) -> Result<(), Invalid> {
+    let at = |what: String| {
+        Invalid(format!(
+            "buffer view {}: EXT_meshopt_compression {what}",
+            c.view
+        ))
+    };
+    let view = doc
+        .views()
+        .nth(c.view)
+        .ok_or_else(|| at("names no view".into()))?;
+    let Some((_, parent)) = placeholders
+        .iter_mut()
+        .find(|(i, _)| *i == view.buffer().index())
+    else {
+        return Ok(());
+    };
+    if c.count.checked_mul(c.stride) != Some(view.length() as u64) {
+        return Err(at(format!(
+            "holds {} × {} bytes, but the view is {} bytes",
+            c.count,
+            c.stride,
+            view.length()
+        )));
+    }
+    let source = buffers
+        .get(c.buffer)
+        .and_then(|b| {
+            let start = usize::try_from(c.offset).ok()?;
+            b.get(start..start.checked_add(usize::try_from(c.length).ok()?)?)
+        })
+        .ok_or_else(|| {
+            at(format!(
+                "reads bytes {}+{} of buffer {}, which it does not hold",
+                c.offset, c.length, c.buffer
+            ))
+        })?;
+    let end = view.offset().checked_add(view.length());
+    let target = end
+        .and_then(|end| parent.get_mut(view.offset()..end))
+        .ok_or_else(|| at(format!("writes past buffer {}", view.buffer().index())))?;
+    super::meshopt::decode(
+        c.mode,
+        c.filter,
+        c.count as usize,
+        c.stride as usize,
+        source,
+        target,
+    )
+    .map_err(|e| at(e.0))
 }
 
 /// A `data:` URI's payload, decoded after its decoded size is budgeted.

@@ -11,6 +11,7 @@ pub mod hard_cases;
 pub mod limits;
 pub mod link;
 pub mod mesh;
+pub mod meshopt;
 pub mod read;
 pub mod seed;
 pub mod state;
