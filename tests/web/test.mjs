@@ -360,7 +360,7 @@ for (const run of RUNS) {
       `the NaN overlay arrives (${h.nanPixels} pixels flagged) or says why not: "${h.message ?? ''}"`);
     check(errors.length === 0, `no console errors${errors.length ? ': ' + errors.join(' | ') : ''}`);
   } catch (e) {
-    check(false, `${run.name}: ${e.message}`);
+    check(false, `${run.name}: ${e.message}${errors.length ? '; console errors: ' + errors.join(' | ') : ''}`);
   }
   // The bench and link pages are their own page loads: checked whatever happened above.
   try {
