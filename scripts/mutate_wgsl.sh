@@ -13,7 +13,10 @@ tests=(--test reference --test expectations --test lights --test hard_cases --te
 mutations=(
   'shaders/lighting.wgsl|s/c += frame.ambient.rgb \* frame.ka.rgb \* tint;/c += frame.ambient.rgb * frame.kd.rgb * tint;/|ambient term times k_d instead of k_a'
   'shaders/lighting.wgsl|s/return pow(rv, n);/return pow(rv, n + 1.0);/|exponent n + 1'
-  'shaders/lighting.wgsl|s/let r = reflect(-l, n);/let r = reflect(l, n);/|reflection vector flipped'
+  'shaders/lighting.wgsl|s/cosine = dot(reflect(-l, n), v);/cosine = dot(reflect(l, n), v);/|reflection vector flipped'
+  'shaders/lighting.wgsl|s/cosine = dot(n, safe_normalize(l + v));/cosine = dot(n, safe_normalize(l - v));/|Blinn-Phong half vector from L − V'
+  'shaders/lighting.wgsl|s/cosine = dot(n, safe_normalize(l + v));/cosine = dot(n, l + v);/|Blinn-Phong half vector not normalized'
+  'shaders/lighting.wgsl|s/cosine = dot(n, safe_normalize(l + v));/cosine = dot(reflect(-l, n), v);/|Blinn-Phong computing Phong'"'"'s R.V'
   'shaders/lighting.wgsl|s/let v = safe_normalize(-p);/let v = safe_normalize(p);/|view vector flipped'
   'shaders/lighting.wgsl|s/if n_dot_l > 0.0 {/if n_dot_l > -1.0 {/|the N.L gate removed'
   'shaders/lighting.wgsl|s/c += frame.kd.rgb \* tint \* n_dot_l;/c += frame.kd.rgb * tint;/|diffuse without N.L'

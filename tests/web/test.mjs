@@ -115,6 +115,19 @@ async function settle(page, pred = () => true, frames = 3) {
   throw new Error(`the app did not settle: ${JSON.stringify(await hook(page))}`);
 }
 
+// The hook once widget `name` has kept its rectangle for half a second.
+async function stableRect(page, name) {
+  let last = '', since = Date.now();
+  for (let i = 0; i < 200; i++) {
+    const h = await hook(page);
+    const r = JSON.stringify(h?.widgets?.[name] ?? null);
+    if (r !== last) { last = r; since = Date.now(); }
+    else if (r !== 'null' && Date.now() - since > 500) return h;
+    await page.waitForTimeout(50);
+  }
+  throw new Error(`widget ${name} never stayed in place: ${last}`);
+}
+
 async function shot(page, h) {
   const [x, y, w, hgt] = h.viewport;
   return PNG.sync.read(await page.screenshot({ clip: { x, y, width: w, height: hgt } }));
@@ -348,10 +361,13 @@ for (const run of RUNS) {
     await page.mouse.click(cx, cy);
     [cx, cy] = await center(page, h, 'Accuracy');
     await page.mouse.click(cx, cy);
-    h = await settle(page, (s) => !!s.widgets['NaN overlay']);
+    // Where timestamps exist (WebGPU) the section grows a GPU-time plot once
+    // the first time arrives, moving the checkbox down: wait until it stays.
+    h = await stableRect(page, 'NaN overlay');
     [cx, cy] = await center(page, h, 'NaN overlay');
     await page.mouse.click(cx, cy);
     h = await settle(page, (s) => s.nanPixels !== undefined || !!s.message);
+    h = await stableRect(page, 'vs Phong');
     [cx, cy] = await center(page, h, 'vs Phong');
     await page.mouse.click(cx, cy);
     h = await settle(page, (s) => !!s.heat);
