@@ -333,6 +333,11 @@ for (const run of RUNS) {
     h = await settle(page, (s) => s.triangles === 968);
     check(!h.error, `a good file from the picker loads: ${h.triangles} triangles (Suzanne has 968)`);
 
+    // A meshopt-compressed, quantized file (gltfpack -cc) decodes in the page too.
+    await dropFile(page, 'spot.gltfpack-cc-vpf.glb', readFileSync('tests/gltf_real/spot.gltfpack-cc-vpf.glb'));
+    h = await settle(page, (s) => s.triangles === 5856 || !!s.error);
+    check(h.triangles === 5856 && !h.error, `a dropped meshopt-compressed .glb loads: ${h.triangles} triangles (Spot has 5856) ${h.error ?? ''}`);
+
     // A file dropped on the page goes to the same loader.
     await dropFile(page, 'Box.glb', readFileSync('assets/Box.glb'));
     h = await settle(page, (s) => s.triangles === 12);
