@@ -43,6 +43,13 @@ pub struct Layers {
     nan_key: Option<Vec<u8>>,
 }
 
+impl Layers {
+    /// Whether a heat-map and an overlay read are under way (for the browser test's hook).
+    pub fn pending(&self) -> (bool, bool) {
+        (self.heat.is_some(), self.nan.is_some())
+    }
+}
+
 impl PhongApp {
     /// Everything a layer's picture depends on: the uniforms (material,
     /// lights, camera, transform, terms), the mesh, the scheme and switches,

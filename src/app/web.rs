@@ -257,6 +257,10 @@ pub fn publish(app: &PhongApp, ctx: &egui::Context, viewport: Option<egui::Rect>
         a.push(&JsValue::from_f64(max));
         set("heat", a.into());
     }
+    let (heat_pending, nan_pending) = app.layers.pending();
+    set("nanOn", JsValue::from_bool(app.view.nan_overlay));
+    set("heatPending", JsValue::from_bool(heat_pending));
+    set("nanPending", JsValue::from_bool(nan_pending));
     if let Some(n) = app.readout.nan_pixels {
         set("nanPixels", JsValue::from_f64(n as f64));
     }

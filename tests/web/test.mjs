@@ -310,7 +310,8 @@ for (const run of RUNS) {
     const pick = async (file) => {
       const [x, y] = await center(page, h, 'Open file');
       for (let attempt = 1; ; attempt++) {
-        const opened = page.waitForEvent('filechooser', { timeout: 5000 });
+        // 20 s: software WebGPU can take seconds per frame, and the click waits for one.
+        const opened = page.waitForEvent('filechooser', { timeout: 20000 });
         await page.mouse.click(x, y);
         try {
           const chooser = await opened;
@@ -371,7 +372,9 @@ for (const run of RUNS) {
     h = await stableRect(page, 'NaN overlay');
     [cx, cy] = await center(page, h, 'NaN overlay');
     await page.mouse.click(cx, cy);
-    h = await settle(page, (s) => s.nanPixels !== undefined || !!s.message);
+    h = await settle(page, (s) => s.nanPixels !== undefined || !!s.message).catch(async (e) => {
+      throw new Error(`${e.message}; layers: ${JSON.stringify(await hook(page).then((s) => [s.nanOn, s.nanPending, s.heatPending]))}`);
+    });
     h = await stableRect(page, 'vs Phong');
     [cx, cy] = await center(page, h, 'vs Phong');
     await page.mouse.click(cx, cy);
