@@ -45,6 +45,7 @@ pub struct Layers {
 
 impl Layers {
     /// Whether a heat-map and an overlay read are under way (for the browser test's hook).
+    #[cfg_attr(not(target_arch = "wasm32"), allow(dead_code))]
     pub fn pending(&self) -> (bool, bool) {
         (self.heat.is_some(), self.nan.is_some())
     }

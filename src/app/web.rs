@@ -152,15 +152,14 @@ fn read_on_change(
 ///
 /// Why: the button used to call `click()` on a detached input from inside
 /// eframe's frame callback (a `requestAnimationFrame` after the pointer
-/// event), not inside the user's click. A file chooser needs the click's
-/// transient user activation, which Chromium consumes when a chooser opens;
-/// whether the frame that handles the next click still runs inside a fresh
-/// activation depends on timing. That is the likely cause of the known bug
-/// (after one chooser closed, the next click often opened nothing), not a
-/// proven one: in two instrumented runs today (2026-12-14) it did not
-/// happen at all. A click on a real input in the page opens its chooser by
-/// the browser's own rules, whatever the frame timing, so the cause is
-/// removed rather than worked around.
+/// event), not inside the user's click, and a file chooser needs the
+/// click's transient user activation. A click on a real input in the page
+/// opens its chooser by the browser's own rules, whatever the frame timing.
+///
+/// It did not cure the known bug, which therefore has another cause: with
+/// this input under the pointer, the browser test (Playwright, headless
+/// Chromium 156) still saw one pick in four need a second click, in two of
+/// three runs on 2026-12-14, on either backend. Not diagnosed further.
 #[derive(Default)]
 pub struct FileInput {
     input: Option<web_sys::HtmlInputElement>,
