@@ -155,7 +155,7 @@ fn phong_model(p: vec3<f32>, n_in: vec3<f32>, tint: vec3<f32>) -> vec3<f32> {
     let v = safe_normalize(-p);
     var c = vec3<f32>(0.0);
 #if AMBIENT
-    c += frame.ambient.rgb * frame.kd.rgb * tint;
+    c += frame.ambient.rgb * frame.ka.rgb * tint;
 #endif
 #if POINT_LIGHTS
     for (var i = 0u; i < POINT_LIGHT_COUNT; i++) {
