@@ -653,3 +653,28 @@ fn a_load_fits_an_address_space_of_its_budget_plus_a_gibibyte() {
         "the load did not fit in {limit} bytes of address space: {err}"
     );
 }
+
+/// A JSON past 64 MiB is refused by its size before it is parsed (cargo
+/// mutants found this cap untested: disabling it passed every test).
+#[test]
+fn a_json_past_its_cap_is_refused_before_it_is_parsed() {
+    let cap = gltf_import::MAX_JSON_BYTES;
+    let mut text = String::with_capacity(cap + 64);
+    text.push_str(r#"{"asset":{"version":"2.0"}"#);
+    text.extend(std::iter::repeat_n(' ', cap));
+    text.push('}');
+    let err = gltf_import::load_bytes(
+        text.as_bytes(),
+        "big.gltf",
+        gltf_import::Resources::None,
+        None,
+    )
+    .err()
+    .expect("refused")
+    .to_string();
+    // The cap's own message: refused by its length, not by what a parse found.
+    assert!(
+        err.contains("big.gltf") && err.contains(&format!("more than the {cap} accepted")),
+        "{err}"
+    );
+}
