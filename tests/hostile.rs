@@ -663,15 +663,15 @@ fn a_json_past_its_cap_is_refused_before_it_is_parsed() {
     text.push_str(r#"{"asset":{"version":"2.0"}"#);
     text.extend(std::iter::repeat_n(' ', cap));
     text.push('}');
-    let err = gltf_import::load_bytes(
+    let Err(err) = gltf_import::load_bytes(
         text.as_bytes(),
         "big.gltf",
         gltf_import::Resources::None,
         None,
-    )
-    .err()
-    .expect("refused")
-    .to_string();
+    ) else {
+        panic!("a {} byte JSON loaded", text.len());
+    };
+    let err = err.to_string();
     // The cap's own message: refused by its length, not by what a parse found.
     assert!(
         err.contains("big.gltf") && err.contains(&format!("more than the {cap} accepted")),
