@@ -678,3 +678,22 @@ fn a_json_past_its_cap_is_refused_before_it_is_parsed() {
         "{err}"
     );
 }
+
+/// A material's base colour reaches the mesh as vertex colours (cargo
+/// mutants found that dropping the colour list a load starts with passed
+/// every test: no test file had a coloured material).
+#[test]
+fn a_materials_base_colour_becomes_the_vertex_colour() {
+    let d = document(|d| {
+        d["materials"] =
+            json!([{"pbrMetallicRoughness": {"baseColorFactor": [1.0, 0.25, 0.0, 1.0]}}]);
+        d["meshes"][0]["primitives"][0]["material"] = json!(0);
+    });
+    let imported = load(&d).unwrap_or_else(|e| panic!("{e}"));
+    let colors = imported.mesh.colors.expect("the mesh has vertex colours");
+    assert_eq!(colors.len(), 3);
+    assert!(
+        colors.iter().all(|c| *c == glam::Vec3::new(1.0, 0.25, 0.0)),
+        "{colors:?}"
+    );
+}
