@@ -543,9 +543,22 @@ fn validate(json: &gltf::json::Root) -> Result<(), Invalid> {
 type Chunks<'a> = (std::borrow::Cow<'a, [u8]>, Option<Vec<u8>>);
 
 /// The JSON and the binary chunk, of a `.glb` or a `.gltf`.
-fn container(bytes: &[u8]) -> Result<Chunks<'_>, gltf::Error> {
+fn container(bytes: &[u8]) -> Result<Chunks<'_>, String> {
     if bytes.starts_with(b"glTF") {
-        let glb = gltf::Glb::from_slice(bytes)?;
+        // gltf 1.4.1 subtracts the header's 12 bytes from the declared
+        // length unchecked (binary.rs:252), which overflows, and panics in a
+        // build with overflow checks, when the length is under 12 (the
+        // fuzzer found it): refuse that here.
+        let declared = bytes
+            .get(8..12)
+            .map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]));
+        if declared.is_none_or(|n| n < 12) {
+            return Err(format!(
+                "the GLB header declares a total length of {} bytes, less than its own 12-byte header",
+                declared.unwrap_or(0)
+            ));
+        }
+        let glb = gltf::Glb::from_slice(bytes).map_err(|e| e.to_string())?;
         Ok((glb.json, glb.bin.map(|b| b.into_owned())))
     } else {
         Ok((std::borrow::Cow::Borrowed(bytes), None))
@@ -561,7 +574,7 @@ fn parse_document(bytes: &[u8], file: &str) -> Result<(gltf::Gltf, Compression),
         reason,
     };
     let invalid = invalid_in(file);
-    let (text, blob) = container(bytes).map_err(|e| parse(e.to_string()))?;
+    let (text, blob) = container(bytes).map_err(parse)?;
     let mut value: serde_json::Value =
         serde_json::from_slice(&text).map_err(|e| parse(format!("JSON error: {e}")))?;
     drop(text);
