@@ -1175,6 +1175,15 @@ fn check_views_and_accessors(
             .is_some_and(|end| end <= view.length())
     };
     for a in doc.accessors() {
+        // glTF requires count ≥ 1 (and sparse.count ≥ 1); gltf 1.4.1's
+        // readers compute `count - 1` unchecked, which panics in a build
+        // with overflow checks (the bytes fuzzer found it).
+        if a.count() == 0 || a.sparse().is_some_and(|s| s.count() == 0) {
+            return Err(invalid(format!(
+                "accessor {} has a count of 0 (or a sparse count of 0); glTF requires at least 1",
+                a.index()
+            )));
+        }
         // Elements may not overlap: the gltf crate asserts each one's bytes
         // fit in its stride (a stride of 11 for a 12-byte Vec3 panicked in
         // the fuzzer).
