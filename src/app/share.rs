@@ -128,8 +128,8 @@ impl PhongApp {
                 "copied {text} (after the web page's address, or `phong-lab view --link '{link}'`)"
             ));
         }
-        let json = State::of(&self.scene).to_json();
         if actions.save_preset {
+            let json = State::of(&self.scene).to_json();
             self.readout.link_note = Some(self.save_preset(&json));
         }
         if actions.open_preset {

@@ -82,22 +82,29 @@ pub fn start() {
 /// Opens the browser's file dialog; the chosen files arrive in `picked`,
 /// and a repaint is requested so an idle viewer loads them at once.
 pub fn open_file_dialog(picked: &Picked, ctx: &egui::Context, accept: &str) {
-    let Some(document) = web_sys::window().and_then(|w| w.document()) else {
-        return;
-    };
-    let Ok(input) = document
+    if let Some(input) = file_input(picked, ctx, accept) {
+        input.click();
+    }
+}
+
+/// A new `<input type=file>` taking `accept`, whose picked files go to
+/// `picked` (the input and its closure live as long as the page).
+fn file_input(
+    picked: &Picked,
+    ctx: &egui::Context,
+    accept: &str,
+) -> Option<web_sys::HtmlInputElement> {
+    let document = web_sys::window().and_then(|w| w.document())?;
+    let input = document
         .create_element("input")
-        .map(|e| e.unchecked_into::<web_sys::HtmlInputElement>())
-    else {
-        return;
-    };
+        .ok()?
+        .unchecked_into::<web_sys::HtmlInputElement>();
     input.set_type("file");
     input.set_accept(accept);
     let on_change = read_on_change(&input, picked, ctx);
     input.set_onchange(Some(on_change.as_ref().unchecked_ref()));
-    // The input lives as long as the page: one small closure per dialog.
     on_change.forget();
-    input.click();
+    Some(input)
 }
 
 /// The closure that reads the files `input` was given into `picked` and
@@ -181,18 +188,10 @@ pub fn place_file_input(
         return;
     };
     if slot.input.is_none() {
-        let Ok(input) = document
-            .create_element("input")
-            .map(|e| e.unchecked_into::<web_sys::HtmlInputElement>())
-        else {
+        let Some(input) = file_input(picked, ctx, ".glb,.gltf,.json") else {
             return;
         };
-        input.set_type("file");
-        input.set_accept(".glb,.gltf,.json");
         input.set_title("Open a .glb or .gltf file (or a .json preset)");
-        let on_change = read_on_change(&input, picked, ctx);
-        input.set_onchange(Some(on_change.as_ref().unchecked_ref()));
-        on_change.forget();
         if let Some(body) = document.body() {
             let _ = body.append_child(&input);
         }
