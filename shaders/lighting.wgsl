@@ -130,32 +130,41 @@ fn attenuation(d: vec3<f32>) -> f32 {
 }
 #endif
 
+// The model's value in two parts: what the tint (vertex colour, texel)
+// multiplies, the k_a and k_d terms, and the specular term, which it does
+// not. Gouraud interpolates them apart when a texture is sampled per fragment.
+struct Shade {
+    tinted: vec3<f32>,
+    specular: vec3<f32>,
+}
+
 // One light's diffuse and specular contribution. l is the unit direction
 // towards the light (or zero), n the unit normal (or zero), v towards the eye.
-fn light_term(n: vec3<f32>, v: vec3<f32>, l: vec3<f32>, radiance: vec3<f32>, tint: vec3<f32>) -> vec3<f32> {
-    var c = vec3<f32>(0.0);
+fn light_term(n: vec3<f32>, v: vec3<f32>, l: vec3<f32>, radiance: vec3<f32>, tint: vec3<f32>) -> Shade {
+    var s = Shade(vec3<f32>(0.0), vec3<f32>(0.0));
     let n_dot_l = dot(n, l);
     // No diffuse and no specular on the side facing away from the light.
     if n_dot_l > 0.0 {
 #if DIFFUSE
-        c += frame.kd.rgb * tint * n_dot_l;
+        s.tinted = radiance * (frame.kd.rgb * tint * n_dot_l);
 #endif
 #if SPECULAR
-        c += frame.ks.rgb * specular_power(specular_cosine(n, v, l), frame.params.x);
+        s.specular = radiance * (frame.ks.rgb * specular_power(specular_cosine(n, v, l), frame.params.x));
 #endif
     }
-    return radiance * c;
+    return s;
 }
 
-// The model at one surface point. p and n are in view space; n need not be
-// unit length (it is normalized here, with the guard above). tint is the
-// vertex colour, multiplying k_a and k_d (1 without vertex colours).
-fn phong_model(p: vec3<f32>, n_in: vec3<f32>, tint: vec3<f32>) -> vec3<f32> {
+// The model at one surface point, in its two parts. p and n are in view
+// space; n need not be unit length (it is normalized here, with the guard
+// above). tint is the vertex colour (1 without vertex colours; the texel
+// too, where it is known), multiplying k_a and k_d.
+fn phong_parts(p: vec3<f32>, n_in: vec3<f32>, tint: vec3<f32>) -> Shade {
     let n = safe_normalize(n_in);
     let v = safe_normalize(-p);
-    var c = vec3<f32>(0.0);
+    var s = Shade(vec3<f32>(0.0), vec3<f32>(0.0));
 #if AMBIENT
-    c += frame.ambient.rgb * frame.ka.rgb * tint;
+    s.tinted += frame.ambient.rgb * frame.ka.rgb * tint;
 #endif
 #if POINT_LIGHTS
     for (var i = 0u; i < POINT_LIGHT_COUNT; i++) {
@@ -164,16 +173,26 @@ fn phong_model(p: vec3<f32>, n_in: vec3<f32>, tint: vec3<f32>) -> vec3<f32> {
 #if ATTENUATION
         radiance *= attenuation(d);
 #endif
-        c += light_term(n, v, safe_normalize(d), radiance, tint);
+        let t = light_term(n, v, safe_normalize(d), radiance, tint);
+        s.tinted += t.tinted;
+        s.specular += t.specular;
     }
 #endif
 #if DIRECTIONAL_LIGHTS
     for (var i = 0u; i < DIRECTIONAL_LIGHT_COUNT; i++) {
         let light = frame.lights[POINT_LIGHT_COUNT + i];
-        c += light_term(n, v, light.vector.xyz, light.color.rgb, tint);
+        let t = light_term(n, v, light.vector.xyz, light.color.rgb, tint);
+        s.tinted += t.tinted;
+        s.specular += t.specular;
     }
 #endif
-    return c;
+    return s;
+}
+
+// The model at one surface point: both parts summed.
+fn phong_model(p: vec3<f32>, n_in: vec3<f32>, tint: vec3<f32>) -> vec3<f32> {
+    let s = phong_parts(p, n_in, tint);
+    return s.tinted + s.specular;
 }
 
 // Display value: the model's intensities, clamped, with no sRGB encoding

@@ -2,13 +2,17 @@
 // around `phong_model` (lighting.wgsl, which is prepended to this file).
 //
 // Mirrors the schemes in `src/model/raycast.rs`.
-// VERTEX_COLORS and DOUBLE_SIDED are always resolved at the text level.
+// VERTEX_COLORS, TEXTURED and DOUBLE_SIDED are always resolved at the text level.
 
 struct VertexIn {
     @location(0) position: vec3<f32>,
     @location(1) normal: vec3<f32>,
 #if VERTEX_COLORS
     @location(2) color: vec3<f32>,
+#endif
+#if TEXTURED
+    // (u, v, w): w = 1 where the vertex's material samples the texture, 0 where not.
+    @location(3) uv: vec3<f32>,
 #endif
 }
 
@@ -20,13 +24,37 @@ fn vertex_tint(v: VertexIn) -> vec3<f32> {
 #endif
 }
 
-// Gouraud: the model runs per vertex and the colour is interpolated.
+#if TEXTURED
+@group(1) @binding(0) var base_color_texture: texture_2d<f32>;
+@group(1) @binding(1) var base_color_sampler: sampler;
+
+// The base-colour texel at uvw.xy in linear light (the texture's sRGB format
+// decodes it before filtering), or 1 where w = 0. Sampled in uniform control
+// flow, before any branch, as implicit-derivative sampling requires.
+fn texel(uvw: vec3<f32>) -> vec3<f32> {
+    let t = textureSample(base_color_texture, base_color_sampler, uvw.xy).rgb;
+    return mix(vec3<f32>(1.0), t, uvw.z);
+}
+#endif
+
+// Gouraud: the model runs per vertex and the colour is interpolated. With a
+// texture, the tinted part and the specular part are interpolated apart and
+// the texel multiplies the first per fragment: the model is linear in the
+// tint, so this is the model with the texel as tint, interpolated as Gouraud
+// interpolates everything else.
 struct GouraudOut {
     @builtin(position) clip: vec4<f32>,
     @location(0) color: vec3<f32>,
 #if DOUBLE_SIDED
     // Two-sided lighting: the back face's colour, with the normal negated.
     @location(1) back_color: vec3<f32>,
+#endif
+#if TEXTURED
+    @location(2) specular: vec3<f32>,
+    @location(3) uv: vec3<f32>,
+#if DOUBLE_SIDED
+    @location(4) back_specular: vec3<f32>,
+#endif
 #endif
 }
 
@@ -38,21 +66,43 @@ fn vs_gouraud(v: VertexIn) -> GouraudOut {
     out.clip = frame.clip_from_local * vec4<f32>(v.position, 1.0);
     // Unclamped: the clamp happens per fragment, as a WebGL framebuffer
     // clamps gl_FragColor, so interpolation sees the model's intensities.
+#if TEXTURED
+    let front = phong_parts(p, n, vertex_tint(v));
+    out.color = front.tinted;
+    out.specular = front.specular;
+    out.uv = v.uv;
+#if DOUBLE_SIDED
+    let back = phong_parts(p, -n, vertex_tint(v));
+    out.back_color = back.tinted;
+    out.back_specular = back.specular;
+#endif
+#else
     out.color = phong_model(p, n, vertex_tint(v));
 #if DOUBLE_SIDED
     out.back_color = phong_model(p, -n, vertex_tint(v));
+#endif
 #endif
     return out;
 }
 
 @fragment
 fn fs_gouraud(in: GouraudOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
+#if TEXTURED
+    let t = texel(in.uv);
+#if DOUBLE_SIDED
+    if !front {
+        return display(in.back_color * t + in.back_specular);
+    }
+#endif
+    return display(in.color * t + in.specular);
+#else
 #if DOUBLE_SIDED
     if !front {
         return display(in.back_color);
     }
 #endif
     return display(in.color);
+#endif
 }
 
 // Phong: position and normal are interpolated (perspective-correct), and the
@@ -64,6 +114,9 @@ struct PhongOut {
     @location(0) view_pos: vec3<f32>,
     @location(1) view_normal: vec3<f32>,
     @location(2) tint: vec3<f32>,
+#if TEXTURED
+    @location(3) uv: vec3<f32>,
+#endif
 }
 
 @vertex
@@ -78,18 +131,25 @@ fn vs_phong(v: VertexIn) -> PhongOut {
     // zero-length and cancelling normals are hard cases.
     out.view_normal = safe_normalize(frame.normal_from_local * v.normal);
     out.tint = vertex_tint(v);
+#if TEXTURED
+    out.uv = v.uv;
+#endif
     return out;
 }
 
 @fragment
 fn fs_phong(in: PhongOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
+    var tint = in.tint;
+#if TEXTURED
+    tint *= texel(in.uv);
+#endif
     var n = in.view_normal;
 #if DOUBLE_SIDED
     if !front {
         n = -n;
     }
 #endif
-    return display(phong_model(in.view_pos, n, in.tint));
+    return display(phong_model(in.view_pos, n, tint));
 }
 
 // The benchmark's floor: the least a rasterizer can do with the scheme's own

@@ -14,7 +14,7 @@ use super::key::PipelineKey;
 use super::pass;
 use super::shader::{self, Specialization};
 use super::target::DEPTH_FORMAT;
-use super::uniforms::{COLOR_LAYOUT, Vertex};
+use super::uniforms::{COLOR_LAYOUT, UV_LAYOUT, Vertex};
 
 /// A pipeline built so far, for the variant inspector and the benchmark.
 #[derive(Clone, Debug)]
@@ -36,7 +36,7 @@ type Built = Result<(wgpu::RenderPipeline, web_time::Duration), RenderError>;
 /// Pipelines by key, and the builds under way.
 pub struct PipelineCache {
     mode: Specialization,
-    layout: wgpu::PipelineLayout,
+    layouts: Layouts,
     /// The uniforms' bind group, for the workers' warm-up draw.
     #[cfg_attr(target_arch = "wasm32", allow(dead_code))]
     bind_group: wgpu::BindGroup,
@@ -47,16 +47,32 @@ pub struct PipelineCache {
     pending: HashMap<PipelineKey, std::sync::mpsc::Receiver<Built>>,
 }
 
+/// The two pipeline layouts: the uniforms alone, and the uniforms with the
+/// base-colour texture and its sampler (group 1) for textured keys.
+#[derive(Clone)]
+pub struct Layouts {
+    /// Group 0: the frame's uniforms.
+    pub plain: wgpu::PipelineLayout,
+    /// Groups 0 and 1: the uniforms, then the texture and sampler.
+    pub textured: wgpu::PipelineLayout,
+}
+
+impl Layouts {
+    fn of(&self, key: PipelineKey) -> &wgpu::PipelineLayout {
+        if key.features.textured {
+            &self.textured
+        } else {
+            &self.plain
+        }
+    }
+}
+
 impl PipelineCache {
-    /// An empty cache for pipelines of `layout` under `mode`.
-    pub fn new(
-        mode: Specialization,
-        layout: wgpu::PipelineLayout,
-        bind_group: wgpu::BindGroup,
-    ) -> Self {
+    /// An empty cache for pipelines of `layouts` under `mode`.
+    pub fn new(mode: Specialization, layouts: Layouts, bind_group: wgpu::BindGroup) -> Self {
         PipelineCache {
             mode,
-            layout,
+            layouts,
             bind_group,
             pipelines: HashMap::new(),
             variants: Vec::new(),
@@ -91,14 +107,18 @@ impl PipelineCache {
             }
             let (tx, rx) = std::sync::mpsc::channel();
             let (device, queue) = (device.clone(), queue.clone());
-            let (layout, bind_group, mode) =
-                (self.layout.clone(), self.bind_group.clone(), self.mode);
+            let (layouts, bind_group, mode) =
+                (self.layouts.clone(), self.bind_group.clone(), self.mode);
             let wake = self.wake.clone();
             let spawned = std::thread::Builder::new()
                 .name("phong-lab pipeline".into())
                 .spawn(move || {
-                    let built = build_pipeline(&device, &layout, mode, key);
-                    if let Ok((pipeline, _)) = &built {
+                    let built = build_pipeline(&device, layouts.of(key), mode, key);
+                    // A textured pipeline's draw needs a texture bound: it
+                    // warms up at its first frame instead.
+                    if let Ok((pipeline, _)) = &built
+                        && !key.features.textured
+                    {
                         warm_up(&device, &queue, pipeline, &bind_group, key);
                     }
                     let _ = tx.send(built);
@@ -196,7 +216,7 @@ impl PipelineCache {
                 return Ok(true);
             }
         }
-        let (pipeline, took) = build_pipeline(device, &self.layout, self.mode, key)?;
+        let (pipeline, took) = build_pipeline(device, self.layouts.of(key), self.mode, key)?;
         self.adopt(key, pipeline, took);
         Ok(true)
     }
@@ -221,15 +241,21 @@ fn build_pipeline(
     });
     let (vs, fs) = key.features.program.entry_points();
     let f = &key.features;
+    // Fixed slots: 0 positions and normals, 1 colours, 2 texture
+    // coordinates; trailing unused slots are left off.
     let buffers = [
         Some(Vertex::LAYOUT),
         f.vertex_colors.then_some(COLOR_LAYOUT),
+        f.textured.then_some(UV_LAYOUT),
     ];
-    let buffers = if f.vertex_colors {
-        &buffers[..]
+    let used = if f.textured {
+        3
+    } else if f.vertex_colors {
+        2
     } else {
-        &buffers[..1]
+        1
     };
+    let buffers = &buffers[..used];
     let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
         label: Some("Renderer::pipeline"),
         layout: Some(layout),

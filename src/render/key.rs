@@ -38,6 +38,7 @@ pub fn feature_key(scene: &Scene, program: Program) -> FeatureKey {
         blinn: terms.specular && scene.material.specular == SpecularModel::Blinn,
         attenuation: scene.attenuation.coefficients().is_some() && point_lights > 0,
         vertex_colors: scene.uses_vertex_colors(),
+        textured: scene.uses_texture(),
         double_sided: scene.double_sided,
         mirrored: scene.mirrored(),
         unclamped: false,
@@ -48,8 +49,9 @@ pub fn feature_key(scene: &Scene, program: Program) -> FeatureKey {
 /// are normalized away, so that, e.g., every lighting setup shares the one uber pipeline.
 pub fn cache_key(mut k: FeatureKey, mode: Specialization) -> FeatureKey {
     if k.program == Program::Floor {
-        // The floor reads positions alone: no colour buffer either.
+        // The floor reads positions alone: no colour buffer or texture either.
         k.vertex_colors = false;
+        k.textured = false;
     }
     if k.program == Program::Floor || mode == Specialization::Uber {
         k.point_lights = 0;

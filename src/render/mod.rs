@@ -10,6 +10,7 @@ pub mod readback;
 pub mod renderer;
 pub mod shader;
 pub mod target;
+pub mod texture;
 pub mod timer;
 pub mod uniforms;
 

@@ -10,7 +10,7 @@ use std::sync::Arc;
 use wgpu::util::DeviceExt;
 
 use super::RenderError;
-use super::cache::{PipelineCache, VariantInfo, Wake};
+use super::cache::{Layouts, PipelineCache, VariantInfo, Wake};
 use super::key::PipelineKey;
 use super::pass;
 use super::shader::{Program, Specialization};
@@ -67,6 +67,8 @@ struct GpuMesh {
     flat: bool,
     vertices: wgpu::Buffer,
     colors: Option<wgpu::Buffer>,
+    /// Texture coordinates and the texture's bind group, for a textured mesh.
+    textured: Option<(wgpu::Buffer, wgpu::BindGroup)>,
     indices: wgpu::Buffer,
     index_count: u32,
 }
@@ -127,6 +129,8 @@ pub struct Renderer {
     /// The device's uniform offset alignment.
     alignment: u32,
     bind_group: wgpu::BindGroup,
+    /// Group 1's layout, for textured meshes.
+    texture_layout: wgpu::BindGroupLayout,
     meshes: Vec<GpuMesh>,
     /// The last raster-cost estimate and what it was made for.
     cost: Option<(CostKey, f64)>,
@@ -156,11 +160,19 @@ impl Renderer {
                 count: None,
             }],
         });
-        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("Renderer::pipeline_layout"),
-            bind_group_layouts: &[Some(&layout)],
-            immediate_size: 0,
-        });
+        let texture_layout = super::texture::bind_group_layout(device);
+        let layouts = Layouts {
+            plain: device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                label: Some("Renderer::pipeline_layout"),
+                bind_group_layouts: &[Some(&layout)],
+                immediate_size: 0,
+            }),
+            textured: device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                label: Some("Renderer::textured_pipeline_layout"),
+                bind_group_layouts: &[Some(&layout), Some(&texture_layout)],
+                immediate_size: 0,
+            }),
+        };
         let alignment = device.limits().min_uniform_buffer_offset_alignment;
         let size = std::mem::size_of::<FrameUniforms>() as u64;
         let uniforms = device.create_buffer(&wgpu::BufferDescriptor {
@@ -182,10 +194,11 @@ impl Renderer {
             }],
         });
         Renderer {
-            cache: PipelineCache::new(mode, pipeline_layout, bind_group.clone()),
+            cache: PipelineCache::new(mode, layouts, bind_group.clone()),
             uniforms,
             alignment,
             bind_group,
+            texture_layout,
             meshes: Vec::new(),
             cost: None,
         }
@@ -260,6 +273,7 @@ impl Renderer {
     fn mesh_index(
         &mut self,
         device: &wgpu::Device,
+        queue: &wgpu::Queue,
         mesh: &Arc<Mesh>,
         flat: bool,
     ) -> Result<usize, RenderError> {
@@ -311,6 +325,7 @@ impl Renderer {
                     usage: wgpu::BufferUsages::VERTEX,
                 })
             }),
+            textured: self.upload_texture(device, queue, m),
             indices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
                 label: Some("GpuMesh::indices"),
                 contents: bytemuck::cast_slice(&m.indices),
@@ -322,6 +337,27 @@ impl Renderer {
         self.meshes.retain(|g| Arc::ptr_eq(&g.source, mesh));
         self.meshes.push(gpu);
         Ok(self.meshes.len() - 1)
+    }
+
+    /// A textured mesh's coordinates and texture on the GPU (none for others).
+    fn upload_texture(
+        &self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        m: &Mesh,
+    ) -> Option<(wgpu::Buffer, wgpu::BindGroup)> {
+        let (uvs, texture) = (m.uvs.as_ref()?, m.texture.as_ref()?);
+        if !m.is_textured() {
+            return None;
+        }
+        let uvs: Vec<[f32; 3]> = uvs.iter().map(|c| c.to_array()).collect();
+        let buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("GpuMesh::uvs"),
+            contents: bytemuck::cast_slice(&uvs),
+            usage: wgpu::BufferUsages::VERTEX,
+        });
+        let group = super::texture::bind_group(device, queue, &self.texture_layout, texture);
+        Some((buffer, group))
     }
 
     /// Records one frame of `scene` into `encoder`, clearing the target to transparent black.
@@ -346,7 +382,7 @@ impl Renderer {
         let size = std::mem::size_of::<FrameUniforms>() as u64;
         let offset = slot_offset(options.slot, size, self.alignment);
         queue.write_buffer(&self.uniforms, offset, bytemuck::bytes_of(&uniforms));
-        let mesh = self.mesh_index(device, scene.mesh(), scene.shading == Shading::Flat)?;
+        let mesh = self.mesh_index(device, queue, scene.mesh(), scene.shading == Shading::Flat)?;
         let program = if options.floor {
             Program::Floor
         } else {
@@ -370,6 +406,12 @@ impl Renderer {
             && let Some(colors) = &mesh.colors
         {
             pass.set_vertex_buffer(1, colors.slice(..));
+        }
+        if key.features.textured
+            && let Some((uvs, group)) = &mesh.textured
+        {
+            pass.set_vertex_buffer(2, uvs.slice(..));
+            pass.set_bind_group(1, group, &[]);
         }
         pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
         if let Some((set, index)) = options.statistics {

@@ -37,6 +37,9 @@ pub struct FeatureKey {
     pub attenuation: bool,
     /// Per-vertex colours multiply k_a and k_d.
     pub vertex_colors: bool,
+    /// The base-colour texture's texel multiplies k_a and k_d (Gouraud:
+    /// per fragment, on the interpolated ambient and diffuse sum).
+    pub textured: bool,
     /// No culling; back faces are lit with the normal negated.
     pub double_sided: bool,
     /// The object transform mirrors (negative determinant): front faces wind clockwise.
@@ -58,6 +61,7 @@ impl FeatureKey {
             blinn: false,
             attenuation: false,
             vertex_colors: false,
+            textured: false,
             double_sided: false,
             mirrored: false,
             unclamped: false,
@@ -75,6 +79,7 @@ impl FeatureKey {
             (self.specular && self.blinn, "BLINN"),
             (self.attenuation && self.point_lights > 0, "ATTENUATION"),
             (self.vertex_colors, "VERTEX_COLORS"),
+            (self.textured, "TEXTURED"),
             (self.double_sided, "DOUBLE_SIDED"),
             (self.unclamped, "UNCLAMPED"),
         ]
@@ -101,6 +106,7 @@ impl FeatureKey {
             (self.specular && self.blinn, " blinn"),
             (self.attenuation, " atten"),
             (self.vertex_colors, " vcol"),
+            (self.textured, " tex"),
             (self.double_sided, " 2-sided"),
             (self.mirrored, " mirrored"),
             (self.unclamped, " raw"),

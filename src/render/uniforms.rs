@@ -140,3 +140,11 @@ pub const COLOR_LAYOUT: wgpu::VertexBufferLayout<'static> = wgpu::VertexBufferLa
     step_mode: wgpu::VertexStepMode::Vertex,
     attributes: &wgpu::vertex_attr_array![2 => Float32x3],
 };
+
+/// The optional third vertex buffer: texture coordinates (u, v, w) per
+/// vertex (`@location(3)`), in slot 2 whether or not slot 1 holds colours.
+pub const UV_LAYOUT: wgpu::VertexBufferLayout<'static> = wgpu::VertexBufferLayout {
+    array_stride: 12,
+    step_mode: wgpu::VertexStepMode::Vertex,
+    attributes: &wgpu::vertex_attr_array![3 => Float32x3],
+};

@@ -17,7 +17,7 @@ use std::path::Path;
 use std::sync::Arc;
 
 use base64::Engine as _;
-use glam::{Mat3, Mat4, Vec3};
+use glam::{Mat3, Mat4, Vec2, Vec3};
 
 use super::{Light, LightKind, Mesh, read};
 
@@ -27,6 +27,7 @@ pub const SUPPORTED_REQUIRED_EXTENSIONS: &[&str] = &[
     "KHR_lights_punctual",
     "KHR_materials_specular",
     "KHR_mesh_quantization",
+    "KHR_texture_transform",
 ];
 
 /// Largest file or external buffer read (bytes).
@@ -165,6 +166,9 @@ pub struct Imported {
     pub skipped_primitives: usize,
     /// Whether any primitive lacked normals (and got flat ones).
     pub flat_normals_added: bool,
+    /// Primitives drawn without their base-colour texture because it is
+    /// not the model's one texture (the first one met; docs/gltf.md).
+    pub textures_ignored: usize,
     /// The bytes the load counted against [`LOAD_BUDGET`] before allocating.
     pub budgeted_bytes: u64,
     /// The file, by size and content (what a link names it by).
@@ -293,10 +297,11 @@ fn load_inner(
         lights: Vec::new(),
         skipped_primitives: 0,
         flat_normals_added: false,
-        budgeted_bytes: budget.spent,
+        textures_ignored: 0,
+        budgeted_bytes: 0,
         source: super::state::FileId::of(bytes),
     };
-    let raw_lights = flatten(&scene, &buffers, file, &mut out)?;
+    let (raw_lights, texture) = flatten(&scene, &buffers, file, &mut out)?;
     if out.mesh.indices.is_empty() {
         return Err(invalid(format!(
             "scene {} has no triangles ({} primitive(s) were points or lines)",
@@ -304,8 +309,91 @@ fn load_inner(
             out.skipped_primitives
         )));
     }
+    if let Some(index) = texture {
+        let t = load_texture(doc, index, &buffers, file, &resources, &mut budget)?;
+        out.mesh.texture = Some(Arc::new(t));
+    }
+    out.budgeted_bytes = budget.spent;
     out.lights = scale_lights(raw_lights);
     Ok(out)
+}
+
+/// The model's base-colour texture `index`, its image read (from a view, a
+/// `data:` URI or a file beside the model) and decoded within the budget.
+fn load_texture(
+    doc: &gltf::Document,
+    index: usize,
+    buffers: &[Bytes],
+    file: &str,
+    resources: &Resources,
+    budget: &mut Budget,
+) -> Result<super::texture::Texture, LoadError> {
+    let invalid = invalid_in(file);
+    let texture = doc
+        .textures()
+        .nth(index)
+        .ok_or_else(|| invalid(format!("texture {index} does not exist")))?;
+    let image = texture.source().ok_or_else(|| {
+        invalid(format!(
+            "texture {index} has no `source` image (PNG or JPEG); phong-lab decodes neither KHR_texture_basisu nor EXT_texture_webp images"
+        ))
+    })?;
+    let what = format!("texture {index}, image {}", image.index());
+    let owned: Bytes;
+    let bytes: &[u8] = match image.source() {
+        gltf::image::Source::View { view, .. } => buffers
+            .get(view.buffer().index())
+            .and_then(|b| b.get(view.offset()..view.offset().checked_add(view.length())?))
+            .ok_or_else(|| invalid(format!("{what}: its view lies outside its buffer")))?,
+        gltf::image::Source::Uri { uri, .. } => {
+            owned = match uri.strip_prefix("data:") {
+                Some(rest) => Arc::from(data_uri(rest, &what, budget).map_err(|e| invalid(e.0))?),
+                None => external(uri, &what, file, resources, budget, &mut HashMap::new())?,
+            };
+            &owned
+        }
+    };
+    let sampling = sampling_of(&texture.sampler());
+    let t = super::texture::decode(bytes, sampling, budget.left())
+        .map_err(|e| invalid(format!("{what}: {e}")))?;
+    let (w, h) = t.size();
+    budget
+        .spend(super::texture::decode_cost(w, h), || what.clone())
+        .map_err(|e| invalid(e.0))?;
+    Ok(t)
+}
+
+/// A glTF sampler as phong-lab applies it; the defaults are glTF's.
+fn sampling_of(s: &gltf::texture::Sampler) -> super::texture::Sampling {
+    use super::texture::{Filter as F, Sampling, Wrap};
+    use gltf::texture::{MagFilter as Mag, MinFilter as Min, WrappingMode as W};
+    let wrap = |w| match w {
+        W::ClampToEdge => Wrap::ClampToEdge,
+        W::MirroredRepeat => Wrap::MirroredRepeat,
+        W::Repeat => Wrap::Repeat,
+    };
+    let d = Sampling::default();
+    let mag = match s.mag_filter() {
+        Some(Mag::Nearest) => F::Nearest,
+        Some(Mag::Linear) => F::Linear,
+        None => d.mag,
+    };
+    let (min, mipmaps) = match s.min_filter() {
+        None => (d.min, d.mipmaps),
+        Some(Min::Nearest) => (F::Nearest, None),
+        Some(Min::Linear) => (F::Linear, None),
+        Some(Min::NearestMipmapNearest) => (F::Nearest, Some(F::Nearest)),
+        Some(Min::LinearMipmapNearest) => (F::Linear, Some(F::Nearest)),
+        Some(Min::NearestMipmapLinear) => (F::Nearest, Some(F::Linear)),
+        Some(Min::LinearMipmapLinear) => (F::Linear, Some(F::Linear)),
+    };
+    Sampling {
+        wrap_u: wrap(s.wrap_s()),
+        wrap_v: wrap(s.wrap_t()),
+        mag,
+        min,
+        mipmaps,
+    }
 }
 
 /// The JSON text of a `.gltf`, or of a `.glb`'s JSON chunk.
@@ -391,6 +479,17 @@ fn element_count(doc: &gltf::Document, a: &gltf::Accessor) -> u64 {
         .map_or(0, |json| json.count.0)
 }
 
+/// The texture coordinate set a primitive's base-colour texture reads,
+/// if its material has one (`KHR_texture_transform` may override it).
+fn texture_set(prim: &gltf::Primitive) -> Option<u32> {
+    let info = prim.material().pbr_metallic_roughness().base_color_texture()?;
+    Some(
+        info.texture_transform()
+            .and_then(|t| t.tex_coord())
+            .unwrap_or(info.tex_coord()),
+    )
+}
+
 /// Budgets what flattening `scene` will produce, before anything is read:
 /// each accessor a primitive uses, decoded once; and per instance (a mesh
 /// under many nodes counts each time) the flattened vertices and indices,
@@ -422,36 +521,41 @@ fn plan(doc: &gltf::Document, scene: &gltf::Scene, budget: &mut Budget) -> Resul
                     node.index()
                 )));
             }
+            let texcoords = texture_set(&prim).and_then(|set| prim.get(&gltf::Semantic::TexCoords(set)));
             let used = [
                 Some(position),
                 prim.get(&gltf::Semantic::Normals),
                 prim.get(&gltf::Semantic::Colors(0)),
+                texcoords.clone(),
                 prim.indices(),
             ];
             for a in used.into_iter().flatten() {
                 if decoded.insert(a.index()) {
                     let count = element_count(doc, &a);
-                    // Decoded as f32 ×3 (attributes) or u32 (indices).
-                    let each = if a.dimensions() == gltf::accessor::Dimensions::Scalar {
-                        4
-                    } else {
-                        12
+                    // Decoded as f32 ×3 (attributes), ×2 (texture
+                    // coordinates) or u32 (indices).
+                    let each = match a.dimensions() {
+                        gltf::accessor::Dimensions::Scalar => 4,
+                        gltf::accessor::Dimensions::Vec2 => 8,
+                        _ => 12,
                     };
                     budget.spend(count.saturating_mul(each), || {
                         format!("accessor {} ({count} elements)", a.index())
                     })?;
                 }
             }
-            // Flattened: 36 bytes a vertex (position, normal, colour), 12 a triangle.
+            // Flattened: 36 bytes a vertex (position, normal, colour), 48
+            // with texture coordinates, and 12 a triangle.
+            let vertex_bytes = if texcoords.is_some() { 48 } else { 36 };
             let out_vertices = if prim.get(&gltf::Semantic::Normals).is_some() {
                 vertices
             } else {
                 tris.saturating_mul(3)
             };
             let mesh_bytes = out_vertices
-                .saturating_mul(36)
+                .saturating_mul(vertex_bytes)
                 .saturating_add(tris.saturating_mul(12));
-            let flat_bytes = tris.saturating_mul(3 * 36 + 12);
+            let flat_bytes = tris.saturating_mul(3 * vertex_bytes + 12);
             let total = mesh_bytes.saturating_mul(2).saturating_add(flat_bytes);
             budget.spend(total, || {
                 format!(
@@ -807,13 +911,14 @@ fn pick_scene<'a>(
 type RawLight = (LightKind, Vec3, Vec3, f32);
 
 /// Walks the scene's nodes without recursion, adding each primitive in
-/// world space to `out`; returns the lights met on the way.
+/// world space to `out`; returns the lights met on the way, and the
+/// base-colour texture the mesh's coordinates address.
 fn flatten(
     scene: &gltf::Scene,
     buffers: &[Bytes],
     file: &str,
     out: &mut Imported,
-) -> Result<Vec<RawLight>, LoadError> {
+) -> Result<(Vec<RawLight>, Option<usize>), LoadError> {
     let invalid = invalid_in(file);
     let mut raw_lights = Vec::new();
     let mut decoded = Decoded::default();
@@ -852,7 +957,7 @@ fn flatten(
             stack.push((c, world));
         }
     }
-    Ok(raw_lights)
+    Ok((raw_lights, decoded.texture))
 }
 
 /// k_s from a primitive's `KHR_materials_specular` (factor × colour), if usable.
@@ -992,10 +1097,18 @@ fn load_buffers(
                 ))
             })?,
             gltf::buffer::Source::Uri(uri) => match uri.strip_prefix("data:") {
-                Some(rest) => {
-                    Arc::from(data_uri(rest, b.index(), budget).map_err(|e| invalid(e.0))?)
-                }
-                None => external(uri, b.index(), file, resources, budget, &mut files)?,
+                Some(rest) => Arc::from(
+                    data_uri(rest, &format!("buffer {}", b.index()), budget)
+                        .map_err(|e| invalid(e.0))?,
+                ),
+                None => external(
+                    uri,
+                    &format!("buffer {}", b.index()),
+                    file,
+                    resources,
+                    budget,
+                    &mut files,
+                )?,
             },
         };
         if (data.len() as u64) < b.length() as u64 {
@@ -1077,31 +1190,28 @@ fn decode_view(
 }
 
 /// A `data:` URI's payload, decoded after its decoded size is budgeted.
-fn data_uri(rest: &str, index: usize, budget: &mut Budget) -> Result<Vec<u8>, Invalid> {
-    let (meta, payload) = rest.split_once(',').ok_or_else(|| {
-        Invalid(format!(
-            "buffer {index}: data URI has no ',' before its payload"
-        ))
-    })?;
+/// `what` names its owner in errors ("buffer 2", "image 0").
+fn data_uri(rest: &str, what: &str, budget: &mut Budget) -> Result<Vec<u8>, Invalid> {
+    let (meta, payload) = rest
+        .split_once(',')
+        .ok_or_else(|| Invalid(format!("{what}: data URI has no ',' before its payload")))?;
     if !meta.ends_with(";base64") {
         return Err(Invalid(format!(
-            "buffer {index}: data URI is not base64 (\"data:{}…\"); only base64 is supported",
+            "{what}: data URI is not base64 (\"data:{}…\"); only base64 is supported",
             printable(&meta.chars().take(40).collect::<String>())
         )));
     }
-    budget.spend(payload.len() as u64 / 4 * 3, || {
-        format!("buffer {index}'s data URI")
-    })?;
+    budget.spend(payload.len() as u64 / 4 * 3, || format!("{what}'s data URI"))?;
     base64::engine::general_purpose::STANDARD
         .decode(payload)
-        .map_err(|e| Invalid(format!("buffer {index}: data URI is not valid base64: {e}")))
+        .map_err(|e| Invalid(format!("{what}: data URI is not valid base64: {e}")))
 }
 
-/// An external buffer: confined to the model's folder, a regular file,
-/// read once however many buffers name it, within the budget.
+/// An external buffer or image (`what`): confined to the model's folder, a
+/// regular file, read once however many buffers name it, within the budget.
 fn external(
     uri: &str,
-    index: usize,
+    what: &str,
     file: &str,
     resources: &Resources,
     budget: &mut Budget,
@@ -1111,14 +1221,14 @@ fn external(
         return Err(LoadError::Invalid {
             file: file.to_string(),
             reason: format!(
-                "buffer {index} is the external file {}; load a .glb or a .gltf with embedded data instead",
+                "{what} is the external file {}; load a .glb or a .gltf with embedded data instead",
                 printable(uri)
             ),
         });
     };
     let io = |reason: String| LoadError::Io {
         file: file.to_string(),
-        what: format!("buffer {index} ({})", printable(uri)),
+        what: format!("{what} ({})", printable(uri)),
         reason,
     };
     let path = read::confined(dir, uri).map_err(|e| io(e.to_string()))?;
@@ -1136,7 +1246,7 @@ fn external(
         other => Arc::from(other.map_err(|e| io(e.to_string()))?),
     };
     budget
-        .spend(bytes.len() as u64, || format!("buffer {index}"))
+        .spend(bytes.len() as u64, || what.to_string())
         .map_err(|e| io(e.0))?;
     files.insert(path, bytes.clone());
     Ok(bytes)
@@ -1317,6 +1427,9 @@ struct Attributes {
 /// many primitives or instances use it (the budget counts it once).
 #[derive(Default)]
 struct Decoded {
+    vec2: HashMap<usize, Arc<Vec<Vec2>>>,
+    /// The model's one base-colour texture: the first one a primitive uses.
+    texture: Option<usize>,
     vec3: HashMap<usize, Arc<Vec<Vec3>>>,
     colors: HashMap<usize, Arc<Vec<Vec3>>>,
     indices: HashMap<usize, Arc<Vec<u32>>>,
@@ -1432,35 +1545,101 @@ fn dequantize(c: f32, max: f32, normalized: bool) -> f32 {
     if normalized { (c / max).max(-1.0) } else { c }
 }
 
-/// Reads a Vec3 accessor as f32 vectors, whatever its component type
-/// (`KHR_mesh_quantization`'s bytes and shorts, normalized or not, or
-/// floats), with its sparse values; one without `bufferView` or `sparse`
-/// is all zeros, as the spec says. None if its data can't be reached (its
-/// views were checked before, so that is a malformed file).
+/// Reads a Vec3 accessor as f32 vectors (see [`read_floats`]).
 fn read_vec3(a: &gltf::Accessor, buffers: &[Bytes]) -> Option<Vec<Vec3>> {
+    Some(read_floats::<3>(a, buffers)?.into_iter().map(Vec3::from_array).collect())
+}
+
+/// Reads a Vec2 accessor (texture coordinates) as f32 vectors (see [`read_floats`]).
+fn read_vec2(a: &gltf::Accessor, buffers: &[Bytes]) -> Option<Vec<Vec2>> {
+    Some(read_floats::<2>(a, buffers)?.into_iter().map(Vec2::from_array).collect())
+}
+
+/// Reads an accessor of N-component vectors as f32s, whatever its
+/// component type (`KHR_mesh_quantization`'s bytes and shorts, normalized
+/// or not, or floats), with its sparse values; one without `bufferView` or
+/// `sparse` is all zeros, as the spec says. None if its data can't be
+/// reached (its views were checked before, so that is a malformed file).
+fn read_floats<const N: usize>(a: &gltf::Accessor, buffers: &[Bytes]) -> Option<Vec<[f32; N]>>
+where
+    [f32; N]: gltf::accessor::Item,
+    [i8; N]: gltf::accessor::Item,
+    [u8; N]: gltf::accessor::Item,
+    [i16; N]: gltf::accessor::Item,
+    [u16; N]: gltf::accessor::Item,
+{
     use gltf::accessor::{DataType as T, Iter};
     if a.view().is_none() && a.sparse().is_none() {
-        return Some(vec![Vec3::ZERO; a.count()]);
+        return Some(vec![[0.0; N]; a.count()]);
     }
     let get = |b: gltf::Buffer| buffers.get(b.index()).map(|v| &v[..]);
     let normalized = a.normalized();
     macro_rules! quantized {
         ($t:ty, $max:expr) => {
-            Iter::<[$t; 3]>::new(a.clone(), get)?
-                .map(|v| Vec3::from_array(v.map(|c| dequantize(c as f32, $max, normalized))))
+            Iter::<[$t; N]>::new(a.clone(), get)?
+                .map(|v| v.map(|c| dequantize(c as f32, $max, normalized)))
                 .collect()
         };
     }
     Some(match a.data_type() {
-        T::F32 => Iter::<[f32; 3]>::new(a.clone(), get)?
-            .map(Vec3::from_array)
-            .collect(),
+        T::F32 => Iter::<[f32; N]>::new(a.clone(), get)?.collect(),
         T::I8 => quantized!(i8, 127.0),
         T::U8 => quantized!(u8, 255.0),
         T::I16 => quantized!(i16, 32767.0),
         T::U16 => quantized!(u16, 65535.0),
         T::U32 => return None,
     })
+}
+
+/// The primitive's texture coordinates for the model's one base-colour
+/// texture: (u, v, 1) per vertex with `KHR_texture_transform` applied. None
+/// if its material has no base-colour texture, or another one than the
+/// model's (counted in `ignored`).
+fn texture_coordinates(
+    prim: &gltf::Primitive,
+    buffers: &[Bytes],
+    decoded: &mut Decoded,
+    (count, ignored): (usize, &mut usize),
+    invalid: &dyn Fn(String) -> LoadError,
+) -> Result<Option<Vec<Vec3>>, LoadError> {
+    let Some(info) = prim.material().pbr_metallic_roughness().base_color_texture() else {
+        return Ok(None);
+    };
+    let index = info.texture().index();
+    if *decoded.texture.get_or_insert(index) != index {
+        *ignored += 1;
+        return Ok(None);
+    }
+    let transform = info.texture_transform();
+    let set = texture_set(prim).unwrap_or(0);
+    let Some(a) = prim.get(&gltf::Semantic::TexCoords(set)) else {
+        return Err(invalid(format!(
+            "its material's baseColorTexture reads TEXCOORD_{set}, which the primitive does not have"
+        )));
+    };
+    let raw = cached(&mut decoded.vec2, a.index(), || read_vec2(&a, buffers))
+        .ok_or_else(|| invalid(format!("TEXCOORD_{set} accessor {} can't be read", a.index())))?;
+    if raw.len() != count {
+        return Err(invalid(format!(
+            "TEXCOORD_{set} accessor {} has {} elements, but POSITION has {count}",
+            a.index(),
+            raw.len()
+        )));
+    }
+    let (offset, rotation, scale) = transform.map_or((Vec2::ZERO, 0.0, Vec2::ONE), |t| {
+        (Vec2::from_array(t.offset()), t.rotation(), Vec2::from_array(t.scale()))
+    });
+    let uvs: Vec<Vec3> = raw
+        .iter()
+        .map(|&uv| super::texture::transform_uv(uv, offset, rotation, scale).extend(1.0))
+        .collect();
+    if let Some(k) = uvs.iter().position(|uv| !uv.is_finite()) {
+        return Err(invalid(format!(
+            "TEXCOORD_{set} accessor {}: element {k} is NaN or Inf (after KHR_texture_transform)",
+            a.index()
+        )));
+    }
+    Ok(Some(uvs))
 }
 
 /// The primitive's base colour factor (non-negative; white if unusable).
@@ -1508,6 +1687,14 @@ fn add_primitive(
             "the scene has more than {MAX_TRIANGLES} triangles"
         )));
     }
+    let uvs = texture_coordinates(
+        prim,
+        buffers,
+        decoded,
+        (a.positions.len(), &mut out.textures_ignored),
+        &invalid,
+    )?;
+    let uv = |i: usize| uvs.as_ref().map_or(Vec3::ZERO, |u| u[i]);
     let base = base_color(prim);
     let tint = |i: usize| base * a.colors.as_ref().map_or(Vec3::ONE, |c| c[i]);
     // A vertex in world space; only the vertices this instance emits are
@@ -1525,6 +1712,10 @@ fn add_primitive(
     let mirrored = Mat3::from_mat4(at.world).determinant() < 0.0;
     let wind = |[a, b, c]: [u32; 3]| if mirrored { [a, c, b] } else { [a, b, c] };
     let m = &mut out.mesh;
+    if uvs.is_some() && m.uvs.is_none() {
+        // The vertices before this primitive sample no texture: w = 0.
+        m.uvs = Some(vec![Vec3::ZERO; m.positions.len()]);
+    }
     match &a.normals {
         Some(normals) => {
             let normal_matrix = super::normal_matrix(Mat3::from_mat4(at.world));
@@ -1537,6 +1728,9 @@ fn add_primitive(
                 let n = (normal_matrix * *n).normalize_or_zero();
                 m.normals.push(if n.is_finite() { n } else { Vec3::ZERO });
                 m.colors.get_or_insert_with(Vec::new).push(tint(i));
+                if let Some(u) = &mut m.uvs {
+                    u.push(uv(i));
+                }
             }
             for t in triangles {
                 m.indices.extend(wind(t).map(|i| start + i));
@@ -1558,6 +1752,9 @@ fn add_primitive(
                     m.positions.push(p);
                     m.normals.push(n);
                     m.colors.get_or_insert_with(Vec::new).push(tint(i as usize));
+                    if let Some(u) = &mut m.uvs {
+                        u.push(uv(i as usize));
+                    }
                 }
             }
         }
@@ -1586,19 +1783,35 @@ fn triangulate(mode: gltf::mesh::Mode, ix: &[u32]) -> Vec<[u32; 3]> {
 
 /// Welds vertices at equal positions and gives them area-weighted normals
 /// (the panel's "smooth normals"). Colours of welded vertices are averaged.
+///
+/// In a textured mesh only vertices with equal texture coordinates too are
+/// welded, so a UV seam keeps both its vertices and the texture does not
+/// tear; the normal is still summed over every triangle at the position, so
+/// the shading has no crease at the seam either.
 pub fn smooth_normals(mesh: &Mesh) -> Mesh {
-    let mut index_of: HashMap<[u32; 3], u32> = HashMap::new();
+    type Bits = [u32; 3];
+    let bits = |v: Vec3| v.to_array().map(f32::to_bits);
+    let uv_of = |i: usize| mesh.uvs.as_ref().map_or([0; 3], |u| bits(u[i]));
+    let mut vertex_of: HashMap<(Bits, Bits), u32> = HashMap::new();
+    let mut group_of: HashMap<Bits, u32> = HashMap::new();
     let mut out = Mesh {
         colors: mesh.colors.as_ref().map(|_| Vec::new()),
+        uvs: mesh.uvs.as_ref().map(|_| Vec::new()),
+        texture: mesh.texture.clone(),
         ..Mesh::default()
     };
+    let mut group = Vec::new(); // Per output vertex: its position's group.
     let mut color_sums: Vec<(Vec3, f32)> = Vec::new();
     let mut remap = Vec::with_capacity(mesh.positions.len());
     for (i, p) in mesh.positions.iter().enumerate() {
-        let key = p.to_array().map(f32::to_bits);
-        let j = *index_of.entry(key).or_insert_with(|| {
+        let groups = group_of.len() as u32;
+        let g = *group_of.entry(bits(*p)).or_insert(groups);
+        let j = *vertex_of.entry((bits(*p), uv_of(i))).or_insert_with(|| {
             out.positions.push(*p);
-            out.normals.push(Vec3::ZERO);
+            if let (Some(src), Some(dst)) = (&mesh.uvs, &mut out.uvs) {
+                dst.push(src[i]);
+            }
+            group.push(g);
             color_sums.push((Vec3::ZERO, 0.0));
             (out.positions.len() - 1) as u32
         });
@@ -1608,27 +1821,25 @@ pub fn smooth_normals(mesh: &Mesh) -> Mesh {
         }
         remap.push(j);
     }
+    let mut normal_sums = vec![Vec3::ZERO; group_of.len()];
     for t in mesh.indices.chunks_exact(3) {
         let [a, b, c] = [
             remap[t[0] as usize],
             remap[t[1] as usize],
             remap[t[2] as usize],
         ];
-        let (pa, pb, pc) = (
-            out.positions[a as usize],
-            out.positions[b as usize],
-            out.positions[c as usize],
-        );
+        let [pa, pb, pc] = [a, b, c].map(|v| out.positions[v as usize]);
         // The cross product's length is twice the area: area weighting for free.
         let n = (pb - pa).cross(pc - pa);
         for v in [a, b, c] {
-            out.normals[v as usize] += n;
+            normal_sums[group[v as usize] as usize] += n;
         }
         out.indices.extend_from_slice(&[a, b, c]);
     }
-    for n in &mut out.normals {
-        *n = n.normalize_or_zero();
-    }
+    out.normals = group
+        .iter()
+        .map(|&g| normal_sums[g as usize].normalize_or_zero())
+        .collect();
     if let Some(colors) = &mut out.colors {
         colors.extend(
             color_sums

@@ -2,6 +2,9 @@
 
 use glam::Vec3;
 use std::f32::consts::{PI, TAU};
+use std::sync::Arc;
+
+use super::texture::Texture;
 
 /// An indexed triangle mesh with one normal per vertex. Front faces wind
 /// counter-clockwise, as in three.js and glTF.
@@ -13,6 +16,13 @@ pub struct Mesh {
     pub normals: Vec<Vec3>,
     /// Optional per-vertex colours (glTF `COLOR_0`), multiplying k_a and k_d.
     pub colors: Option<Vec<Vec3>>,
+    /// Optional per-vertex texture coordinates (u, v, w) for [`Mesh::texture`]:
+    /// `KHR_texture_transform` already applied, and w = 1 where the vertex's
+    /// material samples the texture, 0 where it does not (a primitive of
+    /// another material), so the fragment takes `mix(1, texel, w)`.
+    pub uvs: Option<Vec<Vec3>>,
+    /// The base-colour texture the coordinates address.
+    pub texture: Option<Arc<Texture>>,
     /// Three indices per triangle.
     pub indices: Vec<u32>,
 }
@@ -130,11 +140,16 @@ impl Mesh {
     pub fn flattened(&self) -> Mesh {
         let mut out = Mesh {
             colors: self.colors.as_ref().map(|_| Vec::new()),
+            uvs: self.uvs.as_ref().map(|_| Vec::new()),
+            texture: self.texture.clone(),
             ..Mesh::default()
         };
         for t in 0..self.triangle_count() {
             let tri = self.triangle(t);
             if let (Some(src), Some(dst)) = (&self.colors, &mut out.colors) {
+                dst.extend(tri.map(|i| src[i as usize]));
+            }
+            if let (Some(src), Some(dst)) = (&self.uvs, &mut out.uvs) {
                 dst.extend(tri.map(|i| src[i as usize]));
             }
             let [a, b, c] = tri.map(|i| self.positions[i as usize]);
@@ -148,6 +163,11 @@ impl Mesh {
             }
         }
         out
+    }
+
+    /// Whether the mesh can be textured: it has a texture and a coordinate per vertex.
+    pub fn is_textured(&self) -> bool {
+        self.texture.is_some() && self.uvs.as_ref().is_some_and(|u| u.len() == self.positions.len())
     }
 
     /// Axis-aligned bounds (min, max); `None` for an empty mesh.

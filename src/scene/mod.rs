@@ -16,6 +16,7 @@ pub mod read;
 pub mod seed;
 pub mod state;
 pub mod surface;
+pub mod texture;
 
 pub use camera::{Camera, OrbitCamera};
 pub use limits::{LimitError, MAX_LIGHTS, MAX_SEGMENTS, MIN_SEGMENTS};
@@ -339,7 +340,8 @@ pub struct Scene {
     pub terms: model::Terms,
     /// Light back faces (normal negated) instead of culling them.
     pub double_sided: bool,
-    /// Use the mesh's vertex colours (if it has any); off, only k_a and k_d colour it.
+    /// Use the file's colours: the mesh's vertex colours and base-colour
+    /// texture (if it has them); off, only k_a and k_d colour it.
     pub vertex_colors: bool,
     /// Ambient intensity I_a.
     pub ambient: Vec3,
@@ -498,6 +500,12 @@ impl Scene {
     /// Whether vertex colours take part: the mesh has them and they are switched on.
     pub fn uses_vertex_colors(&self) -> bool {
         self.vertex_colors && self.mesh.colors.is_some()
+    }
+
+    /// Whether the base-colour texture takes part: the mesh has one and
+    /// file colours are switched on (the same switch as vertex colours).
+    pub fn uses_texture(&self) -> bool {
+        self.vertex_colors && self.mesh.is_textured()
     }
 
     /// The transforms the GPU needs for a target of `aspect` (width / height).

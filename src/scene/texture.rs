@@ -1,0 +1,368 @@
+//! Base-colour textures: decoded once on load (PNG or JPEG), kept in sRGB
+//! as the file has them, with the mip chain made here in linear light.
+//!
+//! The GPU samples them through an sRGB format, so filtering happens on
+//! linear values and the model receives linear texels (docs/gltf.md,
+//! "Textures").
+
+use glam::Vec2;
+
+/// Largest texture side accepted on load (WebGPU's default limit; a device
+/// with a lower limit is given the first mip level that fits).
+pub const MAX_TEXTURE_SIDE: u32 = 8192;
+
+/// How texture coordinates outside [0, 1] wrap (glTF sampler `wrapS`/`wrapT`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Wrap {
+    /// 10497, the default.
+    Repeat,
+    /// 33648.
+    MirroredRepeat,
+    /// 33071.
+    ClampToEdge,
+}
+
+/// Nearest or linear, for magnification, minification and between mip levels.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Filter {
+    /// The nearest texel (level).
+    Nearest,
+    /// Weighted between texels (levels).
+    Linear,
+}
+
+/// A glTF sampler, as the GPU will apply it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct Sampling {
+    /// Along u (`wrapS`).
+    pub wrap_u: Wrap,
+    /// Along v (`wrapT`).
+    pub wrap_v: Wrap,
+    /// Magnification filter.
+    pub mag: Filter,
+    /// Minification filter within a level.
+    pub min: Filter,
+    /// Between mip levels; `None` samples level 0 only (minFilter NEAREST or LINEAR).
+    pub mipmaps: Option<Filter>,
+}
+
+impl Default for Sampling {
+    /// glTF §5.26: without a sampler, repeat wrapping and "auto" filtering,
+    /// here trilinear.
+    fn default() -> Self {
+        Sampling {
+            wrap_u: Wrap::Repeat,
+            wrap_v: Wrap::Repeat,
+            mag: Filter::Linear,
+            min: Filter::Linear,
+            mipmaps: Some(Filter::Linear),
+        }
+    }
+}
+
+/// An RGBA8 texture in sRGB with its whole mip chain (alpha is kept but
+/// not used: phong-lab draws opaque surfaces).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Texture {
+    width: u32,
+    height: u32,
+    /// Level 0 first; level k is max(1, width >> k) × max(1, height >> k).
+    levels: Vec<Vec<u8>>,
+    /// How it is sampled.
+    pub sampling: Sampling,
+}
+
+/// Why an image could not become a texture.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum TextureError {
+    /// Neither PNG nor JPEG.
+    #[error("its data is {0}, not PNG or JPEG (the formats phong-lab decodes)")]
+    Format(String),
+    /// A side over [`MAX_TEXTURE_SIDE`].
+    #[error("it is {width}×{height}, larger than the {MAX_TEXTURE_SIDE}×{MAX_TEXTURE_SIDE} accepted")]
+    TooLarge {
+        /// As its header says.
+        width: u32,
+        /// As its header says.
+        height: u32,
+    },
+    /// Decoded, it would take the load past its budget.
+    #[error("decoded with its mip levels it needs {needed} bytes, more than the {left} left in the load's budget")]
+    Budget {
+        /// Bytes the decoded image and its mip chain need.
+        needed: u64,
+        /// Bytes left.
+        left: u64,
+    },
+    /// The decoder refused it.
+    #[error("it could not be decoded ({0})")]
+    Decode(String),
+}
+
+/// Bytes of an RGBA8 mip chain on a `width` × `height` base.
+pub fn chain_bytes(width: u32, height: u32) -> u64 {
+    level_sizes(width, height)
+        .map(|(w, h)| w as u64 * h as u64 * 4)
+        .sum()
+}
+
+/// The size of every level, from the base down to 1×1.
+fn level_sizes(width: u32, height: u32) -> impl Iterator<Item = (u32, u32)> {
+    let levels = 32 - width.max(height).max(1).leading_zeros();
+    (0..levels).map(move |k| ((width >> k).max(1), (height >> k).max(1)))
+}
+
+/// What decoding `bytes` costs before it is decoded: the decoder's own
+/// buffer (at most 4 bytes a pixel) and the RGBA mip chain kept.
+pub fn decode_cost(width: u32, height: u32) -> u64 {
+    width as u64 * height as u64 * 4 + chain_bytes(width, height)
+}
+
+/// Decodes a PNG or JPEG into a texture with its mip chain, refusing it
+/// before decoding if it is too large or would cost more than `budget` bytes.
+pub fn decode(bytes: &[u8], sampling: Sampling, budget: u64) -> Result<Texture, TextureError> {
+    use image::{ImageFormat, ImageReader};
+    let reader = || {
+        ImageReader::new(std::io::Cursor::new(bytes))
+            .with_guessed_format()
+            .map_err(|e| TextureError::Decode(e.to_string()))
+    };
+    match reader()?.format() {
+        Some(ImageFormat::Png | ImageFormat::Jpeg) => {}
+        Some(other) => return Err(TextureError::Format(format!("{other:?}"))),
+        None => return Err(TextureError::Format("of no format it recognizes".into())),
+    }
+    let (width, height) = reader()?
+        .into_dimensions()
+        .map_err(|e| TextureError::Decode(e.to_string()))?;
+    if width > MAX_TEXTURE_SIDE || height > MAX_TEXTURE_SIDE || width == 0 || height == 0 {
+        return Err(TextureError::TooLarge { width, height });
+    }
+    let needed = decode_cost(width, height);
+    if needed > budget {
+        return Err(TextureError::Budget {
+            needed,
+            left: budget,
+        });
+    }
+    let mut r = reader()?;
+    // A second guard: the decoder itself refuses to allocate past the budget.
+    let mut limits = image::Limits::default();
+    limits.max_image_width = Some(MAX_TEXTURE_SIDE);
+    limits.max_image_height = Some(MAX_TEXTURE_SIDE);
+    limits.max_alloc = Some(budget);
+    r.limits(limits);
+    let rgba = r
+        .decode()
+        .map_err(|e| TextureError::Decode(e.to_string()))?
+        .into_rgba8();
+    Ok(Texture::from_rgba8(width, height, rgba.into_raw(), sampling))
+}
+
+impl Texture {
+    /// A texture from sRGB-encoded RGBA8 texels, row by row from the top
+    /// (glTF's UV origin is the image's top-left corner). Its mip chain is
+    /// made here. `pixels` must hold width × height × 4 bytes.
+    pub fn from_rgba8(width: u32, height: u32, pixels: Vec<u8>, sampling: Sampling) -> Self {
+        debug_assert_eq!(pixels.len() as u64, width as u64 * height as u64 * 4);
+        let mut levels = vec![pixels];
+        let sizes: Vec<_> = level_sizes(width, height).collect();
+        for pair in sizes.windows(2) {
+            let below = downsample(levels.last().map_or(&[][..], |l| l), pair[0], pair[1]);
+            levels.push(below);
+        }
+        Texture {
+            width,
+            height,
+            levels,
+            sampling,
+        }
+    }
+
+    /// Level 0's size.
+    pub fn size(&self) -> (u32, u32) {
+        (self.width, self.height)
+    }
+
+    /// Every level, from level 0, with its size.
+    pub fn levels(&self) -> impl Iterator<Item = ((u32, u32), &[u8])> {
+        level_sizes(self.width, self.height).zip(self.levels.iter().map(|l| &l[..]))
+    }
+
+    /// Level 0's texel at (x, y), in linear light (alpha dropped).
+    pub fn texel(&self, x: u32, y: u32) -> glam::Vec3 {
+        let i = 4 * (y as usize * self.width as usize + x as usize);
+        let p = &self.levels[0][i..i + 3];
+        glam::Vec3::new(to_linear(p[0]), to_linear(p[1]), to_linear(p[2]))
+    }
+}
+
+/// One level down: each texel the mean of (up to) 2×2 texels above it,
+/// averaged in linear light and stored in sRGB again.
+fn downsample(src: &[u8], (w, h): (u32, u32), (w2, h2): (u32, u32)) -> Vec<u8> {
+    let mut out = Vec::with_capacity(w2 as usize * h2 as usize * 4);
+    for y in 0..h2 {
+        for x in 0..w2 {
+            let xs = [(2 * x).min(w - 1), (2 * x + 1).min(w - 1)];
+            let ys = [(2 * y).min(h - 1), (2 * y + 1).min(h - 1)];
+            let mut sum = [0.0f32; 4];
+            for &sy in &ys {
+                for &sx in &xs {
+                    let i = 4 * (sy as usize * w as usize + sx as usize);
+                    for c in 0..3 {
+                        sum[c] += to_linear(src[i + c]);
+                    }
+                    sum[3] += src[i + 3] as f32 / 255.0;
+                }
+            }
+            for c in 0..3 {
+                out.push(to_srgb8(sum[c] / 4.0));
+            }
+            out.push((sum[3] / 4.0 * 255.0).round() as u8);
+        }
+    }
+    out
+}
+
+/// The sRGB transfer function's inverse (IEC 61966-2-1), for one 8-bit value.
+pub fn to_linear(c: u8) -> f32 {
+    let c = c as f32 / 255.0;
+    if c <= 0.04045 {
+        c / 12.92
+    } else {
+        ((c + 0.055) / 1.055).powf(2.4)
+    }
+}
+
+/// Linear light in [0, 1] to an 8-bit sRGB value, rounded.
+pub fn to_srgb8(l: f32) -> u8 {
+    let l = l.clamp(0.0, 1.0);
+    let c = if l <= 0.003_130_8 {
+        12.92 * l
+    } else {
+        1.055 * l.powf(1.0 / 2.4) - 0.055
+    };
+    (c * 255.0).round() as u8
+}
+
+/// `KHR_texture_transform` on one coordinate: scale, then rotate by
+/// `rotation` radians, then offset. The rotation is the one the extension's
+/// examples and the Khronos sample viewer apply (u' = cos·u + sin·v,
+/// v' = −sin·u + cos·v); read column-major, the GLSL in its text would turn
+/// the other way and contradict its own example (tested).
+pub fn transform_uv(uv: Vec2, offset: Vec2, rotation: f32, scale: Vec2) -> Vec2 {
+    let s = uv * scale;
+    let (sin, cos) = rotation.sin_cos();
+    Vec2::new(cos * s.x + sin * s.y, -sin * s.x + cos * s.y) + offset
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_mip_chain_goes_down_to_one_texel_and_averages_in_linear_light() {
+        // Black and white columns: the mean in linear light is 0.5, which
+        // sRGB stores as 188, not the 128 a mean of the stored bytes gives.
+        let mut px = Vec::new();
+        for _ in 0..4 {
+            for x in 0..4 {
+                let v = if x % 2 == 0 { 0 } else { 255 };
+                px.extend([v, v, v, 255]);
+            }
+        }
+        let t = Texture::from_rgba8(4, 4, px, Sampling::default());
+        let sizes: Vec<_> = t.levels().map(|(s, l)| (s, l.len())).collect();
+        assert_eq!(sizes, vec![((4, 4), 64), ((2, 2), 16), ((1, 1), 4)]);
+        let last = t.levels().last().map(|(_, l)| l.to_vec()).unwrap_or_default();
+        assert_eq!(&last[..3], &[188, 188, 188]);
+        assert_eq!(chain_bytes(4, 4), 84);
+        // A non-square, odd base: 5×3 → 2×1 → 1×1.
+        assert_eq!(level_sizes(5, 3).collect::<Vec<_>>(), vec![(5, 3), (2, 1), (1, 1)]);
+    }
+
+    #[test]
+    fn srgb_round_trips_every_byte() {
+        for c in 0..=255u8 {
+            assert_eq!(to_srgb8(to_linear(c)), c, "{c}");
+        }
+    }
+
+    #[test]
+    fn the_texture_transform_follows_the_extensions_example() {
+        // KHR_texture_transform's example: offset (0, 1), rotation π/2,
+        // scale 0.5 "utilizes only the lower left quadrant of the source
+        // image, rotated clockwise 90°": the unit square lands on
+        // u ∈ [0, 0.5], v ∈ [0.5, 1] (v grows downwards).
+        let f = |u, v| {
+            transform_uv(
+                Vec2::new(u, v),
+                Vec2::new(0.0, 1.0),
+                std::f32::consts::FRAC_PI_2,
+                Vec2::splat(0.5),
+            )
+        };
+        for (uv, want) in [
+            ((0.0, 0.0), (0.0, 1.0)),
+            ((1.0, 0.0), (0.0, 0.5)),
+            ((0.0, 1.0), (0.5, 1.0)),
+            ((1.0, 1.0), (0.5, 0.5)),
+        ] {
+            let got = f(uv.0, uv.1);
+            assert!((got - Vec2::new(want.0, want.1)).length() < 1e-6, "{uv:?} → {got}");
+        }
+        // The second example, offset (0, 1) and scale (1, −1), flips v.
+        let flip = transform_uv(Vec2::new(0.25, 0.25), Vec2::Y, 0.0, Vec2::new(1.0, -1.0));
+        assert!((flip - Vec2::new(0.25, 0.75)).length() < 1e-6);
+    }
+
+    #[test]
+    fn images_too_large_or_over_budget_are_refused_before_decoding() {
+        // A PNG header claiming 60000 × 60000 (a decompression bomb's shape):
+        // refused from the header, nothing decoded.
+        let png = png_header(60_000, 60_000);
+        assert_eq!(
+            decode(&png, Sampling::default(), u64::MAX),
+            Err(TextureError::TooLarge {
+                width: 60_000,
+                height: 60_000
+            })
+        );
+        let png = png_header(4096, 4096);
+        match decode(&png, Sampling::default(), 1 << 20) {
+            Err(TextureError::Budget { needed, left }) => {
+                assert_eq!(left, 1 << 20);
+                assert_eq!(needed, decode_cost(4096, 4096));
+            }
+            other => panic!("{other:?}"),
+        }
+        assert!(matches!(
+            decode(b"GIF89a......", Sampling::default(), u64::MAX),
+            Err(TextureError::Format(_))
+        ));
+    }
+
+    /// A PNG signature and IHDR chunk (CRC included) with no image data.
+    fn png_header(width: u32, height: u32) -> Vec<u8> {
+        let mut ihdr = b"IHDR".to_vec();
+        ihdr.extend(width.to_be_bytes());
+        ihdr.extend(height.to_be_bytes());
+        ihdr.extend([8, 6, 0, 0, 0]);
+        let mut out = b"\x89PNG\r\n\x1a\n".to_vec();
+        out.extend(13u32.to_be_bytes());
+        out.extend(&ihdr);
+        out.extend(crc32(&ihdr).to_be_bytes());
+        out
+    }
+
+    fn crc32(data: &[u8]) -> u32 {
+        let mut crc = !0u32;
+        for &b in data {
+            crc ^= b as u32;
+            for _ in 0..8 {
+                crc = if crc & 1 != 0 { (crc >> 1) ^ 0xEDB8_8320 } else { crc >> 1 };
+            }
+        }
+        !crc
+    }
+}
