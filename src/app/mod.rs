@@ -392,6 +392,7 @@ impl PhongApp {
             imported.smooth();
         }
         let shading = self.scene.shading;
+        let note = imported.notes();
         let mut scene = Scene::from_import(imported);
         scene.shading = shading;
         self.take_pending_link(&mut scene);
@@ -402,6 +403,7 @@ impl PhongApp {
         }
         self.load_scene(scene);
         self.readout.model_name = name.to_string();
+        self.readout.load_note = note;
         self.readout.hard_case = None;
     }
 

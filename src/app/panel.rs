@@ -224,6 +224,8 @@ pub struct Readout {
     pub models: Vec<String>,
     /// The name of the current imported model.
     pub model_name: String,
+    /// What the model's load left out or added (`Imported::notes`).
+    pub load_note: Option<String>,
     /// Files loading in the background.
     pub loading: Vec<String>,
     /// The scene's link fragment (without `#`).
@@ -506,6 +508,13 @@ fn model_picker(ui: &mut Ui, scene: &mut Scene, readout: &Readout, actions: &mut
         });
     if let Some(m) = picked {
         actions.error = scene.set_model(m).err();
+    }
+    // What the file's load left out or added (a hard case is a scene of its own).
+    if current == ModelChoice::Imported
+        && readout.hard_case.is_none()
+        && let Some(note) = &readout.load_note
+    {
+        ui.small(note);
     }
 }
 

@@ -169,6 +169,9 @@ pub struct Imported {
     /// Primitives drawn without their base-colour texture because it is
     /// not the model's one texture (the first one met; docs/gltf.md).
     pub textures_ignored: usize,
+    /// The base-colour texture that is drawn as white because no image of
+    /// it is PNG or JPEG (its only image is in an extension's format).
+    pub texture_undecodable: Option<usize>,
     /// The bytes the load counted against [`LOAD_BUDGET`] before allocating.
     pub budgeted_bytes: u64,
     /// The file, by size and content (what a link names it by).
@@ -176,6 +179,32 @@ pub struct Imported {
 }
 
 impl Imported {
+    /// What the load left out or added, for the viewer to say (none if nothing).
+    pub fn notes(&self) -> Option<String> {
+        let mut notes = Vec::new();
+        if self.skipped_primitives > 0 {
+            notes.push(format!(
+                "{} primitive(s) of points or lines are not drawn",
+                self.skipped_primitives
+            ));
+        }
+        if self.flat_normals_added {
+            notes.push("primitives without normals got flat ones (glTF §3.7.2.1)".into());
+        }
+        if self.textures_ignored > 0 {
+            notes.push(format!(
+                "{} primitive(s) use another base-colour texture than the first one and show their base colour only (one texture per model)",
+                self.textures_ignored
+            ));
+        }
+        if let Some(t) = self.texture_undecodable {
+            notes.push(format!(
+                "texture {t} has no PNG or JPEG image (only KHR_texture_basisu or EXT_texture_webp, which phong-lab does not decode), so it shows as white"
+            ));
+        }
+        (!notes.is_empty()).then(|| notes.join("; "))
+    }
+
     /// Welds the mesh and gives it smooth normals ([`smooth_normals`]),
     /// noting it in `source`.
     pub fn smooth(&mut self) {
@@ -298,6 +327,7 @@ fn load_inner(
         skipped_primitives: 0,
         flat_normals_added: false,
         textures_ignored: 0,
+        texture_undecodable: None,
         budgeted_bytes: 0,
         source: super::state::FileId::of(bytes),
     };
@@ -310,8 +340,9 @@ fn load_inner(
         )));
     }
     if let Some(index) = texture {
-        let t = load_texture(doc, index, &buffers, file, &resources, &mut budget)?;
-        out.mesh.texture = Some(Arc::new(t));
+        out.mesh.texture = load_texture(doc, index, &buffers, file, &resources, &mut budget)?
+            .map(Arc::new);
+        out.texture_undecodable = out.mesh.texture.is_none().then_some(index);
     }
     out.budgeted_bytes = budget.spent;
     out.lights = scale_lights(raw_lights);
@@ -320,6 +351,9 @@ fn load_inner(
 
 /// The model's base-colour texture `index`, its image read (from a view, a
 /// `data:` URI or a file beside the model) and decoded within the budget.
+/// None if the texture has no `source`: its image is then given only by an
+/// extension (KHR_texture_basisu, EXT_texture_webp) that phong-lab does not
+/// decode, and which the file uses without requiring it.
 fn load_texture(
     doc: &gltf::Document,
     index: usize,
@@ -327,17 +361,15 @@ fn load_texture(
     file: &str,
     resources: &Resources,
     budget: &mut Budget,
-) -> Result<super::texture::Texture, LoadError> {
+) -> Result<Option<super::texture::Texture>, LoadError> {
     let invalid = invalid_in(file);
     let texture = doc
         .textures()
         .nth(index)
         .ok_or_else(|| invalid(format!("texture {index} does not exist")))?;
-    let image = texture.source().ok_or_else(|| {
-        invalid(format!(
-            "texture {index} has no `source` image (PNG or JPEG); phong-lab decodes neither KHR_texture_basisu nor EXT_texture_webp images"
-        ))
-    })?;
+    let Some(image) = texture.source() else {
+        return Ok(None);
+    };
     let what = format!("texture {index}, image {}", image.index());
     let owned: Bytes;
     let bytes: &[u8] = match image.source() {
@@ -360,7 +392,7 @@ fn load_texture(
     budget
         .spend(super::texture::decode_cost(w, h), || what.clone())
         .map_err(|e| invalid(e.0))?;
-    Ok(t)
+    Ok(Some(t))
 }
 
 /// A glTF sampler as phong-lab applies it; the defaults are glTF's.

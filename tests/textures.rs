@@ -1,0 +1,230 @@
+//! Base-colour textures (issue 13): a known pattern lands where its UVs
+//! say, in every scheme, through PNG and JPEG and `KHR_texture_transform`;
+//! the texel multiplies k_a and k_d but not k_s; "file colours" off leaves
+//! no texture in the shader; UV seams survive "smooth normals".
+//!
+//! The models are `tests/gltf_textured/*.glb` (`make.mjs` there): a 2 × 2
+//! quad facing the camera whose 4 × 4 cells have the sRGB colour
+//! (30 + 64·col, 30 + 64·row, 100).
+
+mod common;
+
+use std::path::Path;
+
+use glam::Vec3;
+use phong_lab::model::Terms;
+use phong_lab::render::key::feature_key;
+use phong_lab::render::shader::{self, Program, Specialization};
+use phong_lab::scene::gltf_import::{self, Resources};
+use phong_lab::scene::{Scene, Shading};
+
+fn load(name: &str) -> gltf_import::Imported {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/gltf_textured")
+        .join(name);
+    gltf_import::load_file(&path, None).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// The quad lit by ambient light alone, I_a = k_a = 1, seen square on: each
+/// pixel is then the texel, decoded to linear light and written unencoded.
+fn ambient_scene(name: &str) -> Scene {
+    let mut s = Scene::from_import(load(name));
+    s.ambient = Vec3::ONE;
+    s.terms = Terms {
+        ambient: true,
+        diffuse: false,
+        specular: false,
+    };
+    s.camera.eye = Vec3::new(0.0, 0.0, 1.6);
+    s.camera.target = Vec3::ZERO;
+    s
+}
+
+/// The sRGB decoding of one 8-bit value, written out here (IEC 61966-2-1)
+/// rather than taken from the crate, times 255.
+fn linear_level(c: u8) -> f64 {
+    let c = c as f64 / 255.0;
+    255.0
+        * if c <= 0.04045 {
+            c / 12.92
+        } else {
+            ((c + 0.055) / 1.055).powf(2.4)
+        }
+}
+
+/// The pattern's cell (col, row), in linear levels.
+fn expected(col: u32, row: u32) -> [f64; 3] {
+    [30 + 64 * col, 30 + 64 * row, 100].map(|c| linear_level(c as u8))
+}
+
+/// The rendered colour at the centre of each of the quad's 4 × 4 cells,
+/// found from the covered pixels' bounding box: (i, j) is the cell at
+/// column i from the left and row j from the top of the screen.
+fn cell_centres(img: &image::RgbaImage) -> Vec<((u32, u32), [u8; 3])> {
+    let covered: Vec<(u32, u32)> = img
+        .enumerate_pixels()
+        .filter(|(_, _, p)| p[3] > 0)
+        .map(|(x, y, _)| (x, y))
+        .collect();
+    let (x0, x1) = (covered.iter().map(|p| p.0).min(), covered.iter().map(|p| p.0).max());
+    let (y0, y1) = (covered.iter().map(|p| p.1).min(), covered.iter().map(|p| p.1).max());
+    let (Some(x0), Some(x1), Some(y0), Some(y1)) = (x0, x1, y0, y1) else {
+        panic!("nothing was drawn");
+    };
+    let at = |lo: u32, hi: u32, k: u32| lo + ((hi - lo + 1) * (2 * k + 1)) / 8;
+    let mut out = Vec::new();
+    for j in 0..4 {
+        for i in 0..4 {
+            let p = img.get_pixel(at(x0, x1, i), at(y0, y1, j));
+            out.push(((i, j), [p[0], p[1], p[2]]));
+        }
+    }
+    out
+}
+
+/// Checks every cell against `texel_of(i, j)` within `tolerance` levels.
+fn check(name: &str, texel_of: impl Fn(u32, u32) -> (u32, u32), tolerance: f64) {
+    let ctx = common::gpu();
+    for shading in Shading::ALL {
+        let mut s = ambient_scene(name);
+        s.shading = shading;
+        let img = common::render_rgba8(ctx, &s, 160, 160);
+        for ((i, j), got) in cell_centres(&img) {
+            let (col, row) = texel_of(i, j);
+            let want = expected(col, row);
+            for c in 0..3 {
+                assert!(
+                    (got[c] as f64 - want[c]).abs() <= tolerance,
+                    "{name}, {shading:?}: cell ({i}, {j}) is {got:?}, texel ({col}, {row}) is {want:?}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn each_cell_of_a_png_pattern_lands_where_its_uvs_say_in_every_scheme() {
+    // UV (0, 0) is the quad's top-left corner: screen cell (i, j) is texel
+    // (i, j). Tolerance: the exact value rounded once to 8 bits (0.5), plus
+    // the GPU's own sRGB decoding, which Vulkan allows to differ from the
+    // exact curve by under a level: 1.
+    check("checker.glb", |i, j| (i, j), 1.0);
+}
+
+#[test]
+fn a_jpeg_pattern_lands_where_its_uvs_say_within_the_codecs_error() {
+    // 16 × 16-pixel flat cells at quality 100 without chroma subsampling:
+    // the decoder's error at a cell centre is about a level in sRGB, which
+    // the decoding's slope (under 2 linear levels per sRGB level below 222)
+    // makes 2, plus the 1 above: 3.
+    check("checker_jpeg.glb", |i, j| (i, j), 3.0);
+}
+
+#[test]
+fn the_texture_transform_moves_the_pattern_as_the_extensions_example_says() {
+    // offset (0, 1), rotation π/2, scale 0.5: cell (i, j)'s centre,
+    // u = (i + ½)/4 and v = (j + ½)/4, samples u' = v/2 and v' = 1 − u/2,
+    // the texel (⌊4u'⌋, ⌊4v'⌋) = (j div 2, 3 − i div 2): the lower-left
+    // quadrant of the image, rotated clockwise.
+    check("checker_transform.glb", |i, j| (j / 2, 3 - i / 2), 1.0);
+}
+
+#[test]
+fn file_colours_off_leaves_the_texture_out_of_the_shader_and_the_image() {
+    let mut s = ambient_scene("checker.glb");
+    let program = Program::Shaded(Shading::Phong);
+    let textured = shader::compose(&feature_key(&s, program), Specialization::Specialized).unwrap();
+    assert!(feature_key(&s, program).textured);
+    assert!(textured.contains("textureSample("));
+    s.vertex_colors = false;
+    let key = feature_key(&s, program);
+    assert!(!key.textured);
+    let plain = shader::compose(&key, Specialization::Specialized).unwrap();
+    assert!(!plain.contains("textureSample(") && !plain.contains("texture_2d"));
+    // And the image is k_a alone: the seed's k_a is replaced by 1 for files,
+    // so every covered pixel is white.
+    let img = common::render_rgba8(common::gpu(), &s, 64, 64);
+    assert!(
+        img.pixels()
+            .filter(|p| p[3] > 0)
+            .all(|p| p[0] == 255 && p[1] == 255 && p[2] == 255)
+    );
+}
+
+#[test]
+fn the_texel_multiplies_ambient_and_diffuse_but_not_the_highlight() {
+    // k_a = 0, k_d = 0: only the specular term is left, and it must not
+    // depend on the texel, so the image equals the same scene untextured,
+    // in every scheme (Gouraud interpolates the two parts apart for this).
+    let ctx = common::gpu();
+    for shading in Shading::ALL {
+        let mut s = Scene::from_import(load("checker.glb"));
+        s.shading = shading;
+        s.material.ka = Vec3::ZERO;
+        s.material.kd = Vec3::ZERO;
+        // The light at the eye, n = 1: even Gouraud's corner vertices get a
+        // highlight (R·V ≈ 0.57 there).
+        s.material.shininess = 1.0;
+        s.lights[0].vector = s.camera.eye;
+        let textured = common::render_rgba8(ctx, &s, 96, 96);
+        assert!(
+            textured.pixels().any(|p| p[0] > 40),
+            "{shading:?}: the highlight shows"
+        );
+        s.vertex_colors = false;
+        let plain = common::render_rgba8(ctx, &s, 96, 96);
+        assert_eq!(textured, plain, "{shading:?}");
+    }
+}
+
+#[test]
+fn smooth_normals_keep_a_uv_seam_and_share_its_normal() {
+    // Two triangles meeting along an edge whose vertices have different
+    // texture coordinates on each side (a seam): welding must keep the four
+    // seam vertices apart, and give each pair at one position one normal.
+    let mut imported = load("checker.glb");
+    let m = &mut imported.mesh;
+    // Split the shared edge (vertices 1 and 2) into a seam.
+    let (p1, p2) = (m.positions[1], m.positions[2]);
+    m.positions.extend([p1, p2]);
+    m.normals.extend([Vec3::Z, Vec3::Z]);
+    if let Some(c) = &mut m.colors {
+        c.extend([Vec3::ONE, Vec3::ONE]);
+    }
+    if let Some(uv) = &mut m.uvs {
+        uv.extend([Vec3::new(0.9, 0.0, 1.0), Vec3::new(0.0, 0.9, 1.0)]);
+    }
+    m.indices[3..6].copy_from_slice(&[4, 5, 3]);
+    let before = m.positions.len();
+    imported.smooth();
+    let m = &imported.mesh;
+    assert_eq!(m.positions.len(), before, "no vertex of the seam is welded away");
+    assert!(m.is_textured());
+    for (a, b) in [(1, 4), (2, 5)] {
+        assert_eq!(m.positions[a], m.positions[b]);
+        assert_eq!(m.normals[a], m.normals[b], "one normal at one position");
+    }
+    // Without texture coordinates the same mesh welds to four vertices.
+    let mut untextured = m.clone();
+    untextured.uvs = None;
+    assert_eq!(gltf_import::smooth_normals(&untextured).positions.len(), 4);
+}
+
+#[test]
+fn a_texture_s_decoded_size_counts_against_the_load_budget() {
+    let bytes = std::fs::read(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/gltf_textured/checker_jpeg.glb"),
+    )
+    .unwrap();
+    let full = gltf_import::load_bytes(&bytes, "checker_jpeg.glb", Resources::None, None).unwrap();
+    // 64 × 64: the decoder's 4 bytes a pixel, plus the mip chain's
+    // 4 · (64² + 32² + … + 1²) = 21,844 bytes.
+    let texture_cost = 64 * 64 * 4 + 21_844;
+    let limit = full.budgeted_bytes - 1;
+    let err = gltf_import::load_bytes_within(&bytes, "x.glb", Resources::None, None, limit)
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("texture 0, image 0") && err.contains("budget"), "{err}");
+    // Everything else fits: the refusal is the texture's.
+    assert!(full.budgeted_bytes - limit < texture_cost);
+}
