@@ -29,6 +29,9 @@ fn reachable_keys() -> Vec<FeatureKey> {
                     blinn: bits.count_ones() % 2 == 1,
                     attenuation: on(3),
                     vertex_colors: on(4),
+                    // Like Blinn-Phong: a function of the bits, so textured
+                    // meets every static feature and scheme.
+                    textured: bits % 5 < 2,
                     double_sided: on(5),
                     mirrored: on(6),
                     unclamped: bits % 3 == 0,
@@ -68,8 +71,10 @@ fn every_reachable_variant_validates_and_translates_to_every_backend() {
     let keys = reachable_keys();
     let mut tested = 0;
     for (i, key) in keys.iter().enumerate() {
-        let statics =
-            u32::from(key.vertex_colors) + u32::from(key.double_sided) + u32::from(key.mirrored);
+        let statics = u32::from(key.vertex_colors)
+            + u32::from(key.double_sided)
+            + u32::from(key.mirrored)
+            + u32::from(key.textured);
         if statics <= 1 || i % 7 == 0 {
             translate_all(key, Specialization::Specialized);
             tested += 1;
@@ -78,10 +83,13 @@ fn every_reachable_variant_validates_and_translates_to_every_backend() {
     assert!(tested > 1000, "{tested}");
     for program in Program::ALL {
         for (vc, ds) in [(false, false), (true, false), (false, true), (true, true)] {
-            let mut key = FeatureKey::seed(program);
-            key.vertex_colors = vc;
-            key.double_sided = ds;
-            translate_all(&key, Specialization::Uber);
+            for textured in [false, true] {
+                let mut key = FeatureKey::seed(program);
+                key.vertex_colors = vc;
+                key.double_sided = ds;
+                key.textured = textured;
+                translate_all(&key, Specialization::Uber);
+            }
         }
     }
 }
@@ -169,6 +177,29 @@ fn unused_lights_and_features_are_absent() {
     assert!(src.contains("i < 3u") && !src.contains("frame.lights[i].vector.xyz - p"));
     // Attenuation needs a point light; with none it is not compiled.
     assert!(!src.contains("fn attenuation"));
+}
+
+#[test]
+fn only_textured_variants_sample_a_texture() {
+    // Every reachable key, both modes: the texture, its sampler, the
+    // coordinates' vertex input and the sampling call are in the shader
+    // exactly when the key is textured (the floor never is).
+    for key in reachable_keys() {
+        for mode in [Specialization::Specialized, Specialization::Uber] {
+            let k = phong_lab::render::key::cache_key(key, mode);
+            let src = code(&shader::compose(&k, mode).unwrap());
+            let textured = k.textured;
+            for needle in ["textureSample(", "texture_2d<f32>", "@location(3) uv", "@group(1)"] {
+                assert_eq!(src.contains(needle), textured, "{needle} in {k:?} {mode:?}");
+            }
+        }
+    }
+    // And in what the GPU receives: the GLSL of a textured Gouraud fragment
+    // stage samples; without the bit, nothing does.
+    let mut key = FeatureKey::seed(Program::Shaded(Shading::Gouraud));
+    assert!(!fragment_glsl(&key).contains("texture("));
+    key.textured = true;
+    assert!(fragment_glsl(&key).contains("texture("));
 }
 
 #[test]

@@ -342,16 +342,19 @@ mod tests {
         ));
     }
 
-    /// A PNG signature and IHDR chunk (CRC included) with no image data.
+    /// A PNG signature, an IHDR chunk and an empty IDAT (CRCs included):
+    /// a header with no image data behind it.
     fn png_header(width: u32, height: u32) -> Vec<u8> {
         let mut ihdr = b"IHDR".to_vec();
         ihdr.extend(width.to_be_bytes());
         ihdr.extend(height.to_be_bytes());
         ihdr.extend([8, 6, 0, 0, 0]);
         let mut out = b"\x89PNG\r\n\x1a\n".to_vec();
-        out.extend(13u32.to_be_bytes());
-        out.extend(&ihdr);
-        out.extend(crc32(&ihdr).to_be_bytes());
+        for chunk in [ihdr, b"IDAT".to_vec(), b"IEND".to_vec()] {
+            out.extend((chunk.len() as u32 - 4).to_be_bytes());
+            out.extend(&chunk);
+            out.extend(crc32(&chunk).to_be_bytes());
+        }
         out
     }
 
