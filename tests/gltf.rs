@@ -318,6 +318,14 @@ fn every_spec_valid_construct_loads_with_its_geometry() {
             // Its NORMAL accessor has no bufferView: zeros, as the spec says.
             assert!(m.normals.iter().all(|v| *v == glam::Vec3::ZERO), "{file}");
         }
+        if file == "texture_without_source.gltf" {
+            // Its one texture's image is WebP, through EXT_texture_webp,
+            // used and not required: it loads, untextured, and says why.
+            assert_eq!(imported.texture_undecodable, Some(0));
+            assert!(!m.is_textured());
+            let note = imported.notes().unwrap_or_default();
+            assert!(note.contains("texture 0 has no PNG or JPEG image"), "{note}");
+        }
         n += 1;
     }
     assert_eq!(n, 4);
@@ -400,19 +408,92 @@ fn quantized_files_render_like_their_source() {
     }
 }
 
-/// Draco is not decoded: refused by the extension's name.
+/// `KHR_draco_mesh_compression` from gltf-transform (`draco`, edgebreaker
+/// and sequential methods), decoded by draco-core, against the same files
+/// decompressed by `gltf-transform copy` (Google's own decoder, draco3d):
+/// the same positions, normals, texture coordinates and triangles, bit for
+/// bit (`tests/gltf_real/README.md` has the commands).
 #[test]
-fn draco_files_are_refused_by_the_extension_they_require() {
-    let real = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/gltf_real");
-    let file = "suzanne.draco.glb";
-    let err = gltf_import::load_file(&real.join(file), None)
-        .err()
-        .unwrap()
-        .to_string();
-    assert!(
-        err.contains("KHR_draco_mesh_compression") && err.contains(file),
-        "{err}"
-    );
+fn draco_files_decode_to_what_googles_decoder_gives() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let load = |f: &str| {
+        gltf_import::load_file(&root.join(f), None).unwrap_or_else(|e| panic!("{f}: {e}"))
+    };
+    for (file, copy, triangles) in [
+        ("tests/gltf_real/suzanne.draco.glb", "tests/gltf_real/suzanne.draco.copy.glb", 968),
+        (
+            "tests/gltf_real/spot.draco-sequential.glb",
+            "tests/gltf_real/spot.draco-sequential.copy.glb",
+            5_856,
+        ),
+        (
+            "tests/gltf_textured/checker.draco.glb",
+            "tests/gltf_textured/checker.draco.copy.glb",
+            2,
+        ),
+    ] {
+        let (d, c) = (load(file).mesh, load(copy).mesh);
+        assert_eq!(d.triangle_count(), triangles, "{file}");
+        assert_eq!(d.positions, c.positions, "{file}: positions");
+        assert_eq!(d.normals, c.normals, "{file}: normals");
+        assert_eq!(d.uvs, c.uvs, "{file}: texture coordinates");
+        assert_eq!(d.indices, c.indices, "{file}: triangles");
+    }
+    // The textured one samples its texture as the uncompressed file does.
+    assert!(load("tests/gltf_textured/checker.draco.glb").mesh.is_textured());
+}
+
+/// A Draco stream that decodes to more points than its accessors declare
+/// (what the budget counted) is refused before it is used; one cut short
+/// is refused by the decoder, with the primitive named.
+#[test]
+fn a_draco_stream_that_disagrees_with_its_accessors_is_refused() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/gltf_real/suzanne.draco.glb");
+    let bytes = std::fs::read(&path).unwrap();
+    let (json, bin) = glb_chunks(&bytes);
+    let mut v: serde_json::Value = serde_json::from_slice(json).unwrap();
+    let position = v["meshes"][0]["primitives"][0]["attributes"]["POSITION"].as_u64().unwrap();
+    let count = v["accessors"][position as usize]["count"].as_u64().unwrap();
+    v["accessors"][position as usize]["count"] = (count - 1).into();
+    let err = load_glb(&serde_json::to_vec(&v).unwrap(), bin).unwrap_err();
+    assert!(err.contains("mesh 0, primitive 0") && err.contains("Draco"), "{err}");
+    // Cut: half the compressed stream's bytes.
+    let mut v: serde_json::Value = serde_json::from_slice(json).unwrap();
+    let view = v["meshes"][0]["primitives"][0]["extensions"]["KHR_draco_mesh_compression"]
+        ["bufferView"]
+        .as_u64()
+        .unwrap() as usize;
+    let len = v["bufferViews"][view]["byteLength"].as_u64().unwrap();
+    v["bufferViews"][view]["byteLength"] = (len / 2).into();
+    let err = load_glb(&serde_json::to_vec(&v).unwrap(), bin).unwrap_err();
+    assert!(err.contains("Draco stream does not decode"), "{err}");
+}
+
+/// A GLB's JSON and BIN chunks.
+fn glb_chunks(bytes: &[u8]) -> (&[u8], &[u8]) {
+    let u32_at = |i: usize| u32::from_le_bytes(bytes[i..i + 4].try_into().unwrap()) as usize;
+    let json_len = u32_at(12);
+    let json = &bytes[20..20 + json_len];
+    let bin_at = 20 + json_len;
+    (json, &bytes[bin_at + 8..bin_at + 8 + u32_at(bin_at)])
+}
+
+/// Loads a GLB assembled from `json` and `bin`, giving the error as text.
+fn load_glb(json: &[u8], bin: &[u8]) -> Result<gltf_import::Imported, String> {
+    let mut json = json.to_vec();
+    while json.len() % 4 != 0 {
+        json.push(b' ');
+    }
+    let mut out = b"glTF".to_vec();
+    out.extend(2u32.to_le_bytes());
+    out.extend(((12 + 8 + json.len() + 8 + bin.len()) as u32).to_le_bytes());
+    out.extend((json.len() as u32).to_le_bytes());
+    out.extend(b"JSON");
+    out.extend(&json);
+    out.extend((bin.len() as u32).to_le_bytes());
+    out.extend(b"BIN\0");
+    out.extend(bin);
+    gltf_import::load_bytes(&out, "x.glb", Resources::None, None).map_err(|e| e.to_string())
 }
 
 /// `EXT_meshopt_compression` from gltfpack: `-c` (attribute and triangle

@@ -24,6 +24,7 @@ use super::{Light, LightKind, Mesh, read};
 /// Extensions a file may require that phong-lab honours (or may ignore safely).
 pub const SUPPORTED_REQUIRED_EXTENSIONS: &[&str] = &[
     "EXT_meshopt_compression",
+    "KHR_draco_mesh_compression",
     "KHR_lights_punctual",
     "KHR_materials_specular",
     "KHR_mesh_quantization",
@@ -331,7 +332,7 @@ fn load_inner(
         budgeted_bytes: 0,
         source: super::state::FileId::of(bytes),
     };
-    let (raw_lights, texture) = flatten(&scene, &buffers, file, &mut out)?;
+    let (raw_lights, texture) = flatten(&scene, &buffers, file, &mut out, compression.draco)?;
     if out.mesh.indices.is_empty() {
         return Err(invalid(format!(
             "scene {} has no triangles ({} primitive(s) were points or lines)",
@@ -755,6 +756,8 @@ struct Compressed {
 struct Compression {
     views: Vec<Compressed>,
     placeholders: HashSet<usize>,
+    /// `KHR_draco_mesh_compression` primitives, by (mesh, primitive).
+    draco: HashMap<(usize, usize), super::draco::Primitive>,
 }
 
 impl Compression {
@@ -795,8 +798,60 @@ impl Compression {
             }
             out.views.push(c);
         }
+        for (m, mesh) in list("meshes").iter().enumerate() {
+            let prims = mesh.get("primitives").and_then(|p| p.as_array());
+            for (p, prim) in prims.into_iter().flatten().enumerate() {
+                if let Some(ext) = prim.pointer("/extensions/KHR_draco_mesh_compression") {
+                    let views = list("bufferViews");
+                    out.draco.insert((m, p), draco_primitive(m, p, ext, &views)?);
+                }
+            }
+        }
         Ok(out)
     }
+}
+
+/// One primitive's `KHR_draco_mesh_compression` object, checked.
+fn draco_primitive(
+    mesh: usize,
+    prim: usize,
+    ext: &serde_json::Value,
+    views: &[serde_json::Value],
+) -> Result<super::draco::Primitive, Invalid> {
+    let bad = |what: &str| {
+        Invalid(format!(
+            "mesh {mesh}, primitive {prim}: KHR_draco_mesh_compression {what}"
+        ))
+    };
+    let view = ext
+        .get("bufferView")
+        .and_then(|v| v.as_u64())
+        .ok_or_else(|| bad("has no bufferView"))?;
+    let attributes = ext
+        .get("attributes")
+        .and_then(|a| a.as_object())
+        .ok_or_else(|| bad("has no attributes"))?
+        .iter()
+        .map(|(name, id)| {
+            let id = id.as_u64().and_then(|i| u32::try_from(i).ok());
+            Ok((name.clone(), id.ok_or_else(|| bad(&format!("gives {name} no attribute id")))?))
+        })
+        .collect::<Result<_, Invalid>>()?;
+    let view = usize::try_from(view).map_err(|_| bad("names no view"))?;
+    let v = views
+        .get(view)
+        .ok_or_else(|| bad(&format!("names view {view}, which does not exist")))?;
+    let num = |k: &str| v.get(k).and_then(|x| x.as_u64());
+    let bytes = (
+        num("buffer").unwrap_or(u64::MAX).try_into().unwrap_or(usize::MAX),
+        num("byteOffset").unwrap_or(0),
+        num("byteLength").unwrap_or(0),
+    );
+    Ok(super::draco::Primitive {
+        view,
+        bytes,
+        attributes,
+    })
 }
 
 /// One view's `EXT_meshopt_compression` object, checked as the extension requires.
@@ -950,10 +1005,14 @@ fn flatten(
     buffers: &[Bytes],
     file: &str,
     out: &mut Imported,
+    draco: HashMap<(usize, usize), super::draco::Primitive>,
 ) -> Result<(Vec<RawLight>, Option<usize>), LoadError> {
     let invalid = invalid_in(file);
     let mut raw_lights = Vec::new();
-    let mut decoded = Decoded::default();
+    let mut decoded = Decoded {
+        draco,
+        ..Decoded::default()
+    };
     // (node, parent's world transform).
     let mut stack: Vec<(gltf::Node, Mat4)> = scene.nodes().map(|n| (n, Mat4::IDENTITY)).collect();
     while let Some((node, parent_world)) = stack.pop() {
@@ -1462,6 +1521,9 @@ struct Decoded {
     vec2: HashMap<usize, Arc<Vec<Vec2>>>,
     /// The model's one base-colour texture: the first one a primitive uses.
     texture: Option<usize>,
+    /// Draco primitives by (mesh, primitive); decoding one fills the
+    /// caches above under its accessors' indices.
+    draco: HashMap<(usize, usize), super::draco::Primitive>,
     vec3: HashMap<usize, Arc<Vec<Vec3>>>,
     colors: HashMap<usize, Arc<Vec<Vec3>>>,
     indices: HashMap<usize, Arc<Vec<u32>>>,
@@ -1712,6 +1774,7 @@ fn add_primitive(
         return Ok(());
     }
     check_attribute_types(prim).map_err(|e| invalid(e.0))?;
+    decode_draco(prim, at.mesh, buffers, decoded, &invalid)?;
     let a = read_attributes(prim, buffers, decoded, &invalid)?;
     let triangles = triangulate(mode, &a.indices);
     if out.mesh.triangle_count() + triangles.len() > MAX_TRIANGLES {
@@ -1791,6 +1854,87 @@ fn add_primitive(
             }
         }
     }
+    Ok(())
+}
+
+/// Decodes a `KHR_draco_mesh_compression` primitive's stream (once per
+/// load) into the accessor caches, so the primitive then reads as any
+/// other. The stream may hold no more points and triangles than the
+/// primitive's accessors declare, which the budget counted.
+fn decode_draco(
+    prim: &gltf::Primitive,
+    mesh: usize,
+    buffers: &[Bytes],
+    decoded: &mut Decoded,
+    invalid: &dyn Fn(String) -> LoadError,
+) -> Result<(), LoadError> {
+    use gltf::Semantic as S;
+    let Some(d) = decoded.draco.get(&(mesh, prim.index())) else {
+        return Ok(());
+    };
+    let (Some(position), Some(index)) = (prim.get(&S::Positions), prim.indices()) else {
+        return Err(invalid(
+            "a Draco primitive needs POSITION and indices accessors".into(),
+        ));
+    };
+    if decoded.vec3.contains_key(&position.index()) {
+        return Ok(()); // Decoded for another instance of this mesh.
+    }
+    let (buffer, offset, length) = d.bytes;
+    let bytes = buffers
+        .get(buffer)
+        .and_then(|b| {
+            let start = usize::try_from(offset).ok()?;
+            b.get(start..start.checked_add(usize::try_from(length).ok()?)?)
+        })
+        .ok_or_else(|| invalid(format!("buffer view {} lies outside its buffer", d.view)))?;
+    let name = |s: &S| match s {
+        S::Positions => Some(("POSITION".to_string(), 3)),
+        S::Normals => Some(("NORMAL".to_string(), 3)),
+        S::Colors(0) => Some(("COLOR_0".to_string(), 4)),
+        S::TexCoords(n) => Some((format!("TEXCOORD_{n}"), 2)),
+        _ => None,
+    };
+    let mut wanted = Vec::new();
+    let mut targets = Vec::new();
+    for (semantic, accessor) in prim.attributes() {
+        let Some((n, components)) = name(&semantic) else { continue };
+        if let Some((_, id)) = d.attributes.iter().find(|(a, _)| *a == n) {
+            wanted.push((n, *id, components));
+            targets.push((semantic, accessor.index()));
+        }
+    }
+    let points = position.count() as u64;
+    let out = super::draco::decode(bytes, &wanted, points, index.count() as u64 / 3)
+        .map_err(|e| invalid(format!("KHR_draco_mesh_compression: {e}")))?;
+    if out.points as u64 != points || out.indices.len() != index.count() {
+        return Err(invalid(format!(
+            "its Draco stream holds {} points and {} indices, but its accessors declare {points} and {}",
+            out.points,
+            out.indices.len(),
+            index.count()
+        )));
+    }
+    for ((semantic, accessor), (n, values)) in targets.into_iter().zip(out.attributes) {
+        if values.iter().any(|v| !v.is_finite()) {
+            return Err(invalid(format!("its Draco {n} holds NaN or Inf")));
+        }
+        match semantic {
+            S::Positions | S::Normals => {
+                let v = values.chunks_exact(3).map(Vec3::from_slice).collect();
+                decoded.vec3.insert(accessor, Arc::new(v));
+            }
+            S::Colors(_) => {
+                let v = values.chunks_exact(4).map(Vec3::from_slice).collect();
+                decoded.colors.insert(accessor, Arc::new(v));
+            }
+            _ => {
+                let v = values.chunks_exact(2).map(Vec2::from_slice).collect();
+                decoded.vec2.insert(accessor, Arc::new(v));
+            }
+        }
+    }
+    decoded.indices.insert(index.index(), Arc::new(out.indices));
     Ok(())
 }
 

@@ -6,6 +6,7 @@
 pub mod assets;
 pub mod camera;
 pub mod cost;
+pub mod draco;
 pub mod gltf_import;
 pub mod hard_cases;
 pub mod limits;

@@ -1,0 +1,90 @@
+//! `KHR_draco_mesh_compression`: one primitive's Draco stream decoded with
+//! the `draco-core` crate, under limits taken from the primitive's own
+//! accessors (which the load's budget has already counted).
+
+use draco_core::{DataType, DecodeLimits, DecoderBuffer, MeshDecoder};
+
+/// A primitive's extension object: the view holding the stream, and the
+/// Draco attribute id of each glTF attribute it holds.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Primitive {
+    /// The buffer view of the compressed stream.
+    pub view: usize,
+    /// That view's buffer, byte offset and length, as the JSON gives them.
+    pub bytes: (usize, u64, u64),
+    /// (glTF attribute name, Draco unique id).
+    pub attributes: Vec<(String, u32)>,
+}
+
+/// What the stream decodes to.
+#[derive(Debug, Default)]
+pub struct Decoded {
+    /// Points (vertices).
+    pub points: usize,
+    /// Three point indices per triangle.
+    pub indices: Vec<u32>,
+    /// Per glTF attribute name: `components` f32s per point, normalized
+    /// integers mapped to [0, 1] or [−1, 1] as glTF reads them.
+    pub attributes: Vec<(String, Vec<f32>)>,
+}
+
+/// Why a stream could not be decoded.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("{0}")]
+pub struct DracoError(pub String);
+
+/// Decodes `bytes`, refusing a stream that would hold more than `points`
+/// points or `triangles` triangles (the accessors' counts) before it
+/// allocates them. `wanted` gives each attribute's name, id and components.
+pub fn decode(
+    bytes: &[u8],
+    wanted: &[(String, u32, usize)],
+    points: u64,
+    triangles: u64,
+) -> Result<Decoded, DracoError> {
+    let limits = DecodeLimits::default()
+        .with_max_points(points)
+        .with_max_faces(triangles)
+        // Every attribute as f32 ×4 per point at most.
+        .with_max_decoded_bytes(points.saturating_mul(16).saturating_mul(wanted.len().max(1) as u64));
+    let mut buffer = DecoderBuffer::new(bytes).with_limits(limits);
+    let mut mesh = draco_core::Mesh::new();
+    MeshDecoder::new()
+        .decode(&mut buffer, &mut mesh)
+        .map_err(|e| DracoError(format!("the Draco stream does not decode ({e})")))?;
+    let n = mesh.num_points();
+    let mut out = Decoded {
+        points: n,
+        indices: Vec::with_capacity(mesh.num_faces() * 3),
+        attributes: Vec::new(),
+    };
+    for face in mesh.faces() {
+        for p in face {
+            if p.0 as usize >= n {
+                return Err(DracoError(format!(
+                    "a triangle names point {}, but the stream has {n}",
+                    p.0
+                )));
+            }
+            out.indices.push(p.0);
+        }
+    }
+    for (name, id, components) in wanted {
+        let a = mesh.attribute_by_unique_id(*id).ok_or_else(|| {
+            DracoError(format!("{name} names Draco attribute {id}, which the stream lacks"))
+        })?;
+        let mut values = a.read_f32s(n, *components);
+        if a.normalized() {
+            let max = match a.data_type() {
+                DataType::Uint8 => 255.0,
+                DataType::Int8 => 127.0,
+                DataType::Uint16 => 65535.0,
+                DataType::Int16 => 32767.0,
+                _ => 1.0,
+            };
+            values.iter_mut().for_each(|v| *v = (*v / max).max(-1.0));
+        }
+        out.attributes.push((name.clone(), values));
+    }
+    Ok(out)
+}
