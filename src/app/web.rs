@@ -248,6 +248,7 @@ pub fn publish(app: &PhongApp, ctx: &egui::Context, viewport: Option<egui::Rect>
         JsValue::from_f64(f64::from(ctx.pixels_per_point())),
     );
     set("shading", app.scene.shading.name().into());
+    set("key", app.readout.key.clone().into());
     set("link", app.readout.link.clone().into());
     if let Some((mean, max)) = app.readout.heat {
         let a = js_sys::Array::new();

@@ -316,6 +316,9 @@ impl References {
                 ((m, n.to_bits()), s)
             })
             .collect();
+        if scene.uses_texture() {
+            return Err(analytic::Unavailable::Textured.into());
+        }
         let (kind, images): (Reference, HashMap<Lobe, metric::CoverageImage>) =
             match scene.surface() {
                 Some(surface) => {

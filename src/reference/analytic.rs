@@ -27,6 +27,11 @@ pub enum Unavailable {
     /// The object transform has no inverse (a zero scale axis).
     #[error("the object transform is singular, so the analytic surface has no inverse image")]
     SingularTransform,
+    /// The scene samples a texture, which the f64 references do not.
+    #[error(
+        "the f64 reference does not sample textures; switch file colours off (--no-vertex-colors) to compare the shading"
+    )]
+    Textured,
 }
 
 /// Ray-casts `surface`, placed by the scene's object transform, through each

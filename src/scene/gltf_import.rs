@@ -372,18 +372,35 @@ fn load_texture(
         return Ok(None);
     };
     let what = format!("texture {index}, image {}", image.index());
+    // From the JSON: the crate's `Image::source` unwraps a missing
+    // `mimeType` or `uri` (the bytes fuzzer found it); the format is
+    // sniffed from the bytes anyway.
+    let json = doc
+        .as_json()
+        .images
+        .get(image.index())
+        .ok_or_else(|| invalid(format!("{what} does not exist")))?;
     let owned: Bytes;
-    let bytes: &[u8] = match image.source() {
-        gltf::image::Source::View { view, .. } => buffers
-            .get(view.buffer().index())
-            .and_then(|b| b.get(view.offset()..view.offset().checked_add(view.length())?))
+    let bytes: &[u8] = match (&json.buffer_view, &json.uri) {
+        (Some(view), _) => doc
+            .views()
+            .nth(view.value())
+            .and_then(|v| {
+                let b = buffers.get(v.buffer().index())?;
+                b.get(v.offset()..v.offset().checked_add(v.length())?)
+            })
             .ok_or_else(|| invalid(format!("{what}: its view lies outside its buffer")))?,
-        gltf::image::Source::Uri { uri, .. } => {
+        (None, Some(uri)) => {
             owned = match uri.strip_prefix("data:") {
                 Some(rest) => Arc::from(data_uri(rest, &what, budget).map_err(|e| invalid(e.0))?),
                 None => external(uri, &what, file, resources, budget, &mut HashMap::new())?,
             };
             &owned
+        }
+        (None, None) => {
+            return Err(invalid(format!(
+                "{what} has neither a bufferView nor a uri"
+            )));
         }
     };
     let sampling = sampling_of(&texture.sampler());

@@ -342,6 +342,32 @@ for (const run of RUNS) {
     h = await settle(page, (s) => s.triangles === 5856 || !!s.error);
     check(h.triangles === 5856 && !h.error, `a dropped meshopt-compressed .glb loads: ${h.triangles} triangles (Spot has 5856) ${h.error ?? ''}`);
 
+    // A textured, Draco-compressed quad (tests/gltf_textured/checker.draco.glb)
+    // decodes and samples its texture in the page: the variant key says so,
+    // and the pattern shows, red at its top-right cell (sRGB 222, 30, 100)
+    // and green at its bottom-left one (30, 222, 100), each well away from
+    // the light's highlight.
+    await dropFile(page, 'checker.draco.glb', readFileSync('tests/gltf_textured/checker.draco.glb'));
+    h = await settle(page, (s) => (s.triangles === 2 && / tex/.test(s.key)) || !!s.error);
+    check(h.triangles === 2 && / tex/.test(h.key) && !h.error,
+      `a dropped textured Draco .glb loads textured: ${h.triangles} triangles, key "${h.key}" ${h.error ?? ''}`);
+    {
+      const img = await shot(page, h);
+      const at = (x, y) => { const i = 4 * (y * img.width + x); return [img.data[i], img.data[i + 1], img.data[i + 2]]; };
+      const bg = at(0, 0);
+      let [x0, y0, x1, y1] = [img.width, img.height, -1, -1];
+      for (let y = 0; y < img.height; y++) for (let x = 0; x < img.width; x++) {
+        const p = at(x, y);
+        if (Math.abs(p[0] - bg[0]) + Math.abs(p[1] - bg[1]) + Math.abs(p[2] - bg[2]) > 6) {
+          x0 = Math.min(x0, x); y0 = Math.min(y0, y); x1 = Math.max(x1, x); y1 = Math.max(y1, y);
+        }
+      }
+      const cell = (i, j) => at(Math.round(x0 + (x1 - x0) * (2 * i + 1) / 8), Math.round(y0 + (y1 - y0) * (2 * j + 1) / 8));
+      const [tr, bl] = [cell(3, 0), cell(0, 3)];
+      check(x1 > x0 && tr[0] > tr[1] + 20 && bl[1] > bl[0] + 20,
+        `and its pattern shows: top-right cell ${tr}, bottom-left cell ${bl}`);
+    }
+
     // A file dropped on the page goes to the same loader.
     await dropFile(page, 'Box.glb', readFileSync('assets/Box.glb'));
     h = await settle(page, (s) => s.triangles === 12);
