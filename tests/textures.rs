@@ -216,15 +216,20 @@ fn a_texture_s_decoded_size_counts_against_the_load_budget() {
         Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/gltf_textured/checker_jpeg.glb"),
     )
     .unwrap();
-    let full = gltf_import::load_bytes(&bytes, "checker_jpeg.glb", Resources::None, None).unwrap();
+    let within = |limit| gltf_import::load_bytes_within(&bytes, "x.glb", Resources::None, None, limit);
+    let full = within(u64::MAX).unwrap();
     // 64 × 64: the decoder's 4 bytes a pixel, plus the mip chain's
-    // 4 · (64² + 32² + … + 1²) = 21,844 bytes.
-    let texture_cost = 64 * 64 * 4 + 21_844;
-    let limit = full.budgeted_bytes - 1;
-    let err = gltf_import::load_bytes_within(&bytes, "x.glb", Resources::None, None, limit)
-        .unwrap_err()
-        .to_string();
-    assert!(err.contains("texture 0, image 0") && err.contains("budget"), "{err}");
-    // Everything else fits: the refusal is the texture's.
-    assert!(full.budgeted_bytes - limit < texture_cost);
+    // 4 · (64² + 32² + … + 1²) = 21,844 bytes, twice (the CPU's copy and
+    // the GPU's).
+    let texture_cost = 64 * 64 * 4 + 2 * 21_844;
+    assert!(within(full.budgeted_bytes).is_ok(), "the budget it counted is enough");
+    for limit in [full.budgeted_bytes - 1, full.budgeted_bytes - texture_cost] {
+        let err = within(limit).unwrap_err().to_string();
+        // The texture is counted last, and the decoder names what it needed.
+        assert!(
+            err.contains("texture 0, image 0")
+                && err.contains(&format!("needs {texture_cost} bytes")),
+            "{err}"
+        );
+    }
 }

@@ -87,9 +87,9 @@ pub enum TextureError {
         height: u32,
     },
     /// Decoded, it would take the load past its budget.
-    #[error("decoded with its mip levels it needs {needed} bytes, more than the {left} left in the load's budget")]
+    #[error("decoded with its mip levels, on the CPU and the GPU, it needs {needed} bytes, more than the {left} left in the load's budget")]
     Budget {
-        /// Bytes the decoded image and its mip chain need.
+        /// Bytes the decoded image and its mip chain need ([`decode_cost`]).
         needed: u64,
         /// Bytes left.
         left: u64,
@@ -112,10 +112,11 @@ fn level_sizes(width: u32, height: u32) -> impl Iterator<Item = (u32, u32)> {
     (0..levels).map(move |k| ((width >> k).max(1), (height >> k).max(1)))
 }
 
-/// What decoding `bytes` costs before it is decoded: the decoder's own
-/// buffer (at most 4 bytes a pixel) and the RGBA mip chain kept.
+/// What a `width` × `height` image costs the load: the decoder's own
+/// buffer (at most 4 bytes a pixel), the RGBA mip chain kept, and its copy
+/// on the GPU.
 pub fn decode_cost(width: u32, height: u32) -> u64 {
-    width as u64 * height as u64 * 4 + chain_bytes(width, height)
+    width as u64 * height as u64 * 4 + 2 * chain_bytes(width, height)
 }
 
 /// Decodes a PNG or JPEG into a texture with its mip chain, refusing it
