@@ -324,7 +324,10 @@ fn every_spec_valid_construct_loads_with_its_geometry() {
             assert_eq!(imported.texture_undecodable, Some(0));
             assert!(!m.is_textured());
             let note = imported.notes().unwrap_or_default();
-            assert!(note.contains("texture 0 has no PNG or JPEG image"), "{note}");
+            assert!(
+                note.contains("texture 0 has no PNG or JPEG image"),
+                "{note}"
+            );
         }
         n += 1;
     }
@@ -420,7 +423,11 @@ fn draco_files_decode_to_what_googles_decoder_gives() {
         gltf_import::load_file(&root.join(f), None).unwrap_or_else(|e| panic!("{f}: {e}"))
     };
     for (file, copy, triangles) in [
-        ("tests/gltf_real/suzanne.draco.glb", "tests/gltf_real/suzanne.draco.copy.glb", 968),
+        (
+            "tests/gltf_real/suzanne.draco.glb",
+            "tests/gltf_real/suzanne.draco.copy.glb",
+            968,
+        ),
         (
             "tests/gltf_real/spot.draco-sequential.glb",
             "tests/gltf_real/spot.draco-sequential.copy.glb",
@@ -440,7 +447,11 @@ fn draco_files_decode_to_what_googles_decoder_gives() {
         assert_eq!(d.indices, c.indices, "{file}: triangles");
     }
     // The textured one samples its texture as the uncompressed file does.
-    assert!(load("tests/gltf_textured/checker.draco.glb").mesh.is_textured());
+    assert!(
+        load("tests/gltf_textured/checker.draco.glb")
+            .mesh
+            .is_textured()
+    );
 }
 
 /// A Draco stream that decodes to more points than its accessors declare
@@ -452,17 +463,22 @@ fn a_draco_stream_that_disagrees_with_its_accessors_is_refused() {
     let bytes = std::fs::read(&path).unwrap();
     let (json, bin) = glb_chunks(&bytes);
     let mut v: serde_json::Value = serde_json::from_slice(json).unwrap();
-    let position = v["meshes"][0]["primitives"][0]["attributes"]["POSITION"].as_u64().unwrap();
+    let position = v["meshes"][0]["primitives"][0]["attributes"]["POSITION"]
+        .as_u64()
+        .unwrap();
     let count = v["accessors"][position as usize]["count"].as_u64().unwrap();
     v["accessors"][position as usize]["count"] = (count - 1).into();
     let err = load_glb(&serde_json::to_vec(&v).unwrap(), bin).unwrap_err();
-    assert!(err.contains("mesh 0, primitive 0") && err.contains("Draco"), "{err}");
+    assert!(
+        err.contains("mesh 0, primitive 0") && err.contains("Draco"),
+        "{err}"
+    );
     // Cut: half the compressed stream's bytes.
     let mut v: serde_json::Value = serde_json::from_slice(json).unwrap();
-    let view = v["meshes"][0]["primitives"][0]["extensions"]["KHR_draco_mesh_compression"]
-        ["bufferView"]
-        .as_u64()
-        .unwrap() as usize;
+    let view =
+        v["meshes"][0]["primitives"][0]["extensions"]["KHR_draco_mesh_compression"]["bufferView"]
+            .as_u64()
+            .unwrap() as usize;
     let len = v["bufferViews"][view]["byteLength"].as_u64().unwrap();
     v["bufferViews"][view]["byteLength"] = (len / 2).into();
     let err = load_glb(&serde_json::to_vec(&v).unwrap(), bin).unwrap_err();

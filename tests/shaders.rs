@@ -189,7 +189,12 @@ fn only_textured_variants_sample_a_texture() {
             let k = phong_lab::render::key::cache_key(key, mode);
             let src = code(&shader::compose(&k, mode).unwrap());
             let textured = k.textured;
-            for needle in ["textureSample(", "texture_2d<f32>", "@location(3) uv", "@group(1)"] {
+            for needle in [
+                "textureSample(",
+                "texture_2d<f32>",
+                "@location(3) uv",
+                "@group(1)",
+            ] {
                 assert_eq!(src.contains(needle), textured, "{needle} in {k:?} {mode:?}");
             }
         }

@@ -66,8 +66,14 @@ fn cell_centres(img: &image::RgbaImage) -> Vec<((u32, u32), [u8; 3])> {
         .filter(|(_, _, p)| p[3] > 0)
         .map(|(x, y, _)| (x, y))
         .collect();
-    let (x0, x1) = (covered.iter().map(|p| p.0).min(), covered.iter().map(|p| p.0).max());
-    let (y0, y1) = (covered.iter().map(|p| p.1).min(), covered.iter().map(|p| p.1).max());
+    let (x0, x1) = (
+        covered.iter().map(|p| p.0).min(),
+        covered.iter().map(|p| p.0).max(),
+    );
+    let (y0, y1) = (
+        covered.iter().map(|p| p.1).min(),
+        covered.iter().map(|p| p.1).max(),
+    );
     let (Some(x0), Some(x1), Some(y0), Some(y1)) = (x0, x1, y0, y1) else {
         panic!("nothing was drawn");
     };
@@ -198,7 +204,11 @@ fn smooth_normals_keep_a_uv_seam_and_share_its_normal() {
     let before = m.positions.len();
     imported.smooth();
     let m = &imported.mesh;
-    assert_eq!(m.positions.len(), before, "no vertex of the seam is welded away");
+    assert_eq!(
+        m.positions.len(),
+        before,
+        "no vertex of the seam is welded away"
+    );
     assert!(m.is_textured());
     for (a, b) in [(1, 4), (2, 5)] {
         assert_eq!(m.positions[a], m.positions[b]);
@@ -216,13 +226,17 @@ fn a_texture_s_decoded_size_counts_against_the_load_budget() {
         Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/gltf_textured/checker_jpeg.glb"),
     )
     .unwrap();
-    let within = |limit| gltf_import::load_bytes_within(&bytes, "x.glb", Resources::None, None, limit);
+    let within =
+        |limit| gltf_import::load_bytes_within(&bytes, "x.glb", Resources::None, None, limit);
     let full = within(u64::MAX).unwrap();
     // 64 × 64: the decoder's 4 bytes a pixel, plus the mip chain's
     // 4 · (64² + 32² + … + 1²) = 21,844 bytes, twice (the CPU's copy and
     // the GPU's).
     let texture_cost = 64 * 64 * 4 + 2 * 21_844;
-    assert!(within(full.budgeted_bytes).is_ok(), "the budget it counted is enough");
+    assert!(
+        within(full.budgeted_bytes).is_ok(),
+        "the budget it counted is enough"
+    );
     for limit in [full.budgeted_bytes - 1, full.budgeted_bytes - texture_cost] {
         let err = within(limit).unwrap_err().to_string();
         // The texture is counted last, and the decoder names what it needed.

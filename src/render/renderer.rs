@@ -358,8 +358,15 @@ impl Renderer {
         });
         // The smooth and the flattened mesh share one texture: upload it once.
         let shared = self.meshes.iter().find_map(|g| {
-            let same = g.source.texture.as_ref().is_some_and(|t| Arc::ptr_eq(t, texture));
-            g.textured.as_ref().filter(|_| same).map(|(_, group)| group.clone())
+            let same = g
+                .source
+                .texture
+                .as_ref()
+                .is_some_and(|t| Arc::ptr_eq(t, texture));
+            g.textured
+                .as_ref()
+                .filter(|_| same)
+                .map(|(_, group)| group.clone())
         });
         let group = shared.unwrap_or_else(|| {
             super::texture::bind_group(device, queue, &self.texture_layout, texture)

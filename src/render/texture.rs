@@ -37,7 +37,10 @@ pub fn bind_group(
     t: &Texture,
 ) -> wgpu::BindGroup {
     let max = device.limits().max_texture_dimension_2d;
-    let levels: Vec<_> = t.levels().filter(|((w, h), _)| *w <= max && *h <= max).collect();
+    let levels: Vec<_> = t
+        .levels()
+        .filter(|((w, h), _)| *w <= max && *h <= max)
+        .collect();
     let ((width, height), _) = levels.first().copied().unwrap_or(((1, 1), &[]));
     let texture = device.create_texture(&wgpu::TextureDescriptor {
         label: Some("texture::base_color"),

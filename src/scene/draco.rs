@@ -46,7 +46,11 @@ pub fn decode(
         .with_max_points(points)
         .with_max_faces(triangles)
         // Every attribute as f32 ×4 per point at most.
-        .with_max_decoded_bytes(points.saturating_mul(16).saturating_mul(wanted.len().max(1) as u64));
+        .with_max_decoded_bytes(
+            points
+                .saturating_mul(16)
+                .saturating_mul(wanted.len().max(1) as u64),
+        );
     let mut buffer = DecoderBuffer::new(bytes).with_limits(limits);
     let mut mesh = draco_core::Mesh::new();
     MeshDecoder::new()
@@ -71,7 +75,9 @@ pub fn decode(
     }
     for (name, id, components) in wanted {
         let a = mesh.attribute_by_unique_id(*id).ok_or_else(|| {
-            DracoError(format!("{name} names Draco attribute {id}, which the stream lacks"))
+            DracoError(format!(
+                "{name} names Draco attribute {id}, which the stream lacks"
+            ))
         })?;
         let mut values = a.read_f32s(n, *components);
         if a.normalized() {

@@ -341,8 +341,8 @@ fn load_inner(
         )));
     }
     if let Some(index) = texture {
-        out.mesh.texture = load_texture(doc, index, &buffers, file, &resources, &mut budget)?
-            .map(Arc::new);
+        out.mesh.texture =
+            load_texture(doc, index, &buffers, file, &resources, &mut budget)?.map(Arc::new);
         out.texture_undecodable = out.mesh.texture.is_none().then_some(index);
     }
     out.budgeted_bytes = budget.spent;
@@ -532,7 +532,10 @@ fn element_count(doc: &gltf::Document, a: &gltf::Accessor) -> u64 {
 /// The texture coordinate set a primitive's base-colour texture reads,
 /// if its material has one (`KHR_texture_transform` may override it).
 fn texture_set(prim: &gltf::Primitive) -> Option<u32> {
-    let info = prim.material().pbr_metallic_roughness().base_color_texture()?;
+    let info = prim
+        .material()
+        .pbr_metallic_roughness()
+        .base_color_texture()?;
     Some(
         info.texture_transform()
             .and_then(|t| t.tex_coord())
@@ -571,7 +574,8 @@ fn plan(doc: &gltf::Document, scene: &gltf::Scene, budget: &mut Budget) -> Resul
                     node.index()
                 )));
             }
-            let texcoords = texture_set(&prim).and_then(|set| prim.get(&gltf::Semantic::TexCoords(set)));
+            let texcoords =
+                texture_set(&prim).and_then(|set| prim.get(&gltf::Semantic::TexCoords(set)));
             let used = [
                 Some(position),
                 prim.get(&gltf::Semantic::Normals),
@@ -820,7 +824,8 @@ impl Compression {
             for (p, prim) in prims.into_iter().flatten().enumerate() {
                 if let Some(ext) = prim.pointer("/extensions/KHR_draco_mesh_compression") {
                     let views = list("bufferViews");
-                    out.draco.insert((m, p), draco_primitive(m, p, ext, &views)?);
+                    out.draco
+                        .insert((m, p), draco_primitive(m, p, ext, &views)?);
                 }
             }
         }
@@ -851,7 +856,10 @@ fn draco_primitive(
         .iter()
         .map(|(name, id)| {
             let id = id.as_u64().and_then(|i| u32::try_from(i).ok());
-            Ok((name.clone(), id.ok_or_else(|| bad(&format!("gives {name} no attribute id")))?))
+            Ok((
+                name.clone(),
+                id.ok_or_else(|| bad(&format!("gives {name} no attribute id")))?,
+            ))
         })
         .collect::<Result<_, Invalid>>()?;
     let view = usize::try_from(view).map_err(|_| bad("names no view"))?;
@@ -860,7 +868,10 @@ fn draco_primitive(
         .ok_or_else(|| bad(&format!("names view {view}, which does not exist")))?;
     let num = |k: &str| v.get(k).and_then(|x| x.as_u64());
     let bytes = (
-        num("buffer").unwrap_or(u64::MAX).try_into().unwrap_or(usize::MAX),
+        num("buffer")
+            .unwrap_or(u64::MAX)
+            .try_into()
+            .unwrap_or(usize::MAX),
         num("byteOffset").unwrap_or(0),
         num("byteLength").unwrap_or(0),
     );
@@ -1309,7 +1320,9 @@ fn data_uri(rest: &str, what: &str, budget: &mut Budget) -> Result<Vec<u8>, Inva
             printable(&meta.chars().take(40).collect::<String>())
         )));
     }
-    budget.spend(payload.len() as u64 / 4 * 3, || format!("{what}'s data URI"))?;
+    budget.spend(payload.len() as u64 / 4 * 3, || {
+        format!("{what}'s data URI")
+    })?;
     base64::engine::general_purpose::STANDARD
         .decode(payload)
         .map_err(|e| Invalid(format!("{what}: data URI is not valid base64: {e}")))
@@ -1658,12 +1671,22 @@ fn dequantize(c: f32, max: f32, normalized: bool) -> f32 {
 
 /// Reads a Vec3 accessor as f32 vectors (see [`read_floats`]).
 fn read_vec3(a: &gltf::Accessor, buffers: &[Bytes]) -> Option<Vec<Vec3>> {
-    Some(read_floats::<3>(a, buffers)?.into_iter().map(Vec3::from_array).collect())
+    Some(
+        read_floats::<3>(a, buffers)?
+            .into_iter()
+            .map(Vec3::from_array)
+            .collect(),
+    )
 }
 
 /// Reads a Vec2 accessor (texture coordinates) as f32 vectors (see [`read_floats`]).
 fn read_vec2(a: &gltf::Accessor, buffers: &[Bytes]) -> Option<Vec<Vec2>> {
-    Some(read_floats::<2>(a, buffers)?.into_iter().map(Vec2::from_array).collect())
+    Some(
+        read_floats::<2>(a, buffers)?
+            .into_iter()
+            .map(Vec2::from_array)
+            .collect(),
+    )
 }
 
 /// Reads an accessor of N-component vectors as f32s, whatever its
@@ -1713,7 +1736,11 @@ fn texture_coordinates(
     (count, ignored): (usize, &mut usize),
     invalid: &dyn Fn(String) -> LoadError,
 ) -> Result<Option<Vec<Vec3>>, LoadError> {
-    let Some(info) = prim.material().pbr_metallic_roughness().base_color_texture() else {
+    let Some(info) = prim
+        .material()
+        .pbr_metallic_roughness()
+        .base_color_texture()
+    else {
         return Ok(None);
     };
     let index = info.texture().index();
@@ -1728,8 +1755,12 @@ fn texture_coordinates(
             "its material's baseColorTexture reads TEXCOORD_{set}, which the primitive does not have"
         )));
     };
-    let raw = cached(&mut decoded.vec2, a.index(), || read_vec2(&a, buffers))
-        .ok_or_else(|| invalid(format!("TEXCOORD_{set} accessor {} can't be read", a.index())))?;
+    let raw = cached(&mut decoded.vec2, a.index(), || read_vec2(&a, buffers)).ok_or_else(|| {
+        invalid(format!(
+            "TEXCOORD_{set} accessor {} can't be read",
+            a.index()
+        ))
+    })?;
     if raw.len() != count {
         return Err(invalid(format!(
             "TEXCOORD_{set} accessor {} has {} elements, but POSITION has {count}",
@@ -1738,7 +1769,11 @@ fn texture_coordinates(
         )));
     }
     let (offset, rotation, scale) = transform.map_or((Vec2::ZERO, 0.0, Vec2::ONE), |t| {
-        (Vec2::from_array(t.offset()), t.rotation(), Vec2::from_array(t.scale()))
+        (
+            Vec2::from_array(t.offset()),
+            t.rotation(),
+            Vec2::from_array(t.scale()),
+        )
     });
     let uvs: Vec<Vec3> = raw
         .iter()
@@ -1915,7 +1950,9 @@ fn decode_draco(
     let mut wanted = Vec::new();
     let mut targets = Vec::new();
     for (semantic, accessor) in prim.attributes() {
-        let Some((n, components)) = name(&semantic) else { continue };
+        let Some((n, components)) = name(&semantic) else {
+            continue;
+        };
         if let Some((_, id)) = d.attributes.iter().find(|(a, _)| *a == n) {
             wanted.push((n, *id, components));
             targets.push((semantic, accessor.index()));

@@ -167,7 +167,11 @@ impl Mesh {
 
     /// Whether the mesh can be textured: it has a texture and a coordinate per vertex.
     pub fn is_textured(&self) -> bool {
-        self.texture.is_some() && self.uvs.as_ref().is_some_and(|u| u.len() == self.positions.len())
+        self.texture.is_some()
+            && self
+                .uvs
+                .as_ref()
+                .is_some_and(|u| u.len() == self.positions.len())
     }
 
     /// Axis-aligned bounds (min, max); `None` for an empty mesh.

@@ -79,7 +79,9 @@ pub enum TextureError {
     #[error("its data is {0}, not PNG or JPEG (the formats phong-lab decodes)")]
     Format(String),
     /// A side over [`MAX_TEXTURE_SIDE`].
-    #[error("it is {width}×{height}, larger than the {MAX_TEXTURE_SIDE}×{MAX_TEXTURE_SIDE} accepted")]
+    #[error(
+        "it is {width}×{height}, larger than the {MAX_TEXTURE_SIDE}×{MAX_TEXTURE_SIDE} accepted"
+    )]
     TooLarge {
         /// As its header says.
         width: u32,
@@ -87,7 +89,9 @@ pub enum TextureError {
         height: u32,
     },
     /// Decoded, it would take the load past its budget.
-    #[error("decoded with its mip levels, on the CPU and the GPU, it needs {needed} bytes, more than the {left} left in the load's budget")]
+    #[error(
+        "decoded with its mip levels, on the CPU and the GPU, it needs {needed} bytes, more than the {left} left in the load's budget"
+    )]
     Budget {
         /// Bytes the decoded image and its mip chain need ([`decode_cost`]).
         needed: u64,
@@ -157,7 +161,12 @@ pub fn decode(bytes: &[u8], sampling: Sampling, budget: u64) -> Result<Texture, 
         .decode()
         .map_err(|e| TextureError::Decode(e.to_string()))?
         .into_rgba8();
-    Ok(Texture::from_rgba8(width, height, rgba.into_raw(), sampling))
+    Ok(Texture::from_rgba8(
+        width,
+        height,
+        rgba.into_raw(),
+        sampling,
+    ))
 }
 
 impl Texture {
@@ -275,11 +284,18 @@ mod tests {
         let t = Texture::from_rgba8(4, 4, px, Sampling::default());
         let sizes: Vec<_> = t.levels().map(|(s, l)| (s, l.len())).collect();
         assert_eq!(sizes, vec![((4, 4), 64), ((2, 2), 16), ((1, 1), 4)]);
-        let last = t.levels().last().map(|(_, l)| l.to_vec()).unwrap_or_default();
+        let last = t
+            .levels()
+            .last()
+            .map(|(_, l)| l.to_vec())
+            .unwrap_or_default();
         assert_eq!(&last[..3], &[188, 188, 188]);
         assert_eq!(chain_bytes(4, 4), 84);
         // A non-square, odd base: 5×3 → 2×1 → 1×1.
-        assert_eq!(level_sizes(5, 3).collect::<Vec<_>>(), vec![(5, 3), (2, 1), (1, 1)]);
+        assert_eq!(
+            level_sizes(5, 3).collect::<Vec<_>>(),
+            vec![(5, 3), (2, 1), (1, 1)]
+        );
     }
 
     #[test]
@@ -310,7 +326,10 @@ mod tests {
             ((1.0, 1.0), (0.5, 0.5)),
         ] {
             let got = f(uv.0, uv.1);
-            assert!((got - Vec2::new(want.0, want.1)).length() < 1e-6, "{uv:?} → {got}");
+            assert!(
+                (got - Vec2::new(want.0, want.1)).length() < 1e-6,
+                "{uv:?} → {got}"
+            );
         }
         // The second example, offset (0, 1) and scale (1, −1), flips v.
         let flip = transform_uv(Vec2::new(0.25, 0.25), Vec2::Y, 0.0, Vec2::new(1.0, -1.0));
@@ -364,7 +383,11 @@ mod tests {
         for &b in data {
             crc ^= b as u32;
             for _ in 0..8 {
-                crc = if crc & 1 != 0 { (crc >> 1) ^ 0xEDB8_8320 } else { crc >> 1 };
+                crc = if crc & 1 != 0 {
+                    (crc >> 1) ^ 0xEDB8_8320
+                } else {
+                    crc >> 1
+                };
             }
         }
         !crc
