@@ -497,7 +497,7 @@ fn glb_chunks(bytes: &[u8]) -> (&[u8], &[u8]) {
 /// Loads a GLB assembled from `json` and `bin`, giving the error as text.
 fn load_glb(json: &[u8], bin: &[u8]) -> Result<gltf_import::Imported, String> {
     let mut json = json.to_vec();
-    while json.len() % 4 != 0 {
+    while !json.len().is_multiple_of(4) {
         json.push(b' ');
     }
     let mut out = b"glTF".to_vec();

@@ -175,10 +175,12 @@ impl Texture {
     /// made here. `pixels` must hold width × height × 4 bytes.
     pub fn from_rgba8(width: u32, height: u32, pixels: Vec<u8>, sampling: Sampling) -> Self {
         debug_assert_eq!(pixels.len() as u64, width as u64 * height as u64 * 4);
+        let linear: [f32; 256] = std::array::from_fn(|c| to_linear(c as u8));
         let mut levels = vec![pixels];
         let sizes: Vec<_> = level_sizes(width, height).collect();
         for pair in sizes.windows(2) {
-            let below = downsample(levels.last().map_or(&[][..], |l| l), pair[0], pair[1]);
+            let above = levels.last().map_or(&[][..], |l| l);
+            let below = downsample(above, pair[0], pair[1], &linear);
             levels.push(below);
         }
         Texture {
@@ -208,8 +210,14 @@ impl Texture {
 }
 
 /// One level down: each texel the mean of (up to) 2×2 texels above it,
-/// averaged in linear light and stored in sRGB again.
-fn downsample(src: &[u8], (w, h): (u32, u32), (w2, h2): (u32, u32)) -> Vec<u8> {
+/// averaged in linear light (`linear`: the decoding of each byte) and
+/// stored in sRGB again.
+fn downsample(
+    src: &[u8],
+    (w, h): (u32, u32),
+    (w2, h2): (u32, u32),
+    linear: &[f32; 256],
+) -> Vec<u8> {
     let mut out = Vec::with_capacity(w2 as usize * h2 as usize * 4);
     for y in 0..h2 {
         for x in 0..w2 {
@@ -219,15 +227,14 @@ fn downsample(src: &[u8], (w, h): (u32, u32), (w2, h2): (u32, u32)) -> Vec<u8> {
             for &sy in &ys {
                 for &sx in &xs {
                     let i = 4 * (sy as usize * w as usize + sx as usize);
-                    for c in 0..3 {
-                        sum[c] += to_linear(src[i + c]);
+                    let texel = &src[i..i + 4];
+                    for (s, &c) in sum.iter_mut().zip(&texel[..3]) {
+                        *s += linear[c as usize];
                     }
-                    sum[3] += src[i + 3] as f32 / 255.0;
+                    sum[3] += texel[3] as f32 / 255.0;
                 }
             }
-            for c in 0..3 {
-                out.push(to_srgb8(sum[c] / 4.0));
-            }
+            out.extend(sum[..3].iter().map(|s| to_srgb8(s / 4.0)));
             out.push((sum[3] / 4.0 * 255.0).round() as u8);
         }
     }
