@@ -1516,6 +1516,19 @@ fn check_attribute_types(prim: &gltf::Primitive) -> Result<(), Invalid> {
             describe(&a)
         )));
     }
+    // The texture coordinates phong-lab reads: Vec2 of F32, or of bytes or
+    // shorts (KHR_mesh_quantization). The crate's reader asserts the size
+    // (the bytes fuzzer found a Vec3 there).
+    if let Some(set) = texture_set(prim)
+        && let Some(a) = prim.get(&gltf::Semantic::TexCoords(set))
+        && !(a.dimensions() == D::Vec2
+            && matches!(a.data_type(), T::F32 | T::I8 | T::U8 | T::I16 | T::U16))
+    {
+        return Err(Invalid(format!(
+            "TEXCOORD_{set} {}; expected a Vec2 of F32, or of I8, U8, I16 or U16 (KHR_mesh_quantization)",
+            describe(&a)
+        )));
+    }
     if let Some(a) = prim.indices()
         && !(matches!(a.data_type(), T::U8 | T::U16 | T::U32) && a.dimensions() == D::Scalar)
     {
