@@ -247,3 +247,80 @@ fn a_texture_s_decoded_size_counts_against_the_load_budget() {
         );
     }
 }
+
+#[test]
+fn a_decompression_bomb_is_refused_from_its_header() {
+    // checker.glb with its image replaced by a PNG whose header claims
+    // 60000 × 60000 texels (14.4 GB as RGBA) over a few bytes of data: the
+    // loader refuses it by name before decoding anything.
+    let bytes = std::fs::read(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/gltf_textured/checker.glb"),
+    )
+    .unwrap();
+    let u32_at = |b: &[u8], i: usize| u32::from_le_bytes(b[i..i + 4].try_into().unwrap()) as usize;
+    let json_len = u32_at(&bytes, 12);
+    let mut json: serde_json::Value = serde_json::from_slice(&bytes[20..20 + json_len]).unwrap();
+    let bin_at = 20 + json_len;
+    let mut bin = bytes[bin_at + 8..bin_at + 8 + u32_at(&bytes, bin_at)].to_vec();
+    let view = json["images"][0]["bufferView"].as_u64().unwrap() as usize;
+    let offset = json["bufferViews"][view]["byteOffset"].as_u64().unwrap() as usize;
+    bin.truncate(offset);
+    bin.extend(png_claiming(60_000, 60_000));
+    json["bufferViews"][view]["byteLength"] = (bin.len() - offset).into();
+    while !bin.len().is_multiple_of(4) {
+        bin.push(0);
+    }
+    json["buffers"][0]["byteLength"] = bin.len().into();
+    let mut text = serde_json::to_vec(&json).unwrap();
+    while !text.len().is_multiple_of(4) {
+        text.push(b' ');
+    }
+    let mut glb = b"glTF".to_vec();
+    glb.extend(2u32.to_le_bytes());
+    glb.extend(((28 + text.len() + bin.len()) as u32).to_le_bytes());
+    glb.extend((text.len() as u32).to_le_bytes());
+    glb.extend(b"JSON");
+    glb.extend(&text);
+    glb.extend((bin.len() as u32).to_le_bytes());
+    glb.extend(b"BIN\0");
+    glb.extend(&bin);
+    let err = gltf_import::load_bytes(&glb, "bomb.glb", Resources::None, None)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("bomb.glb")
+            && err.contains("texture 0, image 0")
+            && err.contains("60000×60000, larger than the 8192×8192 accepted"),
+        "{err}"
+    );
+}
+
+/// A PNG signature, an IHDR chunk claiming `width` × `height` RGBA texels
+/// and an empty IDAT, CRCs included.
+fn png_claiming(width: u32, height: u32) -> Vec<u8> {
+    fn crc32(data: &[u8]) -> u32 {
+        let mut crc = !0u32;
+        for &b in data {
+            crc ^= b as u32;
+            for _ in 0..8 {
+                crc = if crc & 1 != 0 {
+                    (crc >> 1) ^ 0xEDB8_8320
+                } else {
+                    crc >> 1
+                };
+            }
+        }
+        !crc
+    }
+    let mut ihdr = b"IHDR".to_vec();
+    ihdr.extend(width.to_be_bytes());
+    ihdr.extend(height.to_be_bytes());
+    ihdr.extend([8, 6, 0, 0, 0]);
+    let mut out = b"\x89PNG\r\n\x1a\n".to_vec();
+    for chunk in [ihdr, b"IDAT".to_vec(), b"IEND".to_vec()] {
+        out.extend((chunk.len() as u32 - 4).to_be_bytes());
+        out.extend(&chunk);
+        out.extend(crc32(&chunk).to_be_bytes());
+    }
+    out
+}
