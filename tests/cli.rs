@@ -268,3 +268,18 @@ fn shader_command_prints_the_specialized_variant() {
         assert!(text.contains("fs_phong"), "{emit}");
     }
 }
+
+#[test]
+fn bench_refuses_a_textured_scene_by_name() {
+    // The f64 references do not sample textures: the bench says so and
+    // names the way round (file colours off), instead of reporting errors
+    // against an untextured reference.
+    let scene = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/gltf_textured/checker.glb");
+    let out = phong_lab(&["bench", "--quick", "--scene", scene]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success());
+    assert!(
+        err.contains("does not sample textures") && err.contains("--no-vertex-colors"),
+        "{err}"
+    );
+}
