@@ -274,7 +274,10 @@ fn bench_refuses_a_textured_scene_by_name() {
     // The f64 references do not sample textures: the bench says so and
     // names the way round (file colours off), instead of reporting errors
     // against an untextured reference.
-    let scene = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/gltf_textured/checker.glb");
+    let scene = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/gltf_textured/checker.glb"
+    );
     let out = phong_lab(&["bench", "--quick", "--scene", scene]);
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(!out.status.success());

@@ -455,22 +455,37 @@ fn draco_files_decode_to_what_googles_decoder_gives() {
 }
 
 /// A Draco stream that decodes to more points than its accessors declare
-/// (what the budget counted) is refused before it is used; one cut short
-/// is refused by the decoder, with the primitive named.
+/// (what the budget counted) is refused: far more, by the decoder's byte
+/// ceiling while it decodes, before the values are allocated; one more, by
+/// the count check before anything is read out. One cut short is refused
+/// by the decoder. Each error names the primitive.
 #[test]
 fn a_draco_stream_that_disagrees_with_its_accessors_is_refused() {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/gltf_real/suzanne.draco.glb");
     let bytes = std::fs::read(&path).unwrap();
     let (json, bin) = glb_chunks(&bytes);
-    let mut v: serde_json::Value = serde_json::from_slice(json).unwrap();
-    let position = v["meshes"][0]["primitives"][0]["attributes"]["POSITION"]
-        .as_u64()
-        .unwrap();
-    let count = v["accessors"][position as usize]["count"].as_u64().unwrap();
-    v["accessors"][position as usize]["count"] = (count - 1).into();
-    let err = load_glb(&serde_json::to_vec(&v).unwrap(), bin).unwrap_err();
+    let with_count = |count: u64| {
+        let mut v: serde_json::Value = serde_json::from_slice(json).unwrap();
+        for name in ["POSITION", "NORMAL"] {
+            let a = v["meshes"][0]["primitives"][0]["attributes"][name]
+                .as_u64()
+                .unwrap() as usize;
+            v["accessors"][a]["count"] = count.into();
+        }
+        load_glb(&serde_json::to_vec(&v).unwrap(), bin).unwrap_err()
+    };
+    // Suzanne's stream holds 512 points (of position and normal, 24 bytes
+    // each as f32) and 968 triangles.
+    let err = with_count(511);
     assert!(
-        err.contains("mesh 0, primitive 0") && err.contains("Draco"),
+        err.contains("mesh 0, primitive 0") && err.contains("holds 512 points"),
+        "{err}"
+    );
+    // Declared as 4 points: the ceiling is 4·24 bytes plus the indices'
+    // 11,616, under the stream's 512·24.
+    let err = with_count(4);
+    assert!(
+        err.contains("mesh 0, primitive 0") && err.contains("ceiling"),
         "{err}"
     );
     // Cut: half the compressed stream's bytes.

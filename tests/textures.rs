@@ -16,7 +16,7 @@ use phong_lab::model::Terms;
 use phong_lab::render::key::feature_key;
 use phong_lab::render::shader::{self, Program, Specialization};
 use phong_lab::scene::gltf_import::{self, Resources};
-use phong_lab::scene::{Scene, Shading};
+use phong_lab::scene::{Light, Scene, Shading};
 
 fn load(name: &str) -> gltf_import::Imported {
     let path = Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -25,19 +25,45 @@ fn load(name: &str) -> gltf_import::Imported {
     gltf_import::load_file(&path, None).unwrap_or_else(|e| panic!("{e}"))
 }
 
-/// The quad lit by ambient light alone, I_a = k_a = 1, seen square on: each
-/// pixel is then the texel, decoded to linear light and written unencoded.
-fn ambient_scene(name: &str) -> Scene {
+/// How the quad is lit so that each pixel is the texel, decoded to linear
+/// light and written unencoded: by ambient light alone (I_a = k_a = 1), or
+/// by diffuse light alone, a directional light along the view with I_p = 1
+/// and k_d = 1, so N·L = 1 on the whole quad (the texel must multiply k_d
+/// too, Gouraud included).
+#[derive(Clone, Copy, Debug)]
+enum Lit {
+    Ambient,
+    Diffuse,
+}
+
+/// The quad seen square on, lit as `lit` says.
+fn lit_scene(name: &str, lit: Lit) -> Scene {
     let mut s = Scene::from_import(load(name));
-    s.ambient = Vec3::ONE;
-    s.terms = Terms {
-        ambient: true,
-        diffuse: false,
-        specular: false,
-    };
     s.camera.eye = Vec3::new(0.0, 0.0, 1.6);
     s.camera.target = Vec3::ZERO;
+    match lit {
+        Lit::Ambient => {
+            s.ambient = Vec3::ONE;
+            s.terms = Terms {
+                ambient: true,
+                diffuse: false,
+                specular: false,
+            };
+        }
+        Lit::Diffuse => {
+            s.lights = vec![Light::directional(Vec3::Z, Vec3::ONE)];
+            s.terms = Terms {
+                ambient: false,
+                diffuse: true,
+                specular: false,
+            };
+        }
+    }
     s
+}
+
+fn ambient_scene(name: &str) -> Scene {
+    lit_scene(name, Lit::Ambient)
 }
 
 /// The sRGB decoding of one 8-bit value, written out here (IEC 61966-2-1)
@@ -61,6 +87,11 @@ fn expected(col: u32, row: u32) -> [f64; 3] {
 /// found from the covered pixels' bounding box: (i, j) is the cell at
 /// column i from the left and row j from the top of the screen.
 fn cell_centres(img: &image::RgbaImage) -> Vec<((u32, u32), [u8; 3])> {
+    grid_centres(img, 4)
+}
+
+/// As [`cell_centres`], on an n × n grid.
+fn grid_centres(img: &image::RgbaImage, n: u32) -> Vec<((u32, u32), [u8; 3])> {
     let covered: Vec<(u32, u32)> = img
         .enumerate_pixels()
         .filter(|(_, _, p)| p[3] > 0)
@@ -77,10 +108,10 @@ fn cell_centres(img: &image::RgbaImage) -> Vec<((u32, u32), [u8; 3])> {
     let (Some(x0), Some(x1), Some(y0), Some(y1)) = (x0, x1, y0, y1) else {
         panic!("nothing was drawn");
     };
-    let at = |lo: u32, hi: u32, k: u32| lo + ((hi - lo + 1) * (2 * k + 1)) / 8;
+    let at = |lo: u32, hi: u32, k: u32| lo + ((hi - lo + 1) * (2 * k + 1)) / (2 * n);
     let mut out = Vec::new();
-    for j in 0..4 {
-        for i in 0..4 {
+    for j in 0..n {
+        for i in 0..n {
             let p = img.get_pixel(at(x0, x1, i), at(y0, y1, j));
             out.push(((i, j), [p[0], p[1], p[2]]));
         }
@@ -88,24 +119,41 @@ fn cell_centres(img: &image::RgbaImage) -> Vec<((u32, u32), [u8; 3])> {
     out
 }
 
-/// Checks every cell against `texel_of(i, j)` within `tolerance` levels.
-fn check(name: &str, texel_of: impl Fn(u32, u32) -> (u32, u32), tolerance: f64) {
+/// Checks every cell against `texel_of(i, j)` within `tolerance` levels,
+/// in every scheme, under both lightings, at `side` × `side` pixels.
+fn check_at(name: &str, side: u32, texel_of: impl Fn(u32, u32) -> (u32, u32), tolerance: f64) {
+    check_grid(name, (side, 4), texel_of, tolerance);
+}
+
+/// [`check_at`] on an n × n grid of the quad (`grid` = (side, n)).
+fn check_grid(
+    name: &str,
+    (side, n): (u32, u32),
+    texel_of: impl Fn(u32, u32) -> (u32, u32),
+    tolerance: f64,
+) {
     let ctx = common::gpu();
-    for shading in Shading::ALL {
-        let mut s = ambient_scene(name);
-        s.shading = shading;
-        let img = common::render_rgba8(ctx, &s, 160, 160);
-        for ((i, j), got) in cell_centres(&img) {
-            let (col, row) = texel_of(i, j);
-            let want = expected(col, row);
-            for c in 0..3 {
-                assert!(
-                    (got[c] as f64 - want[c]).abs() <= tolerance,
-                    "{name}, {shading:?}: cell ({i}, {j}) is {got:?}, texel ({col}, {row}) is {want:?}"
-                );
+    for lit in [Lit::Ambient, Lit::Diffuse] {
+        for shading in Shading::ALL {
+            let mut s = lit_scene(name, lit);
+            s.shading = shading;
+            let img = common::render_rgba8(ctx, &s, side, side);
+            for ((i, j), got) in grid_centres(&img, n) {
+                let (col, row) = texel_of(i, j);
+                let want = expected(col, row);
+                for c in 0..3 {
+                    assert!(
+                        (got[c] as f64 - want[c]).abs() <= tolerance,
+                        "{name}, {lit:?}, {shading:?}, {side} px: cell ({i}, {j}) is {got:?}, texel ({col}, {row}) is {want:?}"
+                    );
+                }
             }
         }
     }
+}
+
+fn check(name: &str, texel_of: impl Fn(u32, u32) -> (u32, u32), tolerance: f64) {
+    check_at(name, 160, texel_of, tolerance);
 }
 
 #[test]
@@ -133,6 +181,77 @@ fn the_texture_transform_moves_the_pattern_as_the_extensions_example_says() {
     // the texel (⌊4u'⌋, ⌊4v'⌋) = (j div 2, 3 − i div 2): the lower-left
     // quadrant of the image, rotated clockwise.
     check("checker_transform.glb", |i, j| (j / 2, 3 - i / 2), 1.0);
+}
+
+#[test]
+fn repeat_and_mirrored_repeat_wrap_as_the_sampler_says() {
+    // Coordinates scaled by 2 run over [0, 2]; u repeats, v mirrors. On an
+    // 8 × 8 grid of the quad (one texel per square), square (a, b) samples
+    // u' = (a + ½)/4 and v' = (b + ½)/4: u' wraps to frac(u'), texel
+    // column a mod 4; v' mirrors past 1 to 2 − v', texel row b below 4 and
+    // 7 − b from 4 on.
+    let texel = |a: u32, b: u32| (a % 4, if b < 4 { b } else { 7 - b });
+    check_grid("checker_repeat.glb", (160, 8), texel, 1.0);
+}
+
+#[test]
+fn a_minified_texture_samples_its_mip_chain() {
+    // The 64-texel JPEG on a quad of about 19 pixels: the GPU reads mip
+    // levels 1 and 2 (level of detail log2(64 / 19) ≈ 1.75), where each
+    // cell is 8 and 4 texels of the mean of its colour. A wrong level
+    // upload (zeros, a shifted level) shows at every cell. Tolerance: the
+    // 3 above, plus one rounding of the level's mean to 8 bits in sRGB
+    // (about 2 linear levels at the slope's top): 5.
+    check_at("checker_jpeg.glb", 24, |i, j| (i, j), 5.0);
+}
+
+#[test]
+fn one_texture_per_model_the_others_show_their_base_colour() {
+    // Three quads: the pattern (texture 0), an untextured 0.5 grey, and a
+    // second texture (solid red) under a white base colour.
+    let imported = load("three_materials.glb");
+    assert_eq!(imported.textures_ignored, 1);
+    assert!(
+        imported
+            .notes()
+            .unwrap_or_default()
+            .contains("1 primitive(s) use another")
+    );
+    let mut s = Scene::from_import(imported);
+    s.ambient = Vec3::ONE;
+    s.terms = Terms {
+        ambient: true,
+        diffuse: false,
+        specular: false,
+    };
+    s.camera.eye = Vec3::new(0.0, 0.0, 3.2);
+    s.camera.target = Vec3::ZERO;
+    let img = common::render_rgba8(common::gpu(), &s, 300, 120);
+    // The middle of each quad's centre row of cells, found along the image's middle row.
+    let row: Vec<(u32, [u8; 3])> = (0..img.width())
+        .map(|x| (x, img.get_pixel(x, 60)))
+        .filter(|(_, p)| p[3] > 0)
+        .map(|(x, p)| (x, [p[0], p[1], p[2]]))
+        .collect();
+    let (x0, x1) = (row[0].0, row[row.len() - 1].0);
+    let third = (x1 - x0) / 3;
+    let at = |x: u32| img.get_pixel(x, 60);
+    // Left: a cell of the pattern (column 1, row 1 or 2: its red is 94).
+    let left = at(x0 + third * 3 / 8);
+    assert!(
+        (left[0] as f64 - linear_level(94)).abs() <= 1.0,
+        "left {left:?}"
+    );
+    // Middle: base colour 0.5, no texture: 127.5 ± 0.5 rounded.
+    let middle = at(x0 + third * 3 / 2);
+    assert!(
+        middle.0[..3].iter().all(|&c| (127..=128).contains(&c)),
+        "middle {middle:?}"
+    );
+    // Right: white, neither image (the pattern's red is under 222, the
+    // solid texture's green 40).
+    let right = at(x1 - third / 2);
+    assert!(right.0[..3].iter().all(|&c| c == 255), "right {right:?}");
 }
 
 #[test]
@@ -201,6 +320,10 @@ fn smooth_normals_keep_a_uv_seam_and_share_its_normal() {
         uv.extend([Vec3::new(0.9, 0.0, 1.0), Vec3::new(0.0, 0.9, 1.0)]);
     }
     m.indices[3..6].copy_from_slice(&[4, 5, 3]);
+    // Fold the second triangle out of the plane, so its normal differs from
+    // the first's: only a normal summed over both sides of the seam is the
+    // same at vertices 1 and 4.
+    m.positions[3].z = 1.0;
     let before = m.positions.len();
     imported.smooth();
     let m = &imported.mesh;
@@ -213,6 +336,12 @@ fn smooth_normals_keep_a_uv_seam_and_share_its_normal() {
     for (a, b) in [(1, 4), (2, 5)] {
         assert_eq!(m.positions[a], m.positions[b]);
         assert_eq!(m.normals[a], m.normals[b], "one normal at one position");
+        // And it is the mean of both triangles' normals, not one side's.
+        assert!(
+            m.normals[a].z < 0.99 && m.normals[a].z > 0.5,
+            "{}",
+            m.normals[a]
+        );
     }
     // Without texture coordinates the same mesh welds to four vertices.
     let mut untextured = m.clone();
@@ -229,10 +358,10 @@ fn a_texture_s_decoded_size_counts_against_the_load_budget() {
     let within =
         |limit| gltf_import::load_bytes_within(&bytes, "x.glb", Resources::None, None, limit);
     let full = within(u64::MAX).unwrap();
-    // 64 × 64: the decoder's 4 bytes a pixel, plus the mip chain's
-    // 4 · (64² + 32² + … + 1²) = 21,844 bytes, twice (the CPU's copy and
-    // the GPU's).
-    let texture_cost = 64 * 64 * 4 + 2 * 21_844;
+    // 64 × 64: the decoder's buffer and its RGBA8 copy, up to 12 bytes a
+    // pixel, plus the mip chain's 4 · (64² + 32² + … + 1²) = 21,844 bytes,
+    // twice (the CPU's copy and the GPU's).
+    let texture_cost = 64 * 64 * 12 + 2 * 21_844;
     assert!(
         within(full.budgeted_bytes).is_ok(),
         "the budget it counted is enough"

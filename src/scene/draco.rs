@@ -33,30 +33,36 @@ pub struct Decoded {
 #[error("{0}")]
 pub struct DracoError(pub String);
 
-/// Decodes `bytes`, refusing a stream that would hold more than `points`
-/// points or `triangles` triangles (the accessors' counts) before it
-/// allocates them. `wanted` gives each attribute's name, id and components.
+/// Decodes `bytes`, refusing a stream of more than `triangles` triangles
+/// before it allocates them, one whose attribute values would take more
+/// than `max_bytes` (the accessors' declared sizes, which the load's budget
+/// counted), and one that decodes to other counts than `points` and
+/// `triangles` before anything is read out of it. `wanted` gives each
+/// attribute's name, id and components.
 pub fn decode(
     bytes: &[u8],
     wanted: &[(String, u32, usize)],
-    points: u64,
-    triangles: u64,
+    (points, triangles): (u64, u64),
+    max_bytes: u64,
 ) -> Result<Decoded, DracoError> {
+    // draco-core checks the face count and the decoded bytes of a mesh
+    // stream; its point limit applies to point clouds only.
     let limits = DecodeLimits::default()
         .with_max_points(points)
         .with_max_faces(triangles)
-        // Every attribute as f32 ×4 per point at most.
-        .with_max_decoded_bytes(
-            points
-                .saturating_mul(16)
-                .saturating_mul(wanted.len().max(1) as u64),
-        );
+        .with_max_decoded_bytes(max_bytes);
     let mut buffer = DecoderBuffer::new(bytes).with_limits(limits);
     let mut mesh = draco_core::Mesh::new();
     MeshDecoder::new()
         .decode(&mut buffer, &mut mesh)
         .map_err(|e| DracoError(format!("the Draco stream does not decode ({e})")))?;
     let n = mesh.num_points();
+    if n as u64 != points || mesh.num_faces() as u64 != triangles {
+        return Err(DracoError(format!(
+            "the Draco stream holds {n} points and {} triangles, but the accessors declare {points} and {triangles}",
+            mesh.num_faces()
+        )));
+    }
     let mut out = Decoded {
         points: n,
         indices: Vec::with_capacity(mesh.num_faces() * 3),

@@ -308,7 +308,7 @@ fn load_inner(
     // Everything the load will hold, from the JSON's own 64-bit numbers,
     // before a byte of it is allocated.
     let mut budget = Budget::new(limit);
-    plan(doc, &scene, &mut budget).map_err(|e| invalid(e.0))?;
+    plan(doc, &scene, &compression.draco, &mut budget).map_err(|e| invalid(e.0))?;
     let buffers = load_buffers(
         doc,
         gltf.blob.as_deref(),
@@ -529,6 +529,17 @@ fn element_count(doc: &gltf::Document, a: &gltf::Accessor) -> u64 {
         .map_or(0, |json| json.count.0)
 }
 
+/// Every primitive under `scene`'s nodes, instances included.
+fn scene_primitives<'a>(scene: &gltf::Scene<'a>) -> impl Iterator<Item = gltf::Primitive<'a>> {
+    let mut stack: Vec<gltf::Node<'a>> = scene.nodes().collect();
+    std::iter::from_fn(move || {
+        let node = stack.pop()?;
+        stack.extend(node.children());
+        Some(node)
+    })
+    .flat_map(|n| n.mesh().into_iter().flat_map(|m| m.primitives()))
+}
+
 /// The texture coordinate set a primitive's base-colour texture reads,
 /// if its material has one (`KHR_texture_transform` may override it).
 fn texture_set(prim: &gltf::Primitive) -> Option<u32> {
@@ -547,9 +558,17 @@ fn texture_set(prim: &gltf::Primitive) -> Option<u32> {
 /// each accessor a primitive uses, decoded once; and per instance (a mesh
 /// under many nodes counts each time) the flattened vertices and indices,
 /// on the CPU and twice on the GPU (smooth, and flattened for Flat).
-fn plan(doc: &gltf::Document, scene: &gltf::Scene, budget: &mut Budget) -> Result<(), Invalid> {
+fn plan(
+    doc: &gltf::Document,
+    scene: &gltf::Scene,
+    draco: &HashMap<(usize, usize), super::draco::Primitive>,
+    budget: &mut Budget,
+) -> Result<(), Invalid> {
     let mut decoded: HashSet<usize> = HashSet::new();
+    let mut draco_counted: HashSet<(usize, usize)> = HashSet::new();
     let mut triangles: u64 = 0;
+    // One textured primitive gives every vertex of the mesh coordinates.
+    let textured = scene_primitives(scene).any(|p| texture_set(&p).is_some());
     let mut stack: Vec<gltf::Node> = scene.nodes().collect();
     while let Some(node) = stack.pop() {
         stack.extend(node.children());
@@ -598,9 +617,22 @@ fn plan(doc: &gltf::Document, scene: &gltf::Scene, budget: &mut Budget) -> Resul
                     })?;
                 }
             }
+            // A Draco stream: the decoder's own copy of what it decodes.
+            if let Some(d) = draco.get(&(mesh.index(), prim.index()))
+                && draco_counted.insert((mesh.index(), prim.index()))
+            {
+                let bytes = draco_bytes(&prim, d);
+                budget.spend(bytes, || {
+                    format!(
+                        "mesh {}, primitive {}'s Draco stream",
+                        mesh.index(),
+                        prim.index()
+                    )
+                })?;
+            }
             // Flattened: 36 bytes a vertex (position, normal, colour), 48
             // with texture coordinates, and 12 a triangle.
-            let vertex_bytes = if texcoords.is_some() { 48 } else { 36 };
+            let vertex_bytes = if textured { 48 } else { 36 };
             let out_vertices = if prim.get(&gltf::Semantic::Normals).is_some() {
                 vertices
             } else {
@@ -1567,6 +1599,8 @@ struct Decoded {
     /// Draco primitives by (mesh, primitive); decoding one fills the
     /// caches above under its accessors' indices.
     draco: HashMap<(usize, usize), super::draco::Primitive>,
+    /// The Draco primitives decoded so far (once each, however many instances).
+    draco_done: HashSet<(usize, usize)>,
     vec3: HashMap<usize, Arc<Vec<Vec3>>>,
     colors: HashMap<usize, Arc<Vec<Vec3>>>,
     indices: HashMap<usize, Arc<Vec<u32>>>,
@@ -1937,13 +1971,19 @@ fn decode_draco(
     let Some(d) = decoded.draco.get(&(mesh, prim.index())) else {
         return Ok(());
     };
+    if !decoded.draco_done.insert((mesh, prim.index())) {
+        return Ok(()); // Decoded for another instance of this mesh.
+    }
     let (Some(position), Some(index)) = (prim.get(&S::Positions), prim.indices()) else {
         return Err(invalid(
             "a Draco primitive needs POSITION and indices accessors".into(),
         ));
     };
-    if decoded.vec3.contains_key(&position.index()) {
-        return Ok(()); // Decoded for another instance of this mesh.
+    if prim.mode() != gltf::mesh::Mode::Triangles {
+        return Err(invalid(format!(
+            "a Draco primitive must be TRIANGLES (Draco decodes a triangle list), not {:?}",
+            prim.mode()
+        )));
     }
     let (buffer, offset, length) = d.bytes;
     let bytes = buffers
@@ -1953,31 +1993,31 @@ fn decode_draco(
             b.get(start..start.checked_add(usize::try_from(length).ok()?)?)
         })
         .ok_or_else(|| invalid(format!("buffer view {} lies outside its buffer", d.view)))?;
-    let name = |s: &S| match s {
-        S::Positions => Some(("POSITION".to_string(), 3)),
-        S::Normals => Some(("NORMAL".to_string(), 3)),
-        S::Colors(0) => Some(("COLOR_0".to_string(), 4)),
-        S::TexCoords(n) => Some((format!("TEXCOORD_{n}"), 2)),
-        _ => None,
-    };
+    let points = position.count();
     let mut wanted = Vec::new();
     let mut targets = Vec::new();
     for (semantic, accessor) in prim.attributes() {
-        let Some((n, components)) = name(&semantic) else {
+        let Some((n, components)) = draco_name(&semantic) else {
             continue;
         };
+        if accessor.count() != points {
+            return Err(invalid(format!(
+                "{n} accessor {} has {} elements, but POSITION has {points}",
+                accessor.index(),
+                accessor.count()
+            )));
+        }
         if let Some((_, id)) = d.attributes.iter().find(|(a, _)| *a == n) {
             wanted.push((n, *id, components));
             targets.push((semantic, accessor.index()));
         }
     }
-    let points = position.count() as u64;
-    let out = super::draco::decode(bytes, &wanted, points, index.count() as u64 / 3)
+    let counts = (points as u64, index.count() as u64 / 3);
+    let out = super::draco::decode(bytes, &wanted, counts, draco_bytes(prim, d))
         .map_err(|e| invalid(format!("KHR_draco_mesh_compression: {e}")))?;
-    if out.points as u64 != points || out.indices.len() != index.count() {
+    if out.indices.len() != index.count() {
         return Err(invalid(format!(
-            "its Draco stream holds {} points and {} indices, but its accessors declare {points} and {}",
-            out.points,
+            "its Draco stream holds {} indices, but its indices accessor declares {}",
             out.indices.len(),
             index.count()
         )));
@@ -2003,6 +2043,33 @@ fn decode_draco(
     }
     decoded.indices.insert(index.index(), Arc::new(out.indices));
     Ok(())
+}
+
+/// The glTF attribute names phong-lab reads from a Draco stream, with the
+/// components it reads of each.
+fn draco_name(s: &gltf::Semantic) -> Option<(String, usize)> {
+    use gltf::Semantic as S;
+    match s {
+        S::Positions => Some(("POSITION".to_string(), 3)),
+        S::Normals => Some(("NORMAL".to_string(), 3)),
+        S::Colors(0) => Some(("COLOR_0".to_string(), 4)),
+        S::TexCoords(n) => Some((format!("TEXCOORD_{n}"), 2)),
+        _ => None,
+    }
+}
+
+/// The bytes a Draco primitive's stream decodes to, as its accessors
+/// declare them (every attribute the stream holds, in its declared type,
+/// and the indices as u32): the ceiling given to the decoder, and what the
+/// budget counts for the decoder's own copy.
+fn draco_bytes(prim: &gltf::Primitive, d: &super::draco::Primitive) -> u64 {
+    let attributes: u64 = prim
+        .attributes()
+        .filter(|(s, _)| d.attributes.iter().any(|(n, _)| *n == s.to_string()))
+        .map(|(_, a)| (a.count() as u64).saturating_mul(a.size() as u64))
+        .fold(0, u64::saturating_add);
+    let indices = prim.indices().map_or(0, |a| a.count() as u64 * 4);
+    attributes.saturating_add(indices)
 }
 
 /// Triangle lists from the three triangle modes.

@@ -117,10 +117,11 @@ fn level_sizes(width: u32, height: u32) -> impl Iterator<Item = (u32, u32)> {
 }
 
 /// What a `width` × `height` image costs the load: the decoder's own
-/// buffer (at most 4 bytes a pixel), the RGBA mip chain kept, and its copy
+/// buffer (at most 8 bytes a pixel, a 16-bit RGBA PNG) and its RGBA8 copy
+/// (4) while both are alive, then the mip chain kept on the CPU and its copy
 /// on the GPU.
 pub fn decode_cost(width: u32, height: u32) -> u64 {
-    width as u64 * height as u64 * 4 + 2 * chain_bytes(width, height)
+    width as u64 * height as u64 * 12 + 2 * chain_bytes(width, height)
 }
 
 /// Decodes a PNG or JPEG into a texture with its mip chain, refusing it
@@ -161,6 +162,13 @@ pub fn decode(bytes: &[u8], sampling: Sampling, budget: u64) -> Result<Texture, 
         .decode()
         .map_err(|e| TextureError::Decode(e.to_string()))?
         .into_rgba8();
+    if rgba.dimensions() != (width, height) {
+        return Err(TextureError::Decode(format!(
+            "it decoded to {}×{}, not the {width}×{height} of its header",
+            rgba.width(),
+            rgba.height()
+        )));
+    }
     Ok(Texture::from_rgba8(
         width,
         height,
@@ -173,8 +181,9 @@ impl Texture {
     /// A texture from sRGB-encoded RGBA8 texels, row by row from the top
     /// (glTF's UV origin is the image's top-left corner). Its mip chain is
     /// made here. `pixels` must hold width × height × 4 bytes.
-    pub fn from_rgba8(width: u32, height: u32, pixels: Vec<u8>, sampling: Sampling) -> Self {
-        debug_assert_eq!(pixels.len() as u64, width as u64 * height as u64 * 4);
+    pub fn from_rgba8(width: u32, height: u32, mut pixels: Vec<u8>, sampling: Sampling) -> Self {
+        // Short or long input is padded or cut, never read past.
+        pixels.resize(width as usize * height as usize * 4, 0);
         let linear: [f32; 256] = std::array::from_fn(|c| to_linear(c as u8));
         let mut levels = vec![pixels];
         let sizes: Vec<_> = level_sizes(width, height).collect();

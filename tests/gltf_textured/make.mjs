@@ -105,9 +105,13 @@ function glb(image, mime, sampler, transform) {
     info.extensions = { KHR_texture_transform: transform };
     json.extensionsUsed = ["KHR_texture_transform"];
   }
+  return container(json, Buffer.concat(parts));
+}
+
+// A GLB of `json` and its binary chunk.
+function container(json, bin) {
   const jsonBuf = Buffer.from(JSON.stringify(json));
   const jsonChunk = Buffer.concat([jsonBuf, Buffer.alloc((4 - (jsonBuf.length % 4)) % 4, 0x20)]);
-  const bin = Buffer.concat(parts);
   const header = Buffer.alloc(12);
   header.writeUInt32LE(0x46546c67, 0);
   header.writeUInt32LE(2, 4);
@@ -121,6 +125,67 @@ function glb(image, mime, sampler, transform) {
   return Buffer.concat([header, ch(jsonChunk.length, 0x4e4f534a), jsonChunk, ch(bin.length, 0x004e4942), bin]);
 }
 
+// A `side` × `side` RGB image of one colour.
+function solid(side, rgb) {
+  const data = Buffer.alloc(side * side * 3);
+  for (let i = 0; i < side * side; i++) data.set(rgb, 3 * i);
+  return { side, data };
+}
+
+// Three quads in a row, x ∈ [-3, -1], [-1, 1], [1, 3]: the left one samples
+// the pattern (texture 0), the middle one has no texture and base colour
+// 0.5 grey, the right one samples another texture (texture 1, solid red)
+// under a white base colour. phong-lab draws one texture per model: the
+// right quad must show its base colour (white), not either image.
+function threeMaterials(pattern, red) {
+  const quads = [-2, 0, 2];
+  const parts = [];
+  const views = [];
+  let off = 0;
+  const push = (b) => {
+    const p = pad4(b);
+    views.push({ buffer: 0, byteOffset: off, byteLength: b.length });
+    parts.push(p);
+    off += p.length;
+    return views.length - 1;
+  };
+  const accessors = [];
+  const prims = quads.map((cx, k) => {
+    const pos = push(f32([cx - 1, 1, 0, cx + 1, 1, 0, cx - 1, -1, 0, cx + 1, -1, 0]));
+    const nrm = push(f32([0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1]));
+    const uv = push(f32([0, 0, 1, 0, 0, 1, 1, 1]));
+    const idx = push(Buffer.from(new Uint16Array([0, 2, 1, 1, 2, 3]).buffer));
+    accessors.push(
+      { bufferView: pos, componentType: 5126, count: 4, type: "VEC3", min: [cx - 1, -1, 0], max: [cx + 1, 1, 0] },
+      { bufferView: nrm, componentType: 5126, count: 4, type: "VEC3" },
+      { bufferView: uv, componentType: 5126, count: 4, type: "VEC2" },
+      { bufferView: idx, componentType: 5123, count: 6, type: "SCALAR" },
+    );
+    return { attributes: { POSITION: 4 * k, NORMAL: 4 * k + 1, TEXCOORD_0: 4 * k + 2 }, indices: 4 * k + 3, material: k };
+  });
+  const img0 = push(pattern);
+  const img1 = push(red);
+  const json = {
+    asset: { version: "2.0", generator: "phong-lab tests/gltf_textured/make.mjs" },
+    scene: 0,
+    scenes: [{ nodes: [0] }],
+    nodes: [{ mesh: 0 }],
+    meshes: [{ primitives: prims }],
+    materials: [
+      { pbrMetallicRoughness: { baseColorTexture: { index: 0 }, metallicFactor: 0 } },
+      { pbrMetallicRoughness: { baseColorFactor: [0.5, 0.5, 0.5, 1], metallicFactor: 0 } },
+      { pbrMetallicRoughness: { baseColorTexture: { index: 1 }, metallicFactor: 0 } },
+    ],
+    textures: [{ source: 0, sampler: 0 }, { source: 1, sampler: 0 }],
+    samplers: [nearest],
+    images: [{ bufferView: img0, mimeType: "image/png" }, { bufferView: img1, mimeType: "image/png" }],
+    accessors,
+    bufferViews: views,
+    buffers: [{ byteLength: off }],
+  };
+  return container(json, Buffer.concat(parts));
+}
+
 // NEAREST, clamped, no mipmaps: one texel per cell.
 const nearest = { magFilter: 9728, minFilter: 9728, wrapS: 33071, wrapT: 33071 };
 const png4 = png(pattern(1));
@@ -130,6 +195,13 @@ writeFileSync(
   join(out, "checker_transform.glb"),
   glb(png4, "image/png", nearest, { offset: [0, 1], rotation: Math.PI / 2, scale: [0.5, 0.5] }),
 );
+// Repeat along u, mirrored repeat along v, NEAREST, with the coordinates
+// scaled by 2 (so they run over [0, 2]).
+writeFileSync(
+  join(out, "checker_repeat.glb"),
+  glb(png4, "image/png", { magFilter: 9728, minFilter: 9728, wrapS: 10497, wrapT: 33648 }, { scale: [2, 2] }),
+);
+writeFileSync(join(out, "three_materials.glb"), threeMaterials(png4, png(solid(2, [250, 40, 40]))));
 // JPEG, 16 pixels per cell, no chroma subsampling; glTF's default sampler
 // (trilinear, repeat).
 const { side, data } = pattern(16);
