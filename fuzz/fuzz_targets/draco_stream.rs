@@ -8,11 +8,12 @@ use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {
     // The attributes gltf-transform writes (ids 0..3), and limits as a
-    // small primitive's accessors would give them.
+    // small primitive's accessors would give them: 2^16 points and
+    // triangles, 32 bytes of attributes a point.
     let wanted = [
         ("POSITION".to_string(), 0, 3),
         ("NORMAL".to_string(), 1, 3),
         ("TEXCOORD_0".to_string(), 2, 2),
     ];
-    let _ = phong_lab::scene::draco::decode(data, &wanted, 1 << 16, 1 << 16);
+    let _ = phong_lab::scene::draco::decode(data, &wanted, (1 << 16, 1 << 16), 32 << 16);
 });

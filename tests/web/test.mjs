@@ -242,6 +242,14 @@ for (const run of RUNS) {
   const errors = [];
   page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
   page.on('pageerror', (e) => errors.push(String(e)));
+  // One file-chooser listener for the whole page, registered before it
+  // loads. Playwright intercepts choosers only while a listener exists, and
+  // turns interception on with a message that does not wait for Chromium: a
+  // fresh `waitForEvent('filechooser')` per click (as this test had) can
+  // lose that race to the click, and the chooser then opens unseen (the
+  // "needs a second click" this test used to report).
+  const choosers = [];
+  page.on('filechooser', (c) => choosers.push(c));
   let skipped = false;
   viewer: try {
     if (run.optional) {
@@ -256,6 +264,15 @@ for (const run of RUNS) {
       errors.length = 0;
     }
     await page.goto(url);
+    // Counts the clicks that reach a file input (the page's own, over the
+    // "Open file…" button), to tell a click that missed the input from a
+    // chooser that did not open.
+    await page.evaluate(() => {
+      window.fileInputClicks = 0;
+      document.addEventListener('click', (e) => {
+        if (e.target instanceof HTMLInputElement && e.target.type === 'file') window.fileInputClicks++;
+      }, true);
+    });
     let first;
     for (let i = 0; i < 600 && !first; i++) {
       const h = await hook(page);
@@ -311,20 +328,21 @@ for (const run of RUNS) {
     const pick = async (file) => {
       const [x, y] = await center(page, h, 'Open file');
       for (let attempt = 1; ; attempt++) {
-        // 20 s: software WebGPU can take seconds per frame, and the click waits for one.
-        const opened = page.waitForEvent('filechooser', { timeout: 20000 });
+        const before = await page.evaluate(() => window.fileInputClicks);
+        choosers.length = 0;
         await page.mouse.click(x, y);
-        try {
-          const chooser = await opened;
-          // Still seen now and then (1 pick in 4, in 2 runs of 3 today), even
-          // with the page's own input under the pointer: not fixed.
-          if (attempt > 1) console.log(`note: the file chooser for ${file} opened on click ${attempt}`);
-          await chooser.setFiles(file);
+        // 20 s: software WebGPU can take seconds per frame.
+        for (let t = 0; t < 400 && !choosers.length; t++) await page.waitForTimeout(50);
+        const clicks = (await page.evaluate(() => window.fileInputClicks)) - before;
+        if (choosers.length) {
+          check(attempt === 1 && clicks === 1,
+            `"Open file…" opens the chooser for ${file} on the first click (click ${attempt}; the page's file input received ${clicks})`);
+          await choosers.shift().setFiles(file);
           return;
-        } catch (e) {
-          if (attempt === 5) throw e;
-          await settle(page);
         }
+        console.log(`note: click ${attempt} on "Open file…" for ${file} opened no chooser; the page's file input received ${clicks} click(s)`);
+        if (attempt === 3) throw new Error(`no file chooser for ${file} after 3 clicks`);
+        await settle(page);
       }
     };
     await pick('tests/gltf_invalid/nan_position.gltf');
