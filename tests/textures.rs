@@ -83,14 +83,9 @@ fn expected(col: u32, row: u32) -> [f64; 3] {
     [30 + 64 * col, 30 + 64 * row, 100].map(|c| linear_level(c as u8))
 }
 
-/// The rendered colour at the centre of each of the quad's 4 × 4 cells,
-/// found from the covered pixels' bounding box: (i, j) is the cell at
-/// column i from the left and row j from the top of the screen.
-fn cell_centres(img: &image::RgbaImage) -> Vec<((u32, u32), [u8; 3])> {
-    grid_centres(img, 4)
-}
-
-/// As [`cell_centres`], on an n × n grid.
+/// The rendered colour at the centre of each square of an n × n grid over
+/// the quad, found from the covered pixels' bounding box: (i, j) is the
+/// square at column i from the left and row j from the top of the screen.
 fn grid_centres(img: &image::RgbaImage, n: u32) -> Vec<((u32, u32), [u8; 3])> {
     let covered: Vec<(u32, u32)> = img
         .enumerate_pixels()
