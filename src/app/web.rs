@@ -163,10 +163,9 @@ fn read_on_change(
 /// click's transient user activation. A click on a real input in the page
 /// opens its chooser by the browser's own rules, whatever the frame timing.
 ///
-/// It did not cure the known bug, which therefore has another cause: with
-/// this input under the pointer, the browser test (Playwright, headless
-/// Chromium 156) still saw one pick in four need a second click, in two of
-/// three runs on 2026-12-14, on either backend. Not diagnosed further.
+/// The "second pick needs a second click" that the browser test saw had
+/// another cause, in the test harness (docs/web.md, "Open file… and the
+/// second pick").
 #[derive(Default)]
 pub struct FileInput {
     input: Option<web_sys::HtmlInputElement>,
