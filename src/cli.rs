@@ -669,6 +669,7 @@ impl SceneArgs {
                 if id.smoothed {
                     imported.smooth();
                 }
+                say_notes(path, &imported);
                 Some(Scene::from_import(imported))
             }
             ModelRef::Edited => return Err(missing(format!("shows {}", model.describe()))),
@@ -688,6 +689,7 @@ impl SceneArgs {
                 if self.smooth_normals {
                     imported.smooth();
                 }
+                say_notes(path, &imported);
                 let scene = Scene::from_import(imported);
                 scene.validate().map_err(|source| CliError::FileValues {
                     file: gltf_import::printable(&path.display().to_string()),
@@ -857,5 +859,17 @@ mod tests {
         for bad in ["nan", "inf", "-1", "10001", "x"] {
             assert!(parse_shininess(bad).is_err(), "{bad}");
         }
+    }
+}
+
+/// Prints what a file's load left out or added (`Imported::notes`: a
+/// texture left out, primitives of points or lines, flat normals added) on
+/// stderr, as the panel shows it for files opened in the viewer.
+fn say_notes(path: &std::path::Path, imported: &gltf_import::Imported) {
+    if let Some(note) = imported.notes() {
+        eprintln!(
+            "note: {}: {note}",
+            gltf_import::printable(&path.display().to_string())
+        );
     }
 }

@@ -286,3 +286,32 @@ fn bench_refuses_a_textured_scene_by_name() {
         "{err}"
     );
 }
+
+#[test]
+fn a_file_s_load_notes_are_printed() {
+    // Three materials, the third with a second texture that phong-lab
+    // leaves out: `render` says so on stderr, as the panel does, and renders.
+    let scene = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/gltf_textured/three_materials.glb"
+    );
+    let out_png = std::env::temp_dir().join(format!("phong-lab-notes-{}.png", std::process::id()));
+    let out = phong_lab(&[
+        "render",
+        "--scene",
+        scene,
+        "--size",
+        "32x32",
+        "--out",
+        out_png.to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    let _ = std::fs::remove_file(&out_png);
+    assert!(out.status.success(), "{err}");
+    assert!(
+        err.contains("note: ")
+            && err.contains("three_materials.glb")
+            && err.contains("1 primitive(s) use another"),
+        "{err}"
+    );
+}
