@@ -832,6 +832,18 @@ pub fn parse_size(s: &str) -> Result<(u32, u32), ValueError> {
     Ok((side(w)?, side(h)?))
 }
 
+/// Prints what a file's load left out or added (`Imported::notes`: a
+/// texture left out, primitives of points or lines, flat normals added) on
+/// stderr, as the panel shows it for files opened in the viewer.
+fn say_notes(path: &std::path::Path, imported: &gltf_import::Imported) {
+    if let Some(note) = imported.notes() {
+        eprintln!(
+            "note: {}: {note}",
+            gltf_import::printable(&path.display().to_string())
+        );
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -859,17 +871,5 @@ mod tests {
         for bad in ["nan", "inf", "-1", "10001", "x"] {
             assert!(parse_shininess(bad).is_err(), "{bad}");
         }
-    }
-}
-
-/// Prints what a file's load left out or added (`Imported::notes`: a
-/// texture left out, primitives of points or lines, flat normals added) on
-/// stderr, as the panel shows it for files opened in the viewer.
-fn say_notes(path: &std::path::Path, imported: &gltf_import::Imported) {
-    if let Some(note) = imported.notes() {
-        eprintln!(
-            "note: {}: {note}",
-            gltf_import::printable(&path.display().to_string())
-        );
     }
 }
