@@ -463,7 +463,7 @@ fn draco_files_decode_to_what_googles_decoder_gives() {
 fn a_draco_stream_that_disagrees_with_its_accessors_is_refused() {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/gltf_real/suzanne.draco.glb");
     let bytes = std::fs::read(&path).unwrap();
-    let (json, bin) = glb_chunks(&bytes);
+    let (json, bin) = common::glb_chunks(&bytes);
     let with_count = |count: u64| {
         let mut v: serde_json::Value = serde_json::from_slice(json).unwrap();
         for name in ["POSITION", "NORMAL"] {
@@ -500,31 +500,10 @@ fn a_draco_stream_that_disagrees_with_its_accessors_is_refused() {
     assert!(err.contains("Draco stream does not decode"), "{err}");
 }
 
-/// A GLB's JSON and BIN chunks.
-fn glb_chunks(bytes: &[u8]) -> (&[u8], &[u8]) {
-    let u32_at = |i: usize| u32::from_le_bytes(bytes[i..i + 4].try_into().unwrap()) as usize;
-    let json_len = u32_at(12);
-    let json = &bytes[20..20 + json_len];
-    let bin_at = 20 + json_len;
-    (json, &bytes[bin_at + 8..bin_at + 8 + u32_at(bin_at)])
-}
-
 /// Loads a GLB assembled from `json` and `bin`, giving the error as text.
 fn load_glb(json: &[u8], bin: &[u8]) -> Result<gltf_import::Imported, String> {
-    let mut json = json.to_vec();
-    while !json.len().is_multiple_of(4) {
-        json.push(b' ');
-    }
-    let mut out = b"glTF".to_vec();
-    out.extend(2u32.to_le_bytes());
-    out.extend(((12 + 8 + json.len() + 8 + bin.len()) as u32).to_le_bytes());
-    out.extend((json.len() as u32).to_le_bytes());
-    out.extend(b"JSON");
-    out.extend(&json);
-    out.extend((bin.len() as u32).to_le_bytes());
-    out.extend(b"BIN\0");
-    out.extend(bin);
-    gltf_import::load_bytes(&out, "x.glb", Resources::None, None).map_err(|e| e.to_string())
+    gltf_import::load_bytes(&common::glb(json, bin), "x.glb", Resources::None, None)
+        .map_err(|e| e.to_string())
 }
 
 /// `EXT_meshopt_compression` from gltfpack: `-c` (attribute and triangle

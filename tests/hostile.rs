@@ -2,6 +2,8 @@
 //! hurt") is refused with a named error, or loads within bounded time. The
 //! files are written here, into a fresh temporary folder per test.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
@@ -160,7 +162,7 @@ fn ten_thousand_buffers_on_one_glb_chunk_share_it() {
         "bufferViews": views,
         "accessors": accessors,
     });
-    let glb = glb(&serde_json::to_vec(&json).unwrap(), &data);
+    let glb = common::glb(&serde_json::to_vec(&json).unwrap(), &data);
     let started = Instant::now();
     let imported = gltf_import::load_bytes(&glb, "many.glb", Resources::None, None).unwrap();
     assert_eq!(imported.mesh.triangle_count(), 1);
@@ -170,29 +172,6 @@ fn ten_thousand_buffers_on_one_glb_chunk_share_it() {
         "{:?}",
         started.elapsed()
     );
-}
-
-fn glb(json: &[u8], bin: &[u8]) -> Vec<u8> {
-    let pad = |v: &mut Vec<u8>, with: u8| {
-        while !v.len().is_multiple_of(4) {
-            v.push(with);
-        }
-    };
-    let (mut j, mut b) = (json.to_vec(), bin.to_vec());
-    pad(&mut j, b' ');
-    pad(&mut b, 0);
-    let total = 12 + 8 + j.len() + 8 + b.len();
-    let mut out = Vec::new();
-    out.extend_from_slice(b"glTF");
-    out.extend_from_slice(&2u32.to_le_bytes());
-    out.extend_from_slice(&(total as u32).to_le_bytes());
-    out.extend_from_slice(&(j.len() as u32).to_le_bytes());
-    out.extend_from_slice(b"JSON");
-    out.extend_from_slice(&j);
-    out.extend_from_slice(&(b.len() as u32).to_le_bytes());
-    out.extend_from_slice(b"BIN\0");
-    out.extend_from_slice(&b);
-    out
 }
 
 /// Writes `d` as `model.gltf` in `dir`, with buffer 0 at `uri`.
@@ -366,7 +345,7 @@ fn positions_glb(bin: &[u8], min: [f32; 3], max: [f32; 3]) -> Vec<u8> {
         "accessors": [{"bufferView": 0, "componentType": 5126, "count": bin.len() / 12,
             "type": "VEC3", "min": min, "max": max}],
     });
-    glb(&serde_json::to_vec(&json).unwrap(), bin)
+    common::glb(&serde_json::to_vec(&json).unwrap(), bin)
 }
 
 #[test]

@@ -381,33 +381,16 @@ fn a_decompression_bomb_is_refused_from_its_header() {
         Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/gltf_textured/checker.glb"),
     )
     .unwrap();
-    let u32_at = |b: &[u8], i: usize| u32::from_le_bytes(b[i..i + 4].try_into().unwrap()) as usize;
-    let json_len = u32_at(&bytes, 12);
-    let mut json: serde_json::Value = serde_json::from_slice(&bytes[20..20 + json_len]).unwrap();
-    let bin_at = 20 + json_len;
-    let mut bin = bytes[bin_at + 8..bin_at + 8 + u32_at(&bytes, bin_at)].to_vec();
+    let (json, bin) = common::glb_chunks(&bytes);
+    let mut json: serde_json::Value = serde_json::from_slice(json).unwrap();
+    let mut bin = bin.to_vec();
     let view = json["images"][0]["bufferView"].as_u64().unwrap() as usize;
     let offset = json["bufferViews"][view]["byteOffset"].as_u64().unwrap() as usize;
     bin.truncate(offset);
     bin.extend(png_claiming(60_000, 60_000));
     json["bufferViews"][view]["byteLength"] = (bin.len() - offset).into();
-    while !bin.len().is_multiple_of(4) {
-        bin.push(0);
-    }
-    json["buffers"][0]["byteLength"] = bin.len().into();
-    let mut text = serde_json::to_vec(&json).unwrap();
-    while !text.len().is_multiple_of(4) {
-        text.push(b' ');
-    }
-    let mut glb = b"glTF".to_vec();
-    glb.extend(2u32.to_le_bytes());
-    glb.extend(((28 + text.len() + bin.len()) as u32).to_le_bytes());
-    glb.extend((text.len() as u32).to_le_bytes());
-    glb.extend(b"JSON");
-    glb.extend(&text);
-    glb.extend((bin.len() as u32).to_le_bytes());
-    glb.extend(b"BIN\0");
-    glb.extend(&bin);
+    json["buffers"][0]["byteLength"] = bin.len().next_multiple_of(4).into();
+    let glb = common::glb(&serde_json::to_vec(&json).unwrap(), &bin);
     let err = gltf_import::load_bytes(&glb, "bomb.glb", Resources::None, None)
         .unwrap_err()
         .to_string();

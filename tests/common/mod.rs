@@ -181,3 +181,37 @@ pub fn assert_snapshot(name: &str, image: &image::RgbaImage) {
         );
     }
 }
+
+/// A GLB of `json` and `bin`, each chunk padded to 4 bytes (JSON with
+/// spaces, BIN with zeros) as the container requires.
+pub fn glb(json: &[u8], bin: &[u8]) -> Vec<u8> {
+    let pad = |v: &mut Vec<u8>, with: u8| {
+        while !v.len().is_multiple_of(4) {
+            v.push(with);
+        }
+    };
+    let (mut j, mut b) = (json.to_vec(), bin.to_vec());
+    pad(&mut j, b' ');
+    pad(&mut b, 0);
+    let total = 12 + 8 + j.len() + 8 + b.len();
+    let mut out = Vec::new();
+    out.extend_from_slice(b"glTF");
+    out.extend_from_slice(&2u32.to_le_bytes());
+    out.extend_from_slice(&(total as u32).to_le_bytes());
+    out.extend_from_slice(&(j.len() as u32).to_le_bytes());
+    out.extend_from_slice(b"JSON");
+    out.extend_from_slice(&j);
+    out.extend_from_slice(&(b.len() as u32).to_le_bytes());
+    out.extend_from_slice(b"BIN\0");
+    out.extend_from_slice(&b);
+    out
+}
+
+/// A GLB's JSON and BIN chunks (a well-formed GLB's: this is for tests).
+pub fn glb_chunks(bytes: &[u8]) -> (&[u8], &[u8]) {
+    let u32_at = |i: usize| u32::from_le_bytes(bytes[i..i + 4].try_into().unwrap()) as usize;
+    let json_len = u32_at(12);
+    let json = &bytes[20..20 + json_len];
+    let bin_at = 20 + json_len;
+    (json, &bytes[bin_at + 8..bin_at + 8 + u32_at(bin_at)])
+}
