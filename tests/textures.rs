@@ -402,6 +402,33 @@ fn a_decompression_bomb_is_refused_from_its_header() {
     );
 }
 
+#[test]
+fn images_too_large_or_over_budget_are_refused_before_decoding() {
+    use phong_lab::scene::texture::{Sampling, TextureError, decode, decode_cost};
+    // The decoder itself (the GLB path is above): a header claiming
+    // 60000 × 60000 is refused from the header, nothing decoded; one of
+    // 4096 × 4096 over a 1 MiB budget names what it needed and what was
+    // left; a GIF is not a format phong-lab decodes.
+    assert_eq!(
+        decode(&png_claiming(60_000, 60_000), Sampling::default(), u64::MAX),
+        Err(TextureError::TooLarge {
+            width: 60_000,
+            height: 60_000
+        })
+    );
+    match decode(&png_claiming(4096, 4096), Sampling::default(), 1 << 20) {
+        Err(TextureError::Budget { needed, left }) => {
+            assert_eq!(left, 1 << 20);
+            assert_eq!(needed, decode_cost(4096, 4096));
+        }
+        other => panic!("{other:?}"),
+    }
+    assert!(matches!(
+        decode(b"GIF89a......", Sampling::default(), u64::MAX),
+        Err(TextureError::Format(_))
+    ));
+}
+
 /// A PNG signature, an IHDR chunk claiming `width` × `height` RGBA texels
 /// and an empty IDAT, CRCs included.
 fn png_claiming(width: u32, height: u32) -> Vec<u8> {
