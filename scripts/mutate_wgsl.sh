@@ -1,50 +1,65 @@
 #!/usr/bin/env bash
 # Plants one WGSL mutation at a time and checks that the rendering tests fail
 # for each; restores the shaders after every run (and on exit). Prints
-# tried / caught / missed. Slow (each mutation rebuilds the crate and runs the
+# tried / caught / missed, and fails if any mutation was missed or no longer
+# applies to the shader. Slow (each mutation rebuilds the crate and runs the
 # GPU tests): about 1-2 minutes a mutation on 2 cores.
 #   scripts/mutate_wgsl.sh            every mutation below
+#   scripts/mutate_wgsl.sh --check    only check that each one still applies
+#                                     (seconds; the test suite runs this, so
+#                                     the list cannot rot unseen)
 set -uo pipefail
 cd "$(dirname "$0")/.."
 
-tests=(--test reference --test expectations --test lights --test hard_cases --test gltf_transforms --test snapshots)
+check_only=0
+case "${1:-}" in
+  --check) check_only=1 ;;
+  "") ;;
+  *) echo "usage: scripts/mutate_wgsl.sh [--check]" >&2; exit 2 ;;
+esac
+
+# The rendering areas of the one test binary (tests/it).
+tests=(--test it -- reference:: expectations:: lights:: hard_cases:: gltf_transforms:: snapshots::)
 
 # file|sed expression|what it plants
 mutations=(
-  'shaders/lighting.wgsl|s/c += frame.ambient.rgb \* frame.ka.rgb \* tint;/c += frame.ambient.rgb * frame.kd.rgb * tint;/|ambient term times k_d instead of k_a'
+  'shaders/lighting.wgsl|s/s.tinted += frame.ambient.rgb \* frame.ka.rgb \* tint;/s.tinted += frame.ambient.rgb * frame.kd.rgb * tint;/|ambient term times k_d instead of k_a'
   'shaders/lighting.wgsl|s/return pow(rv, n);/return pow(rv, n + 1.0);/|exponent n + 1'
-  'shaders/lighting.wgsl|s/cosine = dot(reflect(-l, n), v);/cosine = dot(reflect(l, n), v);/|reflection vector flipped'
-  'shaders/lighting.wgsl|s/cosine = dot(n, safe_normalize(l + v));/cosine = dot(n, safe_normalize(l - v));/|Blinn-Phong half vector from L − V'
-  'shaders/lighting.wgsl|s/cosine = dot(n, safe_normalize(l + v));/cosine = dot(n, l + v);/|Blinn-Phong half vector not normalized'
-  'shaders/lighting.wgsl|s/cosine = dot(n, safe_normalize(l + v));/cosine = dot(reflect(-l, n), v);/|Blinn-Phong computing Phong'"'"'s R.V'
+  'shaders/lobes/phong.wgsl|s/dot(reflect(-l, n), v)/dot(reflect(l, n), v)/|reflection vector flipped'
+  'shaders/lobes/blinn.wgsl|s/dot(n, safe_normalize(l + v))/dot(n, safe_normalize(l - v))/|Blinn-Phong half vector from L − V'
+  'shaders/lobes/blinn.wgsl|s/dot(n, safe_normalize(l + v))/dot(n, l + v)/|Blinn-Phong half vector not normalized'
+  'shaders/lobes/blinn.wgsl|s/dot(n, safe_normalize(l + v))/dot(reflect(-l, n), v)/|Blinn-Phong computing Phong'"'"'s R.V'
   'shaders/lighting.wgsl|s/let v = safe_normalize(-p);/let v = safe_normalize(p);/|view vector flipped'
   'shaders/lighting.wgsl|s/if n_dot_l > 0.0 {/if n_dot_l > -1.0 {/|the N.L gate removed'
-  'shaders/lighting.wgsl|s/c += frame.kd.rgb \* tint \* n_dot_l;/c += frame.kd.rgb * tint;/|diffuse without N.L'
+  'shaders/lighting.wgsl|s/(frame.kd.rgb \* tint \* n_dot_l)/(frame.kd.rgb * tint)/|diffuse without N.L'
   'shaders/lighting.wgsl|s/let rv = min(r_dot_v, 1.0);/let rv = r_dot_v;/|R.V not clamped to 1'
   'shaders/lighting.wgsl|s/clamp(c, vec3<f32>(0.0), vec3<f32>(1.0))/clamp(c, vec3<f32>(0.0), vec3<f32>(0.99))/|display clamped to 0.99'
   'shaders/lighting.wgsl|s/let n = safe_normalize(n_in);/let n = n_in;/|normal not renormalized'
   'shaders/lighting.wgsl|s/let d = frame.lights\[i\].vector.xyz - p;/let d = p - frame.lights[i].vector.xyz;/|point light direction flipped'
-  'shaders/lighting.wgsl|s/c += frame.ks.rgb \* specular_power/c += frame.kd.rgb * specular_power/|specular times k_d'
+  'shaders/lighting.wgsl|s/(frame.ks.rgb \* specular_lobe(/(frame.kd.rgb * specular_lobe(/|specular times k_d'
   'shaders/shading.wgsl|s/out.view_normal = safe_normalize(frame.normal_from_local \* v.normal);/out.view_normal = frame.normal_from_local * v.normal;/|no unit normal per vertex'
 )
 
 backup=$(mktemp -d)
-cp shaders/*.wgsl "$backup/"
-restore() { cp "$backup"/*.wgsl shaders/; }
+cp -r shaders "$backup/"
+restore() { cp -r "$backup/shaders/." shaders/; }
 trap 'restore; rm -rf "$backup"' EXIT
 
 tried=0 caught=0 missed=()
 for m in "${mutations[@]}"; do
   IFS='|' read -r file expr what <<<"$m"
-  restore
-  before=$(md5sum "$file")
-  sed -i "$expr" "$file"
-  if [ "$(md5sum "$file")" = "$before" ]; then
+  # Whether it applies, on a copy: --check never writes the shaders.
+  if sed "$expr" "$file" | cmp -s - "$file"; then
     echo "!! the mutation did not apply (the shader changed?): $what" >&2
     missed+=("$what (did not apply)")
     continue
   fi
   tried=$((tried + 1))
+  if [ "$check_only" = 1 ]; then
+    continue
+  fi
+  restore
+  sed -i "$expr" "$file"
   echo "==> $what"
   if cargo test -q "${tests[@]}" >/tmp/mutate_wgsl.log 2>&1; then
     echo "   MISSED: the suite passed"
@@ -56,6 +71,10 @@ for m in "${mutations[@]}"; do
 done
 restore
 echo
-echo "WGSL mutations: tried $tried, caught $caught, missed ${#missed[@]}"
+if [ "$check_only" = 1 ]; then
+  echo "WGSL mutations: ${#mutations[@]} listed, $tried apply, ${#missed[@]} do not"
+else
+  echo "WGSL mutations: tried $tried, caught $caught, missed ${#missed[@]}"
+fi
 for w in "${missed[@]}"; do echo "  missed: $w"; done
 [ ${#missed[@]} -eq 0 ]

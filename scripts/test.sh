@@ -33,7 +33,7 @@ Options:
 
 Environment:
   PHONG_LAB_MODELS   passed through to the tests (the real glTF models that
-                     tests/gltf.rs loads; unset, those checks skip)
+                     tests/it/gltf.rs loads; unset, those checks skip)
   XDG_RUNTIME_DIR    set to a private temporary folder when unset (Mesa
                      warns otherwise)
   CHROMIUM           the browser the browser test drives (default
@@ -52,63 +52,16 @@ done
 
 # ---- timing: each step's time, printed at exit (also when a step fails) ----
 
-step_names=()
-step_times=()
-step_results=()
-current_step=""
-step_start=0
-note=""
+steps_title="scripts/test.sh: step times"
+# shellcheck source=scripts/steps.sh
+. scripts/steps.sh
 tmp_runtime_dir=""
-
-now_us() {
-  if [ -n "${EPOCHREALTIME:-}" ]; then
-    echo "${EPOCHREALTIME//[.,]/}"
-  else
-    echo $(($(date +%s%N) / 1000))
-  fi
-}
-
-# step NAME COMMAND...: runs COMMAND as one timed step. COMMAND may set
-# `note` to say what it did (shown in the table).
-step() {
-  current_step=$1
-  shift
-  note=""
-  echo "==> $current_step"
-  step_start=$(now_us)
-  "$@"
-  end_step "${note:-ok}"
-}
-
-end_step() {
-  local us=$(($(now_us) - step_start))
-  step_names+=("$current_step")
-  step_times+=("$(printf '%d:%02d.%d' $((us / 60000000)) $((us / 1000000 % 60)) $((us / 100000 % 10)))")
-  step_results+=("$1")
-  current_step=""
-}
-
-on_exit() {
-  local rc=$?
-  trap - EXIT
-  if [ -n "$current_step" ]; then
-    end_step "FAILED (exit $rc)"
-  fi
-  if [ ${#step_names[@]} -gt 0 ]; then
-    echo
-    echo "scripts/test.sh: step times"
-    printf '  %-24s %9s  %s\n' step "time" result
-    local i
-    for i in "${!step_names[@]}"; do
-      printf '  %-24s %9s  %s\n' "${step_names[$i]}" "${step_times[$i]}" "${step_results[$i]}"
-    done
-  fi
+remove_runtime_dir() {
   if [ -n "$tmp_runtime_dir" ]; then
     rm -rf "$tmp_runtime_dir"
   fi
-  exit "$rc"
 }
-trap on_exit EXIT
+steps_on_exit_hooks+=(remove_runtime_dir)
 
 # ---- versions ----
 

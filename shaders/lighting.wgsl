@@ -6,16 +6,19 @@
 //   I = Ia*ka + sum over lights of Ip * (kd * max(N.L, 0) + ks * max(R.V, 0)^n)
 //   L = normalize(light - p), V = normalize(eye - p), R = reflect(-L, N)
 //
-// Under Blinn-Phong (BLINN) the specular cosine is N.H, H = normalize(L + V),
-// with the same n: no exponent conversion.
+// The specular factor comes from the key's lobe file (shaders/lobes/*.wgsl),
+// through `specular_lobe`, which src/render/shader.rs writes: Phong's is
+// max(R.V, 0)^n, Blinn-Phong's max(N.H, 0)^n, H = normalize(L + V).
 //
 // All vectors are in view space, where the eye sits at the origin.
 //
-// This file is specialized before compilation (src/render/shader.rs):
-// `#if NAME` / `#else` / `#endif` lines keep or drop the lines between them,
-// so a term a scene does not use is absent from the compiled shader. In the
-// "uber" variant used as the benchmark's baseline, the same directives inside
-// a function become runtime `if`s on `frame.counts.z`. POINT_LIGHT_COUNT and
+// This file is specialized before compilation (src/render/shader.rs), with
+// the features of its table (`FEATURES`). `#if NAME` / `#else` / `#endif`
+// keep or drop the lines between them, so a term a scene does not use is
+// absent from the compiled shader. `#when NAME` is a branch inside a
+// function: the same in a specialized variant, and a runtime `if` on the
+// uniforms in the "uber" variant, the benchmark's baseline, which keeps
+// every `#if` that has a runtime test. POINT_LIGHT_COUNT and
 // DIRECTIONAL_LIGHT_COUNT become literals (or uniform reads in the uber variant).
 //
 // Guards: WGSL lets an implementation assume that no NaN or Inf occurs, so a
@@ -45,7 +48,8 @@ struct Frame {
     // x: the shininess exponent n; y, z: linear and quadratic attenuation.
     params: vec4<f32>,
     // x: point lights, y: directional lights (lights[x..x+y]), z: term flags
-    // (1 ambient, 2 diffuse, 4 specular, 8 attenuation, 16 Blinn-Phong; read by the uber variant only).
+    // and the lobe's index from bit 4 (`FEATURES` and `LOBE_SHIFT` in
+    // src/render/shader.rs; read by the uber variant only).
     counts: vec4<u32>,
     lights: array<Light, 16>,
 }
@@ -71,7 +75,7 @@ fn safe_normalize(v: vec3<f32>) -> vec3<f32> {
 }
 
 #if SPECULAR
-// max(R.V, 0)^n (or max(N.H, 0)^n) with the conventions of the reference.
+// max(x, 0)^n with the conventions of the reference, for the lobe files.
 fn specular_power(r_dot_v: f32, n: f32) -> f32 {
     // Guard: dot products of unit vectors can round above 1; a base above 1
     // raised to n = 1e4 would blow up.
@@ -92,22 +96,6 @@ fn specular_power(r_dot_v: f32, n: f32) -> f32 {
         return 0.0;
     }
     return pow(rv, n);
-}
-#endif
-
-#if SPECULAR
-// The cosine the lobe is raised on, for unit n, v, l (or zero).
-fn specular_cosine(n: vec3<f32>, v: vec3<f32>, l: vec3<f32>) -> f32 {
-    var cosine: f32;
-#if BLINN
-    // Guard (case: L = -V, the light straight behind the point as the eye
-    // sees it): L + V is zero and H has no direction; safe_normalize gives
-    // the zero vector, so N.H = 0, never a NaN from normalize(0).
-    cosine = dot(n, safe_normalize(l + v));
-#else
-    cosine = dot(reflect(-l, n), v);
-#endif
-    return cosine;
 }
 #endif
 
@@ -145,11 +133,11 @@ fn light_term(n: vec3<f32>, v: vec3<f32>, l: vec3<f32>, radiance: vec3<f32>, tin
     let n_dot_l = dot(n, l);
     // No diffuse and no specular on the side facing away from the light.
     if n_dot_l > 0.0 {
-#if DIFFUSE
+#when DIFFUSE
         s.tinted = radiance * (frame.kd.rgb * tint * n_dot_l);
 #endif
-#if SPECULAR
-        s.specular = radiance * (frame.ks.rgb * specular_power(specular_cosine(n, v, l), frame.params.x));
+#when SPECULAR
+        s.specular = radiance * (frame.ks.rgb * specular_lobe(n, v, l, n_dot_l, frame.params.x));
 #endif
     }
     return s;
@@ -163,14 +151,14 @@ fn phong_parts(p: vec3<f32>, n_in: vec3<f32>, tint: vec3<f32>) -> Shade {
     let n = safe_normalize(n_in);
     let v = safe_normalize(-p);
     var s = Shade(vec3<f32>(0.0), vec3<f32>(0.0));
-#if AMBIENT
+#when AMBIENT
     s.tinted += frame.ambient.rgb * frame.ka.rgb * tint;
 #endif
-#if POINT_LIGHTS
+#when POINT_LIGHTS
     for (var i = 0u; i < POINT_LIGHT_COUNT; i++) {
         let d = frame.lights[i].vector.xyz - p;
         var radiance = frame.lights[i].color.rgb;
-#if ATTENUATION
+#when ATTENUATION
         radiance *= attenuation(d);
 #endif
         let t = light_term(n, v, safe_normalize(d), radiance, tint);
@@ -178,7 +166,7 @@ fn phong_parts(p: vec3<f32>, n_in: vec3<f32>, tint: vec3<f32>) -> Shade {
         s.specular += t.specular;
     }
 #endif
-#if DIRECTIONAL_LIGHTS
+#when DIRECTIONAL_LIGHTS
     for (var i = 0u; i < DIRECTIONAL_LIGHT_COUNT; i++) {
         let light = frame.lights[POINT_LIGHT_COUNT + i];
         let t = light_term(n, v, light.vector.xyz, light.color.rgb, tint);

@@ -11,14 +11,14 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 use glam::Vec3;
 
 use crate::bench::BenchOptions;
-use crate::model::{SpecularModel, Terms};
+use crate::model::{Lobe, Terms};
 use crate::render::shader::ShaderError;
 use crate::scene::limits::{self, LimitError};
 use crate::scene::link;
+use crate::scene::resolve::{ResolveError, resolve};
 use crate::scene::state::{ModelRef, State, StateError};
 use crate::scene::{
-    Attenuation, Field, Light, LightKind, ModelChoice, Scene, SceneError, Shading, assets,
-    gltf_import,
+    Attenuation, Field, Light, LightKind, ModelChoice, Scene, SceneError, Shading, gltf_import,
 };
 
 /// A command line that names something phong-lab can't do.
@@ -205,7 +205,7 @@ impl BenchArgs {
                 None
             },
             shininess: self.scene.n,
-            specular: self.scene.specular.map(Into::into),
+            specular: self.scene.specular,
             lookahead: crate::app::prefetch::neighbours,
         })
     }
@@ -349,45 +349,6 @@ pub fn parse_scene(s: &str) -> Result<SceneName, ValueError> {
     }
 }
 
-/// The interpolation scheme, as a flag value.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum ShadingArg {
-    /// One normal per triangle.
-    Flat,
-    /// The model per vertex, the colour interpolated.
-    Gouraud,
-    /// The model per fragment on the renormalized, interpolated normal.
-    Phong,
-}
-
-impl From<ShadingArg> for Shading {
-    fn from(s: ShadingArg) -> Self {
-        match s {
-            ShadingArg::Flat => Shading::Flat,
-            ShadingArg::Gouraud => Shading::Gouraud,
-            ShadingArg::Phong => Shading::Phong,
-        }
-    }
-}
-
-/// The specular model, as a flag value.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum SpecularArg {
-    /// max(R·V, 0)^n.
-    Phong,
-    /// max(N·H, 0)^n, H = normalize(L + V).
-    Blinn,
-}
-
-impl From<SpecularArg> for SpecularModel {
-    fn from(s: SpecularArg) -> Self {
-        match s {
-            SpecularArg::Phong => SpecularModel::Phong,
-            SpecularArg::Blinn => SpecularModel::Blinn,
-        }
-    }
-}
-
 /// A scene and every panel parameter. Unset flags keep the seed's values.
 #[derive(Args, Debug, Clone)]
 pub struct SceneArgs {
@@ -404,13 +365,14 @@ pub struct SceneArgs {
     #[arg(long, default_value_t = 64, value_parser = parse_segments, allow_hyphen_values = true)]
     pub segments: u32,
     /// The interpolation scheme.
-    #[arg(long, value_enum, default_value_t = ShadingArg::Phong)]
-    pub shading: ShadingArg,
-    /// The specular model: phong, max(R·V, 0)^n, or blinn, max(N·H, 0)^n
-    /// with the same n (about 4n gives a highlight like Phong's at n).
-    /// Default: phong. `bench` sweeps both unless it is given.
+    #[arg(long, value_enum, default_value_t = Shading::Phong)]
+    pub shading: Shading,
+    /// The specular lobe (docs/lobes.md): phong, max(R·V, 0)^n, the seed's;
+    /// blinn, max(N·H, 0)^n with the same n (about 4n gives a highlight like
+    /// Phong's at n); and their normalized forms. Default: phong. `bench`
+    /// sweeps every lobe unless it is given.
     #[arg(long, value_enum)]
-    pub specular: Option<SpecularArg>,
+    pub specular: Option<Lobe>,
     /// Ambient reflectance k_a, as r,g,b (each 0 to 1000) [seed: 0.25,0.25,0.85].
     #[arg(long, value_name = "R,G,B", value_parser = parse_coefficient, allow_hyphen_values = true)]
     pub ka: Option<Vec3>,
@@ -433,8 +395,8 @@ pub struct SceneArgs {
     #[arg(long, value_name = "R,G,B", value_parser = parse_coefficient, allow_hyphen_values = true)]
     pub light_color: Option<Vec3>,
     /// The first light's kind; for a directional light --light-pos is the direction towards it.
-    #[arg(long, value_enum, default_value_t = LightKindArg::Point)]
-    pub light_kind: LightKindArg,
+    #[arg(long, value_enum, default_value_t = LightKind::Point)]
+    pub light_kind: LightKind,
     /// Add a point light at x,y,z (optionally @r,g,b); repeatable, 16 lights in all.
     #[arg(long, value_name = "X,Y,Z[@R,G,B]", value_parser = parse_light, allow_hyphen_values = true)]
     pub point_light: Vec<(Vec3, Vec3)>,
@@ -509,15 +471,6 @@ const STATE_CONFLICTS: [&str; 24] = [
     "fov",
 ];
 
-/// A light kind, as a flag value.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum LightKindArg {
-    /// A point light at --light-pos.
-    Point,
-    /// A directional light shining from direction --light-pos.
-    Directional,
-}
-
 /// `phong-lab view`'s arguments.
 #[derive(Args, Debug, Clone)]
 pub struct ViewArgs {
@@ -562,14 +515,14 @@ impl SceneArgs {
             return self.scene_of_state(flag, &state);
         }
         let mut s = self.base()?;
-        s.shading = self.shading.into();
+        s.shading = self.shading;
         let m = &mut s.material;
         m.ka = self.ka.unwrap_or(m.ka);
         m.kd = self.kd.unwrap_or(m.kd);
         m.ks = self.ks.unwrap_or(m.ks);
         m.shininess = self.n.unwrap_or(m.shininess);
         if let Some(specular) = self.specular {
-            m.specular = specular.into();
+            m.specular = specular;
         }
         s.ambient = self.ia.unwrap_or(s.ambient);
         self.add_lights(&mut s)?;
@@ -630,54 +583,40 @@ impl SceneArgs {
         Ok(Some(("--preset", state)))
     }
 
-    /// The scene of `state`, its model built, loaded from the shipped
-    /// assets, or from --scene FILE (which must be the file it names; a
-    /// different file is used with a warning on stderr).
+    /// The scene of `state` ([`resolve`]), with --scene FILE as the user's
+    /// file where it names one (a different file is used with a warning on
+    /// stderr).
     fn scene_of_state(&self, flag: &'static str, state: &State) -> Result<Scene, CliError> {
         let model = state.model();
-        let missing = |reason: String| CliError::StateModel { flag, reason };
-        let loaded = match model {
-            ModelRef::Asset { index, smoothed } => {
-                let (name, bytes) = assets::BUILTIN.get(index).ok_or_else(|| {
-                    missing(format!("names built-in model {index}, and there is none"))
-                })?;
-                let mut imported =
-                    gltf_import::load_bytes(bytes, name, gltf_import::Resources::None, None)?;
-                if smoothed {
-                    imported.smooth();
-                }
-                Some(Scene::from_import(imported))
-            }
-            ModelRef::File(id) => {
-                let SceneName::File(path) = &self.scene else {
-                    return Err(missing(format!(
-                        "shows {}; give that file with --scene FILE",
-                        model.describe()
-                    )));
-                };
-                let mut imported = gltf_import::load_file(path, None)?;
-                if !imported.source.same_file(id) {
-                    eprintln!(
-                        "warning: {} is not the file the link was made with ({} bytes, hash {:016x}; the link's: {} bytes, {:016x})",
-                        gltf_import::printable(&path.display().to_string()),
-                        imported.source.bytes,
-                        imported.source.hash,
-                        id.bytes,
-                        id.hash
-                    );
-                }
-                if id.smoothed {
-                    imported.smooth();
-                }
+        let file = match (&self.scene, model) {
+            (SceneName::File(path), ModelRef::File(_)) => {
+                let imported = gltf_import::load_file(path, None)?;
                 say_notes(path, &imported);
-                Some(Scene::from_import(imported))
+                Some((path, imported))
             }
-            ModelRef::Edited => return Err(missing(format!("shows {}", model.describe()))),
             _ => None,
         };
-        state
-            .scene(loaded)
-            .map_err(|source| CliError::State { flag, source })
+        let shown = file
+            .as_ref()
+            .map(|(p, _)| gltf_import::printable(&p.display().to_string()));
+        let resolved = resolve(state, file.map(|(_, i)| i)).map_err(|e| match e {
+            ResolveError::NeedsFile(what) => CliError::StateModel {
+                flag,
+                reason: format!("shows {what}; give that file with --scene FILE"),
+            },
+            ResolveError::State(source) => CliError::State { flag, source },
+            other => CliError::StateModel {
+                flag,
+                reason: other.to_string(),
+            },
+        })?;
+        if let (Some(given), ModelRef::File(id), Some(path)) = (resolved.other_file, model, shown) {
+            eprintln!(
+                "warning: {path} is not the file the link was made with ({} bytes, hash {:016x}; the link's: {} bytes, {:016x})",
+                given.bytes, given.hash, id.bytes, id.hash
+            );
+        }
+        Ok(resolved.scene)
     }
 
     /// The model with the seed's (or the file's) material, lights and camera.
@@ -712,7 +651,8 @@ impl SceneArgs {
                 first.color = c;
                 first.intensity = 1.0;
             }
-            if self.light_kind == LightKindArg::Directional {
+            // Point (the default) keeps a file's own kind.
+            if self.light_kind == LightKind::Directional {
                 first.kind = LightKind::Directional;
             }
         }

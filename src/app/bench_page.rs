@@ -1,8 +1,10 @@
 //! The browser's bench mode: the page opened with
-//! `?bench=seed&shading=phong&w=640&h=480&frames=200` renders that scene
-//! `frames` times offscreen through the `Renderer`, on eframe's own device
-//! (WebGL2 needs the canvas to get one), then sets `document.title` to
-//! `DONE {json}`; a bad query sets `ERROR message`.
+//! `?bench=1&w=640&h=480&frames=200#v1&sh=gouraud&…` renders the scene of
+//! that link fragment (the seed without one) `frames` times offscreen
+//! through the `Renderer`, on eframe's own device (WebGL2 needs the canvas
+//! to get one), then sets `document.title` to `DONE {json}`; a bad query
+//! sets `ERROR message`. The older `?bench=seed&shading=phong&segments=N`
+//! is a shorthand, turned into the same state.
 //!
 //! Each frame finishes before the next starts: a one-pixel read-back is
 //! awaited after each, as a WebGL page would call `readPixels`. A map
@@ -13,16 +15,14 @@
 //!
 //! The query parser is plain Rust, tested natively; the loop is the browser's.
 
-use crate::scene::limits;
-use crate::scene::{ModelChoice, Shading};
+use crate::scene::state::{ModelRef, State, StateError, VERSION};
+use crate::scene::{Shading, limits, link};
 
 /// What the bench page renders.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct BenchRequest {
-    /// The scene's model.
-    pub model: ModelChoice,
-    /// The scheme.
-    pub shading: Shading,
+    /// The scene, as a link holds it ([`crate::scene::resolve::resolve`] makes it).
+    pub state: State,
     /// Target width.
     pub width: u32,
     /// Target height.
@@ -47,6 +47,12 @@ pub enum QueryError {
         "unknown query key '{0}' (the bench page takes bench, shading, w, h, frames, segments)"
     )]
     UnknownKey(String),
+    /// The link fragment does not read.
+    #[error("the page's link: {0}")]
+    Link(#[from] StateError),
+    /// The scene given twice: as a shorthand and as a link.
+    #[error("?bench={0} names a scene, and so does the link: give one (?bench=1 with a link)")]
+    Both(String),
     /// A value outside what its key takes.
     #[error("?{key}={value}: {expected}")]
     BadValue {
@@ -79,8 +85,9 @@ fn number(key: &'static str, value: &str, max: u32) -> Result<u32, QueryError> {
 }
 
 /// The bench request in a page's query string (`?a=b&c=d`, with or without
-/// the `?`); `None` when it has no `bench` key (the ordinary viewer).
-pub fn parse(query: &str) -> Option<Result<BenchRequest, QueryError>> {
+/// the `?`) and its address's fragment (the link, with or without its `#`,
+/// or empty); `None` when the query has no `bench` key (the ordinary viewer).
+pub fn parse(query: &str, fragment: &str) -> Option<Result<BenchRequest, QueryError>> {
     let pairs: Vec<(&str, &str)> = query
         .trim_start_matches('?')
         .split('&')
@@ -90,56 +97,97 @@ pub fn parse(query: &str) -> Option<Result<BenchRequest, QueryError>> {
     pairs
         .iter()
         .any(|(k, _)| *k == "bench")
-        .then(|| request(&pairs))
+        .then(|| request(&pairs, fragment.trim_start_matches('#')))
 }
 
-fn request(pairs: &[(&str, &str)]) -> Result<BenchRequest, QueryError> {
-    let mut r = BenchRequest {
-        model: ModelChoice::SeedTorus,
-        shading: Shading::Phong,
-        width: 640,
-        height: 480,
-        frames: 200,
+/// The shorthand's scene: `bench=seed|sphere|torus`, `shading`, `segments`.
+struct Shorthand {
+    model: Option<&'static str>,
+    shading: Option<Shading>,
+    segments: Option<u32>,
+}
+
+impl Shorthand {
+    /// The state it stands for, over the seed.
+    fn state(&self) -> Result<State, QueryError> {
+        let segments = self.segments.unwrap_or(64);
+        let model = match (self.model, self.segments) {
+            (Some("sphere"), _) => Some(ModelRef::Sphere { segments }),
+            (Some("torus"), _) => Some(ModelRef::Torus { segments }),
+            (_, Some(n)) => {
+                return Err(bad(
+                    "segments",
+                    &n.to_string(),
+                    "only bench=sphere and bench=torus have segments",
+                ));
+            }
+            _ => None,
+        };
+        Ok(State {
+            version: VERSION,
+            model,
+            shading: self.shading,
+            ..State::default()
+        })
+    }
+}
+
+fn request(pairs: &[(&str, &str)], fragment: &str) -> Result<BenchRequest, QueryError> {
+    let (mut width, mut height, mut frames) = (640, 480, 200);
+    let mut short = Shorthand {
+        model: None,
+        shading: None,
+        segments: None,
     };
-    let mut segments = None;
     for &(key, value) in pairs {
         match key {
             "bench" => {
-                r.model = match value {
-                    "seed" => ModelChoice::SeedTorus,
-                    "sphere" => ModelChoice::Sphere { segments: 64 },
-                    "torus" => ModelChoice::Torus { segments: 64 },
-                    _ => return Err(bad("bench", value, "expected seed, sphere or torus")),
+                short.model = match value {
+                    "1" => None,
+                    "seed" => Some("seed"),
+                    "sphere" => Some("sphere"),
+                    "torus" => Some("torus"),
+                    _ => {
+                        return Err(bad(
+                            "bench",
+                            value,
+                            "expected 1 (the link's scene), seed, sphere or torus",
+                        ));
+                    }
                 }
             }
             "shading" => {
-                r.shading = Shading::ALL
-                    .into_iter()
-                    .find(|s| s.name() == value)
-                    .ok_or_else(|| bad("shading", value, "expected flat, gouraud or phong"))?;
+                short.shading = Some(Shading::from_name(value).ok_or_else(|| {
+                    bad(
+                        "shading",
+                        value,
+                        format!("expected {}", Shading::expected()),
+                    )
+                })?);
             }
-            "w" => r.width = number("w", value, MAX_SIDE)?,
-            "h" => r.height = number("h", value, MAX_SIDE)?,
-            "frames" => r.frames = number("frames", value, MAX_FRAMES)?,
+            "w" => width = number("w", value, MAX_SIDE)?,
+            "h" => height = number("h", value, MAX_SIDE)?,
+            "frames" => frames = number("frames", value, MAX_FRAMES)?,
             "segments" => {
                 let n = number("segments", value, limits::MAX_SEGMENTS)?;
                 limits::segments(n).map_err(|e| bad("segments", value, e.to_string()))?;
-                segments = Some(n);
+                short.segments = Some(n);
             }
             other => return Err(QueryError::UnknownKey(other.chars().take(64).collect())),
         }
     }
-    if let Some(n) = segments {
-        if r.model.segments().is_none() {
-            return Err(bad(
-                "segments",
-                &n.to_string(),
-                "only bench=sphere and bench=torus have segments",
-            ));
-        }
-        r.model = r.model.with_segments(n);
-    }
-    Ok(r)
+    let given = short.model.is_some() || short.shading.is_some() || short.segments.is_some();
+    let state = match (fragment.is_empty(), given) {
+        (true, _) => short.state()?,
+        (false, false) => link::decode(fragment)?,
+        (false, true) => return Err(QueryError::Both(short.model.unwrap_or("…").into())),
+    };
+    Ok(BenchRequest {
+        state,
+        width,
+        height,
+        frames,
+    })
 }
 
 /// The page's result, as the JSON after `DONE `.
@@ -203,7 +251,7 @@ pub const TIMESTAMP_NOTE: &str =
     "Chromium quantizes WebGPU timestamps (to 100 us without developer flags)";
 
 #[cfg(target_arch = "wasm32")]
-pub use web::start;
+pub use web::{now_ms, start};
 
 #[cfg(target_arch = "wasm32")]
 mod web {
@@ -211,13 +259,20 @@ mod web {
     use wasm_bindgen::prelude::*;
 
     use super::{BenchRequest, BenchResult, METHOD, TIMESTAMP_NOTE};
-    use crate::app::web::now_ms;
     use crate::render::readback::AsyncRead;
     use crate::render::renderer::{PassOptions, RenderTarget};
     use crate::render::target::DISPLAY_FORMAT;
     use crate::render::timer::GpuTimer;
     use crate::render::{OffscreenTarget, Renderer};
     use crate::scene::Scene;
+    use crate::scene::resolve::resolve;
+
+    /// Milliseconds since navigation start.
+    pub fn now_ms() -> f64 {
+        web_sys::window()
+            .and_then(|w| w.performance())
+            .map_or(0.0, |p| p.now())
+    }
 
     /// Untimed frames first: pipeline creation and the driver's first-use costs.
     const WARMUP: u32 = 10;
@@ -229,7 +284,8 @@ mod web {
             return;
         };
         let query = window.location().search().unwrap_or_default();
-        let Some(request) = super::parse(&query) else {
+        let fragment = window.location().hash().unwrap_or_default();
+        let Some(request) = super::parse(&query, &fragment) else {
             return;
         };
         let Some(rs) = cc.wgpu_render_state.as_ref() else {
@@ -294,8 +350,7 @@ mod web {
             queue: &wgpu::Queue,
             r: &BenchRequest,
         ) -> Result<Self, String> {
-            let mut scene = Scene::with_model(r.model).map_err(|e| e.to_string())?;
-            scene.shading = r.shading;
+            let scene = resolve(&r.state, None).map_err(|e| e.to_string())?.scene;
             Ok(Frame {
                 scene,
                 renderer: Renderer::new(device),
@@ -396,8 +451,8 @@ mod web {
             median_ms: median(&mut wall).unwrap_or(f64::NAN),
             frames: r.frames,
             backend,
-            scene: r.model.name(),
-            shading: r.shading.name(),
+            scene: frame.scene.model().name(),
+            shading: frame.scene.shading.name(),
             width: r.width,
             height: r.height,
             method: METHOD,
@@ -411,33 +466,45 @@ mod web {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::scene::resolve::resolve;
 
     #[test]
     fn no_bench_key_is_the_ordinary_viewer() {
-        assert_eq!(parse(""), None);
-        assert_eq!(parse("?x=1"), None);
+        assert_eq!(parse("", ""), None);
+        assert_eq!(parse("?x=1", "#v1&n=3"), None);
     }
 
     #[test]
-    fn the_issue_s_example_parses() {
-        let r = parse("?bench=seed&shading=gouraud&w=640&h=480&frames=200")
+    fn the_shorthand_is_the_state_of_the_same_link() {
+        let r = parse("?bench=seed&shading=gouraud&w=640&h=480&frames=200", "")
             .unwrap()
             .unwrap();
-        assert_eq!(
-            r,
-            BenchRequest {
-                model: ModelChoice::SeedTorus,
-                shading: Shading::Gouraud,
-                width: 640,
-                height: 480,
-                frames: 200,
-            }
-        );
-        let s = parse("bench=sphere&segments=128&shading=flat")
+        let same = parse("?bench=1&w=640&h=480&frames=200", "#v1&sh=gouraud")
             .unwrap()
             .unwrap();
-        assert_eq!(s.model, ModelChoice::Sphere { segments: 128 });
-        assert_eq!(s.shading, Shading::Flat);
+        assert_eq!((r.width, r.height, r.frames), (640, 480, 200));
+        let scene = |r: &BenchRequest| resolve(&r.state, None).unwrap().scene;
+        let link_of = |r: &BenchRequest| link::encode(&State::of(&scene(r)));
+        assert_eq!(link_of(&r), link_of(&same));
+        assert_eq!(scene(&r).shading, Shading::Gouraud);
+        let s = parse("bench=sphere&segments=128&shading=flat", "")
+            .unwrap()
+            .unwrap();
+        assert_eq!(s.state.model, Some(ModelRef::Sphere { segments: 128 }));
+        assert_eq!(s.state.shading, Some(Shading::Flat));
+        // Without a link or a shorthand: the seed.
+        let seed = parse("bench=1", "").unwrap().unwrap();
+        assert_eq!(seed.state.model(), ModelRef::Seed);
+    }
+
+    #[test]
+    fn a_link_carries_every_scene_value() {
+        let r = parse("bench=1&frames=10", "v1&m=torus:12&sp=blinn&n=64")
+            .unwrap()
+            .unwrap();
+        let scene = resolve(&r.state, None).unwrap().scene;
+        assert_eq!(scene.material.shininess, 64.0);
+        assert_eq!(scene.material.specular, crate::model::Lobe::Blinn);
     }
 
     #[test]
@@ -474,13 +541,17 @@ mod tests {
             ("?bench=seed&segments=64", "segments"),
             ("?bench=torus&segments=2", "segments"),
         ] {
-            let e = parse(query).unwrap().unwrap_err();
+            let e = parse(query, "").unwrap().unwrap_err();
             assert!(
                 e.to_string().starts_with(&format!("?{key}=")),
                 "{query}: {e}"
             );
         }
-        let e = parse("?bench=seed&frame=10").unwrap().unwrap_err();
+        let e = parse("?bench=seed&frame=10", "").unwrap().unwrap_err();
         assert_eq!(e, QueryError::UnknownKey("frame".into()));
+        let e = parse("?bench=seed", "#v1&n=3").unwrap().unwrap_err();
+        assert!(matches!(e, QueryError::Both(_)), "{e}");
+        let e = parse("?bench=1", "#v9&n=3").unwrap().unwrap_err();
+        assert!(e.to_string().contains("version 9"), "{e}");
     }
 }

@@ -388,14 +388,19 @@ impl PhongApp {
     }
 
     fn show_import(&mut self, mut imported: gltf_import::Imported, name: &str) {
-        if self.view.smooth_normals {
-            imported.smooth();
-        }
-        let shading = self.scene.shading;
         let note = imported.notes();
-        let mut scene = Scene::from_import(imported);
-        scene.shading = shading;
-        self.take_pending_link(&mut scene);
+        let scene = match self.resolve_pending_link(&imported) {
+            Some(scene) => scene,
+            None => {
+                if self.view.smooth_normals {
+                    imported.smooth();
+                }
+                let shading = self.scene.shading;
+                let mut scene = Scene::from_import(imported);
+                scene.shading = shading;
+                scene
+            }
+        };
         // A file's own values outside the limits: say so, keep the scene on screen.
         if let Err(e) = scene.validate() {
             self.readout.error = Some(format!("{name}: the file's {e}"));
@@ -932,7 +937,7 @@ impl eframe::App for PhongApp {
             web::place_file_input(&mut self.web.file_input, &self.web.picked, ui.ctx(), open);
             self.web.frames += 1;
             if drawn.is_some() && self.web.first_frame_ms.is_none() {
-                self.web.first_frame_ms = Some(web::now_ms());
+                self.web.first_frame_ms = Some(bench_page::now_ms());
             }
             web::publish(self, ui.ctx(), drawn);
         }

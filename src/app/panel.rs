@@ -8,7 +8,7 @@
 use egui::Ui;
 use glam::Vec3;
 
-use crate::model::SpecularModel;
+use crate::model::Lobe;
 use crate::scene::limits::{MAX_COEFFICIENT, MAX_LIGHTS, MAX_SHININESS, MIN_SEGMENTS};
 use crate::scene::{
     Attenuation, Light, LightKind, ModelChoice, Scene, SceneError, Shading, hard_cases, seed,
@@ -43,7 +43,7 @@ pub struct Half {
     /// The interpolation scheme.
     pub shading: Shading,
     /// The specular model.
-    pub specular: SpecularModel,
+    pub specular: Lobe,
 }
 
 impl Half {
@@ -55,22 +55,15 @@ impl Half {
         s
     }
 
-    /// The label painted on the half: "Gouraud" or "Gouraud, Blinn-Phong".
+    /// The label painted on the half: "Gouraud", or "Gouraud, Blinn-Phong
+    /// (N·H)" for a lobe other than the default.
     pub fn label(self) -> String {
-        let scheme = shading_title(self.shading);
-        match self.specular {
-            SpecularModel::Phong => scheme.to_string(),
-            SpecularModel::Blinn => format!("{scheme}, Blinn-Phong"),
+        let scheme = self.shading.title();
+        if self.specular == Lobe::default() {
+            scheme.to_string()
+        } else {
+            format!("{scheme}, {}", self.specular.title())
         }
-    }
-}
-
-/// The scheme's name in the panel.
-pub fn shading_title(s: Shading) -> &'static str {
-    match s {
-        Shading::Flat => "Flat",
-        Shading::Gouraud => "Gouraud",
-        Shading::Phong => "Phong",
     }
 }
 
@@ -109,11 +102,11 @@ impl Default for ViewOptions {
             halves: [
                 Half {
                     shading: Shading::Gouraud,
-                    specular: SpecularModel::Phong,
+                    specular: Lobe::Phong,
                 },
                 Half {
                     shading: Shading::Phong,
-                    specular: SpecularModel::Phong,
+                    specular: Lobe::Phong,
                 },
             ],
             split_at: 0.5,
@@ -328,8 +321,8 @@ fn shading_section(ui: &mut Ui, scene: &mut Scene) {
     ui.separator();
     ui.label("Interpolation");
     ui.horizontal(|ui| {
-        for s in Shading::ALL {
-            let name = shading_title(s);
+        for &s in Shading::ALL {
+            let name = s.title();
             let r = ui.selectable_value(&mut scene.shading, s, name);
             track(ui, name, r.rect);
         }
@@ -367,17 +360,18 @@ fn material_section(ui: &mut Ui, scene: &mut Scene) {
     ui.checkbox(&mut scene.double_sided, "double-sided");
 }
 
-/// Phong's R·V or Blinn-Phong's N·H, with the note on the exponent.
-fn specular_picker(ui: &mut Ui, specular: &mut SpecularModel) {
-    ui.horizontal(|ui| {
-        ui.label("specular");
-        for m in SpecularModel::ALL {
-            let r = ui.selectable_value(specular, m, m.title());
-            track(ui, m.title(), r.rect);
-        }
-    });
-    if *specular == SpecularModel::Blinn {
-        ui.small("same n, no conversion: about 4n gives a highlight like Phong's at n");
+/// The specular lobe (every registered one), with the lobe's own note.
+fn specular_picker(ui: &mut Ui, specular: &mut Lobe) {
+    egui::ComboBox::from_label("specular")
+        .selected_text(specular.title())
+        .show_ui(ui, |ui| {
+            for &m in Lobe::ALL {
+                let r = ui.selectable_value(specular, m, m.title());
+                track(ui, m.title(), r.rect);
+            }
+        });
+    if !specular.note().is_empty() {
+        ui.small(specular.note());
     }
 }
 
@@ -387,13 +381,11 @@ fn light_row(ui: &mut Ui, i: usize, light: &mut Light) -> bool {
     ui.push_id(i, |ui| {
         ui.horizontal(|ui| {
             egui::ComboBox::from_label(format!("light {i}"))
-                .selected_text(match light.kind {
-                    LightKind::Point => "point",
-                    LightKind::Directional => "directional",
-                })
+                .selected_text(light.kind.name())
                 .show_ui(ui, |ui| {
-                    ui.selectable_value(&mut light.kind, LightKind::Point, "point");
-                    ui.selectable_value(&mut light.kind, LightKind::Directional, "directional");
+                    for &k in LightKind::ALL {
+                        ui.selectable_value(&mut light.kind, k, k.name());
+                    }
                 });
             remove = ui.small_button("remove").clicked();
         });
@@ -633,16 +625,16 @@ fn half_picker(ui: &mut Ui, i: usize, side: &str, half: &mut Half) {
     ui.horizontal(|ui| {
         ui.label(side);
         egui::ComboBox::from_id_salt(("half scheme", i))
-            .selected_text(shading_title(half.shading))
+            .selected_text(half.shading.title())
             .show_ui(ui, |ui| {
-                for s in Shading::ALL {
-                    ui.selectable_value(&mut half.shading, s, shading_title(s));
+                for &s in Shading::ALL {
+                    ui.selectable_value(&mut half.shading, s, s.title());
                 }
             });
         egui::ComboBox::from_id_salt(("half specular", i))
             .selected_text(half.specular.title())
             .show_ui(ui, |ui| {
-                for m in SpecularModel::ALL {
+                for &m in Lobe::ALL {
                     ui.selectable_value(&mut half.specular, m, m.title());
                 }
             });
@@ -746,7 +738,7 @@ fn measure_plot(ui: &mut Ui, m: &MeasureReadout) {
         .allow_zoom(false)
         .allow_scroll(false)
         .show(ui, |plot| {
-            for shading in Shading::ALL {
+            for &shading in Shading::ALL {
                 let pts: Vec<[f64; 2]> = m
                     .points
                     .iter()
@@ -852,7 +844,7 @@ fn share_section(
                 actions.save_image_to_path |= ui.button("Save to path").clicked();
             }
         });
-        if super::picture::is_composite(view.split, view.heatmap, view.nan_overlay) {
+        if view.split || view.heatmap != HeatmapMode::Off || view.nan_overlay {
             ui.small("the image is the composite on screen (split halves, heat-map, overlay), without the labels");
         }
     });

@@ -83,11 +83,6 @@ pub fn png(image: &RgbaImage) -> Result<Vec<u8>, String> {
     Ok(bytes.into_inner())
 }
 
-/// Whether the picture is more than the plain main image, for the panel's note.
-pub fn is_composite(split: bool, heatmap: HeatmapMode, nan_overlay: bool) -> bool {
-    split || heatmap != HeatmapMode::Off || nan_overlay
-}
-
 impl PhongApp {
     /// Starts reading the viewport's targets back for a picture.
     pub(super) fn start_picture(

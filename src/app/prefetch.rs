@@ -1,12 +1,13 @@
 //! Which pipelines the viewer builds ahead: the viewer's policy, not the
 //! renderer's. The renderer only offers `prebuild`.
 
+use crate::model::Lobe;
 use crate::render::PipelineKey;
 use crate::render::shader::{FeatureKey, MAX_LIGHTS, Program, Specialization};
 use crate::scene::Shading;
 
 /// The keys one panel edit away from `key`: k_s switched on or off, the
-/// other specular model, the two other schemes, one point light more, attenuation switched. The viewer
+/// other specular lobes, the two other schemes, one point light more, attenuation switched. The viewer
 /// builds these ahead so that such an edit finds its pipeline ready.
 pub fn neighbours(key: PipelineKey, mode: Specialization) -> Vec<PipelineKey> {
     let f = key.features;
@@ -25,12 +26,11 @@ pub fn neighbours(key: PipelineKey, mode: Specialization) -> Vec<PipelineKey> {
         ..f
     });
     if f.specular {
-        push(FeatureKey {
-            blinn: !f.blinn,
-            ..f
-        });
+        for &lobe in Lobe::ALL {
+            push(FeatureKey { lobe, ..f });
+        }
     }
-    for s in Shading::ALL {
+    for &s in Shading::ALL {
         if s != shading {
             push(FeatureKey {
                 program: Program::Shaded(s),

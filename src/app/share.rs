@@ -2,12 +2,14 @@
 //! presets saved and opened, the page's address kept current in the
 //! browser, and a link that names the user's file waiting for that file.
 
+use crate::scene::gltf_import::{self, Imported};
 use crate::scene::link;
+use crate::scene::resolve::resolve;
 use crate::scene::state::{ModelRef, State};
-use crate::scene::{Scene, assets, gltf_import};
+use crate::scene::{FileId, Scene};
 
-use super::PhongApp;
 use super::panel::PanelActions;
+use super::{ModelSource, PhongApp};
 
 /// What a link or preset does when it can't be shown.
 #[derive(Clone, Copy, PartialEq, Eq)]
@@ -19,39 +21,30 @@ pub enum OnFailure {
 }
 
 impl PhongApp {
-    /// Shows the scene `state` describes. A built-in model is loaded; the
-    /// user's file is asked for (the state waits in `pending_link`, and is
-    /// applied to the file when it is opened); an edited mesh can't be.
+    /// Shows the scene `state` describes ([`resolve`]). A built-in model is
+    /// loaded; the user's file is taken from the files opened this session,
+    /// or asked for (the state waits in `pending_link`, and is resolved with
+    /// the file when it is opened); an edited mesh can't be.
     pub(super) fn apply_state(&mut self, state: State, what: &str, on_failure: OnFailure) {
         let model = state.model();
-        let result = match model {
-            ModelRef::Asset { index, smoothed } => self.state_on_asset(&state, index, smoothed),
-            ModelRef::File(id) if self.scene.file().is_some_and(|f| f.same_file(id)) => {
-                let mut scene = self.scene.clone();
-                state
-                    .apply(&mut scene)
-                    .map(|()| scene)
-                    .map_err(|e| e.to_string())
-            }
-            ModelRef::File(_) => {
-                self.pending_link = Some(state);
-                self.readout.link_note = Some(format!(
-                    "{what} shows {}: open that file (Open file…, a drop or the path field), \
-                     and it is checked against the {what}",
-                    model.describe()
-                ));
-                return;
-            }
-            ModelRef::Edited => Err(format!("it shows {}", model.describe())),
-            _ => state.scene(None).map_err(|e| e.to_string()),
-        };
-        match result {
-            Ok(scene) => {
-                if model.procedural().is_some() {
-                    self.current_model = None;
+        let file = match model {
+            ModelRef::File(id) => match self.loaded_index(id) {
+                Some(i) => self.loaded(i),
+                None => {
+                    self.pending_link = Some(state);
+                    self.readout.link_note = Some(format!(
+                        "{what} shows {}: open that file (Open file…, a drop or the path field), \
+                         and it is checked against the {what}",
+                        model.describe()
+                    ));
+                    return;
                 }
-                self.load_scene(scene);
-                self.readout.hard_case = None;
+            },
+            _ => None,
+        };
+        match resolve(&state, file) {
+            Ok(resolved) => {
+                self.show_resolved(model, resolved.scene);
                 self.readout.link_note = Some(format!("{what}: {}", model.describe()));
             }
             Err(e) => {
@@ -67,52 +60,63 @@ impl PhongApp {
         }
     }
 
-    /// `state` on built-in model `index`, which it selects in the picker.
-    fn state_on_asset(
-        &mut self,
-        state: &State,
-        index: usize,
-        smoothed: bool,
-    ) -> Result<Scene, String> {
-        let (name, bytes) = assets::BUILTIN
-            .get(index)
-            .ok_or_else(|| format!("it names built-in model {index}, and there is none"))?;
-        let mut imported = gltf_import::load_bytes(bytes, name, gltf_import::Resources::None, None)
-            .map_err(|e| e.to_string())?;
-        if smoothed {
-            imported.smooth();
+    /// Shows a resolved scene, with the model picker and smoothing switch
+    /// set to its model.
+    fn show_resolved(&mut self, model: ModelRef, scene: Scene) {
+        self.current_model = match model {
+            ModelRef::Asset { index, .. } => Some(index),
+            ModelRef::File(id) => self.loaded_index(id),
+            _ => None,
+        };
+        if let Some(f) = scene.file() {
+            self.view.smooth_normals = f.smoothed;
         }
-        let scene = state
-            .scene(Some(Scene::from_import(imported)))
-            .map_err(|e| e.to_string())?;
-        self.current_model = Some(index);
-        self.view.smooth_normals = smoothed;
-        self.readout.model_name = name.to_string();
-        Ok(scene)
+        if let Some((name, _)) = self.current_model.and_then(|i| self.models.get(i)) {
+            self.readout.model_name = name.clone();
+        }
+        self.load_scene(scene);
+        self.readout.hard_case = None;
     }
 
-    /// A file was opened: if a link waits for one, say whether this is its
-    /// file, and give the new scene the link's values.
-    pub(super) fn take_pending_link(&mut self, scene: &mut Scene) {
-        let Some(state) = self.pending_link.take() else {
-            return;
-        };
+    /// The index in the model list of the file opened this session that
+    /// `id` names.
+    fn loaded_index(&self, id: FileId) -> Option<usize> {
+        self.models.iter().position(
+            |(_, source)| matches!(source, ModelSource::Loaded(i) if i.source.same_file(id)),
+        )
+    }
+
+    /// Model `i` of the list as loaded, if it is a file opened this session.
+    fn loaded(&self, i: usize) -> Option<Imported> {
+        match self.models.get(i) {
+            Some((_, ModelSource::Loaded(imported))) => Some((**imported).clone()),
+            _ => None,
+        }
+    }
+
+    /// A file was opened: if a link waits for one, the link's scene on that
+    /// file, saying whether it is the link's file; else `None`.
+    pub(super) fn resolve_pending_link(&mut self, imported: &Imported) -> Option<Scene> {
+        let state = self.pending_link.take()?;
         let ModelRef::File(wanted) = state.model() else {
-            return;
+            return None;
         };
-        let verdict = match scene.file() {
-            Some(f) if f.same_file(wanted) => "is the link's file".to_string(),
+        let resolved = match resolve(&state, Some(imported.clone())) {
+            Ok(r) => r,
+            Err(e) => {
+                self.readout.link_note =
+                    Some(format!("the file opened can't take the link's values: {e}"));
+                return None;
+            }
+        };
+        self.readout.link_note = Some(match resolved.other_file {
+            None => "the file opened is the link's file".to_string(),
             Some(f) => format!(
-                "is not the file the link was made with ({} bytes, hash {:016x}; the link's: {} bytes, {:016x}): its values are applied anyway",
+                "the file opened is not the file the link was made with ({} bytes, hash {:016x}; the link's: {} bytes, {:016x}): its values are applied anyway",
                 f.bytes, f.hash, wanted.bytes, wanted.hash
             ),
-            None => "has no file to compare".to_string(),
-        };
-        let applied = state.apply(scene).map_err(|e| e.to_string());
-        self.readout.link_note = Some(match applied {
-            Ok(()) => format!("the file opened {verdict}"),
-            Err(e) => format!("the file opened {verdict}, but the link can't be applied: {e}"),
         });
+        Some(resolved.scene)
     }
 
     /// Acts on "Copy link", "Save preset" and "Open preset".

@@ -301,13 +301,6 @@ pub fn publish(app: &PhongApp, ctx: &egui::Context, viewport: Option<egui::Rect>
     let _ = js_sys::Reflect::set(&window, &"phongLab".into(), &hook);
 }
 
-/// Milliseconds since navigation start.
-pub fn now_ms() -> f64 {
-    web_sys::window()
-        .and_then(|w| w.performance())
-        .map_or(0.0, |p| p.now())
-}
-
 /// The page address's fragment, without `#`, if it has one.
 fn page_fragment() -> Option<String> {
     let hash = web_sys::window()?.location().hash().ok()?;
@@ -342,7 +335,7 @@ pub fn keep_address(address: &mut Address, link: &str, ctx: &egui::Context) {
     if address.written == link {
         return;
     }
-    let now = now_ms();
+    let now = super::bench_page::now_ms();
     let wait = address.at_ms + ADDRESS_INTERVAL_MS - now;
     if wait > 0.0 {
         ctx.request_repaint_after(std::time::Duration::from_millis(wait.ceil() as u64));

@@ -34,7 +34,7 @@ pub struct BenchOptions {
     /// Sweep this one shininess instead of the sweep's list.
     pub shininess: Option<f32>,
     /// Sweep this one specular model instead of the sweep's list.
-    pub specular: Option<crate::model::SpecularModel>,
+    pub specular: Option<crate::model::Lobe>,
     /// The viewer's build-ahead policy, for `--variants`' hitch measurement
     /// (the viewer sits above the bench, so its caller hands it down).
     pub lookahead: Lookahead,

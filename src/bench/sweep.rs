@@ -11,7 +11,7 @@ use crate::scene::{ModelChoice, Scene, Shading};
 
 use super::BenchError;
 use super::timing::{self, Config, Invocations, Schedule, Timing, UNSTABLE_SPREAD};
-use crate::model::{NormalHandling, SpecularModel};
+use crate::model::{Lobe, NormalHandling};
 use crate::reference::{analytic, raycast};
 use crate::scene::SceneError;
 
@@ -29,7 +29,7 @@ pub struct SweepConfig {
     /// Shininess exponents.
     pub shininess: Vec<f32>,
     /// Specular models, each at every shininess.
-    pub specular: Vec<SpecularModel>,
+    pub specular: Vec<Lobe>,
     /// Resolutions.
     pub resolutions: Vec<(u32, u32)>,
     /// How the configurations of one geometry are timed against each other.
@@ -63,7 +63,8 @@ impl Scheme {
     /// The scheme named `name` (as written by [`Scheme::name`]).
     pub fn from_name(name: &str) -> Option<Scheme> {
         Shading::ALL
-            .into_iter()
+            .iter()
+            .copied()
             .flat_map(|s| [Scheme::Floor(s), Scheme::Shaded(s)])
             .find(|s| s.name() == name)
     }
@@ -118,7 +119,7 @@ impl SweepConfig {
             schemes: Shading::ALL.to_vec(),
             segments: vec![8, 16, 32, 64, 128, 512, 2048],
             shininess: vec![4.0, 16.0, 128.0, 1024.0],
-            specular: SpecularModel::ALL.to_vec(),
+            specular: Lobe::ALL.to_vec(),
             resolutions: vec![(1280, 720), (1920, 1080)],
             schedule: Schedule {
                 passes: 4,
@@ -138,7 +139,7 @@ impl SweepConfig {
             schemes: Shading::ALL.to_vec(),
             segments: vec![8, 32, 128],
             shininess: vec![16.0, 128.0],
-            specular: vec![SpecularModel::Phong],
+            specular: vec![Lobe::Phong],
             resolutions: vec![(640, 360)],
             schedule: Schedule {
                 passes: 2,
@@ -195,7 +196,7 @@ pub struct Row {
     /// Shininess (NaN for a floor, whose colour is constant).
     pub shininess: f32,
     /// The specular model (a floor's is its scene's, and means nothing).
-    pub specular: SpecularModel,
+    pub specular: Lobe,
     /// Target width.
     pub width: u32,
     /// Target height.
@@ -285,14 +286,14 @@ fn peak(image: &metric::CoverageImage) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// A reference image's key: the specular model and the shininess's bits.
-type Lobe = (SpecularModel, u32);
+/// A reference image's key: the specular lobe and the shininess's bits.
+type LobeAt = (Lobe, u32);
 
 /// The references of one scene at one size, one image per specular model
 /// and shininess.
 struct References {
     kind: Reference,
-    images: HashMap<Lobe, metric::CoverageImage>,
+    images: HashMap<LobeAt, metric::CoverageImage>,
     pixels: usize,
 }
 
@@ -305,7 +306,7 @@ impl References {
         width: u32,
         height: u32,
     ) -> Result<Self, BenchError> {
-        let lobes: Vec<(Lobe, Scene)> = config
+        let lobes: Vec<(LobeAt, Scene)> = config
             .specular
             .iter()
             .flat_map(|&m| config.shininess.iter().map(move |&n| (m, n)))
@@ -319,7 +320,7 @@ impl References {
         if scene.uses_texture() {
             return Err(analytic::Unavailable::Textured.into());
         }
-        let (kind, images): (Reference, HashMap<Lobe, metric::CoverageImage>) =
+        let (kind, images): (Reference, HashMap<LobeAt, metric::CoverageImage>) =
             match scene.surface() {
                 Some(surface) => {
                     let hits = analytic::cast(surface, scene, width, height)?;
@@ -694,7 +695,7 @@ pub struct Pick {
     /// Shininess.
     pub shininess: f32,
     /// The specular model.
-    pub specular: SpecularModel,
+    pub specular: Lobe,
     /// The pick (None if nothing meets the budget).
     pub row: Option<Row>,
     /// The cheapest shaded configuration of all for this model and size.
@@ -870,10 +871,10 @@ pub fn plot(rows: &[Row], path: &Path) -> Result<(), BenchError> {
             (Shading::Phong, RGBColor(30, 150, 60)),
         ] {
             let scheme = Scheme::Shaded(shading);
-            // Phong's lobe filled, Blinn-Phong's hollow.
-            let style = move |r: &Row| match r.specular {
-                SpecularModel::Phong => color.filled(),
-                SpecularModel::Blinn => color.stroke_width(2),
+            // The first lobe filled, the others hollow, each a line wider.
+            let style = move |r: &Row| match Lobe::ALL.iter().position(|&l| l == r.specular) {
+                Some(0) | None => color.filled(),
+                Some(i) => color.stroke_width(1 + i as u32),
             };
             chart
                 .draw_series(
@@ -1033,13 +1034,10 @@ impl Cells<'_> {
     }
 
     /// Older CSVs have no specular column: their rows are Phong's.
-    fn specular(&self) -> Result<SpecularModel, CsvError> {
+    fn specular(&self) -> Result<Lobe, CsvError> {
         match self.text("specular") {
-            "" => Ok(SpecularModel::Phong),
-            t => SpecularModel::ALL
-                .into_iter()
-                .find(|m| m.name() == t)
-                .ok_or_else(|| self.bad("specular", "expected phong or blinn")),
+            "" => Ok(Lobe::Phong),
+            t => Lobe::from_name(t).ok_or_else(|| self.bad("specular", "a specular lobe's name")),
         }
     }
 

@@ -10,48 +10,11 @@
 
 use glam::DVec3;
 
-/// Which cosine the specular lobe raises to the n-th power.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
-pub enum SpecularModel {
-    /// Phong: `max(R·V, 0)^n`, `R = reflect(−L, N)`.
-    #[default]
-    Phong,
-    /// Blinn-Phong: `max(N·H, 0)^n`, `H = normalize(L + V)` (OpenGL's fixed
-    /// pipeline, three.js's MeshPhongMaterial). No exponent conversion:
-    /// about 4n gives a highlight like Phong's at n.
-    Blinn,
-}
+pub mod lobes;
+pub mod names;
 
-impl SpecularModel {
-    /// Both, in the order the panel lists them.
-    pub const ALL: [SpecularModel; 2] = [SpecularModel::Phong, SpecularModel::Blinn];
-
-    /// The name on the command line, in links and in the bench's tables.
-    pub fn name(self) -> &'static str {
-        match self {
-            SpecularModel::Phong => "phong",
-            SpecularModel::Blinn => "blinn",
-        }
-    }
-
-    /// The name the panel shows.
-    pub fn title(self) -> &'static str {
-        match self {
-            SpecularModel::Phong => "Phong (R·V)",
-            SpecularModel::Blinn => "Blinn-Phong (N·H)",
-        }
-    }
-
-    /// The cosine the lobe is raised on, for unit `n`, `v`, `l` (or zero).
-    /// Under Blinn-Phong, L = −V has no half vector: `safe_normalize` gives
-    /// zero, so N·H = 0 (no highlight), as in the WGSL.
-    pub fn cosine(self, n: DVec3, v: DVec3, l: DVec3) -> f64 {
-        match self {
-            SpecularModel::Phong => reflect(-l, n).dot(v),
-            SpecularModel::Blinn => n.dot(safe_normalize(l + v)),
-        }
-    }
-}
+pub use lobes::Lobe;
+pub use names::Named;
 
 /// Reflection coefficients and the shininess exponent.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -64,8 +27,8 @@ pub struct Material {
     pub ks: DVec3,
     /// Shininess exponent n.
     pub shininess: f64,
-    /// Which cosine the specular lobe is raised on.
-    pub specular: SpecularModel,
+    /// The specular lobe.
+    pub specular: Lobe,
 }
 
 /// A light as the reference sees it, in the same space as the surface point.
@@ -105,6 +68,42 @@ impl Terms {
         diffuse: true,
         specular: true,
     };
+
+    /// Each term's letter, in the order they are written ("ADS").
+    pub const LETTERS: [char; 3] = ['A', 'D', 'S'];
+
+    /// The terms' switches, in [`Terms::LETTERS`]' order.
+    fn switches(self) -> [bool; 3] {
+        [self.ambient, self.diffuse, self.specular]
+    }
+
+    /// The switched-on terms as letters: "ADS", "AD", "" …
+    pub fn letters(self) -> String {
+        Self::LETTERS
+            .into_iter()
+            .zip(self.switches())
+            .filter_map(|(c, on)| on.then_some(c))
+            .collect()
+    }
+
+    /// The terms named by `text`: any of the letters A, D and S, each at
+    /// most once, in any order; `None` for anything else (a repeated
+    /// letter included).
+    pub fn from_letters(text: &str) -> Option<Terms> {
+        let mut on = [false; 3];
+        for c in text.chars() {
+            let i = Self::LETTERS.iter().position(|&l| l == c)?;
+            if std::mem::replace(&mut on[i], true) {
+                return None;
+            }
+        }
+        let [ambient, diffuse, specular] = on;
+        Some(Terms {
+            ambient,
+            diffuse,
+            specular,
+        })
+    }
 }
 
 /// The lights, the ambient term and the eye, in the surface point's space.
@@ -217,7 +216,7 @@ fn light_term(n: DVec3, v: DVec3, dir: DVec3, tint: DVec3, m: &Material, terms: 
             c += m.kd * tint * n_dot_l;
         }
         if terms.specular {
-            c += m.ks * specular_power(m.specular.cosine(n, v, dir), m.shininess);
+            c += m.ks * m.specular.eval(n, v, dir, n_dot_l, m.shininess);
         }
     }
     c
@@ -244,7 +243,7 @@ mod tests {
                 kd: DVec3::splat(1.0),
                 ks: DVec3::splat(1.0),
                 shininess: 16.0,
-                specular: SpecularModel::Phong,
+                specular: Lobe::Phong,
             },
             Lighting {
                 ambient: DVec3::ZERO,
@@ -375,7 +374,7 @@ mod tests {
         let (mut m, mut l) = setup();
         m.kd = DVec3::ZERO;
         m.shininess = 8.0;
-        m.specular = SpecularModel::Blinn;
+        m.specular = Lobe::Blinn;
         let a = 40f64.to_radians();
         l.lights = vec![RefLight::Directional {
             direction: DVec3::new(a.sin(), 0.0, a.cos()),
@@ -384,9 +383,28 @@ mod tests {
         let c = phong(DVec3::ZERO, DVec3::Z, &m, &l, NormalHandling::Renormalize);
         let expected = (a / 2.0).cos().powi(8);
         assert!((c.x - expected).abs() < 1e-12, "{} vs {expected}", c.x);
-        m.specular = SpecularModel::Phong;
+        m.specular = Lobe::Phong;
         let c = phong(DVec3::ZERO, DVec3::Z, &m, &l, NormalHandling::Renormalize);
         assert!((c.x - a.cos().powi(8)).abs() < 1e-12, "{}", c.x);
+    }
+
+    #[test]
+    fn term_letters_round_trip_and_refuse_repeats() {
+        for bits in 0..8u8 {
+            let t = Terms {
+                ambient: bits & 1 != 0,
+                diffuse: bits & 2 != 0,
+                specular: bits & 4 != 0,
+            };
+            assert_eq!(Terms::from_letters(&t.letters()), Some(t), "{bits}");
+        }
+        assert_eq!(
+            Terms::from_letters("SA").map(Terms::letters).as_deref(),
+            Some("AS")
+        );
+        for bad in ["AAA", "AA", "ADSA", "X", "ads", "A D"] {
+            assert_eq!(Terms::from_letters(bad), None, "{bad}");
+        }
     }
 
     #[test]
@@ -394,14 +412,9 @@ mod tests {
         // L = −V: L + V is zero, so N·H is 0, not NaN, for every n.
         let n = DVec3::new(0.0, 0.6, 0.8);
         let l = DVec3::new(0.0, 0.0, 1.0);
-        assert_eq!(SpecularModel::Blinn.cosine(n, -l, l), 0.0);
-        assert_eq!(
-            specular_power(SpecularModel::Blinn.cosine(n, -l, l), 0.0),
-            1.0
-        );
-        assert_eq!(
-            specular_power(SpecularModel::Blinn.cosine(n, -l, l), 16.0),
-            0.0
-        );
+        let n_dot_l = n.dot(l);
+        // N·H = 0: x^0 = 1 by convention, and 0^16 = 0, never a NaN.
+        assert_eq!(Lobe::Blinn.eval(n, -l, l, n_dot_l, 0.0), 1.0);
+        assert_eq!(Lobe::Blinn.eval(n, -l, l, n_dot_l, 16.0), 0.0);
     }
 }

@@ -3,7 +3,7 @@
 //! frame (key → pipeline → pass).
 
 use super::shader::{FeatureKey, MAX_LIGHTS, Program, Specialization};
-use crate::model::SpecularModel;
+use crate::model::Lobe;
 use crate::scene::{LightKind, Scene};
 
 /// What a pipeline is built for: the scene's features and the target format.
@@ -35,7 +35,12 @@ pub fn feature_key(scene: &Scene, program: Program) -> FeatureKey {
         ambient: terms.ambient,
         diffuse: terms.diffuse,
         specular: terms.specular,
-        blinn: terms.specular && scene.material.specular == SpecularModel::Blinn,
+        // Without a specular term no lobe is compiled: one key for all.
+        lobe: if terms.specular {
+            scene.material.specular
+        } else {
+            Lobe::default()
+        },
         attenuation: scene.attenuation.coefficients().is_some() && point_lights > 0,
         vertex_colors: scene.uses_vertex_colors(),
         textured: scene.uses_texture(),
@@ -59,7 +64,7 @@ pub fn cache_key(mut k: FeatureKey, mode: Specialization) -> FeatureKey {
         k.ambient = false;
         k.diffuse = false;
         k.specular = false;
-        k.blinn = false;
+        k.lobe = Lobe::default();
         k.attenuation = false;
     }
     k

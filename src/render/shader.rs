@@ -3,6 +3,7 @@
 //! The reflection model (`shaders/lighting.wgsl`) is written once and
 //! prepended to the interpolation entry points (`shaders/shading.wgsl`).
 
+use crate::model::Lobe;
 use crate::scene::Shading;
 
 /// The reflection model.
@@ -16,7 +17,8 @@ pub use crate::scene::MAX_LIGHTS;
 /// Everything a frame needs compiled: one pipeline per distinct key.
 ///
 /// Derived from the scene by `Renderer::feature_key`; terms a scene does not
-/// use are switched off here and so are absent from its shader.
+/// use are switched off here and so are absent from its shader. Each `bool`
+/// is one row of [`FEATURES`], which says what it compiles.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct FeatureKey {
     /// The entry points.
@@ -31,8 +33,8 @@ pub struct FeatureKey {
     pub diffuse: bool,
     /// The specular term.
     pub specular: bool,
-    /// The specular term is Blinn-Phong's N·H, not Phong's R·V.
-    pub blinn: bool,
+    /// The specular lobe compiled in (the default one where `specular` is off).
+    pub lobe: Lobe,
     /// Distance attenuation of point lights.
     pub attenuation: bool,
     /// Per-vertex colours multiply k_a and k_d.
@@ -48,6 +50,126 @@ pub struct FeatureKey {
     pub unclamped: bool,
 }
 
+/// How the uber variant treats a feature.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Runtime {
+    /// Resolved at the text level in every variant (the uber variant
+    /// included): it changes inputs, outputs or bindings.
+    Static,
+    /// A bit of `Frame.counts.z`, which the uber variant tests at run time.
+    Bit(u32),
+    /// A condition on the uniforms, tested at run time by the uber variant.
+    Condition(&'static str),
+}
+
+/// One compile-time feature: its WGSL name, how the uber variant treats it,
+/// its mark in [`FeatureKey::describe`], and the key field that switches it.
+pub struct Feature {
+    /// The name `#if` and `#when` test in the WGSL.
+    pub define: &'static str,
+    /// Static, or the uber variant's runtime test.
+    pub runtime: Runtime,
+    /// Its mark in the one-line description ("A", " atten", …; "" for none).
+    pub mark: &'static str,
+    /// Whether `key` compiles it.
+    pub on: fn(&FeatureKey) -> bool,
+}
+
+/// Every feature, in the order [`FeatureKey::describe`] writes them: the
+/// one table the defines, the uber variant's runtime bits and conditions,
+/// and the description come from. The lobe is not a row: it is a choice,
+/// not a switch (see [`LOBE_SHIFT`]).
+pub const FEATURES: &[Feature] = &[
+    Feature {
+        define: "POINT_LIGHTS",
+        runtime: Runtime::Condition("frame.counts.x > 0u"),
+        mark: "",
+        on: |k| k.point_lights > 0,
+    },
+    Feature {
+        define: "DIRECTIONAL_LIGHTS",
+        runtime: Runtime::Condition("frame.counts.y > 0u"),
+        mark: "",
+        on: |k| k.directional_lights > 0,
+    },
+    Feature {
+        define: "AMBIENT",
+        runtime: Runtime::Bit(1),
+        mark: "A",
+        on: |k| k.ambient,
+    },
+    Feature {
+        define: "DIFFUSE",
+        runtime: Runtime::Bit(2),
+        mark: "D",
+        on: |k| k.diffuse,
+    },
+    Feature {
+        define: "SPECULAR",
+        runtime: Runtime::Bit(4),
+        mark: "S",
+        on: |k| k.specular,
+    },
+    Feature {
+        define: "ATTENUATION",
+        runtime: Runtime::Bit(8),
+        mark: " atten",
+        on: |k| k.attenuation && k.point_lights > 0,
+    },
+    Feature {
+        define: "VERTEX_COLORS",
+        runtime: Runtime::Static,
+        mark: " vcol",
+        on: |k| k.vertex_colors,
+    },
+    Feature {
+        define: "TEXTURED",
+        runtime: Runtime::Static,
+        mark: " tex",
+        on: |k| k.textured,
+    },
+    Feature {
+        define: "DOUBLE_SIDED",
+        runtime: Runtime::Static,
+        mark: " 2-sided",
+        on: |k| k.double_sided,
+    },
+    // No WGSL tests it: the pipeline's front face does.
+    Feature {
+        define: "MIRRORED",
+        runtime: Runtime::Static,
+        mark: " mirrored",
+        on: |k| k.mirrored,
+    },
+    Feature {
+        define: "UNCLAMPED",
+        runtime: Runtime::Static,
+        mark: " raw",
+        on: |k| k.unclamped,
+    },
+];
+
+/// The lobe's index in [`Lobe::ALL`] sits in `Frame.counts.z` from this
+/// bit up (four bits: [`crate::model::lobes::MAX_LOBES`]), for the uber
+/// variant's switch.
+pub const LOBE_SHIFT: u32 = 4;
+
+impl Feature {
+    /// The WGSL condition the uber variant tests, if it tests one.
+    fn condition(&self) -> Option<String> {
+        match self.runtime {
+            Runtime::Static => None,
+            Runtime::Bit(b) => Some(format!("(frame.counts.z & {b}u) != 0u")),
+            Runtime::Condition(c) => Some(c.to_string()),
+        }
+    }
+}
+
+/// The table's row named `define`.
+fn feature(define: &str) -> Option<&'static Feature> {
+    FEATURES.iter().find(|f| f.define == define)
+}
+
 impl FeatureKey {
     /// The key for the seed scene's features under `program`.
     pub fn seed(program: Program) -> Self {
@@ -58,7 +180,7 @@ impl FeatureKey {
             ambient: true,
             diffuse: true,
             specular: true,
-            blinn: false,
+            lobe: Lobe::Phong,
             attenuation: false,
             vertex_colors: false,
             textured: false,
@@ -70,85 +192,112 @@ impl FeatureKey {
 
     /// The `#if` names this key defines.
     pub fn defines(&self) -> Vec<&'static str> {
-        [
-            (self.point_lights > 0, "POINT_LIGHTS"),
-            (self.directional_lights > 0, "DIRECTIONAL_LIGHTS"),
-            (self.ambient, "AMBIENT"),
-            (self.diffuse, "DIFFUSE"),
-            (self.specular, "SPECULAR"),
-            (self.specular && self.blinn, "BLINN"),
-            (self.attenuation && self.point_lights > 0, "ATTENUATION"),
-            (self.vertex_colors, "VERTEX_COLORS"),
-            (self.textured, "TEXTURED"),
-            (self.double_sided, "DOUBLE_SIDED"),
-            (self.unclamped, "UNCLAMPED"),
-        ]
-        .into_iter()
-        .filter_map(|(on, name)| on.then_some(name))
-        .collect()
+        FEATURES
+            .iter()
+            .filter(|f| (f.on)(self))
+            .map(|f| f.define)
+            .collect()
     }
 
-    /// A one-line description, e.g. for the variant inspector.
+    /// `Frame.counts.z` for this key: the runtime bits of the features it
+    /// switches on, and its lobe's index.
+    pub fn runtime_flags(&self) -> u32 {
+        let bits = FEATURES
+            .iter()
+            .filter(|f| (f.on)(self))
+            .filter_map(|f| match f.runtime {
+                Runtime::Bit(b) => Some(b),
+                _ => None,
+            })
+            .fold(0, |a, b| a | b);
+        bits | (self.lobe_index() << LOBE_SHIFT)
+    }
+
+    /// The lobe's index in [`Lobe::ALL`].
+    fn lobe_index(&self) -> u32 {
+        Lobe::ALL.iter().position(|&l| l == self.lobe).unwrap_or(0) as u32
+    }
+
+    /// A one-line description, e.g. for the variant inspector:
+    /// "phong 1p+0d [ADS] blinn atten".
     pub fn describe(&self) -> String {
         let scheme = match self.program {
             Program::Shaded(s) => s.name(),
             Program::Floor => "floor",
         };
-        let terms: String = [
-            (self.ambient, 'A'),
-            (self.diffuse, 'D'),
-            (self.specular, 'S'),
-        ]
-        .into_iter()
-        .filter_map(|(on, t)| on.then_some(t))
-        .collect();
-        let extra: String = [
-            (self.specular && self.blinn, " blinn"),
-            (self.attenuation, " atten"),
-            (self.vertex_colors, " vcol"),
-            (self.textured, " tex"),
-            (self.double_sided, " 2-sided"),
-            (self.mirrored, " mirrored"),
-            (self.unclamped, " raw"),
-        ]
-        .into_iter()
-        .filter_map(|(on, t)| on.then_some(t))
-        .collect();
+        let marks = |short: bool| -> String {
+            FEATURES
+                .iter()
+                .filter(|f| (f.on)(self) && (f.mark.len() == 1) == short)
+                .map(|f| f.mark)
+                .collect()
+        };
+        let lobe = if self.specular && self.lobe != Lobe::default() {
+            format!(" {}", self.lobe.name())
+        } else {
+            String::new()
+        };
         format!(
-            "{scheme} {}p+{}d [{terms}]{extra}",
-            self.point_lights, self.directional_lights
+            "{scheme} {}p+{}d [{}]{lobe}{}",
+            self.point_lights,
+            self.directional_lights,
+            marks(true),
+            marks(false),
         )
     }
 }
 
-/// How the `#if` directives are resolved.
+/// How the `#if` and `#when` directives are resolved.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Specialization {
     /// Text level: unused code is removed.
     Specialized,
-    /// One shader for every lighting configuration: the directives inside
-    /// functions become runtime branches on the uniforms. The benchmark's
-    /// baseline; scheme, vertex colours and double-sidedness stay static.
+    /// One shader for every lighting configuration: `#when` blocks become
+    /// runtime branches on the uniforms, and every lobe is compiled in
+    /// behind a switch. The benchmark's baseline; scheme, vertex colours
+    /// and double-sidedness stay static.
     Uber,
 }
 
-/// Names the uber variant turns into runtime branches, with their conditions.
-fn runtime_condition(name: &str) -> Option<&'static str> {
-    Some(match name {
-        "AMBIENT" => "(frame.counts.z & 1u) != 0u",
-        "DIFFUSE" => "(frame.counts.z & 2u) != 0u",
-        "SPECULAR" => "(frame.counts.z & 4u) != 0u",
-        "ATTENUATION" => "(frame.counts.z & 8u) != 0u",
-        "BLINN" => "(frame.counts.z & 16u) != 0u",
-        "POINT_LIGHTS" => "frame.counts.x > 0u",
-        "DIRECTIONAL_LIGHTS" => "frame.counts.y > 0u",
-        _ => return None,
-    })
+/// The signature every lobe's WGSL function has (`shaders/lobes/phong.wgsl`).
+const LOBE_PARAMS: &str = "n: vec3<f32>, v: vec3<f32>, l: vec3<f32>, n_dot_l: f32, shininess: f32";
+
+/// The lobe files `key` needs and the `specular_lobe` function that calls
+/// them: the key's one lobe, or, in the uber variant, every lobe behind a
+/// switch on `Frame.counts.z`.
+fn lobe_source(key: &FeatureKey, mode: Specialization) -> String {
+    let call = |l: Lobe| format!("{}(n, v, l, n_dot_l, shininess)", l.wgsl_fn());
+    let mut out = String::new();
+    match mode {
+        Specialization::Specialized if key.specular => {
+            out.push_str(key.lobe.wgsl());
+            out.push_str(&format!(
+                "\nfn specular_lobe({LOBE_PARAMS}) -> f32 {{\n    return {};\n}}\n",
+                call(key.lobe)
+            ));
+        }
+        Specialization::Specialized => {}
+        Specialization::Uber => {
+            let mut arms = String::new();
+            for (i, &l) in Lobe::ALL.iter().enumerate() {
+                out.push_str(l.wgsl());
+                out.push('\n');
+                arms.push_str(&format!("        case {i}u: {{ c = {}; }}\n", call(l)));
+            }
+            out.push_str(&format!(
+                "fn specular_lobe({LOBE_PARAMS}) -> f32 {{\n    var c = 0.0;\n    switch (frame.counts.z >> {LOBE_SHIFT}u) & 15u {{\n{arms}        default: {{}}\n    }}\n    return c;\n}}\n"
+            ));
+        }
+    }
+    out
 }
 
-/// The WGSL for `key`: lighting.wgsl and shading.wgsl, specialized.
+/// The WGSL for `key`: lighting.wgsl, its lobe files and shading.wgsl, specialized.
 pub fn compose(key: &FeatureKey, mode: Specialization) -> Result<String, ShaderError> {
-    let raw = format!("{LIGHTING_WGSL}\n{SHADING_WGSL}");
+    let raw = format!(
+        "{LIGHTING_WGSL}\n{}\n{SHADING_WGSL}",
+        lobe_source(key, mode)
+    );
     let defines = key.defines();
     let text = preprocess(&raw, |name| defines.contains(&name), mode)?;
     let (points, directionals) = match mode {
@@ -172,20 +321,29 @@ pub fn source() -> String {
     .expect("the built-in shader's directives are balanced (tested)")
 }
 
+/// One open `#if` or `#when` block.
 struct Block {
     /// Lines of this block are emitted.
     active: bool,
     /// The enclosing block was active.
     parent_active: bool,
-    /// The condition held.
+    /// The condition held (text-level blocks).
     condition: bool,
-    /// The block became a runtime `if`.
+    /// The block became a runtime `if` (a `#when` in the uber variant).
     runtime: bool,
     /// An `#else` was seen.
     in_else: bool,
 }
 
-/// Resolves `#if NAME`, `#else` and `#endif` lines (nesting allowed).
+/// Resolves the directives, each with one meaning:
+///
+/// - `#if NAME`: text level. Kept where the key defines NAME; the uber
+///   variant also keeps every feature with a runtime test, so that its
+///   `#when` branches have the code they call.
+/// - `#when NAME`: a branch inside a function body, on a feature with a
+///   runtime test ([`FEATURES`]). Text level in a specialized variant; an
+///   `if` on the uniforms in the uber variant.
+/// - `#else`, `#endif`: close either.
 fn preprocess(
     src: &str,
     defined: impl Fn(&str) -> bool,
@@ -193,37 +351,34 @@ fn preprocess(
 ) -> Result<String, ShaderError> {
     let mut out = String::with_capacity(src.len());
     let mut stack: Vec<Block> = Vec::new();
-    let mut depth: i32 = 0;
     let bad = |line: usize, msg: &str| ShaderError::Parse(format!("line {}: {msg}", line + 1));
+    let uber = mode == Specialization::Uber;
     for (i, line) in src.lines().enumerate() {
         let t = line.trim();
         let active = stack.last().is_none_or(|f| f.active);
         if let Some(name) = t.strip_prefix("#if ") {
             let name = name.trim();
-            let runtime = mode == Specialization::Uber && depth > 0 && active;
-            match (runtime, runtime_condition(name)) {
-                (true, Some(cond)) => {
+            let row = feature(name).ok_or_else(|| bad(i, &format!("unknown feature {name}")))?;
+            let condition = defined(name) || (uber && row.condition().is_some());
+            stack.push(Block::text(active, condition));
+        } else if let Some(name) = t.strip_prefix("#when ") {
+            let name = name.trim();
+            let cond = feature(name)
+                .ok_or_else(|| bad(i, &format!("unknown feature {name}")))?
+                .condition()
+                .ok_or_else(|| {
+                    bad(
+                        i,
+                        &format!("{name} is static: #when needs a runtime test; use #if"),
+                    )
+                })?;
+            if uber {
+                if active {
                     out.push_str(&format!("if {cond} {{\n"));
-                    stack.push(Block {
-                        active,
-                        parent_active: active,
-                        condition: true,
-                        runtime: true,
-                        in_else: false,
-                    });
                 }
-                _ => {
-                    // The uber variant compiles every lighting feature in at the top level.
-                    let condition = defined(name)
-                        || (mode == Specialization::Uber && runtime_condition(name).is_some());
-                    stack.push(Block {
-                        active: active && condition,
-                        parent_active: active,
-                        condition,
-                        runtime: false,
-                        in_else: false,
-                    });
-                }
+                stack.push(Block::branch(active));
+            } else {
+                stack.push(Block::text(active, defined(name)));
             }
         } else if t == "#else" {
             let f = stack
@@ -234,20 +389,20 @@ fn preprocess(
             }
             f.in_else = true;
             if f.runtime {
-                out.push_str("} else {\n");
+                if f.parent_active {
+                    out.push_str("} else {\n");
+                }
             } else {
                 f.active = f.parent_active && !f.condition;
             }
         } else if t == "#endif" {
             let f = stack.pop().ok_or_else(|| bad(i, "#endif without #if"))?;
-            if f.runtime {
+            if f.runtime && f.parent_active {
                 out.push_str("}\n");
             }
         } else if t.starts_with('#') {
             return Err(bad(i, &format!("unknown directive {t}")));
         } else if active {
-            let code = line.split("//").next().unwrap_or("");
-            depth += code.matches('{').count() as i32 - code.matches('}').count() as i32;
             out.push_str(line);
             out.push('\n');
         }
@@ -256,6 +411,30 @@ fn preprocess(
         return Err(ShaderError::Parse("#if without #endif".into()));
     }
     Ok(out)
+}
+
+impl Block {
+    /// A text-level block under a parent that is (or is not) active.
+    fn text(parent_active: bool, condition: bool) -> Self {
+        Block {
+            active: parent_active && condition,
+            parent_active,
+            condition,
+            runtime: false,
+            in_else: false,
+        }
+    }
+
+    /// A runtime branch: both arms are emitted where the parent is.
+    fn branch(parent_active: bool) -> Self {
+        Block {
+            active: parent_active,
+            parent_active,
+            condition: true,
+            runtime: true,
+            in_else: false,
+        }
+    }
 }
 
 /// Which entry points a pipeline uses.
@@ -421,5 +600,79 @@ impl Validated {
         .map_err(|e| err(e.to_string()))?;
         writer.write().map_err(|e| err(e.to_string()))?;
         Ok(out)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn run(src: &str, defined: &[&str], mode: Specialization) -> Result<String, ShaderError> {
+        preprocess(src, |n| defined.contains(&n), mode)
+    }
+
+    const BRANCH: &str = "fn f() {\n#when DIFFUSE\na();\n#else\nb();\n#endif\n}\n";
+
+    #[test]
+    fn when_is_text_level_when_specialized_and_a_branch_in_the_uber_variant() {
+        let on = run(BRANCH, &["DIFFUSE"], Specialization::Specialized).unwrap();
+        assert_eq!(on, "fn f() {\na();\n}\n");
+        let off = run(BRANCH, &[], Specialization::Specialized).unwrap();
+        assert_eq!(off, "fn f() {\nb();\n}\n");
+        let uber = run(BRANCH, &[], Specialization::Uber).unwrap();
+        assert_eq!(
+            uber,
+            "fn f() {\nif (frame.counts.z & 2u) != 0u {\na();\n} else {\nb();\n}\n}\n"
+        );
+    }
+
+    #[test]
+    fn if_is_text_level_in_every_variant() {
+        // A static feature stays a text-level choice in the uber variant;
+        // a runtime one is kept there (its branches need the code).
+        let src = "#if TEXTURED\nt\n#endif\n#if SPECULAR\ns\n#endif\n";
+        assert_eq!(run(src, &[], Specialization::Uber).unwrap(), "s\n");
+        assert_eq!(
+            run(src, &["TEXTURED"], Specialization::Specialized).unwrap(),
+            "t\n"
+        );
+        // Nesting means the same at every depth.
+        let nested = "fn f() {\n#if TEXTURED\n#when AMBIENT\na();\n#endif\n#endif\n}\n";
+        assert_eq!(
+            run(nested, &["TEXTURED"], Specialization::Uber).unwrap(),
+            "fn f() {\nif (frame.counts.z & 1u) != 0u {\na();\n}\n}\n"
+        );
+        assert_eq!(
+            run(nested, &[], Specialization::Uber).unwrap(),
+            "fn f() {\n}\n"
+        );
+    }
+
+    #[test]
+    fn directives_that_mean_nothing_are_refused_by_name() {
+        for (src, needle) in [
+            ("#when TEXTURED\n#endif\n", "TEXTURED is static"),
+            ("#if BLUE\n#endif\n", "unknown feature BLUE"),
+            ("#when BLUE\n#endif\n", "unknown feature BLUE"),
+            ("#endif\n", "#endif without #if"),
+            ("#if AMBIENT\n", "#if without #endif"),
+            ("#if AMBIENT\n#else\n#else\n#endif\n", "two #else"),
+            ("#ifdef AMBIENT\n", "unknown directive"),
+        ] {
+            for mode in [Specialization::Specialized, Specialization::Uber] {
+                let err = run(src, &[], mode).unwrap_err().to_string();
+                assert!(err.contains(needle), "{src:?} {mode:?}: {err}");
+            }
+        }
+    }
+
+    #[test]
+    fn the_runtime_flags_are_the_tables_bits_and_the_lobe_index() {
+        let mut k = FeatureKey::seed(Program::Shaded(Shading::Phong));
+        assert_eq!(k.runtime_flags(), 1 | 2 | 4);
+        k.attenuation = true;
+        k.lobe = Lobe::Blinn;
+        assert_eq!(k.runtime_flags(), 1 | 2 | 4 | 8 | (1 << LOBE_SHIFT));
+        assert_eq!(k.describe(), "phong 1p+0d [ADS] blinn atten");
     }
 }

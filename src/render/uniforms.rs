@@ -5,7 +5,7 @@
 
 use bytemuck::{Pod, Zeroable};
 
-use super::shader::MAX_LIGHTS;
+use super::shader::{MAX_LIGHTS, Program};
 use glam::Vec3;
 
 use crate::scene::{LightKind, Scene};
@@ -86,13 +86,9 @@ impl FrameUniforms {
                 color: light.radiance().extend(0.0).to_array(),
             };
         }
-        let terms = scene.active_terms();
         let attenuation = scene.attenuation.coefficients();
-        let flags = u32::from(terms.ambient)
-            | (u32::from(terms.diffuse) << 1)
-            | (u32::from(terms.specular) << 2)
-            | (u32::from(attenuation.is_some()) << 3)
-            | (u32::from(m.specular == crate::model::SpecularModel::Blinn) << 4);
+        // The uber variant's runtime bits, from the feature table.
+        let flags = super::key::feature_key(scene, Program::Shaded(scene.shading)).runtime_flags();
         FrameUniforms {
             clip_from_local: t.clip_from_local.to_cols_array_2d(),
             view_from_local: t.view_from_local.to_cols_array_2d(),

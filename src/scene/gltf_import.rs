@@ -176,7 +176,7 @@ pub struct Imported {
     /// The bytes the load counted against [`LOAD_BUDGET`] before allocating.
     pub budgeted_bytes: u64,
     /// The file, by size and content (what a link names it by).
-    pub source: super::state::FileId,
+    pub source: super::FileId,
 }
 
 impl Imported {
@@ -330,7 +330,7 @@ fn load_inner(
         textures_ignored: 0,
         texture_undecodable: None,
         budgeted_bytes: 0,
-        source: super::state::FileId::of(bytes),
+        source: super::FileId::of(bytes),
     };
     let (raw_lights, texture) = flatten(&scene, &buffers, file, &mut out, compression.draco)?;
     if out.mesh.indices.is_empty() {

@@ -295,7 +295,7 @@ pub fn all() -> Vec<HardCase> {
                 // The seed's eye at (0, 0, 25) looks down −z at the plane's
                 // centre vertex: there V = +z and L = −z exactly.
                 s.lights = vec![Light::directional(-Vec3::Z, seed::light_color())];
-                s.material.specular = crate::model::SpecularModel::Blinn;
+                s.material.specular = crate::model::Lobe::Blinn;
                 Ok(s)
             },
         },

@@ -12,9 +12,9 @@
 
 use std::fmt::Write as _;
 
-use super::state::{
-    FileId, LightState, ModelRef, ShadingName, SpecularName, State, StateError, VERSION,
-};
+use super::Named;
+use super::state::{FileId, LightState, ModelRef, State, StateError, TERMS_EXPECTED, VERSION};
+use crate::model::Terms;
 
 fn floats(v: &[f32]) -> String {
     v.iter().map(f32::to_string).collect::<Vec<_>>().join(",")
@@ -50,11 +50,8 @@ pub fn encode(state: &State) -> String {
         }
     };
     put("m", state.model.map(model));
-    put("sh", state.shading.map(|s| format!("{s:?}").to_lowercase()));
-    put(
-        "sp",
-        state.specular.map(|s| format!("{s:?}").to_lowercase()),
-    );
+    put("sh", state.shading.map(|s| s.name().into()));
+    put("sp", state.specular.map(|s| s.name().into()));
     put("ka", state.ka.map(|v| floats(&v)));
     put("kd", state.kd.map(|v| floats(&v)));
     put("ks", state.ks.map(|v| floats(&v)));
@@ -207,43 +204,33 @@ impl Value<'_> {
             .collect()
     }
 
-    fn name<T>(&self, names: &[(&str, T)], expected: &'static str) -> Result<T, StateError>
-    where
-        T: Copy,
-    {
-        names
-            .iter()
-            .find(|(n, _)| *n == self.text)
-            .map(|(_, v)| *v)
-            .ok_or_else(|| self.bad(expected))
+    /// A value named in a [`Named`] enum's one list of names.
+    fn named<T: Named>(&self) -> Result<T, StateError> {
+        T::from_name(self.text).ok_or_else(|| StateError::BadName {
+            key: self.key.into(),
+            value: self.text.into(),
+            what: T::WHAT,
+            expected: T::expected(),
+        })
     }
 }
 
 /// Sets one key of `state` from its value.
 fn set(state: &mut State, v: &Value) -> Result<(), StateError> {
-    let shadings = [
-        ("flat", ShadingName::Flat),
-        ("gouraud", ShadingName::Gouraud),
-        ("phong", ShadingName::Phong),
-    ];
-    let speculars = [
-        ("phong", SpecularName::Phong),
-        ("blinn", SpecularName::Blinn),
-    ];
     let num = |v: &Value| v.text.parse::<f32>().map_err(|_| v.bad("a number"));
     match v.key {
         "m" => state.model = Some(v.model()?),
-        "sh" => state.shading = Some(v.name(&shadings, "flat, gouraud or phong")?),
-        "sp" => state.specular = Some(v.name(&speculars, "phong or blinn")?),
+        "sh" => state.shading = Some(v.named()?),
+        "sp" => state.specular = Some(v.named()?),
         "ka" => state.ka = Some(v.vec3()?),
         "kd" => state.kd = Some(v.vec3()?),
         "ks" => state.ks = Some(v.vec3()?),
         "n" => state.n = Some(num(v)?),
         "ia" => state.ia = Some(v.vec3()?),
-        "t" if v.text.len() <= 3 && v.text.chars().all(|c| "ADS".contains(c)) => {
-            state.terms = Some(v.text.into())
+        "t" => {
+            let terms = Terms::from_letters(v.text).ok_or_else(|| v.bad(TERMS_EXPECTED))?;
+            state.terms = Some(terms.letters())
         }
-        "t" => return Err(v.bad("a subset of the letters A, D, S")),
         "l" => state.lights = Some(v.lights()?),
         "at" => state.attenuation = Some(v.floats(v.text, "two numbers kl,kq")?),
         "ds" => state.double_sided = Some(v.bool()?),

@@ -7,6 +7,7 @@ pub mod assets;
 pub mod camera;
 pub mod cost;
 pub mod draco;
+pub mod file_id;
 pub mod gltf_import;
 pub mod hard_cases;
 pub mod limits;
@@ -14,12 +15,14 @@ pub mod link;
 pub mod mesh;
 pub mod meshopt;
 pub mod read;
+pub mod resolve;
 pub mod seed;
 pub mod state;
 pub mod surface;
 pub mod texture;
 
 pub use camera::{Camera, OrbitCamera};
+pub use file_id::FileId;
 pub use limits::{LimitError, MAX_LIGHTS, MAX_SEGMENTS, MIN_SEGMENTS};
 pub use mesh::Mesh;
 pub use surface::Surface;
@@ -28,30 +31,19 @@ use glam::{Mat3, Mat4, Vec3};
 use std::sync::Arc;
 
 use crate::model;
+pub use crate::model::names::Named;
 
-/// How the reflection model is interpolated across a triangle.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
-pub enum Shading {
-    /// One normal per triangle, the model per fragment.
-    Flat,
-    /// The model per vertex, the colour interpolated.
-    Gouraud,
-    /// Normal and position interpolated, the normal renormalized, the model per fragment.
-    #[default]
-    Phong,
-}
-
-impl Shading {
-    /// Every scheme, in the order the panel lists them.
-    pub const ALL: [Shading; 3] = [Shading::Flat, Shading::Gouraud, Shading::Phong];
-
-    /// The lower-case name used on the command line and in file names.
-    pub fn name(self) -> &'static str {
-        match self {
-            Shading::Flat => "flat",
-            Shading::Gouraud => "gouraud",
-            Shading::Phong => "phong",
-        }
+crate::named_enum! {
+    /// How the reflection model is interpolated across a triangle.
+    #[derive(Default)]
+    pub enum Shading: "scheme" {
+        /// One normal per triangle, the model per fragment.
+        Flat = ("flat", "Flat"),
+        /// The model per vertex, the colour interpolated.
+        Gouraud = ("gouraud", "Gouraud"),
+        /// Normal and position interpolated, the normal renormalized, the model per fragment.
+        #[default]
+        Phong = ("phong", "Phong"),
     }
 }
 
@@ -67,16 +59,17 @@ pub struct Material {
     /// Shininess exponent n.
     pub shininess: f32,
     /// Which cosine the specular lobe is raised on (Phong's R·V or Blinn's N·H).
-    pub specular: model::SpecularModel,
+    pub specular: model::Lobe,
 }
 
-/// What kind of light a [`Light`] is.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum LightKind {
-    /// Light from a point, in all directions.
-    Point,
-    /// Light from infinitely far away, from one direction.
-    Directional,
+crate::named_enum! {
+    /// What kind of light a [`Light`] is.
+    pub enum LightKind: "light kind" {
+        /// Light from a point, in all directions.
+        Point = ("point", "Point"),
+        /// Light from infinitely far away, from one direction.
+        Directional = ("directional", "Directional"),
+    }
 }
 
 /// A light in world space.
@@ -328,7 +321,7 @@ pub struct Scene {
     model: ModelChoice,
     /// The file the mesh was loaded from, as it was loaded (none for
     /// procedural and edited meshes).
-    file: Option<state::FileId>,
+    file: Option<FileId>,
     /// Object to world transform.
     pub world_from_local: Mat4,
     /// Reflection coefficients.
@@ -367,7 +360,7 @@ impl Scene {
                 kd: seed::ALBEDO,
                 ks: seed::SPECULAR,
                 shininess: seed::SHININESS,
-                specular: model::SpecularModel::Phong,
+                specular: model::Lobe::Phong,
             },
             lights: vec![Light::point(seed::LIGHT_POSITION, seed::light_color())],
             attenuation: Attenuation::Off,
@@ -412,7 +405,7 @@ impl Scene {
     }
 
     /// The file the mesh was loaded from, if it was loaded and not edited since.
-    pub fn file(&self) -> Option<state::FileId> {
+    pub fn file(&self) -> Option<FileId> {
         self.file
     }
 

@@ -10,47 +10,14 @@
 use glam::{Mat4, Vec3};
 use serde::{Deserialize, Serialize};
 
+pub use super::file_id::FileId;
 use super::{
     Attenuation, Camera, Light, LightKind, ModelChoice, Scene, SceneError, Shading, assets, limits,
 };
-use crate::model::{SpecularModel, Terms};
+use crate::model::{Lobe, Terms};
 
 /// The link and preset format's version; a link of another is refused.
 pub const VERSION: u32 = 1;
-
-/// A loaded file, by size and content: enough to tell whether a file given
-/// later is the same one.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
-pub struct FileId {
-    /// The file's length in bytes.
-    pub bytes: u64,
-    /// FNV-1a (64-bit) of its bytes.
-    pub hash: u64,
-    /// Its mesh was welded and given smooth normals on load.
-    #[serde(default)]
-    pub smoothed: bool,
-}
-
-impl FileId {
-    /// The id of `bytes` as loaded (not smoothed).
-    pub fn of(bytes: &[u8]) -> Self {
-        let mut hash = 0xcbf2_9ce4_8422_2325u64;
-        for b in bytes {
-            hash ^= u64::from(*b);
-            hash = hash.wrapping_mul(0x0100_0000_01b3);
-        }
-        FileId {
-            bytes: bytes.len() as u64,
-            hash,
-            smoothed: false,
-        }
-    }
-
-    /// Whether `other` is the same file (smoothing aside).
-    pub fn same_file(self, other: FileId) -> bool {
-        (self.bytes, self.hash) == (other.bytes, other.hash)
-    }
-}
 
 /// The built-in models' ids, hashed once.
 fn builtin_ids() -> &'static [FileId] {
@@ -191,10 +158,10 @@ pub struct State {
     pub model: Option<ModelRef>,
     /// Flat, Gouraud or Phong.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub shading: Option<ShadingName>,
-    /// Phong's or Blinn-Phong's lobe.
+    pub shading: Option<Shading>,
+    /// The specular lobe.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub specular: Option<SpecularName>,
+    pub specular: Option<Lobe>,
     /// k_a.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub ka: Option<[f32; 3]>,
@@ -242,66 +209,6 @@ pub struct State {
     pub transform: Option<[f32; 16]>,
 }
 
-/// A scheme's name in a state.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum ShadingName {
-    /// Flat.
-    Flat,
-    /// Gouraud.
-    Gouraud,
-    /// Phong.
-    Phong,
-}
-
-/// A specular model's name in a state.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum SpecularName {
-    /// R·V.
-    Phong,
-    /// N·H.
-    Blinn,
-}
-
-impl From<Shading> for ShadingName {
-    fn from(s: Shading) -> Self {
-        match s {
-            Shading::Flat => ShadingName::Flat,
-            Shading::Gouraud => ShadingName::Gouraud,
-            Shading::Phong => ShadingName::Phong,
-        }
-    }
-}
-
-impl From<ShadingName> for Shading {
-    fn from(s: ShadingName) -> Self {
-        match s {
-            ShadingName::Flat => Shading::Flat,
-            ShadingName::Gouraud => Shading::Gouraud,
-            ShadingName::Phong => Shading::Phong,
-        }
-    }
-}
-
-impl From<SpecularModel> for SpecularName {
-    fn from(s: SpecularModel) -> Self {
-        match s {
-            SpecularModel::Phong => SpecularName::Phong,
-            SpecularModel::Blinn => SpecularName::Blinn,
-        }
-    }
-}
-
-impl From<SpecularName> for SpecularModel {
-    fn from(s: SpecularName) -> Self {
-        match s {
-            SpecularName::Phong => SpecularModel::Phong,
-            SpecularName::Blinn => SpecularModel::Blinn,
-        }
-    }
-}
-
 /// Why a link or preset can't be used. Each names what is wrong.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum StateError {
@@ -330,6 +237,18 @@ pub enum StateError {
         /// What it should be.
         expected: &'static str,
     },
+    /// A name that names no value.
+    #[error("the link's '{key}' is '{value}', not a {what}: expected {expected}")]
+    BadName {
+        /// The key.
+        key: String,
+        /// The value.
+        value: String,
+        /// What it should name.
+        what: &'static str,
+        /// The names there are.
+        expected: String,
+    },
     /// A preset file that isn't one.
     #[error("not a phong-lab preset: {0}")]
     Json(String),
@@ -346,14 +265,6 @@ fn differs<T: PartialEq + Copy>(a: T, seed: T) -> Option<T> {
     (a != seed).then_some(a)
 }
 
-/// "ADS", "AD", "" …: the switched-on terms.
-fn term_letters(t: Terms) -> String {
-    [(t.ambient, 'A'), (t.diffuse, 'D'), (t.specular, 'S')]
-        .into_iter()
-        .filter_map(|(on, c)| on.then_some(c))
-        .collect()
-}
-
 impl State {
     /// The state of `scene`: its values that differ from the seed's.
     pub fn of(scene: &Scene) -> Self {
@@ -368,14 +279,14 @@ impl State {
         State {
             version: VERSION,
             model: differs(model, ModelRef::Seed),
-            shading: differs(scene.shading, seed.shading).map(Into::into),
-            specular: differs(m.specular, sm.specular).map(Into::into),
+            shading: differs(scene.shading, seed.shading),
+            specular: differs(m.specular, sm.specular),
             ka: v3(m.ka, sm.ka),
             kd: v3(m.kd, sm.kd),
             ks: v3(m.ks, sm.ks),
             n: (m.shininess.to_bits() != sm.shininess.to_bits()).then_some(m.shininess),
             ia: v3(scene.ambient, seed.ambient),
-            terms: differs(scene.terms, seed.terms).map(term_letters),
+            terms: differs(scene.terms, seed.terms).map(Terms::letters),
             lights: (lights != seed_lights).then_some(lights),
             attenuation: scene.attenuation.coefficients(),
             double_sided: differs(scene.double_sided, seed.double_sided),
@@ -399,9 +310,9 @@ impl State {
     pub fn apply(&self, scene: &mut Scene) -> Result<(), StateError> {
         let seed = seed();
         let v = |o: Option<[f32; 3]>, d: Vec3| o.map_or(d, Vec3::from_array);
-        scene.shading = self.shading.map_or(seed.shading, Into::into);
+        scene.shading = self.shading.unwrap_or(seed.shading);
         let m = &mut scene.material;
-        m.specular = self.specular.map_or(seed.material.specular, Into::into);
+        m.specular = self.specular.unwrap_or(seed.material.specular);
         m.ka = v(self.ka, seed.material.ka);
         m.kd = v(self.kd, seed.material.kd);
         m.ks = v(self.ks, seed.material.ks);
@@ -480,17 +391,12 @@ impl State {
 
 /// "ADS" → all three terms; any subset of those letters, each once.
 fn parse_terms(t: &str) -> Result<Terms, StateError> {
-    let bad = || StateError::BadValue {
+    Terms::from_letters(t).ok_or_else(|| StateError::BadValue {
         key: "t".into(),
         value: t.into(),
-        expected: "a subset of the letters A, D, S",
-    };
-    if t.chars().any(|c| !"ADS".contains(c)) || t.len() > 3 {
-        return Err(bad());
-    }
-    Ok(Terms {
-        ambient: t.contains('A'),
-        diffuse: t.contains('D'),
-        specular: t.contains('S'),
+        expected: TERMS_EXPECTED,
     })
 }
+
+/// What a term switch's value must be, in every message that refuses one.
+pub const TERMS_EXPECTED: &str = "a subset of the letters A, D, S, each once";

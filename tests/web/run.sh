@@ -17,8 +17,11 @@ wasm-bindgen --target web --no-typescript --out-dir "$dist" --out-name phong-lab
 sed 's|<link data-trunk rel="rust"[^>]*>|<script type="module">import init from "./phong-lab.js"; init();</script>|' \
   index.html >"$dist/index.html"
 
-# The native renderer the pixels are compared with (`cargo test` builds it too).
-cargo build --bin phong-lab
+# The native renderer the pixels are compared with, built as `cargo test`
+# builds it: with the dev-dependencies' features unified in. A plain `cargo
+# build --bin` unifies them differently and would compile eframe, rfd and
+# their dependencies a second time; after `cargo test` this is a no-op.
+cargo test --no-run --test it
 native=target/debug/phong-lab
 
 # The npm packages, unless node_modules already matches (scripts/test.sh

@@ -152,7 +152,7 @@ async function dropFile(page, name, bytes) {
   }, [name, bytes.toString('base64')]);
 }
 
-// tests/hostile.rs's first file: one triangle's buffer, and an accessor with
+// tests/it/hostile.rs's first file: one triangle's buffer, and an accessor with
 // no bufferView, count 10^12, and one sparse value.
 function sparseBomb() {
   const data = Buffer.alloc(36);
@@ -191,6 +191,11 @@ async function benchPages(browser, run) {
     check(ok && r.ms_per_frame > 0 && Number.isFinite(r.ms_per_frame) && r.frames === 30 && r.shading === shading
       && run.backend.test(r.backend), `bench page, ${shading}: ${title.slice(0, 200)}`);
   }
+  // The same page from a link fragment: the link's scene is what is timed.
+  const linked = await benchTitle(browser, 'bench=1&w=64&h=64&frames=5#v1&m=sphere:8&sh=flat&sp=blinn');
+  const l = linked.startsWith('DONE ') ? JSON.parse(linked.slice(5)) : {};
+  check(l.shading === 'flat' && l.scene === 'sphere' && l.frames === 5,
+    `bench page from a link: ${linked.slice(0, 200)}`);
   const bad = await benchTitle(browser, 'bench=seed&w=0');
   check(/^ERROR \?w=0: /.test(bad), `a bad bench query names its key: "${bad}"`);
 }

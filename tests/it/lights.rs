@@ -1,7 +1,7 @@
 //! Lights, terms and features through the GPU against the f64 reference, and
 //! the pipeline cache.
 
-mod common;
+use crate::common;
 
 use glam::Vec3;
 use phong_lab::metric::{self, compare};
@@ -47,7 +47,7 @@ fn sixteen_lights(scene: &mut Scene) {
 
 #[test]
 fn sixteen_mixed_lights_match_the_reference_in_every_scheme() {
-    for shading in Shading::ALL {
+    for &shading in Shading::ALL {
         let mut scene = Scene::seed();
         scene.shading = shading;
         sixteen_lights(&mut scene);
@@ -82,7 +82,7 @@ fn vertex_colours_tint_ambient_and_diffuse() {
     let mut mesh = (**scene.mesh()).clone();
     mesh.colors = Some(mesh.normals.iter().map(|n| n.abs()).collect());
     scene.set_mesh(mesh, None);
-    for shading in Shading::ALL {
+    for &shading in Shading::ALL {
         scene.shading = shading;
         assert_matches_reference(&scene, &format!("vertex colours, {}", shading.name()));
     }

@@ -5,7 +5,7 @@ use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use glam::Vec3;
 use phong_lab::app::panel::{Readout, ViewOptions, keep_valid, panel_ui};
-use phong_lab::model::SpecularModel;
+use phong_lab::model::Lobe;
 use phong_lab::scene::{ModelChoice, Scene, Shading, hard_cases, limits};
 
 fn readout() -> Readout {
@@ -59,11 +59,18 @@ fn clicking_a_scheme_changes_the_scene() {
 fn clicking_blinn_phong_switches_the_specular_model_and_shows_the_note() {
     let mut harness = harness(Scene::seed());
     harness.run();
-    assert_eq!(harness.state().material.specular, SpecularModel::Phong);
+    assert_eq!(harness.state().material.specular, Lobe::Phong);
     assert!(harness.query_by_label_contains("about 4n").is_none());
+    // The picker is a combo box of every registered lobe: open it, pick one.
+    assert!(
+        harness.query_by_label("Blinn-Phong (N·H)").is_none(),
+        "closed"
+    );
+    harness.get_by_value("Phong (R·V)").click();
+    harness.run();
     harness.get_by_label("Blinn-Phong (N·H)").click();
     harness.run();
-    assert_eq!(harness.state().material.specular, SpecularModel::Blinn);
+    assert_eq!(harness.state().material.specular, Lobe::Blinn);
     assert!(harness.query_by_label_contains("about 4n").is_some());
 }
 

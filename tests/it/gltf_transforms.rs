@@ -5,7 +5,7 @@
 //! transformed mesh. A winding flip switched off, or the normal matrix
 //! replaced by the model matrix, fails these.
 
-mod common;
+use crate::common;
 
 use base64::Engine as _;
 use glam::{DMat3, DMat4, DQuat, DVec3};
@@ -97,7 +97,7 @@ fn check(mirror: bool) {
     let flat_nodes = json!([{"mesh": 0}]);
     let baked_file = gltf(&baked(&sphere, parent * child), flat_nodes);
     let baked_in = scene_of(&baked_file, "baked.gltf");
-    for shading in Shading::ALL {
+    for &shading in Shading::ALL {
         let (mut a, mut b) = (node_scaled.clone(), baked_in.clone());
         a.shading = shading;
         b.shading = shading;

@@ -2,11 +2,11 @@
 //! works out itself, so that a bug planted in both the WGSL and the f64
 //! model (the same wrong exponent, say) still fails.
 
-mod common;
+use crate::common;
 
 use glam::{DVec3, Vec3};
 use phong_lab::metric::{self, compare};
-use phong_lab::model::{SpecularModel, Terms};
+use phong_lab::model::{Lobe, Terms};
 use phong_lab::scene::{Camera, Light, Mesh, Scene, Shading};
 
 /// Odd, so that one pixel's centre is exactly the image centre.
@@ -48,7 +48,7 @@ fn the_specular_lobe_is_ks_ip_cos_to_the_n() {
         let mut scene = mirror_plane(alpha, beta);
         scene.material.shininess = n as f32;
         let expected = 1.0 * 0.7 * cos.powf(n);
-        for shading in Shading::ALL {
+        for &shading in Shading::ALL {
             scene.shading = shading;
             let image = common::render_raw_f32(ctx, &scene, SIDE, SIDE);
             let got = f64::from(image[CENTRE][0]);
@@ -76,9 +76,9 @@ fn the_blinn_phong_lobe_is_ks_ip_cos_of_the_half_angle_to_the_n() {
     for n in [1.0, 4.0, 16.0, 64.0] {
         let mut scene = mirror_plane(alpha, beta);
         scene.material.shininess = n as f32;
-        scene.material.specular = SpecularModel::Blinn;
+        scene.material.specular = Lobe::Blinn;
         let expected = 1.0 * 0.7 * cos.powf(n);
-        for shading in Shading::ALL {
+        for &shading in Shading::ALL {
             scene.shading = shading;
             let image = common::render_raw_f32(ctx, &scene, SIDE, SIDE);
             let got = f64::from(image[CENTRE][0]);
@@ -107,7 +107,7 @@ fn ambient_uses_ka_and_diffuse_uses_kd() {
         specular: false,
     };
     let expected = (scene.ambient * scene.material.ka).as_dvec3();
-    for shading in Shading::ALL {
+    for &shading in Shading::ALL {
         scene.shading = shading;
         let image = metric::from_rgba32f(&common::render_raw_f32(ctx, &scene, 160, 120));
         let covered: Vec<DVec3> = image.iter().flatten().copied().collect();
@@ -127,7 +127,7 @@ fn ambient_uses_ka_and_diffuse_uses_kd() {
     }
     // All terms, k_a red and k_d blue, against the f64 reference.
     scene.terms = Terms::ALL;
-    for shading in Shading::ALL {
+    for &shading in Shading::ALL {
         scene.shading = shading;
         let gpu = metric::from_rgba8(&common::render_rgba8(ctx, &scene, 320, 240));
         let reference = common::reference(&scene, 320, 240);

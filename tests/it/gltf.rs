@@ -2,7 +2,7 @@
 //! shipped assets, hand-made invalid files with their exact errors, and the
 //! fuzz target's code path.
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 
@@ -55,7 +55,7 @@ fn every_real_model_loads_with_its_triangle_count_and_renders_without_nan() {
             "{name}"
         );
         let scene = Scene::from_import(imported);
-        for shading in Shading::ALL {
+        for &shading in Shading::ALL {
             let mut s = scene.clone();
             s.shading = shading;
             let px = common::render_raw_f32(ctx, &s, 96, 72);
@@ -370,7 +370,7 @@ fn quantized_files_render_like_their_source() {
         let original = Scene::from_import(
             gltf_import::load_bytes(source, "source", Resources::None, None).unwrap(),
         );
-        for shading in Shading::ALL {
+        for &shading in Shading::ALL {
             let (tris, image) = render_like(ctx, &quantized, &original, shading);
             let (src_tris, reference) = render_like(ctx, source, &original, shading);
             assert_eq!(tris, src_tris, "{file}");

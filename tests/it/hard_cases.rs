@@ -3,11 +3,11 @@
 //! intensities, checked for NaN, Inf and negative values, compared with the
 //! f64 reference, and held to its one-line expectation.
 
-mod common;
+use crate::common;
 
 use glam::{DVec3, Vec3};
 use phong_lab::metric::{self, CoverageImage, compare};
-use phong_lab::model::{NormalHandling, SpecularModel};
+use phong_lab::model::{Lobe, NormalHandling};
 use phong_lab::reference::{analytic, raycast};
 use phong_lab::render::GpuContext;
 use phong_lab::scene::hard_cases::{self, HardCase};
@@ -71,7 +71,7 @@ fn p99_error(gpu: &CoverageImage, reference: &CoverageImage) -> f64 {
 fn each_scheme(name: &str, mut f: impl FnMut(Shading, &Scene, &CoverageImage)) {
     let c = case(name);
     let ctx = common::gpu();
-    for shading in Shading::ALL {
+    for &shading in Shading::ALL {
         let mut scene = (c.build)().unwrap();
         scene.shading = shading;
         let img = raw(ctx, &scene);
@@ -88,8 +88,8 @@ fn each_scheme(name: &str, mut f: impl FnMut(Shading, &Scene, &CoverageImage)) {
 /// reference comparison holds for Phong's R·V and Blinn-Phong's N·H alike.
 fn assert_matches_reference(name: &str, tolerance: f64) {
     let ctx = common::gpu();
-    for specular in SpecularModel::ALL {
-        for shading in Shading::ALL {
+    for &specular in Lobe::ALL {
+        for &shading in Shading::ALL {
             let mut scene = (case(name).build)().unwrap();
             scene.shading = shading;
             scene.material.specular = specular;
@@ -132,8 +132,9 @@ fn every_case_in_every_scheme_is_finite_and_non_negative() {
     let ctx = common::gpu();
     for c in hard_cases::all() {
         for (shading, specular) in Shading::ALL
-            .into_iter()
-            .flat_map(|s| SpecularModel::ALL.map(|m| (s, m)))
+            .iter()
+            .copied()
+            .flat_map(|s| Lobe::ALL.iter().map(move |&m| (s, m)))
         {
             let mut scene = (c.build)().unwrap();
             scene.shading = shading;
@@ -230,12 +231,12 @@ fn r_dot_v_above_1_never_exceeds_the_peak() {
 
 #[test]
 fn light_behind_gives_ambient_only() {
-    assert_all_ambient("light behind", &Shading::ALL);
+    assert_all_ambient("light behind", Shading::ALL);
 }
 
 #[test]
 fn back_faces_get_no_diffuse_or_specular() {
-    assert_all_ambient("back faces", &Shading::ALL);
+    assert_all_ambient("back faces", Shading::ALL);
 }
 
 /// Mean raw intensity over covered pixels at each elevation from +3° to −3°
@@ -260,7 +261,7 @@ fn sweep(ctx: &GpuContext, shading: Shading, eye_side: bool) -> Vec<(f64, f64)> 
 #[test]
 fn grazing_light_sweeps_through_the_horizon_without_pops() {
     let ctx = common::gpu();
-    for shading in Shading::ALL {
+    for &shading in Shading::ALL {
         // Light from the eye's side: R points away from the eye near the
         // horizon, so only diffuse changes, by k_d·I_p·Δ(sin θ) = 0.85·0.7·0.00175
         // ≈ 1e-3 per 0.1° step. A pop (a term switching on or off) would be larger.
@@ -324,7 +325,7 @@ fn a_light_1e20_away_lights_like_a_directional_light() {
 
 #[test]
 fn a_light_1e20_away_attenuates_to_nothing() {
-    assert_all_ambient("light 1e20 away, attenuated", &Shading::ALL);
+    assert_all_ambient("light 1e20 away, attenuated", Shading::ALL);
 }
 
 #[test]
@@ -561,7 +562,7 @@ fn k_values_and_terms_never_make_negative_light() {
         scene.material.kd = Vec3::ZERO;
         let ambient = (scene.ambient * scene.material.ka).as_dvec3();
         let lit = ambient + (scene.material.ks * scene.lights[0].radiance()).as_dvec3();
-        for shading in Shading::ALL {
+        for &shading in Shading::ALL {
             scene.shading = shading;
             let img = raw(ctx, &scene);
             assert!(

@@ -7,7 +7,7 @@
 //! quad facing the camera whose 4 × 4 cells have the sRGB colour
 //! (30 + 64·col, 30 + 64·row, 100).
 
-mod common;
+use crate::common;
 
 use std::path::Path;
 
@@ -129,7 +129,7 @@ fn check_grid(
 ) {
     let ctx = common::gpu();
     for lit in [Lit::Ambient, Lit::Diffuse] {
-        for shading in Shading::ALL {
+        for &shading in Shading::ALL {
             let mut s = lit_scene(name, lit);
             s.shading = shading;
             let img = common::render_rgba8(ctx, &s, side, side);
@@ -277,7 +277,7 @@ fn the_texel_multiplies_ambient_and_diffuse_but_not_the_highlight() {
     // depend on the texel, so the image equals the same scene untextured,
     // in every scheme (Gouraud interpolates the two parts apart for this).
     let ctx = common::gpu();
-    for shading in Shading::ALL {
+    for &shading in Shading::ALL {
         let mut s = Scene::from_import(load("checker.glb"));
         s.shading = shading;
         s.material.ka = Vec3::ZERO;

@@ -5,7 +5,7 @@
 use std::process::Command;
 
 use glam::{Mat4, Vec3};
-use phong_lab::model::{SpecularModel, Terms};
+use phong_lab::model::{Lobe, Terms};
 use phong_lab::scene::gltf_import::{self, Resources};
 use phong_lab::scene::link::{decode, encode};
 use phong_lab::scene::state::{ModelRef, State, StateError};
@@ -24,7 +24,7 @@ fn everything_changed() -> Scene {
     let mut s = Scene::with_model(ModelChoice::Torus { segments: 37 }).unwrap();
     s.shading = Shading::Flat;
     let m = &mut s.material;
-    m.specular = SpecularModel::Blinn;
+    m.specular = Lobe::Blinn;
     m.ka = Vec3::new(0.1, 1.0 / 3.0, 7e-8);
     // 0.3 one ulp up, and the float just under 1000.
     m.kd = Vec3::new(

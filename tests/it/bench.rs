@@ -2,13 +2,13 @@
 //! "auto" pick printed last; the floor draws what its scheme draws; passes
 //! in one submission keep their own uniforms. Checks, not timings.
 
-mod common;
+use crate::common;
 
 use std::process::Command;
 
 use phong_lab::bench::sweep::SweepConfig;
 use phong_lab::bench::timing;
-use phong_lab::model::SpecularModel;
+use phong_lab::model::Lobe;
 use phong_lab::render::renderer::{PassOptions, RenderTarget, UNIFORM_SLOTS, slot_offset};
 use phong_lab::render::target::DISPLAY_FORMAT;
 use phong_lab::render::{OffscreenTarget, RenderError, Renderer};
@@ -145,7 +145,7 @@ fn quick_bench_of_a_file_measures_against_the_mesh_reference() {
     let rows = phong_lab::bench::sweep::parse_csv(&csv).unwrap();
     assert_eq!(rows.len(), 3 * 2, "{csv}");
     for r in rows.iter().filter(|r| r.error.is_some()) {
-        assert_eq!(r.specular, SpecularModel::Blinn, "{r:?}");
+        assert_eq!(r.specular, Lobe::Blinn, "{r:?}");
         if r.scheme.shading() == Shading::Phong {
             assert!(r.error.unwrap().shading.p99 <= 1.0, "{r:?}");
         }
@@ -158,8 +158,8 @@ fn quick_bench_of_a_file_measures_against_the_mesh_reference() {
 fn the_full_sweep_crosses_both_specular_models_and_the_quick_one_does_not() {
     let full = SweepConfig::full(2.0).unwrap();
     let quick = SweepConfig::quick(2.0).unwrap();
-    assert_eq!(full.specular, SpecularModel::ALL.to_vec());
-    assert_eq!(quick.specular, vec![SpecularModel::Phong]);
+    assert_eq!(full.specular, Lobe::ALL.to_vec());
+    assert_eq!(quick.specular, vec![Lobe::Phong]);
     // Per geometry and size: 3 floors + 3 schemes × 2 models × 4 n.
     assert_eq!(full.len(), 2 * 7 * 2 * (3 + 3 * 2 * 4));
     assert_eq!(quick.len(), 2 * 3 * 3 * 3);
@@ -174,7 +174,7 @@ fn each_floor_runs_as_many_invocations_as_its_scheme() {
     let mut renderer = Renderer::new(&ctx.device);
     let target = OffscreenTarget::new(&ctx.device, 320, 240, DISPLAY_FORMAT).unwrap();
     let mut scene = Scene::with_model(ModelChoice::Torus { segments: 24 }).unwrap();
-    for shading in Shading::ALL {
+    for &shading in Shading::ALL {
         scene.shading = shading;
         let mut count = |floor| {
             timing::invocations(ctx, &mut renderer, &scene, &target, floor)

@@ -2,7 +2,7 @@
 //! hurt") is refused with a named error, or loads within bounded time. The
 //! files are written here, into a fresh temporary folder per test.
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};

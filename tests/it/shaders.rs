@@ -3,7 +3,7 @@
 
 use std::mem::{offset_of, size_of};
 
-use phong_lab::model::SpecularModel;
+use phong_lab::model::Lobe;
 use phong_lab::render::feature_key;
 use phong_lab::render::shader::{self, FeatureKey, Program, Specialization};
 use phong_lab::render::uniforms::{FrameUniforms, GpuLight, Vertex};
@@ -24,9 +24,10 @@ fn reachable_keys() -> Vec<FeatureKey> {
                     ambient: on(0),
                     diffuse: on(1),
                     specular: on(2),
-                    // Parity, not an eighth bit: Blinn-Phong meets every
-                    // combination of the others without doubling the keys.
-                    blinn: bits.count_ones() % 2 == 1,
+                    // A function of the bits, not more bits: each lobe
+                    // meets every combination of the others without
+                    // multiplying the keys.
+                    lobe: Lobe::ALL[bits.count_ones() as usize % Lobe::ALL.len()],
                     attenuation: on(3),
                     vertex_colors: on(4),
                     // Like Blinn-Phong: a function of the bits, so textured
@@ -138,15 +139,26 @@ fn a_diffuse_only_variant_has_no_specular_math() {
 }
 
 #[test]
-fn each_specular_model_compiles_only_its_own_cosine() {
-    // Keys the public way, from the seed with each specular model.
+fn each_specular_lobe_compiles_only_its_own_file() {
+    // Keys the public way, from the seed with each lobe.
     let mut scene = Scene::seed();
-    let phong = feature_key(&scene, Program::Shaded(Shading::Phong));
-    scene.material.specular = SpecularModel::Blinn;
-    let blinn = feature_key(&scene, Program::Shaded(Shading::Phong));
-    assert!(blinn.blinn && !phong.blinn);
     let text = |k: &FeatureKey| code(&shader::compose(k, Specialization::Specialized).unwrap());
-    let (p, b) = (text(&phong), text(&blinn));
+    for &lobe in Lobe::ALL {
+        scene.material.specular = lobe;
+        let key = feature_key(&scene, Program::Shaded(Shading::Phong));
+        assert_eq!(key.lobe, lobe);
+        let src = text(&key);
+        for &other in Lobe::ALL {
+            let defined = src.contains(&format!("fn {}(", other.wgsl_fn()));
+            assert_eq!(defined, other == lobe, "{other} in {lobe}'s variant");
+        }
+    }
+    // What the two classic lobes compute, in the code the GPU receives.
+    scene.material.specular = Lobe::Phong;
+    let p = text(&feature_key(&scene, Program::Shaded(Shading::Phong)));
+    scene.material.specular = Lobe::Blinn;
+    let blinn = feature_key(&scene, Program::Shaded(Shading::Phong));
+    let b = text(&blinn);
     assert!(p.contains("reflect(") && !p.contains("safe_normalize(l + v)"));
     assert!(b.contains("safe_normalize(l + v)") && !b.contains("reflect("));
     let glsl = fragment_glsl(&blinn);
@@ -154,12 +166,18 @@ fn each_specular_model_compiles_only_its_own_cosine() {
         !glsl.contains("reflect(") && glsl.contains("pow("),
         "{glsl}"
     );
-    // With k_s = 0 there is no specular term, and so no Blinn bit.
+    // With k_s = 0 there is no specular term, and so one key for every lobe.
     scene.material.ks = glam::Vec3::ZERO;
-    assert!(!feature_key(&scene, Program::Shaded(Shading::Phong)).blinn);
-    // The uber shader holds both, behind the Blinn bit of counts.z.
+    assert_eq!(
+        feature_key(&scene, Program::Shaded(Shading::Phong)).lobe,
+        Lobe::default()
+    );
+    // The uber shader holds every lobe, behind a switch on counts.z.
     let uber = shader::compose(&blinn, Specialization::Uber).unwrap();
-    assert!(uber.contains("reflect(") && uber.contains("frame.counts.z & 16u"));
+    assert!(uber.contains("(frame.counts.z >> 4u) & 15u"), "{uber}");
+    for &lobe in Lobe::ALL {
+        assert!(uber.contains(&format!("fn {}(", lobe.wgsl_fn())), "{lobe}");
+    }
 }
 
 #[test]
@@ -273,4 +291,20 @@ fn vertex_layout_matches_vertex_in() {
         Vertex::LAYOUT.attributes[1].offset as usize,
         offset_of!(Vertex, normal)
     );
+}
+
+/// `scripts/mutate_wgsl.sh` plants shader bugs by text substitution; a
+/// mutation whose text the shaders no longer hold would silently test
+/// nothing. Its `--check` mode (no writes) fails on any such one.
+#[test]
+fn every_planted_shader_mutation_still_applies() {
+    let out = std::process::Command::new("bash")
+        .args(["scripts/mutate_wgsl.sh", "--check"])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("bash runs");
+    let text =
+        String::from_utf8_lossy(&out.stdout).into_owned() + &String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{text}");
+    assert!(text.contains(", 0 do not"), "{text}");
 }

@@ -1,10 +1,10 @@
 //! The GPU against the f64 reference, and the original's two bugs pinned down.
 
-mod common;
+use crate::common;
 
 use glam::{DVec3, DVec4};
 use phong_lab::metric::{self, compare};
-use phong_lab::model::{self, NormalHandling, SpecularModel};
+use phong_lab::model::{self, Lobe, NormalHandling};
 use phong_lab::reference::raycast;
 use phong_lab::scene::{ModelChoice, Scene, Shading};
 
@@ -46,7 +46,7 @@ fn over_three(gpu: &metric::CoverageImage, reference: &metric::CoverageImage) ->
         .count()
 }
 
-fn gpu_vs_reference(shading: Shading, specular: SpecularModel) -> (metric::Comparison, usize) {
+fn gpu_vs_reference(shading: Shading, specular: Lobe) -> (metric::Comparison, usize) {
     let ctx = common::gpu();
     let mut scene = Scene::seed();
     scene.shading = shading;
@@ -59,12 +59,12 @@ fn gpu_vs_reference(shading: Shading, specular: SpecularModel) -> (metric::Compa
 /// The seed in `shading` under each specular model, held to the same
 /// bounds: the arithmetic above does not depend on which cosine is raised.
 fn check(shading: Shading) {
-    for specular in SpecularModel::ALL {
+    for &specular in Lobe::ALL {
         check_one(shading, specular);
     }
 }
 
-fn check_one(shading: Shading, specular: SpecularModel) {
+fn check_one(shading: Shading, specular: Lobe) {
     let (c, over) = gpu_vs_reference(shading, specular);
     eprintln!(
         "{} ({}): {} pixels, mean {:.3}, p99 {:.1}, max {:.1} levels, {over} over 3; coverage differs on {} pixels",

@@ -3,7 +3,7 @@
 //! shows the seed, a link of the user's file waits for that file and says
 //! whether the one opened matches, and a saved preset opens to the same state.
 
-mod common;
+use crate::common;
 
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;

@@ -1,0 +1,124 @@
+//! The specular lobes: the registry. Each lobe is one WGSL file under
+//! `shaders/lobes/` and its f64 mirror beside this file; one line of
+//! [`lobes!`] below adds it to the feature key, the uber shader's runtime
+//! switch, the panel, the command line (`--specular`), links and presets,
+//! the bench's sweep and CSV, and the hard cases, all under the name given
+//! here.
+//!
+//! A lobe returns the factor that k_s·I_p multiplies, in the seed's units:
+//! the seed's diffuse term k_d·I_p·max(N·L, 0) is π times the radiance of
+//! a Lambert BRDF k_d/π, so a BRDF lobe f_s is shown as π·f_s·max(N·L, 0)
+//! (docs/lobes.md).
+
+use glam::DVec3;
+
+/// Declares the lobes, each `Variant = ("name", "title", module)`: the
+/// module is `src/model/lobes/<module>.rs`, whose `WGSL` defines
+/// `lobe_<module>` in `shaders/lobes/<module>.wgsl`.
+macro_rules! lobes {
+    ($( $(#[$meta:meta])* $variant:ident = ($name:literal, $title:literal, $module:ident) ),+ $(,)?) => {
+        $(mod $module;)+
+
+        crate::named_enum! {
+            /// Which specular lobe the model uses (one file each, registered
+            /// in `src/model/lobes/mod.rs`).
+            #[derive(Default)]
+            pub enum Lobe: "specular lobe" {
+                $( $(#[$meta])* $variant = ($name, $title) ),+
+            }
+        }
+
+        impl Lobe {
+            /// The factor k_s·I_p multiplies, for unit `n`, `v`, `l` (or
+            /// zero) and `n_dot_l` = N·L > 0.
+            pub fn eval(self, n: DVec3, v: DVec3, l: DVec3, n_dot_l: f64, shininess: f64) -> f64 {
+                match self { $(Lobe::$variant => $module::eval(n, v, l, n_dot_l, shininess),)+ }
+            }
+
+            /// Its WGSL file, which defines [`Lobe::wgsl_fn`].
+            pub fn wgsl(self) -> &'static str {
+                match self { $(Lobe::$variant => $module::WGSL,)+ }
+            }
+
+            /// A line the panel shows under the picker ("" for none).
+            pub fn note(self) -> &'static str {
+                match self { $(Lobe::$variant => $module::NOTE,)+ }
+            }
+
+            /// The name of the WGSL function its file defines.
+            pub fn wgsl_fn(self) -> &'static str {
+                match self { $(Lobe::$variant => concat!("lobe_", stringify!($module)),)+ }
+            }
+        }
+    };
+}
+
+lobes! {
+    /// Phong: `max(R·V, 0)^n` (the seed's).
+    #[default]
+    Phong = ("phong", "Phong (R·V)", phong),
+    /// Blinn-Phong: `max(N·H, 0)^n`, the same n.
+    Blinn = ("blinn", "Blinn-Phong (N·H)", blinn),
+}
+
+/// The most lobes the uber shader's runtime switch holds (four bits of
+/// `Frame.counts.z`).
+pub const MAX_LOBES: usize = 16;
+
+/// The lobe's directional albedo ∫ f_s·cos θ_o dω_o at normal incidence
+/// (L = N), by the midpoint rule over the hemisphere: what an
+/// energy-normalized lobe holds at 1. `eval` is π·f_s·N·L / k_s, and N·L
+/// = 1 here, so f_s = eval / π.
+#[cfg(test)]
+pub(crate) fn directional_albedo(lobe: Lobe, shininess: f64) -> f64 {
+    use std::f64::consts::{FRAC_PI_2, PI};
+    // 4,000 polar steps resolve cos^(n+1) down to a width of π/2 / 4000 ≈
+    // 4e-4 rad; the lobes at n ≤ 256 are wider than 0.06 rad, so the rule's
+    // error is far below the 1e-3 the tests ask for.
+    let (steps_theta, steps_phi) = (4000, 16);
+    let (n, l) = (DVec3::Z, DVec3::Z);
+    let (dt, dp) = (FRAC_PI_2 / steps_theta as f64, 2.0 * PI / steps_phi as f64);
+    let mut sum = 0.0;
+    for i in 0..steps_theta {
+        let theta = (i as f64 + 0.5) * dt;
+        for j in 0..steps_phi {
+            let phi = (j as f64 + 0.5) * dp;
+            let v = DVec3::new(
+                theta.sin() * phi.cos(),
+                theta.sin() * phi.sin(),
+                theta.cos(),
+            );
+            let f_s = lobe.eval(n, v, l, 1.0, shininess) / PI;
+            sum += f_s * theta.cos() * theta.sin() * dt * dp;
+        }
+    }
+    sum
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_albedo_rule_is_exact_on_a_closed_form() {
+        // Plain Phong's lobe at normal incidence: f_s = cos^n θ / π, whose
+        // albedo is 2/(n+2) in closed form (∫ cos^(n+1) θ sin θ dθ over
+        // [0, π/2] is 1/(n+2)). Checks the rule itself, not a lobe.
+        for n in [1.0, 16.0, 64.0] {
+            let a = directional_albedo(Lobe::Phong, n);
+            assert!((a - 2.0 / (n + 2.0)).abs() < 1e-4, "n = {n}: {a}");
+        }
+    }
+
+    #[test]
+    fn every_lobe_file_defines_its_function_and_fits_the_switch() {
+        assert!(Lobe::ALL.len() <= MAX_LOBES);
+        for &lobe in Lobe::ALL {
+            let signature = format!("fn {}(", lobe.wgsl_fn());
+            assert!(
+                lobe.wgsl().contains(&signature),
+                "{signature} in {lobe}'s file"
+            );
+        }
+    }
+}

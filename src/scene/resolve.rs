@@ -1,0 +1,109 @@
+//! A [`State`] made a [`Scene`]: the one resolver. The command line
+//! (`--link`, `--preset`), the viewer's links and presets, and the browser's
+//! bench page all go through [`resolve`]; what differs between them is only
+//! where the user's file comes from.
+
+use super::gltf_import::{self, Imported, LoadError};
+use super::state::{ModelRef, State, StateError};
+use super::{FileId, Scene, assets};
+
+/// A state's scene, and what the caller should tell the user.
+#[derive(Debug)]
+pub struct Resolved {
+    /// The scene.
+    pub scene: Scene,
+    /// The file given is not the one the state was made with: the given
+    /// file's id (its values are applied anyway).
+    pub other_file: Option<FileId>,
+}
+
+/// Why a state can't become a scene.
+#[derive(Debug, thiserror::Error)]
+pub enum ResolveError {
+    /// A built-in model this phong-lab does not have.
+    #[error("it names built-in model {0}, and there is none")]
+    NoSuchAsset(usize),
+    /// The user's file, which was not given.
+    #[error("it shows {0}, which was not given")]
+    NeedsFile(String),
+    /// A hand-edited mesh, which no state can carry.
+    #[error("it shows {0}")]
+    Edited(String),
+    /// A built-in model that did not load (a bug: they are tested).
+    #[error(transparent)]
+    Load(#[from] LoadError),
+    /// A value the state holds is outside the limits.
+    #[error(transparent)]
+    State(#[from] StateError),
+}
+
+/// The scene `state` describes. `file` is the user's file, as loaded
+/// (not smoothed), where the state names one: a procedural or built-in
+/// model needs none, and one given for them is ignored.
+pub fn resolve(state: &State, file: Option<Imported>) -> Result<Resolved, ResolveError> {
+    let model = state.model();
+    let (mesh, other_file) = match model {
+        ModelRef::Asset { index, smoothed } => (Some(builtin(index, smoothed)?), None),
+        ModelRef::File(id) => {
+            let mut imported = file.ok_or_else(|| ResolveError::NeedsFile(model.describe()))?;
+            let other = (!imported.source.same_file(id)).then_some(imported.source);
+            if id.smoothed {
+                imported.smooth();
+            }
+            (Some(Scene::from_import(imported)), other)
+        }
+        ModelRef::Edited => return Err(ResolveError::Edited(model.describe())),
+        ModelRef::Seed | ModelRef::Sphere { .. } | ModelRef::Torus { .. } => (None, None),
+    };
+    Ok(Resolved {
+        scene: state.scene(mesh)?,
+        other_file,
+    })
+}
+
+/// Built-in model `index` ([`assets::BUILTIN`]), loaded, and smoothed if asked.
+pub fn builtin(index: usize, smoothed: bool) -> Result<Scene, ResolveError> {
+    let (name, bytes) = assets::BUILTIN
+        .get(index)
+        .ok_or(ResolveError::NoSuchAsset(index))?;
+    let mut imported = gltf_import::load_bytes(bytes, name, gltf_import::Resources::None, None)?;
+    if smoothed {
+        imported.smooth();
+    }
+    Ok(Scene::from_import(imported))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::{Shading, link};
+
+    #[test]
+    fn every_model_kind_resolves_or_says_what_it_needs() {
+        let state = link::decode("v1&m=sphere:8&sh=flat").unwrap();
+        let r = resolve(&state, None).unwrap();
+        assert_eq!(r.scene.shading, Shading::Flat);
+        assert!(r.other_file.is_none());
+        let asset = link::decode("v1&m=asset:0:s").unwrap();
+        let r = resolve(&asset, None).unwrap();
+        assert!(r.scene.file().is_some_and(|f| f.smoothed));
+        for (fragment, needle) in [
+            ("v1&m=file:10:ab", "which was not given"),
+            ("v1&m=edited", "an edited mesh"),
+            ("v1&m=asset:999", "built-in model 999"),
+        ] {
+            let err = resolve(&link::decode(fragment).unwrap(), None).unwrap_err();
+            assert!(err.to_string().contains(needle), "{fragment}: {err}");
+        }
+    }
+
+    #[test]
+    fn another_file_is_used_and_named() {
+        let (name, bytes) = assets::BUILTIN[0];
+        let load = || gltf_import::load_bytes(bytes, name, gltf_import::Resources::None, None);
+        let state = link::decode("v1&m=file:10:ab&n=3").unwrap();
+        let r = resolve(&state, Some(load().unwrap())).unwrap();
+        assert_eq!(r.scene.material.shininess, 3.0);
+        assert_eq!(r.other_file, Some(load().unwrap().source));
+    }
+}

@@ -1,0 +1,25 @@
+//! The integration tests: one binary, one module per area, so that wgpu,
+//! eframe and egui_kittest link once (docs/testing.md has the times).
+//! Areas share one adapter and, for offscreen rendering, one `Renderer`
+//! behind a mutex that recovers from a panicking test (`common`).
+
+mod common;
+
+mod bench;
+mod cli;
+mod expectations;
+mod gltf;
+mod gltf_transforms;
+mod hard_cases;
+mod hostile;
+mod idle;
+mod layout;
+mod lights;
+mod link;
+mod lost;
+mod panel;
+mod reference;
+mod shaders;
+mod share;
+mod snapshots;
+mod textures;
