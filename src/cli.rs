@@ -206,7 +206,6 @@ impl BenchArgs {
             },
             shininess: self.scene.n,
             specular: self.scene.specular,
-            lookahead: crate::app::prefetch::neighbours,
         })
     }
 }

@@ -259,13 +259,31 @@ mod web {
     use wasm_bindgen::prelude::*;
 
     use super::{BenchRequest, BenchResult, METHOD, TIMESTAMP_NOTE};
+    use crate::render::RenderError;
     use crate::render::readback::AsyncRead;
     use crate::render::renderer::{PassOptions, RenderTarget};
     use crate::render::target::DISPLAY_FORMAT;
     use crate::render::timer::GpuTimer;
     use crate::render::{OffscreenTarget, Renderer};
     use crate::scene::Scene;
-    use crate::scene::resolve::resolve;
+    use crate::scene::resolve::{ResolveError, resolve};
+
+    /// Why the bench page gave no result (its title says `ERROR` and this).
+    #[derive(Debug, thiserror::Error)]
+    enum PageError {
+        /// The query or its link.
+        #[error(transparent)]
+        Query(#[from] super::QueryError),
+        /// The link's scene can't be made.
+        #[error("the page's scene: {0}")]
+        Resolve(#[from] ResolveError),
+        /// The GPU side failed.
+        #[error(transparent)]
+        Render(#[from] RenderError),
+        /// The browser refused a call, with its own value.
+        #[error("the browser: {0}")]
+        Browser(String),
+    }
 
     /// Milliseconds since navigation start.
     pub fn now_ms() -> f64 {
@@ -296,7 +314,7 @@ mod web {
         wasm_bindgen_futures::spawn_local(async move {
             let outcome = match request {
                 Ok(r) => run(&device, &queue, backend, r).await,
-                Err(e) => Err(e.to_string()),
+                Err(e) => Err(e.into()),
             };
             match outcome {
                 Ok(result) => title(&format!("DONE {}", result.to_json())),
@@ -349,13 +367,12 @@ mod web {
             device: &wgpu::Device,
             queue: &wgpu::Queue,
             r: &BenchRequest,
-        ) -> Result<Self, String> {
-            let scene = resolve(&r.state, None).map_err(|e| e.to_string())?.scene;
+        ) -> Result<Self, PageError> {
+            let scene = resolve(&r.state, None)?.scene;
             Ok(Frame {
                 scene,
                 renderer: Renderer::new(device),
-                target: OffscreenTarget::new(device, r.width, r.height, DISPLAY_FORMAT)
-                    .map_err(|e| e.to_string())?,
+                target: OffscreenTarget::new(device, r.width, r.height, DISPLAY_FORMAT)?,
                 pixel: AsyncRead::new(device.create_buffer(&wgpu::BufferDescriptor {
                     label: Some("bench page pixel"),
                     size: u64::from(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT),
@@ -363,13 +380,18 @@ mod web {
                     mapped_at_creation: false,
                 })),
                 timer: GpuTimer::new(device, queue, 1),
-                channel: web_sys::MessageChannel::new().map_err(|e| format!("{e:?}"))?,
+                channel: web_sys::MessageChannel::new()
+                    .map_err(|e| PageError::Browser(format!("{e:?}")))?,
             })
         }
 
         /// Records the pass (timed where the timer is free) and the copy of
         /// one pixel, and submits them.
-        fn submit(&mut self, device: &wgpu::Device, queue: &wgpu::Queue) -> Result<(), String> {
+        fn submit(
+            &mut self,
+            device: &wgpu::Device,
+            queue: &wgpu::Queue,
+        ) -> Result<(), RenderError> {
             let mut encoder = device.create_command_encoder(&Default::default());
             let options = PassOptions {
                 timestamp_writes: self.timer.as_ref().and_then(|t| t.writes(0)),
@@ -378,8 +400,7 @@ mod web {
             let timed = options.timestamp_writes.is_some();
             let target = RenderTarget::from(&self.target);
             self.renderer
-                .encode(device, queue, &mut encoder, &self.scene, &target, options)
-                .map_err(|e| e.to_string())?;
+                .encode(device, queue, &mut encoder, &self.scene, &target, options)?;
             if timed && let Some(t) = &mut self.timer {
                 t.resolve(&mut encoder, 1);
             }
@@ -411,12 +432,12 @@ mod web {
             &mut self,
             device: &wgpu::Device,
             queue: &wgpu::Queue,
-        ) -> Result<(f64, Option<f64>), String> {
+        ) -> Result<(f64, Option<f64>), RenderError> {
             let started = now_ms();
             self.submit(device, queue)?;
             loop {
                 if let Some(r) = self.pixel.collect(device) {
-                    r.map_err(|e| e.to_string())?;
+                    r?;
                     break;
                 }
                 yield_now(&self.channel).await;
@@ -433,7 +454,7 @@ mod web {
         queue: &wgpu::Queue,
         backend: String,
         r: BenchRequest,
-    ) -> Result<BenchResult, String> {
+    ) -> Result<BenchResult, PageError> {
         let mut frame = Frame::new(device, queue, &r)?;
         for _ in 0..WARMUP {
             frame.run(device, queue).await?;

@@ -4,9 +4,30 @@
 //! frames slow down, but none blocks on the sweep). The result is what the
 //! "auto" button picks from.
 
+use crate::bench::BenchError;
 use crate::bench::sweep::{self, Row, SweepConfig};
 use crate::render::GpuContext;
-use crate::scene::{Scene, Shading};
+use crate::scene::{Scene, SceneError, Shading};
+
+/// Why "Measure this scene" gave no result.
+#[derive(Debug, thiserror::Error)]
+pub enum MeasureError {
+    /// The sweep's own scenes are outside the limits (a bug: they are tested).
+    #[error(transparent)]
+    Scene(#[from] SceneError),
+    /// The sweep stopped.
+    #[error(transparent)]
+    Bench(#[from] BenchError),
+    /// The browser page has one thread, and the sweep's reads block.
+    #[error("not in the browser: the page has no worker threads (use the bench page, docs/web.md)")]
+    NoThreads,
+    /// The worker thread did not start.
+    #[error("could not start the measurement thread: {0}")]
+    Spawn(std::io::Error),
+    /// The worker thread ended without a result.
+    #[error("the measurement thread stopped")]
+    Stopped,
+}
 
 /// What the worker sends back (the browser has no worker).
 #[cfg_attr(target_arch = "wasm32", allow(dead_code))]
@@ -14,7 +35,7 @@ enum Message {
     /// Rows done so far, of all.
     Progress(usize, usize),
     /// The rows, or why the sweep stopped.
-    Done(Result<Vec<Row>, String>),
+    Done(Result<Vec<Row>, MeasureError>),
 }
 
 /// A measurement: running, or its result.
@@ -58,10 +79,8 @@ impl Fingerprint {
 /// The sweep "Measure this scene" runs: the quick sweep's schedule and
 /// tessellations plus the one on screen, at the viewport's size, at the
 /// scene's own shininess and specular model.
-pub fn config(scene: &Scene, size: (u32, u32), budget: f64) -> Result<SweepConfig, String> {
-    let mut c = SweepConfig::quick(budget)
-        .map_err(|e| e.to_string())?
-        .of_scene(scene.clone());
+pub fn config(scene: &Scene, size: (u32, u32), budget: f64) -> Result<SweepConfig, SceneError> {
+    let mut c = SweepConfig::quick(budget)?.of_scene(scene.clone());
     c.resolutions = vec![size];
     c.shininess = vec![scene.material.shininess];
     c.specular = vec![scene.material.specular];
@@ -96,9 +115,7 @@ impl Measurement {
                 error: None,
                 receiver: None,
             };
-            m.finish(Err("not in the browser: the page has no worker threads \
-                          (use the bench page, docs/web.md)"
-                .into()));
+            m.finish(Err(MeasureError::NoThreads));
             m
         }
         #[cfg(not(target_arch = "wasm32"))]
@@ -121,15 +138,14 @@ impl Measurement {
         let spawned = std::thread::Builder::new()
             .name("measure".into())
             .spawn(move || {
-                let result = config.and_then(|config| {
+                let result = config.map_err(MeasureError::from).and_then(|config| {
                     let total = config.len();
                     let mut done = 0;
-                    sweep::run(&gpu, &config, |_, rows| {
+                    Ok(sweep::run(&gpu, &config, |_, rows| {
                         done += rows;
                         let _ = tx.send(Message::Progress(done, total));
                         wake();
-                    })
-                    .map_err(|e| e.to_string())
+                    })?)
                 });
                 let _ = tx.send(Message::Done(result));
                 wake();
@@ -143,17 +159,17 @@ impl Measurement {
             receiver: Some(rx),
         };
         if let Err(e) = spawned {
-            m.finish(Err(format!("could not start the measurement thread: {e}")));
+            m.finish(Err(MeasureError::Spawn(e)));
         }
         m
     }
 
-    fn finish(&mut self, result: Result<Vec<Row>, String>) {
+    fn finish(&mut self, result: Result<Vec<Row>, MeasureError>) {
         self.progress = None;
         self.receiver = None;
         match result {
             Ok(rows) => self.rows = rows,
-            Err(e) => self.error = Some(e),
+            Err(e) => self.error = Some(e.to_string()),
         }
     }
 
@@ -173,7 +189,7 @@ impl Measurement {
             rx.try_recv(),
             Err(std::sync::mpsc::TryRecvError::Disconnected)
         ) {
-            self.finish(Err("the measurement thread stopped".into()));
+            self.finish(Err(MeasureError::Stopped));
         }
     }
 

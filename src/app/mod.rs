@@ -10,7 +10,6 @@ mod layers;
 pub mod measure;
 pub mod panel;
 pub mod picture;
-pub mod prefetch;
 mod recover;
 mod share;
 #[cfg(target_arch = "wasm32")]
@@ -848,7 +847,7 @@ impl PhongApp {
         if self.prebuilt_for != Some(key)
             && let Some(rs) = frame.wgpu_render_state()
         {
-            let ahead = prefetch::neighbours(key, self.renderer.specialization());
+            let ahead = crate::render::prefetch::neighbours(key, self.renderer.specialization());
             self.renderer.prebuild(&rs.device, &rs.queue, &ahead);
             self.prebuilt_for = Some(key);
         }

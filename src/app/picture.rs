@@ -75,11 +75,9 @@ pub fn compose(
 }
 
 /// The PNG file of `image`.
-pub fn png(image: &RgbaImage) -> Result<Vec<u8>, String> {
+pub fn png(image: &RgbaImage) -> Result<Vec<u8>, image::ImageError> {
     let mut bytes = std::io::Cursor::new(Vec::new());
-    image
-        .write_to(&mut bytes, image::ImageFormat::Png)
-        .map_err(|e| e.to_string())?;
+    image.write_to(&mut bytes, image::ImageFormat::Png)?;
     Ok(bytes.into_inner())
 }
 

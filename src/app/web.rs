@@ -354,12 +354,23 @@ pub fn keep_address(address: &mut Address, link: &str, ctx: &egui::Context) {
     }
 }
 
+/// Why the browser did not offer a download.
+#[derive(Debug, thiserror::Error)]
+pub enum DownloadError {
+    /// The page has no document (a worker, or a closed window).
+    #[error("no document")]
+    NoDocument,
+    /// A DOM call failed, with the browser's own value.
+    #[error("the browser refused the download: {0}")]
+    Refused(String),
+}
+
 /// Offers `bytes` as a download named `name`.
-pub fn download(name: &str, mime: &str, bytes: &[u8]) -> Result<(), String> {
-    let fail = |e: JsValue| format!("the browser refused the download: {e:?}");
+pub fn download(name: &str, mime: &str, bytes: &[u8]) -> Result<(), DownloadError> {
+    let fail = |e: JsValue| DownloadError::Refused(format!("{e:?}"));
     let document = web_sys::window()
         .and_then(|w| w.document())
-        .ok_or("no document")?;
+        .ok_or(DownloadError::NoDocument)?;
     let array = js_sys::Array::new();
     array.push(&js_sys::Uint8Array::from(bytes));
     let options = web_sys::BlobPropertyBag::new();

@@ -11,8 +11,7 @@ pub mod variants;
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
-use crate::render::shader::Specialization;
-use crate::render::{GpuContext, PipelineKey, RenderError};
+use crate::render::{GpuContext, RenderError};
 use crate::scene::{Scene, SceneError, gltf_import};
 
 /// What `phong-lab bench` runs.
@@ -35,13 +34,7 @@ pub struct BenchOptions {
     pub shininess: Option<f32>,
     /// Sweep this one specular model instead of the sweep's list.
     pub specular: Option<crate::model::Lobe>,
-    /// The viewer's build-ahead policy, for `--variants`' hitch measurement
-    /// (the viewer sits above the bench, so its caller hands it down).
-    pub lookahead: Lookahead,
 }
-
-/// Which pipelines to build ahead of a key: the viewer's policy.
-pub type Lookahead = fn(PipelineKey, Specialization) -> Vec<PipelineKey>;
 
 /// What can stop a bench run.
 #[derive(Debug, thiserror::Error)]
@@ -171,7 +164,7 @@ fn run_variants(ctx: &GpuContext, args: &BenchOptions) -> Result<(), BenchError>
     // The viewer's way: neighbours built ahead, changes 300 ms apart (a hand
     // on the panel is slower than that).
     let pause = std::time::Duration::from_millis(300);
-    let ahead = variants::hitches(ctx, sizes[0], Some((pause, args.lookahead)))?;
+    let ahead = variants::hitches(ctx, sizes[0], Some(pause))?;
     let rows = variants::compare(ctx, sizes, frames, rounds, |m| eprintln!("  {m}"))?;
     let report = variants::report(&rows, &creation, &hitches, &ahead);
     println!("{report}");

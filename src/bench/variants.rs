@@ -110,14 +110,14 @@ pub fn creation_times(ctx: &GpuContext) -> Result<Vec<(String, f64)>, BenchError
 /// Frame wall times (encode, submit, wait) through a sequence of panel
 /// changes, each needing a new variant: the worst is the hitch a user feels.
 ///
-/// With `lookahead` the renderer builds each frame's neighbours (as the
-/// viewer's policy names them) on worker threads, as the viewer does, and the
-/// changes come `pause` apart (a hand on the panel); without it every
+/// With `lookahead` the renderer builds each frame's neighbours
+/// (`render::prefetch`) on worker threads, as the viewer does, and the
+/// changes come that far apart (a hand on the panel); without it every
 /// variant is built on the frame that needs it.
 pub fn hitches(
     ctx: &GpuContext,
     size: (u32, u32),
-    lookahead: Option<(std::time::Duration, super::Lookahead)>,
+    lookahead: Option<std::time::Duration>,
 ) -> Result<Vec<(String, f64)>, BenchError> {
     let target = OffscreenTarget::new(&ctx.device, size.0, size.1, DISPLAY_FORMAT)?;
     let mut r = Renderer::new(&ctx.device);
@@ -147,9 +147,9 @@ pub fn hitches(
         r.render(&ctx.device, &ctx.queue, &scene, &(&target).into())?;
         crate::render::readback::wait(&ctx.device, None)?;
         out.push((name.to_string(), started.elapsed().as_secs_f64() * 1e3));
-        if let Some((pause, policy)) = lookahead {
+        if let Some(pause) = lookahead {
             let key = r.pipeline_key(&scene, Program::Shaded(scene.shading), DISPLAY_FORMAT);
-            let ahead = policy(key, r.specialization());
+            let ahead = crate::render::prefetch::neighbours(key, r.specialization());
             r.prebuild(&ctx.device, &ctx.queue, &ahead);
             std::thread::sleep(pause);
         }

@@ -6,6 +6,7 @@ pub mod cache;
 pub mod context;
 pub mod key;
 pub mod pass;
+pub mod prefetch;
 pub mod readback;
 pub mod renderer;
 pub mod shader;

@@ -732,8 +732,21 @@ fn validate(json: &gltf::json::Root) -> Result<(), Invalid> {
 /// A file's JSON text and its GLB binary chunk, if any.
 type Chunks<'a> = (std::borrow::Cow<'a, [u8]>, Option<Vec<u8>>);
 
+/// A GLB container that does not read.
+#[derive(Debug, thiserror::Error)]
+enum ContainerError {
+    /// The header's total length is under the header's own size.
+    #[error(
+        "the GLB header declares a total length of {0} bytes, less than its own 12-byte header"
+    )]
+    ShortHeader(u32),
+    /// The gltf crate's GLB reader refused it.
+    #[error("{0}")]
+    Glb(#[from] gltf::Error),
+}
+
 /// The JSON and the binary chunk, of a `.glb` or a `.gltf`.
-fn container(bytes: &[u8]) -> Result<Chunks<'_>, String> {
+fn container(bytes: &[u8]) -> Result<Chunks<'_>, ContainerError> {
     if bytes.starts_with(b"glTF") {
         // gltf 1.4.1 subtracts the header's 12 bytes from the declared
         // length unchecked (binary.rs:252), which overflows, and panics in a
@@ -743,12 +756,9 @@ fn container(bytes: &[u8]) -> Result<Chunks<'_>, String> {
             .get(8..12)
             .map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]));
         if declared.is_none_or(|n| n < 12) {
-            return Err(format!(
-                "the GLB header declares a total length of {} bytes, less than its own 12-byte header",
-                declared.unwrap_or(0)
-            ));
+            return Err(ContainerError::ShortHeader(declared.unwrap_or(0)));
         }
-        let glb = gltf::Glb::from_slice(bytes).map_err(|e| e.to_string())?;
+        let glb = gltf::Glb::from_slice(bytes)?;
         Ok((glb.json, glb.bin.map(|b| b.into_owned())))
     } else {
         Ok((std::borrow::Cow::Borrowed(bytes), None))
@@ -764,7 +774,7 @@ fn parse_document(bytes: &[u8], file: &str) -> Result<(gltf::Gltf, Compression),
         reason,
     };
     let invalid = invalid_in(file);
-    let (text, blob) = container(bytes).map_err(parse)?;
+    let (text, blob) = container(bytes).map_err(|e| parse(e.to_string()))?;
     let mut value: serde_json::Value =
         serde_json::from_slice(&text).map_err(|e| parse(format!("JSON error: {e}")))?;
     drop(text);

@@ -152,16 +152,16 @@ fn quick_bench_of_a_file_measures_against_the_mesh_reference() {
     }
 }
 
-/// The full sweep has Blinn-Phong as one more dimension; the quick sweep
+/// The full sweep has every lobe as one more dimension; the quick sweep
 /// CI runs does not (it stays as short as it was).
 #[test]
-fn the_full_sweep_crosses_both_specular_models_and_the_quick_one_does_not() {
+fn the_full_sweep_crosses_every_lobe_and_the_quick_one_does_not() {
     let full = SweepConfig::full(2.0).unwrap();
     let quick = SweepConfig::quick(2.0).unwrap();
     assert_eq!(full.specular, Lobe::ALL.to_vec());
     assert_eq!(quick.specular, vec![Lobe::Phong]);
-    // Per geometry and size: 3 floors + 3 schemes × 2 models × 4 n.
-    assert_eq!(full.len(), 2 * 7 * 2 * (3 + 3 * 2 * 4));
+    // Per geometry and size: 3 floors + 3 schemes × each lobe × 4 n.
+    assert_eq!(full.len(), 2 * 7 * 2 * (3 + 3 * Lobe::ALL.len() * 4));
     assert_eq!(quick.len(), 2 * 3 * 3 * 3);
 }
 

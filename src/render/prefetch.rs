@@ -1,9 +1,10 @@
-//! Which pipelines the viewer builds ahead: the viewer's policy, not the
-//! renderer's. The renderer only offers `prebuild`.
+//! Which pipelines are built ahead of a key: the keys one panel edit away.
+//! It lives beside the pipeline cache it fills (`Renderer::prebuild`); the
+//! viewer and the bench's hitch measurement both call it.
 
+use super::PipelineKey;
+use super::shader::{FeatureKey, MAX_LIGHTS, Program, Specialization};
 use crate::model::Lobe;
-use crate::render::PipelineKey;
-use crate::render::shader::{FeatureKey, MAX_LIGHTS, Program, Specialization};
 use crate::scene::Shading;
 
 /// The keys one panel edit away from `key`: k_s switched on or off, the
