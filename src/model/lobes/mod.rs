@@ -59,6 +59,10 @@ lobes! {
     Phong = ("phong", "Phong (R·V)", phong),
     /// Blinn-Phong: `max(N·H, 0)^n`, the same n.
     Blinn = ("blinn", "Blinn-Phong (N·H)", blinn),
+    /// Energy-normalized Phong: `(n+2)/2·max(R·V, 0)^n·N·L`.
+    PhongNormalized = ("phong-normalized", "Phong, normalized", phong_normalized),
+    /// Normalized Blinn-Phong: `(n+8)/8·max(N·H, 0)^n·N·L`.
+    BlinnNormalized = ("blinn-normalized", "Blinn-Phong, normalized", blinn_normalized),
 }
 
 /// The most lobes the uber shader's runtime switch holds (four bits of
