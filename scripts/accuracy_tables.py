@@ -26,12 +26,30 @@ ap.add_argument("--agree", action="store_true", help="compare the medians of two
 a = ap.parse_args()
 
 
-def key(r):
-    return (r["scheme"], r["model"], r["segments"], r["shininess"], r["width"], r["height"])
+# The bench writes its configuration columns first, up to gpu_ms_median
+# (src/bench/csv.rs, COLUMNS and FIRST_MEASURE; a test holds them there): a
+# row's key is those columns, whatever axes the CSV has.
+FIRST_MEASURE = "gpu_ms_median"
+
+
+def read(path):
+    reader = csv.DictReader(open(path))
+    names = reader.fieldnames or []
+    if FIRST_MEASURE not in names:
+        raise SystemExit(f"{path}: no {FIRST_MEASURE} column: not a phong-lab bench CSV")
+    config = names[:names.index(FIRST_MEASURE)]
+    return config, list(reader)
+
+
+def key(config, r):
+    return tuple(r[c] for c in config)
 
 
 if a.agree:
-    first, second = ({key(r): r for r in csv.DictReader(open(p))} for p in a.csv[:2])
+    (c1, r1), (c2, r2) = (read(p) for p in a.csv[:2])
+    if c1 != c2:
+        raise SystemExit(f"the two CSVs' configuration columns differ: {c1} and {c2}")
+    first, second = ({key(c1, r): r for r in rows} for rows in (r1, r2))
     ratios = []
     unstable = 0
     for k, r in first.items():
@@ -53,7 +71,7 @@ if a.agree:
         print(f"  {q:.3f}  {' '.join(k)}")
     raise SystemExit
 
-rows = list(csv.DictReader(open(a.csv[0])))
+config, rows = read(a.csv[0])
 models = sorted({r["model"] for r in rows})
 for model in models:
     sel = [r for r in rows if r["model"] == model and int(r["width"]) == a.width and int(r["height"]) == a.height
@@ -62,17 +80,17 @@ for model in models:
         continue
     print(f"\n**{model}, {a.width}×{a.height}, n = {a.n:g}**\n")
     time_col = "" if a.ratios_only else " GPU ms (p10–p90) | floor ms |"
-    print(f"| segments | triangles | scheme |{time_col} × floor | shading p99 | shading max | geometric px | highlight peak error |")
-    print("|---:|---:|---|" + ("---:|---:|" if not a.ratios_only else "") + "---:|---:|---:|---:|---:|")
+    print(f"| segments | triangles | scheme | specular |{time_col} × floor | shading p99 | shading max | geometric px | highlight peak error |")
+    print("|---:|---:|---|---|" + ("---:|---:|" if not a.ratios_only else "") + "---:|---:|---:|---:|---:|")
     order = {"flat": 0, "gouraud": 1, "phong": 2}
     for r in sorted((r for r in sel if not r["scheme"].startswith("floor-")),
-                    key=lambda r: (int(r["segments"]), order[r["scheme"]])):
+                    key=lambda r: (int(r["segments"]), order[r["scheme"]], r.get("specular", ""))):
         mark = "!" if r["unstable"] == "true" else ""
         t = "" if a.ratios_only else (f" {float(r['gpu_ms_median']):.3f}{mark} ({float(r['gpu_ms_p10']):.3f}–"
                                       f"{float(r['gpu_ms_p90']):.3f}) | {float(r['floor_ms']):.3f} |")
         hp = r["highlight_peak_error_levels"]
         cap = "yes" if r["highlight_captured"] == "true" else "no"
         rmark = "~" if r["ratio_unstable"] == "true" else ""
-        print(f"| {r['segments']} | {r['triangles']} | {r['scheme']} |{t} {float(r['ratio_to_floor']):.2f}{rmark} | "
+        print(f"| {r['segments']} | {r['triangles']} | {r['scheme']} | {r.get('specular') or 'phong'} |{t} {float(r['ratio_to_floor']):.2f}{rmark} | "
               f"{float(r['shading_p99_levels']):.1f} | {float(r['shading_max_levels']):.0f} | {r['geometric_pixels']} | "
               f"{float(hp):.0f} ({cap}) |")

@@ -4,6 +4,7 @@
 //! time comes from timestamp queries; error comes from comparing the 8-bit
 //! image with the f64 reference of the analytic surface.
 
+pub mod csv;
 pub mod sweep;
 pub mod timing;
 pub mod variants;
@@ -122,7 +123,7 @@ pub fn run_cli(args: &BenchOptions) -> Result<(), BenchError> {
     bar.finish_and_clear();
     println!("{}", sweep::markdown(&rows));
     let csv = args.out.join("accuracy.csv");
-    std::fs::write(&csv, sweep::csv(&rows)).map_err(io(&csv))?;
+    std::fs::write(&csv, csv::write(&rows)).map_err(io(&csv))?;
     let svg = args.out.join("accuracy.svg");
     sweep::plot(&rows, &svg)?;
     println!("wrote {} and {}\n", csv.display(), svg.display());

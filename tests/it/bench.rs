@@ -119,7 +119,7 @@ fn quick_bench_writes_a_well_formed_csv_and_plot() {
 fn quick_bench_of_a_file_measures_against_the_mesh_reference() {
     let model = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/spot.glb");
     let (_, csv, stdout) = quick_bench("bench-file", &["--scene", model, "--n", "32"]);
-    let rows = phong_lab::bench::sweep::parse_csv(&csv).unwrap();
+    let rows = phong_lab::bench::csv::parse(&csv).unwrap();
     // One mesh × 1 size × 3 schemes × (the one n given + floor).
     assert_eq!(rows.len(), 3 * 2, "{csv}");
     for r in &rows {
@@ -142,7 +142,7 @@ fn quick_bench_of_a_file_measures_against_the_mesh_reference() {
         "bench-blinn",
         &["--scene", model, "--n", "32", "--specular", "blinn"],
     );
-    let rows = phong_lab::bench::sweep::parse_csv(&csv).unwrap();
+    let rows = phong_lab::bench::csv::parse(&csv).unwrap();
     assert_eq!(rows.len(), 3 * 2, "{csv}");
     for r in rows.iter().filter(|r| r.error.is_some()) {
         assert_eq!(r.specular, Lobe::Blinn, "{r:?}");
@@ -303,4 +303,47 @@ fn a_measurement_holds_for_its_own_scene_only() {
     lit.lights[0].vector.x += 5.0;
     assert!(!m.holds_for(&lit, (64, 48)), "another light");
     assert!(!m.holds_for(&scene, (65, 48)), "another size");
+}
+
+/// `scripts/accuracy_tables.py --agree` keys rows by the CSV's
+/// configuration columns (`bench::csv::COLUMNS`, before `FIRST_MEASURE`):
+/// two rows that differ only in their lobe stay two rows. (Keyed by a
+/// hand-written list, as it was, Phong's and Blinn-Phong's rows collided.)
+#[test]
+fn the_tables_script_keys_rows_by_every_configuration_column() {
+    use phong_lab::bench::csv::COLUMNS;
+    let header: Vec<&str> = COLUMNS.iter().map(|c| c.name).collect();
+    let line = |lobe: &str| -> String {
+        let cell = |name: &str| match name {
+            "scheme" => "phong".to_string(),
+            "model" => "sphere".into(),
+            "specular" => lobe.into(),
+            "unstable" | "ratio_unstable" => "false".into(),
+            _ => "1".into(),
+        };
+        header.iter().map(|n| cell(n)).collect::<Vec<_>>().join(",")
+    };
+    let text = format!(
+        "{}\n{}\n{}\n",
+        header.join(","),
+        line("phong"),
+        line("blinn")
+    );
+    let path = std::env::temp_dir().join(format!("phong-lab-two-lobes-{}.csv", std::process::id()));
+    std::fs::write(&path, text).unwrap();
+    let out = Command::new("python3")
+        .arg(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/scripts/accuracy_tables.py"
+        ))
+        .args(["--agree".as_ref(), path.as_os_str(), path.as_os_str()])
+        .output()
+        .expect("python3 runs (scripts/test.sh installs it)");
+    let said = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{said}{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(said.starts_with("2 rows stable in both runs"), "{said}");
 }
