@@ -11,22 +11,21 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 use glam::Vec3;
 
 use crate::bench::BenchOptions;
+use crate::import;
+use crate::import::resolve::{ResolveError, resolve};
 use crate::model::{Lobe, Terms};
 use crate::render::shader::ShaderError;
 use crate::scene::limits::{self, LimitError};
 use crate::scene::link;
-use crate::scene::resolve::{ResolveError, resolve};
 use crate::scene::state::{ModelRef, State, StateError};
-use crate::scene::{
-    Attenuation, Field, Light, LightKind, ModelChoice, Scene, SceneError, Shading, gltf_import,
-};
+use crate::scene::{Attenuation, Field, Light, LightKind, ModelChoice, Scene, SceneError, Shading};
 
 /// A command line that names something phong-lab can't do.
 #[derive(Debug, thiserror::Error)]
 pub enum CliError {
     /// The file given to `--scene` or as FILE.
     #[error("--scene: {0}")]
-    Load(#[from] gltf_import::LoadError),
+    Load(#[from] import::LoadError),
     /// A value outside the scene's limits, named by its flag.
     #[error("{flag}: {source}")]
     Scene {
@@ -567,9 +566,9 @@ impl SceneArgs {
         let Some(path) = &self.preset else {
             return Ok(None);
         };
-        let shown = gltf_import::printable(&path.display().to_string());
+        let shown = import::printable(&path.display().to_string());
         let text =
-            crate::scene::read::read_regular(path, 1 << 20).map_err(|e| CliError::PresetFile {
+            crate::import::read::read_regular(path, 1 << 20).map_err(|e| CliError::PresetFile {
                 path: shown.clone(),
                 reason: e.to_string(),
             })?;
@@ -589,7 +588,7 @@ impl SceneArgs {
         let model = state.model();
         let file = match (&self.scene, model) {
             (SceneName::File(path), ModelRef::File(_)) => {
-                let imported = gltf_import::load_file(path, None)?;
+                let imported = import::load_file(path, None)?;
                 say_notes(path, &imported);
                 Some((path, imported))
             }
@@ -597,7 +596,7 @@ impl SceneArgs {
         };
         let shown = file
             .as_ref()
-            .map(|(p, _)| gltf_import::printable(&p.display().to_string()));
+            .map(|(p, _)| import::printable(&p.display().to_string()));
         let resolved = resolve(state, file.map(|(_, i)| i)).map_err(|e| match e {
             ResolveError::NeedsFile(what) => CliError::StateModel {
                 flag,
@@ -623,14 +622,14 @@ impl SceneArgs {
         let model = match &self.scene {
             SceneName::Model(m) => m.with_segments(self.segments),
             SceneName::File(path) => {
-                let mut imported = gltf_import::load_file(path, self.gltf_scene)?;
+                let mut imported = import::load_file(path, self.gltf_scene)?;
                 if self.smooth_normals {
                     imported.smooth();
                 }
                 say_notes(path, &imported);
                 let scene = Scene::from_import(imported);
                 scene.validate().map_err(|source| CliError::FileValues {
-                    file: gltf_import::printable(&path.display().to_string()),
+                    file: import::printable(&path.display().to_string()),
                     source,
                 })?;
                 return Ok(scene);
@@ -774,11 +773,11 @@ pub fn parse_size(s: &str) -> Result<(u32, u32), ValueError> {
 /// Prints what a file's load left out or added (`Imported::notes`: a
 /// texture left out, primitives of points or lines, flat normals added) on
 /// stderr, as the panel shows it for files opened in the viewer.
-fn say_notes(path: &std::path::Path, imported: &gltf_import::Imported) {
+fn say_notes(path: &std::path::Path, imported: &import::Imported) {
     if let Some(note) = imported.notes() {
         eprintln!(
             "note: {}: {note}",
-            gltf_import::printable(&path.display().to_string())
+            import::printable(&path.display().to_string())
         );
     }
 }

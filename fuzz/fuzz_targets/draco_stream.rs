@@ -1,4 +1,4 @@
-//! A Draco stream → decoded attributes: `phong_lab::scene::draco::decode`
+//! A Draco stream → decoded attributes: `phong_lab::import::draco::decode`
 //! must return Ok or Err for any bytes, never panic (the browser aborts on
 //! one) nor allocate past its limits. Seeded with the streams of the Draco
 //! files in `tests/` (`corpus/draco_stream/`).
@@ -15,5 +15,5 @@ fuzz_target!(|data: &[u8]| {
         ("NORMAL".to_string(), 1, 3),
         ("TEXCOORD_0".to_string(), 2, 2),
     ];
-    let _ = phong_lab::scene::draco::decode(data, &wanted, (1 << 16, 1 << 16), 32 << 16);
+    let _ = phong_lab::import::draco::decode(data, &wanted, (1 << 16, 1 << 16), 32 << 16);
 });

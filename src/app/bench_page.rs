@@ -21,7 +21,7 @@ use crate::scene::{Shading, limits, link};
 /// What the bench page renders.
 #[derive(Clone, Debug, PartialEq)]
 pub struct BenchRequest {
-    /// The scene, as a link holds it ([`crate::scene::resolve::resolve`] makes it).
+    /// The scene, as a link holds it ([`crate::import::resolve::resolve`] makes it).
     pub state: State,
     /// Target width.
     pub width: u32,
@@ -259,6 +259,7 @@ mod web {
     use wasm_bindgen::prelude::*;
 
     use super::{BenchRequest, BenchResult, METHOD, TIMESTAMP_NOTE};
+    use crate::import::resolve::{ResolveError, resolve};
     use crate::render::RenderError;
     use crate::render::readback::AsyncRead;
     use crate::render::renderer::{PassOptions, RenderTarget};
@@ -266,7 +267,6 @@ mod web {
     use crate::render::timer::GpuTimer;
     use crate::render::{OffscreenTarget, Renderer};
     use crate::scene::Scene;
-    use crate::scene::resolve::{ResolveError, resolve};
 
     /// Why the bench page gave no result (its title says `ERROR` and this).
     #[derive(Debug, thiserror::Error)]
@@ -487,7 +487,7 @@ mod web {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scene::resolve::resolve;
+    use crate::import::resolve::resolve;
 
     #[test]
     fn no_bench_key_is_the_ordinary_viewer() {

@@ -21,13 +21,14 @@ use web_time::Instant;
 
 use eframe::egui_wgpu;
 
+use crate::import;
 use crate::metric::CoverageImage;
 use crate::render::renderer::{PassOptions, RenderTarget};
 use crate::render::shader::Program;
 use crate::render::target::DISPLAY_FORMAT;
 use crate::render::timer::GpuTimer;
 use crate::render::{OffscreenTarget, RenderError, Renderer, context};
-use crate::scene::{Camera, OrbitCamera, Scene, Shading, assets, gltf_import, hard_cases};
+use crate::scene::{Camera, OrbitCamera, Scene, Shading, assets, hard_cases};
 use panel::{HeatmapMode, Readout, ViewOptions};
 
 /// An offscreen target shown by egui.
@@ -74,14 +75,14 @@ impl Viewport {
 }
 
 /// What a file load gives.
-type LoadResult = Result<gltf_import::Imported, gltf_import::LoadError>;
+type LoadResult = Result<import::Imported, import::LoadError>;
 
 /// A model the picker lists after the built-in procedural ones.
 enum ModelSource {
     /// GLB bytes compiled in.
     Builtin(&'static [u8]),
     /// A file opened this session, as loaded (before smoothing).
-    Loaded(Box<gltf_import::Imported>),
+    Loaded(Box<import::Imported>),
 }
 
 /// The viewer's state.
@@ -376,7 +377,7 @@ impl PhongApp {
         let name = name.clone();
         let imported = match source {
             ModelSource::Builtin(bytes) => {
-                gltf_import::load_bytes(bytes, &name, gltf_import::Resources::None, None)
+                import::load_bytes(bytes, &name, import::Resources::None, None)
             }
             ModelSource::Loaded(imported) => Ok((**imported).clone()),
         };
@@ -386,7 +387,7 @@ impl PhongApp {
         }
     }
 
-    fn show_import(&mut self, mut imported: gltf_import::Imported, name: &str) {
+    fn show_import(&mut self, mut imported: import::Imported, name: &str) {
         let note = imported.notes();
         let scene = match self.resolve_pending_link(&imported) {
             Some(scene) => scene,
@@ -437,7 +438,7 @@ impl PhongApp {
         let spawned = std::thread::Builder::new()
             .name("phong-lab load".into())
             .spawn(move || {
-                let _ = tx.send(gltf_import::load_file(&worker_path, None));
+                let _ = tx.send(import::load_file(&worker_path, None));
                 ctx.request_repaint();
             });
         match spawned {
@@ -520,16 +521,16 @@ impl PhongApp {
                     continue;
                 }
                 let result = bytes
-                    .map_err(|e| gltf_import::LoadError::Io {
+                    .map_err(|e| import::LoadError::Io {
                         file: name.clone(),
                         what: "the file".into(),
                         reason: e.to_string(),
                     })
                     .and_then(|b| {
                         // Dropped files arrive already read: refuse the large ones here.
-                        let limit = gltf_import::MAX_FILE_BYTES_WEB;
+                        let limit = import::MAX_FILE_BYTES_WEB;
                         if b.len() as u64 > limit {
-                            return Err(gltf_import::LoadError::Io {
+                            return Err(import::LoadError::Io {
                                 file: name.clone(),
                                 what: "the file".into(),
                                 reason: format!(
@@ -538,7 +539,7 @@ impl PhongApp {
                                 ),
                             });
                         }
-                        gltf_import::load_bytes(&b, &name, gltf_import::Resources::None, None)
+                        import::load_bytes(&b, &name, import::Resources::None, None)
                     });
                 self.open_loaded(result, name);
             }

@@ -184,14 +184,8 @@ impl PhongApp {
     ) -> String {
         match destination {
             Destination::Path(path) => match std::fs::write(&path, &bytes) {
-                Ok(()) => format!(
-                    "image saved to {}",
-                    crate::scene::gltf_import::printable(&path)
-                ),
-                Err(e) => format!(
-                    "image not saved: {}: {e}",
-                    crate::scene::gltf_import::printable(&path)
-                ),
+                Ok(()) => format!("image saved to {}", crate::import::printable(&path)),
+                Err(e) => format!("image not saved: {}: {e}", crate::import::printable(&path)),
             },
             Destination::Dialog | Destination::Download => {
                 let (tx, rx) = std::sync::mpsc::channel();

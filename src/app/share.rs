@@ -2,9 +2,9 @@
 //! presets saved and opened, the page's address kept current in the
 //! browser, and a link that names the user's file waiting for that file.
 
-use crate::scene::gltf_import::Imported;
+use crate::import::Imported;
+use crate::import::resolve::resolve;
 use crate::scene::link;
-use crate::scene::resolve::resolve;
 use crate::scene::state::{ModelRef, State};
 use crate::scene::{FileId, Scene};
 
@@ -159,14 +159,8 @@ impl PhongApp {
     fn save_preset(&self, json: &str) -> String {
         let path = self.view.preset_path.trim();
         match std::fs::write(path, json) {
-            Ok(()) => format!(
-                "preset saved to {}",
-                crate::scene::gltf_import::printable(path)
-            ),
-            Err(e) => format!(
-                "preset not saved: {}: {e}",
-                crate::scene::gltf_import::printable(path)
-            ),
+            Ok(()) => format!("preset saved to {}", crate::import::printable(path)),
+            Err(e) => format!("preset not saved: {}: {e}", crate::import::printable(path)),
         }
     }
 
@@ -181,8 +175,8 @@ impl PhongApp {
     #[cfg(not(target_arch = "wasm32"))]
     fn open_preset(&mut self, _ctx: &egui::Context) {
         let path = std::path::PathBuf::from(self.view.preset_path.trim());
-        let shown = crate::scene::gltf_import::printable(&path.display().to_string());
-        match crate::scene::read::read_regular(&path, 1 << 20) {
+        let shown = crate::import::printable(&path.display().to_string());
+        match crate::import::read::read_regular(&path, 1 << 20) {
             Ok(bytes) => self.open_preset_text(&String::from_utf8_lossy(&bytes), &shown),
             Err(e) => self.readout.link_note = Some(format!("preset {shown}: {e}")),
         }

@@ -127,7 +127,7 @@ fn read_on_change(
             wasm_bindgen_futures::spawn_local(async move {
                 let name = file.name();
                 // Refused before it is copied into the page's linear memory.
-                let limit = crate::scene::gltf_import::MAX_FILE_BYTES_WEB;
+                let limit = crate::import::MAX_FILE_BYTES_WEB;
                 if file.size() > limit as f64 {
                     let e = format!(
                         "{name}: {} bytes is more than the {limit} a page can load",

@@ -12,8 +12,9 @@ pub mod variants;
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
+use crate::import;
 use crate::render::{GpuContext, RenderError};
-use crate::scene::{Scene, SceneError, gltf_import};
+use crate::scene::{Scene, SceneError};
 
 /// What `phong-lab bench` runs.
 #[derive(Clone, Debug)]
@@ -51,7 +52,7 @@ pub enum BenchError {
     Reference(#[from] crate::reference::analytic::Unavailable),
     /// The file given to `--load`.
     #[error(transparent)]
-    Load(#[from] gltf_import::LoadError),
+    Load(#[from] import::LoadError),
     /// Writing an output file (or the folder, or stdout).
     #[error("{}: {source}", path.display())]
     Io {
@@ -181,7 +182,7 @@ fn time_load(path: &Path) -> Result<(), BenchError> {
     use crate::scene::Scene;
     let once = || -> Result<(f64, usize), BenchError> {
         let started = std::time::Instant::now();
-        let imported = gltf_import::load_file(path, None)?;
+        let imported = import::load_file(path, None)?;
         let triangles = imported.mesh.triangle_count();
         let scene = Scene::from_import(imported);
         let ms = started.elapsed().as_secs_f64() * 1e3;

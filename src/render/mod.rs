@@ -4,6 +4,7 @@
 
 pub mod cache;
 pub mod context;
+pub mod cost;
 pub mod key;
 pub mod pass;
 pub mod prefetch;

@@ -239,14 +239,14 @@ impl Renderer {
         PipelineKey::of_scene(scene, program, self.cache.mode(), format)
     }
 
-    /// Refuses a frame whose estimated raster cost ([`crate::scene::cost`]) is
+    /// Refuses a frame whose estimated raster cost ([`crate::render::cost`]) is
     /// past [`MAX_FRAME_AREA`], before anything is submitted.
     fn check_work(&mut self, scene: &Scene, width: u32, height: u32) -> Result<(), RenderError> {
         let key = CostKey::of(scene, width, height);
         let area = match &self.cost {
             Some((k, area)) if k.same(&key) => *area,
             _ => {
-                let area = crate::scene::cost::raster_area(scene, width, height);
+                let area = crate::render::cost::raster_area(scene, width, height);
                 self.cost = Some((key, area));
                 area
             }

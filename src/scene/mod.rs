@@ -5,17 +5,11 @@
 
 pub mod assets;
 pub mod camera;
-pub mod cost;
-pub mod draco;
 pub mod file_id;
-pub mod gltf_import;
 pub mod hard_cases;
 pub mod limits;
 pub mod link;
 pub mod mesh;
-pub mod meshopt;
-pub mod read;
-pub mod resolve;
 pub mod seed;
 pub mod state;
 pub mod surface;
@@ -404,6 +398,12 @@ impl Scene {
         self.file = None;
     }
 
+    /// Replaces the mesh with one loaded from `file` (the importer's way in).
+    pub fn set_file_mesh(&mut self, mesh: Mesh, file: FileId) {
+        self.set_mesh(mesh, None);
+        self.file = Some(file);
+    }
+
     /// The file the mesh was loaded from, if it was loaded and not edited since.
     pub fn file(&self) -> Option<FileId> {
         self.file
@@ -450,35 +450,6 @@ impl Scene {
             limits::segments(s).map_err(at(Field::Segments))?;
         }
         Ok(())
-    }
-
-    /// A scene around an imported glTF: the file's colours (k_a = k_d = 1
-    /// times the vertex colours), its k_s if it has one, its lights, or one
-    /// light placed relative to the bounds as the seed's is to the torus; the
-    /// camera framed on the bounds.
-    pub fn from_import(imported: gltf_import::Imported) -> Self {
-        let mut s = Scene::seed();
-        s.set_mesh(imported.mesh, None);
-        s.file = Some(imported.source);
-        s.material.ka = Vec3::ONE;
-        s.material.kd = Vec3::ONE;
-        if let Some(ks) = imported.specular {
-            s.material.ks = ks;
-        }
-        let (centre, radius) = s.mesh.bounds().map_or((Vec3::ZERO, 1.0), |(lo, hi)| {
-            ((lo + hi) * 0.5, ((hi - lo).length() * 0.5).max(1e-6))
-        });
-        s.frame(centre, radius);
-        s.lights = if imported.lights.is_empty() {
-            // The seed's light sits where it does for the torus' outer radius.
-            vec![Light::point(
-                centre + seed::LIGHT_POSITION / seed::OUTER_RADIUS * radius,
-                seed::light_color(),
-            )]
-        } else {
-            imported.lights
-        };
-        s
     }
 
     /// Points the camera at a sphere (centre, radius) so it fills the view as the seed torus does.

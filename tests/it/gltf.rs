@@ -6,8 +6,8 @@ use crate::common;
 
 use std::path::{Path, PathBuf};
 
+use phong_lab::import::{self, Resources};
 use phong_lab::metric;
-use phong_lab::scene::gltf_import::{self, Resources};
 use phong_lab::scene::{Scene, Shading, assets};
 
 /// The real models: the folder `PHONG_LAB_MODELS` names. Set, it must be a
@@ -46,8 +46,7 @@ fn every_real_model_loads_with_its_triangle_count_and_renders_without_nan() {
     let Some(dir) = models_dir() else { return };
     let ctx = common::gpu();
     for (name, triangles) in MODELS {
-        let imported =
-            gltf_import::load_file(&dir.join(name), None).unwrap_or_else(|e| panic!("{e}"));
+        let imported = import::load_file(&dir.join(name), None).unwrap_or_else(|e| panic!("{e}"));
         assert_eq!(imported.mesh.triangle_count(), *triangles, "{name}");
         let m = &imported.mesh;
         assert!(
@@ -76,7 +75,7 @@ fn every_real_model_loads_with_its_triangle_count_and_renders_without_nan() {
 #[test]
 fn models_without_normals_get_flat_normals_and_two_nodes_share_a_mesh() {
     let Some(dir) = models_dir() else { return };
-    let fandisk = gltf_import::load_file(&dir.join("fandisk-flat.glb"), None).unwrap();
+    let fandisk = import::load_file(&dir.join("fandisk-flat.glb"), None).unwrap();
     assert!(fandisk.flat_normals_added);
     // Flat: the three vertices of each triangle carry its geometric normal.
     let m = &fandisk.mesh;
@@ -91,12 +90,12 @@ fn models_without_normals_get_flat_normals_and_two_nodes_share_a_mesh() {
         );
     }
     // SimpleMeshes: one mesh used by two nodes, the second translated by +1 in x.
-    let simple = gltf_import::load_file(&dir.join("SimpleMeshes.gltf"), None).unwrap();
+    let simple = import::load_file(&dir.join("SimpleMeshes.gltf"), None).unwrap();
     let (lo, hi) = simple.mesh.bounds().unwrap();
     assert!((hi.x - lo.x - 2.0).abs() < 1e-6, "{lo} {hi}");
     // The sparse box equals the plain one after the sparse substitution.
-    let plain = gltf_import::load_file(&dir.join("Box.gltf"), None).unwrap();
-    let sparse = gltf_import::load_file(&dir.join("box_sparse.gltf"), None).unwrap();
+    let plain = import::load_file(&dir.join("Box.gltf"), None).unwrap();
+    let sparse = import::load_file(&dir.join("box_sparse.gltf"), None).unwrap();
     assert_eq!(plain.mesh.triangle_count(), sparse.mesh.triangle_count());
     assert!(sparse.mesh.bounds().is_some());
 }
@@ -109,7 +108,7 @@ fn shipped_assets_load() {
     // transform but Box's rotation, which maps the cube onto itself).
     let expected: [(usize, [f32; 3], [f32; 3]); 4] = ASSET_FACTS;
     for ((name, bytes), (triangles, lo, hi)) in assets::BUILTIN.iter().zip(expected) {
-        let imported = gltf_import::load_bytes(bytes, name, Resources::None, None)
+        let imported = import::load_bytes(bytes, name, Resources::None, None)
             .unwrap_or_else(|e| panic!("{e}"));
         let (got_lo, got_hi) = imported.mesh.bounds().unwrap();
         eprintln!(
@@ -151,7 +150,7 @@ fn framed_assets_match_their_snapshots() {
         ("spot", assets::BUILTIN[1].1),
         ("fandisk", assets::BUILTIN[2].1),
     ] {
-        let imported = gltf_import::load_bytes(bytes, file, Resources::None, None).unwrap();
+        let imported = import::load_bytes(bytes, file, Resources::None, None).unwrap();
         let mut scene = Scene::from_import(imported);
         scene.shading = Shading::Phong;
         let image = common::render_rgba8(ctx, &scene, 320, 240);
@@ -162,8 +161,8 @@ fn framed_assets_match_their_snapshots() {
 #[test]
 fn smooth_normals_weld_and_average() {
     let Some(dir) = models_dir() else { return };
-    let fandisk = gltf_import::load_file(&dir.join("fandisk-flat.glb"), None).unwrap();
-    let smooth = gltf_import::smooth_normals(&fandisk.mesh);
+    let fandisk = import::load_file(&dir.join("fandisk-flat.glb"), None).unwrap();
+    let smooth = import::smooth_normals(&fandisk.mesh);
     assert_eq!(smooth.triangle_count(), fandisk.mesh.triangle_count());
     // Welding shares vertices: far fewer than three per triangle.
     assert!(smooth.positions.len() * 2 < fandisk.mesh.positions.len());
@@ -186,7 +185,7 @@ fn every_invalid_file_is_rejected_with_its_exact_error() {
     for line in expected.lines() {
         let (file, want) = line.split_once('\t').unwrap();
         let path = dir.join(file);
-        let err = match gltf_import::load_file(&path, None) {
+        let err = match import::load_file(&path, None) {
             Ok(_) => panic!("{file} loaded"),
             Err(e) => e.to_string(),
         };
@@ -270,7 +269,7 @@ fn mutated_files_never_panic() {
 #[test]
 fn bunny_loads_and_its_bounds_frame_the_camera() {
     let Some(dir) = models_dir() else { return };
-    let bunny = gltf_import::load_file(&dir.join("stanford-bunny.glb"), None).unwrap();
+    let bunny = import::load_file(&dir.join("stanford-bunny.glb"), None).unwrap();
     let scene = Scene::from_import(bunny);
     let (lo, hi) = scene.mesh().bounds().unwrap();
     let centre = (lo + hi) * 0.5;
@@ -295,7 +294,7 @@ fn every_spec_valid_construct_loads_with_its_geometry() {
     for line in expected.lines() {
         let (file, triangles) = line.split_once('\t').unwrap();
         let imported =
-            gltf_import::load_file(&dir.join(file), None).unwrap_or_else(|e| panic!("{file}: {e}"));
+            import::load_file(&dir.join(file), None).unwrap_or_else(|e| panic!("{file}: {e}"));
         let m = &imported.mesh;
         assert_eq!(
             m.triangle_count(),
@@ -342,7 +341,7 @@ fn render_like(
     like: &Scene,
     shading: Shading,
 ) -> (usize, metric::CoverageImage) {
-    let imported = gltf_import::load_bytes(bytes, "file", Resources::None, None).unwrap();
+    let imported = import::load_bytes(bytes, "file", Resources::None, None).unwrap();
     let triangles = imported.mesh.triangle_count();
     let mut scene = Scene::from_import(imported);
     scene.camera = like.camera;
@@ -368,7 +367,7 @@ fn quantized_files_render_like_their_source() {
     ] {
         let quantized = std::fs::read(real.join(file)).unwrap();
         let original = Scene::from_import(
-            gltf_import::load_bytes(source, "source", Resources::None, None).unwrap(),
+            import::load_bytes(source, "source", Resources::None, None).unwrap(),
         );
         for &shading in Shading::ALL {
             let (tris, image) = render_like(ctx, &quantized, &original, shading);
@@ -419,9 +418,8 @@ fn quantized_files_render_like_their_source() {
 #[test]
 fn draco_files_decode_to_what_googles_decoder_gives() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let load = |f: &str| {
-        gltf_import::load_file(&root.join(f), None).unwrap_or_else(|e| panic!("{f}: {e}"))
-    };
+    let load =
+        |f: &str| import::load_file(&root.join(f), None).unwrap_or_else(|e| panic!("{f}: {e}"));
     for (file, copy, triangles) in [
         (
             "tests/gltf_real/suzanne.draco.glb",
@@ -501,8 +499,8 @@ fn a_draco_stream_that_disagrees_with_its_accessors_is_refused() {
 }
 
 /// Loads a GLB assembled from `json` and `bin`, giving the error as text.
-fn load_glb(json: &[u8], bin: &[u8]) -> Result<gltf_import::Imported, String> {
-    gltf_import::load_bytes(&common::glb(json, bin), "x.glb", Resources::None, None)
+fn load_glb(json: &[u8], bin: &[u8]) -> Result<import::Imported, String> {
+    import::load_bytes(&common::glb(json, bin), "x.glb", Resources::None, None)
         .map_err(|e| e.to_string())
 }
 
@@ -513,8 +511,7 @@ fn load_glb(json: &[u8], bin: &[u8]) -> Result<gltf_import::Imported, String> {
 #[test]
 fn meshopt_files_decode_to_what_gltfpack_wrote_uncompressed() {
     let real = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/gltf_real");
-    let load =
-        |f: &str| gltf_import::load_file(&real.join(f), None).unwrap_or_else(|e| panic!("{e}"));
+    let load = |f: &str| import::load_file(&real.join(f), None).unwrap_or_else(|e| panic!("{e}"));
     let (c, plain) = (load("suzanne.gltfpack-c.glb"), load("suzanne.gltfpack.glb"));
     // The triangle codec keeps each triangle and its winding, not which
     // corner comes first (meshoptimizer's encoder rotates them): compare
@@ -540,7 +537,7 @@ fn meshopt_files_decode_to_what_gltfpack_wrote_uncompressed() {
     let filtered = std::fs::read(real.join("spot.gltfpack-cc-vpf.glb")).unwrap();
     let twin = std::fs::read(real.join("spot.gltfpack-vpf.glb")).unwrap();
     let like =
-        Scene::from_import(gltf_import::load_bytes(&twin, "twin", Resources::None, None).unwrap());
+        Scene::from_import(import::load_bytes(&twin, "twin", Resources::None, None).unwrap());
     for shading in [Shading::Gouraud, Shading::Phong] {
         let (_, a) = render_like(ctx, &filtered, &like, shading);
         let (_, b) = render_like(ctx, &twin, &like, shading);

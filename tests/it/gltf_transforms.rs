@@ -9,8 +9,8 @@ use crate::common;
 
 use base64::Engine as _;
 use glam::{DMat3, DMat4, DQuat, DVec3};
+use phong_lab::import::{self, Resources};
 use phong_lab::metric::{self, compare};
-use phong_lab::scene::gltf_import::{self, Resources};
 use phong_lab::scene::{Mesh, Scene, Shading};
 use serde_json::json;
 
@@ -78,7 +78,7 @@ fn baked(mesh: &Mesh, m: DMat4) -> Mesh {
 }
 
 fn scene_of(bytes: &[u8], name: &str) -> Scene {
-    let imported = gltf_import::load_bytes(bytes, name, Resources::None, None).unwrap();
+    let imported = import::load_bytes(bytes, name, Resources::None, None).unwrap();
     Scene::from_import(imported)
 }
 

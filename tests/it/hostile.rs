@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 use base64::Engine as _;
-use phong_lab::scene::gltf_import::{self, LoadError, Resources};
+use phong_lab::import::{self, LoadError, Resources};
 use serde_json::{Value, json};
 
 /// One triangle's positions (and u16 indices) as a base64 data URI buffer.
@@ -49,9 +49,9 @@ fn document(patch: impl FnOnce(&mut Value)) -> Value {
     d
 }
 
-fn load(d: &Value) -> Result<gltf_import::Imported, LoadError> {
+fn load(d: &Value) -> Result<import::Imported, LoadError> {
     let bytes = serde_json::to_vec(d).unwrap();
-    gltf_import::load_bytes(&bytes, "hostile.gltf", Resources::None, None)
+    import::load_bytes(&bytes, "hostile.gltf", Resources::None, None)
 }
 
 fn refused(d: &Value, expect: &str) {
@@ -164,7 +164,7 @@ fn ten_thousand_buffers_on_one_glb_chunk_share_it() {
     });
     let glb = common::glb(&serde_json::to_vec(&json).unwrap(), &data);
     let started = Instant::now();
-    let imported = gltf_import::load_bytes(&glb, "many.glb", Resources::None, None).unwrap();
+    let imported = import::load_bytes(&glb, "many.glb", Resources::None, None).unwrap();
     assert_eq!(imported.mesh.triangle_count(), 1);
     // Copied once per buffer this was 10,000 copies; shared, it is instant.
     assert!(
@@ -208,9 +208,7 @@ fn buffer_uris_stay_inside_the_models_folder() {
         "/proc/self/environ",
     ] {
         let path = write_with_uri(&dir, uri);
-        let err = gltf_import::load_file(&path, None)
-            .expect_err(uri)
-            .to_string();
+        let err = import::load_file(&path, None).expect_err(uri).to_string();
         assert!(
             err.contains("model's own folder") || err.contains("symlink"),
             "{uri}: {err}"
@@ -225,7 +223,7 @@ fn buffer_uris_stay_inside_the_models_folder() {
     std::fs::write(dir.join("ok.bin"), &data).unwrap();
     let path = write_with_uri(&dir, "ok.bin");
     assert_eq!(
-        gltf_import::load_file(&path, None)
+        import::load_file(&path, None)
             .unwrap()
             .mesh
             .triangle_count(),
@@ -242,9 +240,9 @@ fn special_files_are_refused_without_blocking() {
     assert!(made.is_ok_and(|s| s.success()), "mkfifo");
     let started = Instant::now();
     let path = write_with_uri(&dir, "pipe.bin");
-    let err = gltf_import::load_file(&path, None).unwrap_err().to_string();
+    let err = import::load_file(&path, None).unwrap_err().to_string();
     assert!(err.contains("a FIFO, not a regular file"), "{err}");
-    let err = gltf_import::load_file(&fifo, None).unwrap_err().to_string();
+    let err = import::load_file(&fifo, None).unwrap_err().to_string();
     assert!(err.contains("a FIFO"), "{err}");
     // /dev/zero reads forever and reports length 0; named through a symlink too.
     std::os::unix::fs::symlink("/dev/zero", dir.join("zero.glb")).unwrap();
@@ -253,14 +251,14 @@ fn special_files_are_refused_without_blocking() {
         &dir.join("zero.glb"),
         Path::new("/dev/urandom"),
     ] {
-        let err = gltf_import::load_file(p, None).unwrap_err().to_string();
+        let err = import::load_file(p, None).unwrap_err().to_string();
         assert!(
             err.contains("a device, not a regular file"),
             "{}: {err}",
             p.display()
         );
     }
-    let err = gltf_import::load_file(&dir, None).unwrap_err().to_string();
+    let err = import::load_file(&dir, None).unwrap_err().to_string();
     assert!(err.contains("a folder"), "{err}");
     assert!(
         started.elapsed() < Duration::from_secs(10),
@@ -300,7 +298,7 @@ fn legal_non_object_extras_load() {
 fn escape_sequences_from_the_file_never_reach_the_terminal_raw() {
     let root = scratch("escape");
     let path = write_with_uri(&root, "\u{1b}[2Jgone\u{7}.bin");
-    let err = gltf_import::load_file(&path, None).unwrap_err().to_string();
+    let err = import::load_file(&path, None).unwrap_err().to_string();
     assert!(!err.contains('\u{1b}') && !err.contains('\u{7}'), "{err:?}");
     assert!(err.contains("\\u{1b}"), "{err}");
 }
@@ -350,11 +348,12 @@ fn positions_glb(bin: &[u8], min: [f32; 3], max: [f32; 3]) -> Vec<u8> {
 
 #[test]
 fn a_frame_of_coincident_triangles_is_refused_before_it_is_submitted() {
-    use phong_lab::scene::{Scene, cost};
+    use phong_lab::render::cost;
+    use phong_lab::scene::Scene;
     // 200,000 screen-sized triangles: 6·10¹⁰ pixels of fill at 640×480,
     // minutes on lavapipe. Refused in well under a second.
     let glb = coincident(200_000);
-    let imported = gltf_import::load_bytes(&glb, "coincident.glb", Resources::None, None).unwrap();
+    let imported = import::load_bytes(&glb, "coincident.glb", Resources::None, None).unwrap();
     let scene = Scene::from_import(imported);
     let area = cost::raster_area(&scene, 640, 480);
     assert!(
@@ -385,7 +384,8 @@ fn a_frame_of_coincident_triangles_is_refused_before_it_is_submitted() {
 
 #[test]
 fn ordinary_scenes_cost_far_less_than_the_limit() {
-    use phong_lab::scene::{ModelChoice, Scene, cost};
+    use phong_lab::render::cost;
+    use phong_lab::scene::{ModelChoice, Scene};
     let limit = phong_lab::render::renderer::MAX_FRAME_AREA;
     // The seed (800 triangles: every one is measured, no sampling): its
     // rasterized area, back faces included, is a few times the pixels it
@@ -452,7 +452,8 @@ fn one_large_accessor_under_many_instances_is_decoded_once() {
 
 #[test]
 fn a_camera_inside_a_fine_mesh_is_not_refused() {
-    use phong_lab::scene::{ModelChoice, Scene, cost};
+    use phong_lab::render::cost;
+    use phong_lab::scene::{ModelChoice, Scene};
     // Dollied into a 256-segment sphere: half its triangles are behind the
     // eye (nothing to draw), a ring crosses the eye plane.
     let mut s = Scene::with_model(ModelChoice::Sphere { segments: 256 }).unwrap();
@@ -470,7 +471,7 @@ fn the_frame_cost_is_estimated_again_when_the_view_changes() {
     use phong_lab::render::{GpuContext, OffscreenTarget, RenderError, Renderer};
     use phong_lab::scene::Scene;
     let glb = coincident(200_000);
-    let imported = gltf_import::load_bytes(&glb, "coincident.glb", Resources::None, None).unwrap();
+    let imported = import::load_bytes(&glb, "coincident.glb", Resources::None, None).unwrap();
     let mut scene = Scene::from_import(imported);
     let ctx = GpuContext::headless().unwrap();
     let target =
@@ -554,7 +555,7 @@ fn run_with_peak(cmd: &mut std::process::Command) -> (i32, String, u64) {
 #[cfg(target_os = "linux")]
 fn grid_file(name: &str) -> (PathBuf, u64) {
     let glb = grid_of_triangles(2_000_000);
-    let imported = gltf_import::load_bytes(&glb, "grid.glb", Resources::None, None).unwrap();
+    let imported = import::load_bytes(&glb, "grid.glb", Resources::None, None).unwrap();
     let dir = scratch(name);
     let path = dir.join("grid.glb");
     std::fs::write(&path, &glb).unwrap();
@@ -637,17 +638,13 @@ fn a_load_fits_an_address_space_of_its_budget_plus_a_gibibyte() {
 /// mutants found this cap untested: disabling it passed every test).
 #[test]
 fn a_json_past_its_cap_is_refused_before_it_is_parsed() {
-    let cap = gltf_import::MAX_JSON_BYTES;
+    let cap = import::MAX_JSON_BYTES;
     let mut text = String::with_capacity(cap + 64);
     text.push_str(r#"{"asset":{"version":"2.0"}"#);
     text.extend(std::iter::repeat_n(' ', cap));
     text.push('}');
-    let Err(err) = gltf_import::load_bytes(
-        text.as_bytes(),
-        "big.gltf",
-        gltf_import::Resources::None,
-        None,
-    ) else {
+    let Err(err) = import::load_bytes(text.as_bytes(), "big.gltf", import::Resources::None, None)
+    else {
         panic!("a {} byte JSON loaded", text.len());
     };
     let err = err.to_string();

@@ -10,6 +10,7 @@ use std::path::{Path, PathBuf};
 const FLOORS: &[&[&str]] = &[
     &["model", "metric"],
     &["scene"],
+    &["import"],
     &["reference"],
     &["render"],
     &["bench"],

@@ -5,8 +5,8 @@
 use std::process::Command;
 
 use glam::{Mat4, Vec3};
+use phong_lab::import::{self, Resources};
 use phong_lab::model::{Lobe, Terms};
-use phong_lab::scene::gltf_import::{self, Resources};
 use phong_lab::scene::link::{decode, encode};
 use phong_lab::scene::state::{ModelRef, State, StateError};
 use phong_lab::scene::{Attenuation, Light, ModelChoice, Scene, Shading, assets};
@@ -160,7 +160,7 @@ fn bad_links_say_what_is_wrong_and_never_panic() {
 #[test]
 fn a_link_names_a_built_in_model_or_the_user_s_file_by_size_and_hash() {
     let (_, spot) = assets::BUILTIN[1];
-    let imported = gltf_import::load_bytes(spot, "spot", Resources::None, None).unwrap();
+    let imported = import::load_bytes(spot, "spot", Resources::None, None).unwrap();
     let scene = Scene::from_import(imported);
     assert_eq!(
         ModelRef::of(&scene),
@@ -174,7 +174,7 @@ fn a_link_names_a_built_in_model_or_the_user_s_file_by_size_and_hash() {
         env!("CARGO_MANIFEST_DIR"),
         "/tests/gltf_real/spot.quantize.glb"
     );
-    let imported = gltf_import::load_file(std::path::Path::new(path), None).unwrap();
+    let imported = import::load_file(std::path::Path::new(path), None).unwrap();
     let id = imported.source;
     let scene = Scene::from_import(imported);
     assert_eq!(ModelRef::of(&scene), ModelRef::File(id));

@@ -8,7 +8,7 @@ use crate::common;
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use phong_lab::app::PhongApp;
-use phong_lab::scene::gltf_import;
+use phong_lab::import;
 use phong_lab::scene::state::FileId;
 use phong_lab::scene::{ModelChoice, Scene, Shading};
 
@@ -84,7 +84,7 @@ fn open_path(h: &mut Harness<'_, PhongApp>, path: &str) {
 fn a_link_of_the_users_file_waits_for_it_and_says_whether_it_matches() {
     let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/gltf_real");
     let right = format!("{dir}/spot.quantize.glb");
-    let id = gltf_import::load_file(std::path::Path::new(&right), None)
+    let id = import::load_file(std::path::Path::new(&right), None)
         .unwrap()
         .source;
     let link = format!("v1&m=file:{}:{:016x}&n=64", id.bytes, id.hash);

@@ -12,17 +12,17 @@ use crate::common;
 use std::path::Path;
 
 use glam::Vec3;
+use phong_lab::import::{self, Resources};
 use phong_lab::model::Terms;
 use phong_lab::render::key::feature_key;
 use phong_lab::render::shader::{self, Program, Specialization};
-use phong_lab::scene::gltf_import::{self, Resources};
 use phong_lab::scene::{Light, Scene, Shading};
 
-fn load(name: &str) -> gltf_import::Imported {
+fn load(name: &str) -> import::Imported {
     let path = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("tests/gltf_textured")
         .join(name);
-    gltf_import::load_file(&path, None).unwrap_or_else(|e| panic!("{e}"))
+    import::load_file(&path, None).unwrap_or_else(|e| panic!("{e}"))
 }
 
 /// How the quad is lit so that each pixel is the texel, decoded to linear
@@ -341,7 +341,7 @@ fn smooth_normals_keep_a_uv_seam_and_share_its_normal() {
     // Without texture coordinates the same mesh welds to four vertices.
     let mut untextured = m.clone();
     untextured.uvs = None;
-    assert_eq!(gltf_import::smooth_normals(&untextured).positions.len(), 4);
+    assert_eq!(import::smooth_normals(&untextured).positions.len(), 4);
 }
 
 #[test]
@@ -350,8 +350,7 @@ fn a_texture_s_decoded_size_counts_against_the_load_budget() {
         Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/gltf_textured/checker_jpeg.glb"),
     )
     .unwrap();
-    let within =
-        |limit| gltf_import::load_bytes_within(&bytes, "x.glb", Resources::None, None, limit);
+    let within = |limit| import::load_bytes_within(&bytes, "x.glb", Resources::None, None, limit);
     let full = within(u64::MAX).unwrap();
     // 64 × 64: the decoder's buffer and its RGBA8 copy, up to 12 bytes a
     // pixel, plus the mip chain's 4 · (64² + 32² + … + 1²) = 21,844 bytes,
@@ -391,7 +390,7 @@ fn a_decompression_bomb_is_refused_from_its_header() {
     json["bufferViews"][view]["byteLength"] = (bin.len() - offset).into();
     json["buffers"][0]["byteLength"] = bin.len().next_multiple_of(4).into();
     let glb = common::glb(&serde_json::to_vec(&json).unwrap(), &bin);
-    let err = gltf_import::load_bytes(&glb, "bomb.glb", Resources::None, None)
+    let err = import::load_bytes(&glb, "bomb.glb", Resources::None, None)
         .unwrap_err()
         .to_string();
     assert!(

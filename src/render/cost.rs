@@ -10,7 +10,7 @@
 
 use glam::{DVec2, DVec4};
 
-use super::Scene;
+use crate::scene::Scene;
 
 /// Triangles sampled per estimate: a few hundred microseconds of CPU.
 pub const SAMPLES: usize = 4096;

@@ -3,9 +3,9 @@
 //! bench page all go through [`resolve`]; what differs between them is only
 //! where the user's file comes from.
 
-use super::gltf_import::{self, Imported, LoadError};
-use super::state::{ModelRef, State, StateError};
-use super::{FileId, Scene, assets};
+use super::{Imported, LoadError, Resources, load_bytes};
+use crate::scene::state::{ModelRef, State, StateError};
+use crate::scene::{FileId, Scene, assets};
 
 /// A state's scene, and what the caller should tell the user.
 #[derive(Debug)]
@@ -66,7 +66,7 @@ pub fn builtin(index: usize, smoothed: bool) -> Result<Scene, ResolveError> {
     let (name, bytes) = assets::BUILTIN
         .get(index)
         .ok_or(ResolveError::NoSuchAsset(index))?;
-    let mut imported = gltf_import::load_bytes(bytes, name, gltf_import::Resources::None, None)?;
+    let mut imported = load_bytes(bytes, name, Resources::None, None)?;
     if smoothed {
         imported.smooth();
     }
@@ -100,7 +100,7 @@ mod tests {
     #[test]
     fn another_file_is_used_and_named() {
         let (name, bytes) = assets::BUILTIN[0];
-        let load = || gltf_import::load_bytes(bytes, name, gltf_import::Resources::None, None);
+        let load = || load_bytes(bytes, name, Resources::None, None);
         let state = link::decode("v1&m=file:10:ab&n=3").unwrap();
         let r = resolve(&state, Some(load().unwrap())).unwrap();
         assert_eq!(r.scene.material.shininess, 3.0);
