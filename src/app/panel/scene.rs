@@ -1,0 +1,182 @@
+//! The scene's own sections: interpolation, material, lights.
+
+use super::*;
+
+pub(super) fn shading_section(ui: &mut Ui, scene: &mut Scene) {
+    ui.separator();
+    ui.label("Interpolation");
+    ui.horizontal(|ui| {
+        for &s in Shading::ALL {
+            let name = s.title();
+            let r = ui.selectable_value(&mut scene.shading, s, name);
+            track(ui, name, r.rect);
+        }
+    });
+}
+
+pub(super) fn material_section(ui: &mut Ui, scene: &mut Scene) {
+    ui.separator();
+    ui.label("Material");
+    let m = &mut scene.material;
+    coefficient(ui, "k_a", &mut m.ka);
+    coefficient(ui, "k_d", &mut m.kd);
+    coefficient(ui, "k_s", &mut m.ks);
+    ui.horizontal(|ui| {
+        ui.add(
+            egui::Slider::new(&mut m.shininess, 0.0..=MAX_SHININESS)
+                .logarithmic(true)
+                .smallest_positive(0.1)
+                .show_value(false)
+                .text("n"),
+        );
+        ui.add(
+            egui::DragValue::new(&mut m.shininess)
+                .range(0.0..=MAX_SHININESS)
+                .speed(0.1)
+                .prefix("n = "),
+        );
+    });
+    specular_picker(ui, &mut m.specular);
+    ui.horizontal(|ui| {
+        ui.checkbox(&mut scene.terms.ambient, "ambient");
+        ui.checkbox(&mut scene.terms.diffuse, "diffuse");
+        ui.checkbox(&mut scene.terms.specular, "specular");
+    });
+    ui.checkbox(&mut scene.double_sided, "double-sided");
+}
+
+/// The specular lobe (every registered one), with the lobe's own note.
+pub(super) fn specular_picker(ui: &mut Ui, specular: &mut Lobe) {
+    egui::ComboBox::from_label("specular")
+        .selected_text(specular.title())
+        .show_ui(ui, |ui| {
+            for &m in Lobe::ALL {
+                let r = ui.selectable_value(specular, m, m.title());
+                track(ui, m.title(), r.rect);
+            }
+        });
+    if !specular.note().is_empty() {
+        ui.small(specular.note());
+    }
+}
+
+/// One light's kind, colour and vector; returns whether "remove" was clicked.
+pub(super) fn light_row(ui: &mut Ui, i: usize, light: &mut Light) -> bool {
+    let mut remove = false;
+    ui.push_id(i, |ui| {
+        ui.horizontal(|ui| {
+            egui::ComboBox::from_label(format!("light {i}"))
+                .selected_text(light.kind.name())
+                .show_ui(ui, |ui| {
+                    for &k in LightKind::ALL {
+                        ui.selectable_value(&mut light.kind, k, k.name());
+                    }
+                });
+            remove = ui.small_button("remove").clicked();
+        });
+        let mut radiance = light.radiance();
+        coefficient(ui, "I_p", &mut radiance);
+        if radiance != light.radiance() {
+            light.color = radiance;
+            light.intensity = 1.0;
+        }
+        ui.horizontal(|ui| {
+            let label = ui.label(match light.kind {
+                LightKind::Point => "position",
+                LightKind::Directional => "towards",
+            });
+            for v in light.vector.as_mut() {
+                ui.add(egui::DragValue::new(v).speed(0.1))
+                    .labelled_by(label.id);
+            }
+        });
+    });
+    remove
+}
+
+pub(super) fn lights_section(ui: &mut Ui, scene: &mut Scene) {
+    ui.separator();
+    ui.label("Lights");
+    coefficient(ui, "I_a", &mut scene.ambient);
+    let mut remove = None;
+    for (i, light) in scene.lights.iter_mut().enumerate() {
+        if light_row(ui, i, light) {
+            remove = Some(i);
+        }
+    }
+    if let Some(i) = remove {
+        scene.lights.remove(i);
+    }
+    ui.horizontal(|ui| {
+        let room = scene.lights.len() < MAX_LIGHTS;
+        let grey = seed::light_color();
+        if ui.add_enabled(room, egui::Button::new("+ point")).clicked() {
+            scene
+                .lights
+                .push(Light::point(Vec3::new(20.0, 10.0, 10.0), grey));
+        }
+        if ui
+            .add_enabled(room, egui::Button::new("+ directional"))
+            .clicked()
+        {
+            scene
+                .lights
+                .push(Light::directional(Vec3::new(0.0, 1.0, 1.0), grey));
+        }
+    });
+    attenuation_row(ui, &mut scene.attenuation);
+}
+
+pub(super) fn attenuation_row(ui: &mut Ui, attenuation: &mut Attenuation) {
+    ui.horizontal(|ui| {
+        let mut on = attenuation.coefficients().is_some();
+        if ui.checkbox(&mut on, "attenuation").changed() {
+            *attenuation = if on {
+                DEFAULT_ATTENUATION
+            } else {
+                Attenuation::Off
+            };
+        }
+        if let Attenuation::Distance { linear, quadratic } = attenuation {
+            ui.add(
+                egui::DragValue::new(linear)
+                    .speed(0.001)
+                    .range(0.0..=MAX_COEFFICIENT)
+                    .prefix("kl "),
+            );
+            ui.add(
+                egui::DragValue::new(quadratic)
+                    .speed(0.0001)
+                    .range(0.0..=MAX_COEFFICIENT)
+                    .prefix("kq "),
+            );
+        }
+    });
+}
+
+/// Flat, Gouraud or Phong.
+pub(super) struct Interpolation;
+
+impl Section for Interpolation {
+    fn show(&self, ui: &mut Ui, p: &mut PanelCtx<'_>) {
+        shading_section(ui, p.scene);
+    }
+}
+
+/// k_a, k_d, k_s, n, the lobe, the term switches.
+pub(super) struct Material;
+
+impl Section for Material {
+    fn show(&self, ui: &mut Ui, p: &mut PanelCtx<'_>) {
+        material_section(ui, p.scene);
+    }
+}
+
+/// I_a, the lights, attenuation.
+pub(super) struct Lights;
+
+impl Section for Lights {
+    fn show(&self, ui: &mut Ui, p: &mut PanelCtx<'_>) {
+        lights_section(ui, p.scene);
+    }
+}
