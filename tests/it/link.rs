@@ -421,3 +421,37 @@ fn a_link_renders_exactly_as_the_flags_it_was_made_from() {
         );
     }
 }
+
+/// Every link today's main wrote still reads back the same scene. The links
+/// in `data/links_7bd114b.json` were made with `phong-lab link` built from
+/// 7bd114b (the last commit before the `State` hub), each with that build's
+/// preset of it (`link --link L --json`) and its re-encoding (the same link:
+/// they are written as that build writes them). Pinned: the state reads
+/// back to the very same preset, and the scene it resolves to writes the
+/// very same link.
+#[test]
+fn links_written_before_the_state_hub_read_back_the_same_scene() {
+    use phong_lab::import::resolve::resolve;
+    let pins: serde_json::Value =
+        serde_json::from_str(include_str!("data/links_7bd114b.json")).unwrap();
+    let links = pins["links"].as_array().unwrap();
+    assert!(links.len() >= 20, "the pinned set is whole");
+    let file = || {
+        let path = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/tests/gltf_real/spot.quantize.glb"
+        );
+        import::load_file(std::path::Path::new(path), None).unwrap()
+    };
+    for pin in links {
+        let link = pin["link"].as_str().unwrap();
+        let state = decode(link).unwrap_or_else(|e| panic!("{link}: {e}"));
+        let preset: serde_json::Value = serde_json::from_str(&state.to_json()).unwrap();
+        assert_eq!(preset, pin["preset"], "{link}: the state");
+        let given = matches!(state.model(), ModelRef::File(_)).then(file);
+        let scene = resolve(&state, given)
+            .unwrap_or_else(|e| panic!("{link}: {e}"))
+            .scene;
+        assert_eq!(encode(&State::of(&scene)), link, "the scene of {link}");
+    }
+}
