@@ -17,8 +17,8 @@ use crate::model::{Lobe, Terms};
 use crate::render::shader::ShaderError;
 use crate::scene::limits::{self, LimitError};
 use crate::scene::link;
-use crate::scene::state::{ModelRef, State, StateError};
-use crate::scene::{Attenuation, Field, Light, LightKind, ModelChoice, Scene, SceneError, Shading};
+use crate::scene::state::{LightState, ModelRef, State, StateError};
+use crate::scene::{Field, Light, LightKind, ModelChoice, Scene, SceneError, Shading};
 
 /// A command line that names something phong-lab can't do.
 #[derive(Debug, thiserror::Error)]
@@ -508,50 +508,62 @@ pub struct RenderArgs {
 
 impl SceneArgs {
     /// The scene these flags describe, or an error naming the flag at fault.
+    /// The flags are an overlay on a [`State`] (the model's own, or the
+    /// one --link or --preset gives), and the one resolver makes the scene.
     pub fn build(&self) -> Result<Scene, CliError> {
         if let Some((flag, state)) = self.state()? {
             return self.scene_of_state(flag, &state);
         }
-        let mut s = self.base()?;
-        s.shading = self.shading;
-        let m = &mut s.material;
-        m.ka = self.ka.unwrap_or(m.ka);
-        m.kd = self.kd.unwrap_or(m.kd);
-        m.ks = self.ks.unwrap_or(m.ks);
-        m.shininess = self.n.unwrap_or(m.shininess);
-        if let Some(specular) = self.specular {
-            m.specular = specular;
-        }
-        s.ambient = self.ia.unwrap_or(s.ambient);
-        self.add_lights(&mut s)?;
-        if let Some(k) = self.attenuation {
-            s.attenuation = Attenuation::from_coefficients(k);
-        }
-        s.terms = Terms {
+        let (mut state, file) = self.base()?;
+        self.overlay(&mut state)?;
+        resolve(&state, file)
+            .map(|r| r.scene)
+            .map_err(|e| self.flag_error_of(e))
+    }
+
+    /// The flags over `state`: each one given sets its value.
+    fn overlay(&self, state: &mut State) -> Result<(), CliError> {
+        state.shading = Some(self.shading);
+        state.specular = self.specular.or(state.specular);
+        let v3 = |v: Option<Vec3>, old: Option<[f32; 3]>| v.map(|v| v.to_array()).or(old);
+        state.ka = v3(self.ka, state.ka);
+        state.kd = v3(self.kd, state.kd);
+        state.ks = v3(self.ks, state.ks);
+        state.ia = v3(self.ia, state.ia);
+        state.n = self.n.or(state.n);
+        state.lights = Some(self.lights(state)?);
+        state.attenuation = self.attenuation.or(state.attenuation);
+        let terms = Terms {
             ambient: !self.no_ambient,
             diffuse: !self.no_diffuse,
             specular: !self.no_specular,
         };
-        s.double_sided = self.double_sided;
-        s.vertex_colors = !self.no_vertex_colors;
-        self.set_camera(&mut s)?;
-        s.validate()?;
-        Ok(s)
+        state.terms = Some(terms.letters());
+        state.double_sided = Some(self.double_sided);
+        state.vertex_colors = Some(!self.no_vertex_colors);
+        state.eye = v3(self.camera_eye, state.eye);
+        state.target = v3(self.camera_target, state.target);
+        state.fov = self.fov.or(state.fov);
+        Ok(())
     }
 
-    /// --camera-eye, --camera-target and --fov over the scene's camera.
-    fn set_camera(&self, s: &mut Scene) -> Result<(), CliError> {
-        let c = &mut s.camera;
-        c.eye = self.camera_eye.unwrap_or(c.eye);
-        c.target = self.camera_target.unwrap_or(c.target);
-        c.fov_y_deg = self.fov.unwrap_or(c.fov_y_deg);
-        limits::camera(c).map_err(|e| CliError::Scene {
-            flag: "--camera-eye/--camera-target/--fov",
-            source: SceneError {
-                field: Field::Camera,
-                source: e,
+    /// A resolver's refusal, named by the flag that set the value.
+    fn flag_error_of(&self, e: ResolveError) -> CliError {
+        match e {
+            ResolveError::State(StateError::Scene(source)) => source.into(),
+            ResolveError::State(StateError::Camera(source)) => CliError::Scene {
+                flag: "--camera-eye/--camera-target/--fov",
+                source: SceneError {
+                    field: Field::Camera,
+                    source,
+                },
             },
-        })
+            ResolveError::Load(e) => CliError::Load(e),
+            other => CliError::StateModel {
+                flag: "--scene",
+                reason: other.to_string(),
+            },
+        }
     }
 
     /// The state --link or --preset gives, if either is.
@@ -617,8 +629,9 @@ impl SceneArgs {
         Ok(resolved.scene)
     }
 
-    /// The model with the seed's (or the file's) material, lights and camera.
-    fn base(&self) -> Result<Scene, CliError> {
+    /// The model's state (the seed's values, or the file's own), and the
+    /// file as loaded where the model is one.
+    fn base(&self) -> Result<(State, Option<import::Imported>), CliError> {
         let model = match &self.scene {
             SceneName::Model(m) => m.with_segments(self.segments),
             SceneName::File(path) => {
@@ -627,42 +640,49 @@ impl SceneArgs {
                     imported.smooth();
                 }
                 say_notes(path, &imported);
-                let scene = Scene::from_import(imported);
+                let scene = Scene::from_import(imported.clone());
                 scene.validate().map_err(|source| CliError::FileValues {
                     file: import::printable(&path.display().to_string()),
                     source,
                 })?;
-                return Ok(scene);
+                return Ok((State::of(&scene), Some(imported)));
             }
         };
-        Ok(Scene::with_model(model)?)
+        Ok((State::of(&Scene::with_model(model)?), None))
     }
 
-    /// The first light's flags, then the added lights.
-    fn add_lights(&self, s: &mut Scene) -> Result<(), CliError> {
-        let count = s.lights.len() + self.point_light.len() + self.dir_light.len();
+    /// The state's lights (the seed's without any), the first one as
+    /// --light-pos, --light-color and --light-kind say, then the added ones.
+    fn lights(&self, state: &State) -> Result<Vec<LightState>, CliError> {
+        let mut lights = state
+            .lights
+            .clone()
+            .unwrap_or_else(|| Scene::seed().lights.iter().map(LightState::from).collect());
+        let count = lights.len() + self.point_light.len() + self.dir_light.len();
         limits::light_count(count)
             .map_err(|e| flag_error("--point-light/--dir-light", Field::Lights, e))?;
-        if let Some(first) = s.lights.first_mut() {
-            first.vector = self.light_pos.unwrap_or(first.vector);
+        if let Some(first) = lights.first_mut() {
+            let mut light = Light::from(*first);
+            light.vector = self.light_pos.unwrap_or(light.vector);
             if let Some(c) = self.light_color {
-                first.color = c;
-                first.intensity = 1.0;
+                light.color = c;
+                light.intensity = 1.0;
             }
             // Point (the default) keeps a file's own kind.
             if self.light_kind == LightKind::Directional {
-                first.kind = LightKind::Directional;
+                light.kind = LightKind::Directional;
             }
+            *first = LightState::from(&light);
         }
         for &(p, c) in &self.point_light {
-            s.lights.push(Light::point(p, c));
+            lights.push(LightState::from(&Light::point(p, c)));
         }
         for &(d, c) in &self.dir_light {
             let d =
                 limits::direction(d).map_err(|e| flag_error("--dir-light", Field::Lights, e))?;
-            s.lights.push(Light::directional(d, c));
+            lights.push(LightState::from(&Light::directional(d, c)));
         }
-        Ok(())
+        Ok(lights)
     }
 }
 

@@ -11,6 +11,7 @@ use glam::{Mat4, Vec3};
 use serde::{Deserialize, Serialize};
 
 pub use super::file_id::FileId;
+use super::limits::LimitError;
 use super::{
     Attenuation, Camera, Light, LightKind, ModelChoice, Scene, SceneError, Shading, assets, limits,
 };
@@ -257,7 +258,7 @@ pub enum StateError {
     Scene(#[from] SceneError),
     /// A camera that can't look.
     #[error("the link's camera: {0}")]
-    Camera(String),
+    Camera(#[source] LimitError),
 }
 
 /// `a` if it differs (bit for bit) from `seed`.
@@ -356,7 +357,7 @@ impl State {
             near,
             far,
         };
-        limits::camera(&c).map_err(|e| StateError::Camera(e.to_string()))?;
+        limits::camera(&c).map_err(StateError::Camera)?;
         Ok(c)
     }
 
