@@ -5,6 +5,7 @@
 //! image with the f64 reference of the analytic surface.
 
 pub mod csv;
+pub mod plot;
 pub mod sweep;
 pub mod timing;
 pub mod variants;
@@ -126,7 +127,7 @@ pub fn run_cli(args: &BenchOptions) -> Result<(), BenchError> {
     let csv = args.out.join("accuracy.csv");
     std::fs::write(&csv, csv::write(&rows)).map_err(io(&csv))?;
     let svg = args.out.join("accuracy.svg");
-    sweep::plot(&rows, &svg)?;
+    plot::plot(&rows, &svg)?;
     println!("wrote {} and {}\n", csv.display(), svg.display());
     println!(
         "{}",
