@@ -167,10 +167,24 @@ impl SweepConfig {
         }
     }
 
+    /// Every point of the material axes (each lobe at each shininess): what
+    /// each scheme is measured at, and what the references are shaded at.
+    pub fn materials(&self) -> Vec<MaterialPoint> {
+        self.specular
+            .iter()
+            .flat_map(|&specular| {
+                self.shininess.iter().map(move |&shininess| MaterialPoint {
+                    specular,
+                    shininess,
+                })
+            })
+            .collect()
+    }
+
     /// Rows measured: per geometry and size, each scheme's floor and each
-    /// scheme × specular model × shininess.
+    /// scheme at each material point.
     pub fn len(&self) -> usize {
-        let per = self.schemes.len() * (self.specular.len() * self.shininess.len() + 1);
+        let per = self.schemes.len() * (self.materials().len() + 1);
         let geometries: usize = self.scenes.iter().map(|s| self.geometries(s)).sum();
         geometries * self.resolutions.len() * per
     }
@@ -285,14 +299,46 @@ fn peak(image: &metric::CoverageImage) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// A reference image's key: the specular lobe and the shininess's bits.
-type LobeAt = (Lobe, u32);
+/// One point of the sweep's material axes. A new material axis is a field
+/// here, its values in [`SweepConfig`], a line in [`SweepConfig::materials`],
+/// [`MaterialPoint::apply`] and [`MaterialPoint::of`], and its CSV column
+/// (`bench/csv.rs`); the cases, the references and the rows follow.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MaterialPoint {
+    /// The specular lobe.
+    pub specular: Lobe,
+    /// The shininess exponent.
+    pub shininess: f32,
+}
 
-/// The references of one scene at one size, one image per specular model
-/// and shininess.
+impl MaterialPoint {
+    /// `scene` at this point.
+    fn apply(self, scene: &mut Scene) {
+        scene.material.specular = self.specular;
+        scene.material.shininess = self.shininess;
+    }
+
+    /// The point `scene` is at.
+    fn of(scene: &Scene) -> Self {
+        MaterialPoint {
+            specular: scene.material.specular,
+            shininess: scene.material.shininess,
+        }
+    }
+
+    /// A hashable key (the shininess by its bits).
+    fn key(self) -> MaterialKey {
+        (self.specular, self.shininess.to_bits())
+    }
+}
+
+/// A reference image's key: [`MaterialPoint::key`].
+type MaterialKey = (Lobe, u32);
+
+/// The references of one scene at one size, one image per material point.
 struct References {
     kind: Reference,
-    images: HashMap<LobeAt, metric::CoverageImage>,
+    images: HashMap<MaterialKey, metric::CoverageImage>,
     pixels: usize,
 }
 
@@ -305,21 +351,19 @@ impl References {
         width: u32,
         height: u32,
     ) -> Result<Self, BenchError> {
-        let lobes: Vec<(LobeAt, Scene)> = config
-            .specular
-            .iter()
-            .flat_map(|&m| config.shininess.iter().map(move |&n| (m, n)))
-            .map(|(m, n)| {
+        let lobes: Vec<(MaterialKey, Scene)> = config
+            .materials()
+            .into_iter()
+            .map(|m| {
                 let mut s = scene.clone();
-                s.material.shininess = n;
-                s.material.specular = m;
-                ((m, n.to_bits()), s)
+                m.apply(&mut s);
+                (m.key(), s)
             })
             .collect();
         if scene.uses_texture() {
             return Err(analytic::Unavailable::Textured.into());
         }
-        let (kind, images): (Reference, HashMap<LobeAt, metric::CoverageImage>) =
+        let (kind, images): (Reference, HashMap<MaterialKey, metric::CoverageImage>) =
             match scene.surface() {
                 Some(surface) => {
                     let hits = analytic::cast(surface, scene, width, height)?;
@@ -369,9 +413,10 @@ impl Case {
 }
 
 impl Bench<'_> {
-    /// Each scheme's floor, then its specular models × shininess values,
-    /// for one geometry.
+    /// Each scheme's floor, then the scheme at each material point, for one
+    /// geometry.
     fn cases(&self, scene: &Scene) -> Vec<Case> {
+        let materials = self.config.materials();
         let mut cases = Vec::new();
         for &shading in &self.config.schemes {
             let mut s = scene.clone();
@@ -380,15 +425,12 @@ impl Bench<'_> {
                 scheme: Scheme::Floor(shading),
                 scene: s.clone(),
             });
-            for &specular in &self.config.specular {
-                for &n in &self.config.shininess {
-                    s.material.shininess = n;
-                    s.material.specular = specular;
-                    cases.push(Case {
-                        scheme: Scheme::Shaded(shading),
-                        scene: s.clone(),
-                    });
-                }
+            for m in &materials {
+                m.apply(&mut s);
+                cases.push(Case {
+                    scheme: Scheme::Shaded(shading),
+                    scene: s.clone(),
+                });
             }
         }
         cases
@@ -466,10 +508,10 @@ impl Bench<'_> {
             highlight_peak_error: f64::NAN,
         };
         if let Scheme::Shaded(_) = case.scheme {
-            let n = s.material.shininess;
+            let point = MaterialPoint::of(s);
             let image = self.image(s)?;
-            let reference = &references.images[&(s.material.specular, n.to_bits())];
-            r.shininess = n;
+            let reference = &references.images[&point.key()];
+            r.shininess = point.shininess;
             r.error = Some(metric::compare(&image, reference));
             r.highlight_peak_error = (peak(&image) - peak(reference)).abs();
         }
