@@ -40,10 +40,14 @@ mutations=(
   'shaders/shading.wgsl|s/out.view_normal = safe_normalize(frame.normal_from_local \* v.normal);/out.view_normal = frame.normal_from_local * v.normal;/|no unit normal per vertex'
 )
 
-backup=$(mktemp -d)
-cp -r shaders "$backup/"
-restore() { cp -r "$backup/shaders/." shaders/; }
-trap 'restore; rm -rf "$backup"' EXIT
+# The full run edits the shaders and puts them back; --check never touches
+# them (not even their mtimes, which would make cargo rebuild the crate).
+if [ "$check_only" = 0 ]; then
+  backup=$(mktemp -d)
+  cp -rp shaders "$backup/"
+  restore() { cp -rp "$backup/shaders/." shaders/; }
+  trap 'restore; rm -rf "$backup"' EXIT
+fi
 
 tried=0 caught=0 missed=()
 for m in "${mutations[@]}"; do
@@ -69,7 +73,7 @@ for m in "${mutations[@]}"; do
     echo "   caught: $(grep -m1 -E '^test .* FAILED|panicked at' /tmp/mutate_wgsl.log | cut -c1-120)"
   fi
 done
-restore
+[ "$check_only" = 1 ] || restore
 echo
 if [ "$check_only" = 1 ]; then
   echo "WGSL mutations: ${#mutations[@]} listed, $tried apply, ${#missed[@]} do not"

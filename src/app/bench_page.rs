@@ -50,9 +50,9 @@ pub enum QueryError {
     /// The link fragment does not read.
     #[error("the page's link: {0}")]
     Link(#[from] StateError),
-    /// The scene given twice: as a shorthand and as a link.
-    #[error("?bench={0} names a scene, and so does the link: give one (?bench=1 with a link)")]
-    Both(String),
+    /// The scene given twice: as a shorthand key and as a link.
+    #[error("?{0}= sets the scene, and so does the link: give one (?bench=1 with a link)")]
+    Both(&'static str),
     /// A value outside what its key takes.
     #[error("?{key}={value}: {expected}")]
     BadValue {
@@ -176,11 +176,17 @@ fn request(pairs: &[(&str, &str)], fragment: &str) -> Result<BenchRequest, Query
             other => return Err(QueryError::UnknownKey(other.chars().take(64).collect())),
         }
     }
-    let given = short.model.is_some() || short.shading.is_some() || short.segments.is_some();
+    let given = [
+        ("bench", short.model.is_some()),
+        ("shading", short.shading.is_some()),
+        ("segments", short.segments.is_some()),
+    ]
+    .into_iter()
+    .find_map(|(key, set)| set.then_some(key));
     let state = match (fragment.is_empty(), given) {
         (true, _) => short.state()?,
-        (false, false) => link::decode(fragment)?,
-        (false, true) => return Err(QueryError::Both(short.model.unwrap_or("…").into())),
+        (false, None) => link::decode(fragment)?,
+        (false, Some(key)) => return Err(QueryError::Both(key)),
     };
     Ok(BenchRequest {
         state,
@@ -571,7 +577,11 @@ mod tests {
         let e = parse("?bench=seed&frame=10", "").unwrap().unwrap_err();
         assert_eq!(e, QueryError::UnknownKey("frame".into()));
         let e = parse("?bench=seed", "#v1&n=3").unwrap().unwrap_err();
-        assert!(matches!(e, QueryError::Both(_)), "{e}");
+        assert_eq!(e, QueryError::Both("bench"));
+        let e = parse("?bench=1&shading=flat", "#v1&n=3")
+            .unwrap()
+            .unwrap_err();
+        assert!(e.to_string().starts_with("?shading= sets the scene"), "{e}");
         let e = parse("?bench=1", "#v9&n=3").unwrap().unwrap_err();
         assert!(e.to_string().contains("version 9"), "{e}");
     }

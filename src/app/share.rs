@@ -3,7 +3,7 @@
 //! browser, and a link that names the user's file waiting for that file.
 
 use crate::import::Imported;
-use crate::import::resolve::resolve;
+use crate::import::resolve::{GivenFile, resolve};
 use crate::scene::link;
 use crate::scene::state::{ModelRef, State};
 use crate::scene::{FileId, Scene};
@@ -22,19 +22,30 @@ pub enum OnFailure {
 
 impl PhongApp {
     /// Shows the scene `state` describes ([`resolve`]). A built-in model is
-    /// loaded; the user's file is taken from the files opened this session,
-    /// or asked for (the state waits in `pending_link`, and is resolved with
-    /// the file when it is opened); an edited mesh can't be.
+    /// loaded; the user's file is taken from the files opened this session
+    /// or the scene on screen (a file given on the command line is in no
+    /// list), or asked for (the state waits in `pending_link`, and is
+    /// resolved with the file when it is opened); an edited mesh can't be.
     pub(super) fn apply_state(&mut self, state: State, what: &str, on_failure: OnFailure) {
         let model = state.model();
+        // The load notes the scene will show: the file's own, none else.
+        let mut notes = None;
         let file = match model {
             ModelRef::File(id) => match self.loaded_index(id) {
-                Some(i) => self.loaded(i),
+                Some(i) => {
+                    let imported = self.loaded(i);
+                    notes = imported.as_ref().and_then(Imported::notes);
+                    imported.map(GivenFile::Loaded)
+                }
+                None if self.scene.file().is_some_and(|f| f.same_file(id)) => {
+                    notes = self.readout.load_note.clone();
+                    Some(GivenFile::Scene(self.scene.clone()))
+                }
                 None => {
                     self.pending_link = Some(state);
                     self.readout.link_note = Some(format!(
                         "{what} shows {}: open that file (Open file…, a drop or the path field), \
-                         and it is checked against the {what}",
+                         and it is checked against {what}",
                         model.describe()
                     ));
                     return;
@@ -45,6 +56,7 @@ impl PhongApp {
         match resolve(&state, file) {
             Ok(resolved) => {
                 self.show_resolved(model, resolved.scene);
+                self.readout.load_note = notes;
                 self.readout.link_note = Some(format!("{what}: {}", model.describe()));
             }
             Err(e) => {
@@ -101,7 +113,7 @@ impl PhongApp {
         let ModelRef::File(wanted) = state.model() else {
             return None;
         };
-        let resolved = match resolve(&state, Some(imported.clone())) {
+        let resolved = match resolve(&state, Some(GivenFile::Loaded(imported.clone()))) {
             Ok(r) => r,
             Err(e) => {
                 self.readout.link_note =
@@ -109,6 +121,8 @@ impl PhongApp {
                 return None;
             }
         };
+        // The switch shows what the link asked for, which resolve applied.
+        self.view.smooth_normals = wanted.smoothed;
         self.readout.link_note = Some(match resolved.other_file {
             None => "the file opened is the link's file".to_string(),
             Some(f) => format!(

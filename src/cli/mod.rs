@@ -19,7 +19,7 @@ use glam::Vec3;
 
 use crate::bench::BenchOptions;
 use crate::import;
-use crate::import::resolve::{ResolveError, resolve};
+use crate::import::resolve::{GivenFile, ResolveError, resolve};
 use crate::model::{Lobe, Terms};
 use crate::render::shader::ShaderError;
 use crate::scene::limits::{self, LimitError};
@@ -616,17 +616,18 @@ impl SceneArgs {
         let shown = file
             .as_ref()
             .map(|(p, _)| import::printable(&p.display().to_string()));
-        let resolved = resolve(state, file.map(|(_, i)| i)).map_err(|e| match e {
-            ResolveError::NeedsFile(what) => CliError::StateModel {
-                flag,
-                reason: format!("shows {what}; give that file with --scene FILE"),
-            },
-            ResolveError::State(source) => CliError::State { flag, source },
-            other => CliError::StateModel {
-                flag,
-                reason: other.to_string(),
-            },
-        })?;
+        let resolved =
+            resolve(state, file.map(|(_, i)| GivenFile::Loaded(i))).map_err(|e| match e {
+                ResolveError::NeedsFile(what) => CliError::StateModel {
+                    flag,
+                    reason: format!("shows {what}; give that file with --scene FILE"),
+                },
+                ResolveError::State(source) => CliError::State { flag, source },
+                other => CliError::StateModel {
+                    flag,
+                    reason: other.to_string(),
+                },
+            })?;
         if let (Some(given), ModelRef::File(id), Some(path)) = (resolved.other_file, model, shown) {
             eprintln!(
                 "warning: {path} is not the file the link was made with ({} bytes, hash {:016x}; the link's: {} bytes, {:016x})",
@@ -638,7 +639,7 @@ impl SceneArgs {
 
     /// The model's state (the seed's values, or the file's own), and the
     /// file as loaded where the model is one.
-    fn base(&self) -> Result<(State, Option<import::Imported>), CliError> {
+    fn base(&self) -> Result<(State, Option<GivenFile>), CliError> {
         let model = match &self.scene {
             SceneName::Model(m) => m.with_segments(self.segments),
             SceneName::File(path) => {
@@ -647,12 +648,12 @@ impl SceneArgs {
                     imported.smooth();
                 }
                 say_notes(path, &imported);
-                let scene = Scene::from_import(imported.clone());
+                let scene = Scene::from_import(imported);
                 scene.validate().map_err(|source| CliError::FileValues {
                     file: import::printable(&path.display().to_string()),
                     source,
                 })?;
-                return Ok((State::of(&scene), Some(imported)));
+                return Ok((State::of(&scene), Some(GivenFile::Scene(scene))));
             }
         };
         Ok((State::of(&Scene::with_model(model)?), None))

@@ -37,20 +37,35 @@ pub enum ResolveError {
     State(#[from] StateError),
 }
 
-/// The scene `state` describes. `file` is the user's file, as loaded
-/// (not smoothed), where the state names one: a procedural or built-in
-/// model needs none, and one given for them is ignored.
-pub fn resolve(state: &State, file: Option<Imported>) -> Result<Resolved, ResolveError> {
+/// The user's file, as the caller holds it.
+#[derive(Debug)]
+pub enum GivenFile {
+    /// As loaded, not smoothed: smoothed here if the state says so.
+    Loaded(Imported),
+    /// Already a scene around the file's mesh (the one on screen, or one
+    /// the caller built): used as it is.
+    Scene(Scene),
+}
+
+/// The scene `state` describes. `file` is the user's file where the state
+/// names one: a procedural or built-in model needs none, and one given for
+/// them is ignored.
+pub fn resolve(state: &State, file: Option<GivenFile>) -> Result<Resolved, ResolveError> {
     let model = state.model();
     let (mesh, other_file) = match model {
         ModelRef::Asset { index, smoothed } => (Some(builtin(index, smoothed)?), None),
         ModelRef::File(id) => {
-            let mut imported = file.ok_or_else(|| ResolveError::NeedsFile(model.describe()))?;
-            let other = (!imported.source.same_file(id)).then_some(imported.source);
-            if id.smoothed {
-                imported.smooth();
-            }
-            (Some(Scene::from_import(imported)), other)
+            let scene = match file.ok_or_else(|| ResolveError::NeedsFile(model.describe()))? {
+                GivenFile::Loaded(mut imported) => {
+                    if id.smoothed {
+                        imported.smooth();
+                    }
+                    Scene::from_import(imported)
+                }
+                GivenFile::Scene(scene) => scene,
+            };
+            let other = scene.file().filter(|f| !f.same_file(id));
+            (Some(scene), other)
         }
         ModelRef::Edited => return Err(ResolveError::Edited(model.describe())),
         ModelRef::Seed | ModelRef::Sphere { .. } | ModelRef::Torus { .. } => (None, None),
@@ -102,7 +117,11 @@ mod tests {
         let (name, bytes) = assets::BUILTIN[0];
         let load = || load_bytes(bytes, name, Resources::None, None);
         let state = link::decode("v1&m=file:10:ab&n=3").unwrap();
-        let r = resolve(&state, Some(load().unwrap())).unwrap();
+        let r = resolve(&state, Some(GivenFile::Loaded(load().unwrap()))).unwrap();
+        assert_eq!(r.scene.material.shininess, 3.0);
+        assert_eq!(r.other_file, Some(load().unwrap().source));
+        let shown = Scene::from_import(load().unwrap());
+        let r = resolve(&state, Some(GivenFile::Scene(shown))).unwrap();
         assert_eq!(r.scene.material.shininess, 3.0);
         assert_eq!(r.other_file, Some(load().unwrap().source));
     }

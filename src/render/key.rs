@@ -53,6 +53,10 @@ pub fn feature_key(scene: &Scene, program: Program) -> FeatureKey {
 /// The key under which a pipeline is cached: features a variant ignores
 /// are normalized away, so that, e.g., every lighting setup shares the one uber pipeline.
 pub fn cache_key(mut k: FeatureKey, mode: Specialization) -> FeatureKey {
+    if !k.specular {
+        // No specular term, no lobe: one key for every lobe, as feature_key makes it.
+        k.lobe = Lobe::default();
+    }
     if k.program == Program::Floor {
         // The floor reads positions alone: no colour buffer or texture either.
         k.vertex_colors = false;
@@ -137,6 +141,17 @@ mod tests {
         k.vertex_colors = true;
         let spec = cache_key(k, Specialization::Specialized);
         assert_eq!(spec, k, "a specialized scheme keeps every feature");
+        // Without a specular term the lobe is not compiled: one key for all
+        // lobes, as feature_key makes it (the build-ahead's k_s-off key).
+        let off = |lobe| FeatureKey {
+            specular: false,
+            lobe,
+            ..k
+        };
+        assert_eq!(
+            cache_key(off(Lobe::Blinn), Specialization::Specialized),
+            cache_key(off(Lobe::Phong), Specialization::Specialized)
+        );
         let uber = cache_key(k, Specialization::Uber);
         assert_eq!(
             (uber.point_lights, uber.specular, uber.vertex_colors),

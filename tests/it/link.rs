@@ -431,7 +431,7 @@ fn a_link_renders_exactly_as_the_flags_it_was_made_from() {
 /// very same link.
 #[test]
 fn links_written_before_the_state_hub_read_back_the_same_scene() {
-    use phong_lab::import::resolve::resolve;
+    use phong_lab::import::resolve::{GivenFile, resolve};
     let pins: serde_json::Value =
         serde_json::from_str(include_str!("data/links_7bd114b.json")).unwrap();
     let links = pins["links"].as_array().unwrap();
@@ -441,7 +441,7 @@ fn links_written_before_the_state_hub_read_back_the_same_scene() {
             env!("CARGO_MANIFEST_DIR"),
             "/tests/gltf_real/spot.quantize.glb"
         );
-        import::load_file(std::path::Path::new(path), None).unwrap()
+        GivenFile::Loaded(import::load_file(std::path::Path::new(path), None).unwrap())
     };
     for pin in links {
         let link = pin["link"].as_str().unwrap();

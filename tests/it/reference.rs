@@ -56,8 +56,12 @@ fn gpu_vs_reference(shading: Shading, specular: Lobe) -> (metric::Comparison, us
     (compare(&gpu, &reference), over_three(&gpu, &reference))
 }
 
-/// The seed in `shading` under each specular model, held to the same
-/// bounds: the arithmetic above does not depend on which cosine is raised.
+/// The seed in `shading` under each lobe, held to the same bounds: the
+/// arithmetic above does not depend on which cosine is raised. The
+/// normalized lobes scale the specular term by up to (n+2)/2 = 9 at the
+/// seed's n = 16, and with it f32's relative rounding (about 1e-7), which
+/// stays far under a level (1/255 ≈ 4e-3); where the scaled term passes 1
+/// the display value is clamped on both sides.
 fn check(shading: Shading) {
     for &specular in Lobe::ALL {
         check_one(shading, specular);

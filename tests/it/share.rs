@@ -13,12 +13,17 @@ use phong_lab::scene::state::FileId;
 use phong_lab::scene::{ModelChoice, Scene, Shading};
 
 fn viewer() -> Harness<'static, PhongApp> {
+    viewer_on(Scene::seed())
+}
+
+/// The viewer started on `scene`, as `phong-lab view` starts it.
+fn viewer_on(scene: Scene) -> Harness<'static, PhongApp> {
     let mut setup = egui_kittest::wgpu::default_wgpu_setup();
     phong_lab::app::configure_wgpu(&mut setup);
     Harness::builder()
         .with_size(egui::vec2(1000.0, 900.0))
         .wgpu_setup(setup)
-        .build_eframe(|cc| PhongApp::new(cc, Scene::seed()).expect("the app starts"))
+        .build_eframe(move |cc| PhongApp::new(cc, scene).expect("the app starts"))
 }
 
 #[test]
@@ -179,4 +184,25 @@ fn save_image_writes_what_the_viewport_shows_at_its_own_pixels() {
         "the saved picture differs from the render at {w}x{hgt}"
     );
     let _ = std::fs::remove_file(&path);
+}
+
+/// A link naming the file on screen applies to it at once, even when the
+/// file came from the command line (`view FILE`), which puts it in no list.
+#[test]
+fn a_link_of_the_file_on_screen_applies_without_asking_for_it() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/gltf_real/spot.quantize.glb"
+    );
+    let imported = import::load_file(std::path::Path::new(path), None).unwrap();
+    let id = imported.source;
+    let mut h = viewer_on(Scene::from_import(imported));
+    h.run_steps(2);
+    let link = format!("v1&m=file:{}:{:016x}&n=64", id.bytes, id.hash);
+    h.state_mut().open_link(&link);
+    h.run_steps(2);
+    let note = h.state().link_note().unwrap_or_default().to_string();
+    assert!(!note.contains("open that file"), "{note}");
+    assert_eq!(h.state().scene().material.shininess, 64.0, "{note}");
+    assert!(h.state().scene().file().is_some_and(|f| f.same_file(id)));
 }
