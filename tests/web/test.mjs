@@ -245,7 +245,12 @@ for (const run of RUNS) {
   });
   const page = await browser.newPage({ viewport: { width: 1000, height: 640 }, deviceScaleFactor: 1 });
   const errors = [];
-  page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
+  page.on('console', (m) => {
+    if (m.type() !== 'error') return;
+    // Where it came from: a resource that failed to load names itself here.
+    const where = m.location() && m.location().url;
+    errors.push(where ? `${m.text()} (${where})` : m.text());
+  });
   page.on('pageerror', (e) => errors.push(String(e)));
   // One file-chooser listener for the whole page, registered before it
   // loads. Playwright intercepts choosers only while a listener exists, and
@@ -258,7 +263,11 @@ for (const run of RUNS) {
   let skipped = false;
   viewer: try {
     if (run.optional) {
-      await page.goto(`${url}/blank-for-adapter-probe`, { waitUntil: 'commit' }).catch(() => {});
+      // Probed on a page that exists (the served script, shown as text): a
+      // missing page's 404 could log its console error after the clear
+      // below and fail 'no console errors' at random (seen once in CI's
+      // run of this test).
+      await page.goto(`${url}/phong-lab.js`, { waitUntil: 'load' }).catch(() => {});
       const adapter = await page.evaluate(async () =>
         !!(navigator.gpu && await navigator.gpu.requestAdapter().catch(() => null)));
       if (!adapter) {
