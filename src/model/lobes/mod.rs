@@ -99,6 +99,17 @@ pub(crate) fn directional_albedo(lobe: Lobe, shininess: f64) -> f64 {
     sum
 }
 
+/// The lobe's value with the light 60° off the normal (N·L = 0.5) and the
+/// eye at its mirror direction (R·V = N·H = 1): what a hand calculation of
+/// a lobe's constant checks.
+#[cfg(test)]
+pub(crate) fn at_the_mirror_60(lobe: Lobe, shininess: f64) -> f64 {
+    let n = DVec3::Z;
+    let l = DVec3::new(0.75f64.sqrt(), 0.0, 0.5);
+    let v = DVec3::new(-l.x, 0.0, l.z);
+    lobe.eval(n, v, l, n.dot(l), shininess)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

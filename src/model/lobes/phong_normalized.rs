@@ -21,16 +21,13 @@ pub fn eval(n: DVec3, v: DVec3, l: DVec3, n_dot_l: f64, shininess: f64) -> f64 {
 
 #[cfg(test)]
 mod tests {
-    use super::super::{Lobe, directional_albedo};
-    use glam::DVec3;
+    use super::super::{Lobe, at_the_mirror_60, directional_albedo};
 
     #[test]
     fn at_the_mirror_direction_it_is_the_constant_times_n_dot_l() {
-        // By hand: (16+2)/2 = 9, R·V = 1, N·L = cos 60° = 0.5. The light 60° off the normal, the eye at its mirror.
-        let n = DVec3::Z;
-        let l = DVec3::new(0.75f64.sqrt(), 0.0, 0.5);
-        let v = DVec3::new(-l.x, 0.0, l.z);
-        let got = Lobe::PhongNormalized.eval(n, v, l, n.dot(l), 16.0);
+        // By hand: (16+2)/2 = 9, R·V = 1, N·L = cos 60° = 0.5. 1e-12: f64 rounding of a
+        // handful of operations on values near 1.
+        let got = at_the_mirror_60(Lobe::PhongNormalized, 16.0);
         assert!((got - 9.0 * 0.5).abs() < 1e-12, "{got}");
     }
 
