@@ -141,7 +141,7 @@ impl Measurement {
                 let result = config.map_err(MeasureError::from).and_then(|config| {
                     let total = config.len();
                     let mut done = 0;
-                    Ok(sweep::run(&gpu, &config, |_, rows| {
+                    Ok(crate::bench::work::run(&gpu, &config, |_, rows| {
                         done += rows;
                         let _ = tx.send(Message::Progress(done, total));
                         wake();

@@ -9,6 +9,7 @@ pub mod plot;
 pub mod sweep;
 pub mod timing;
 pub mod variants;
+pub mod work;
 
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
@@ -37,6 +38,8 @@ pub struct BenchOptions {
     pub shininess: Option<f32>,
     /// Sweep this one specular model instead of the sweep's list.
     pub specular: Option<crate::model::Lobe>,
+    /// Run a sweep past [`work::MAX_SECONDS`] of nominal work.
+    pub no_limit: bool,
 }
 
 /// What can stop a bench run.
@@ -70,6 +73,15 @@ pub enum BenchError {
         /// The plotting library's message.
         reason: String,
     },
+    /// A sweep counted past its limit before it starts.
+    #[error(
+        "the sweep would take {0}; refused before it starts (--no-limit runs it anyway, \
+         unless one frame is past the adapter's frame limit)"
+    )]
+    TooMuchWork(work::Work),
+    /// A mesh reference past its ray-test limit.
+    #[error("the reference: {0}")]
+    RayCast(#[from] crate::reference::raycast::TooManyRayTests),
     /// The progress bar's template (a programming error, reported, not panicked on).
     #[error("the progress bar: {0}")]
     Progress(#[from] indicatif::style::TemplateError),
@@ -114,11 +126,12 @@ pub fn run_cli(args: &BenchOptions) -> Result<(), BenchError> {
         return run_variants(&ctx, args);
     }
     let config = sweep_config(args)?;
+    println!("work: {}\n", work::estimate(&config, info.device_type)?);
     let bar = indicatif::ProgressBar::new(config.len() as u64);
     bar.set_style(indicatif::ProgressStyle::with_template(
         "{bar:40} {pos}/{len} {elapsed} {msg}",
     )?);
-    let rows = sweep::run(&ctx, &config, |msg, rows| {
+    let rows = work::run(&ctx, &config, |msg, rows| {
         bar.set_message(msg.to_string());
         bar.inc(rows as u64);
     })?;
@@ -153,6 +166,7 @@ fn sweep_config(args: &BenchOptions) -> Result<sweep::SweepConfig, BenchError> {
     if let Some(m) = args.specular {
         config.specular = vec![m];
     }
+    config.no_limit = args.no_limit;
     Ok(config)
 }
 
@@ -177,8 +191,18 @@ fn run_variants(ctx: &GpuContext, args: &BenchOptions) -> Result<(), BenchError>
     Ok(())
 }
 
-/// CPU time of loading a glTF file: the median and spread of 21 loads after
-/// one warm-up (which also brings the file into the page cache).
+/// The most wall time `bench --load` spends on its timed loads: 30 s, after
+/// which it reports the loads it made (at least [`MIN_LOADS`]).
+const LOAD_DEADLINE: std::time::Duration = std::time::Duration::from_secs(30);
+/// The timed loads `bench --load` makes when each is quick.
+const MAX_LOADS: usize = 21;
+/// The timed loads `bench --load` makes however slow each is: the whole run
+/// is then at most the deadline plus one load (each bounded by the load budget).
+const MIN_LOADS: usize = 1;
+
+/// CPU time of loading a glTF file: the median and spread of up to 21 loads
+/// after one warm-up (which also brings the file into the page cache),
+/// fewer where the warm-up and they would run past [`LOAD_DEADLINE`].
 fn time_load(path: &Path) -> Result<(), BenchError> {
     use crate::scene::Scene;
     let once = || -> Result<(f64, usize), BenchError> {
@@ -190,21 +214,29 @@ fn time_load(path: &Path) -> Result<(), BenchError> {
         drop(scene);
         Ok((ms, triangles))
     };
+    let started = std::time::Instant::now();
     once()?;
     let mut times = Vec::new();
     let mut triangles = 0;
-    for _ in 0..21 {
+    while times.len() < MAX_LOADS && (times.len() < MIN_LOADS || started.elapsed() < LOAD_DEADLINE)
+    {
         let (ms, t) = once()?;
         times.push(ms);
         triangles = t;
     }
     times.sort_by(f64::total_cmp);
     println!(
-        "load {}: {triangles} triangles, median {:.2} ms (min {:.2}, max {:.2}) over 21 loads, {} build",
+        "load {}: {triangles} triangles, median {:.2} ms (min {:.2}, max {:.2}) over {} loads{}, {} build",
         path.display(),
-        times[10],
+        times[times.len() / 2],
         times[0],
-        times[20],
+        times[times.len() - 1],
+        times.len(),
+        if times.len() < MAX_LOADS {
+            format!(" (stopped at the {} s limit)", LOAD_DEADLINE.as_secs())
+        } else {
+            String::new()
+        },
         if cfg!(debug_assertions) {
             "debug"
         } else {

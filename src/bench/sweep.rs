@@ -35,6 +35,8 @@ pub struct SweepConfig {
     pub schedule: Schedule,
     /// The error budget in 8-bit levels, for the "auto" pick.
     pub budget: f64,
+    /// Run past [`super::work::MAX_SECONDS`] (`--no-limit`).
+    pub no_limit: bool,
 }
 
 /// What a row measured: a scheme, or a scheme's floor.
@@ -128,6 +130,7 @@ impl SweepConfig {
                 max_warmup_ms: 3000.0,
             },
             budget,
+            no_limit: false,
         })
     }
 
@@ -148,6 +151,7 @@ impl SweepConfig {
                 max_warmup_ms: 1000.0,
             },
             budget,
+            no_limit: false,
         })
     }
 
@@ -371,7 +375,7 @@ impl References {
                     (Reference::Analytic, images.collect())
                 }
                 None => {
-                    let hits = raycast::cast(scene, width, height);
+                    let hits = raycast::cast(scene, width, height)?;
                     let shade = |s: &Scene| {
                         let (m, l) = (s.reference_material(), s.reference_lighting());
                         hits.shade(Shading::Phong, &m, &l, NormalHandling::Renormalize)
@@ -537,7 +541,7 @@ fn describe(model: ModelChoice) -> String {
 }
 
 /// The scene at each tessellation the sweep asks for.
-fn tessellations(scene: &Scene, config: &SweepConfig) -> Result<Vec<Scene>, SceneError> {
+pub(super) fn tessellations(scene: &Scene, config: &SweepConfig) -> Result<Vec<Scene>, SceneError> {
     let model = scene.model();
     if model.segments().is_none() {
         return Ok(vec![scene.clone()]);
@@ -554,6 +558,8 @@ fn tessellations(scene: &Scene, config: &SweepConfig) -> Result<Vec<Scene>, Scen
 }
 
 /// Runs the sweep, calling `progress` after each geometry with its rows.
+/// Unbounded: callers go through [`super::work::run`], which counts the
+/// work first.
 pub fn run(
     ctx: &GpuContext,
     config: &SweepConfig,

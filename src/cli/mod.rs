@@ -187,6 +187,11 @@ pub struct BenchArgs {
     /// Time loading this glTF file on the CPU (parse, validate, flatten) instead of sweeping.
     #[arg(long, value_name = "FILE")]
     pub load: Option<PathBuf>,
+    /// Run a sweep whose counted work is past the limit (15 nominal minutes;
+    /// the count is printed first). A single frame past the adapter's frame
+    /// limit is refused even so.
+    #[arg(long)]
+    pub no_limit: bool,
     /// The scene to sweep and its parameters (as for `render`). Without
     /// --scene the bench sweeps the sphere and the torus with the seed's
     /// material and lights, and the other scene flags are not used; --shading
@@ -212,6 +217,7 @@ impl BenchArgs {
             },
             shininess: self.scene.n,
             specular: self.scene.specular,
+            no_limit: self.no_limit,
         })
     }
 }
@@ -505,7 +511,8 @@ pub struct RenderArgs {
     /// The scene and its parameters.
     #[command(flatten)]
     pub scene: SceneArgs,
-    /// Image size as WIDTHxHEIGHT, each side 1 to 16384.
+    /// Image size as WIDTHxHEIGHT, each side 1 to 16384, and at most 2 GiB of image
+    /// memory (19 bytes a pixel: 10000x10000 fits, 16384x16384 does not).
     #[arg(long, value_name = "WxH", default_value = "640x480", value_parser = parse_size, allow_hyphen_values = true)]
     pub size: (u32, u32),
     /// The PNG to write.

@@ -100,5 +100,6 @@ pub fn parse_size(s: &str) -> Result<(u32, u32), ValueError> {
             .map_err(|_| ValueError::Malformed(format!("'{t}' is not a whole number")))?;
         limits::side(v).map_err(ValueError::from)
     };
-    Ok((side(w)?, side(h)?))
+    let (w, h) = (side(w)?, side(h)?);
+    limits::image(w, h).map_err(ValueError::from)
 }

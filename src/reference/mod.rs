@@ -3,4 +3,5 @@
 //! approximates ([`analytic`]), both shaded with [`crate::model`].
 
 pub mod analytic;
+pub mod footprint;
 pub mod raycast;

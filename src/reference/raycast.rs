@@ -7,6 +7,7 @@
 
 use glam::{DMat3, DMat4, DVec3, DVec4};
 
+use super::footprint::footprint;
 use crate::model::{Lighting, Material, NormalHandling, display, phong_tinted};
 use crate::scene::{Scene, Shading};
 
@@ -94,94 +95,107 @@ pub struct HitBuffer {
     mesh: WorldMesh,
 }
 
-/// Ray-casts every pixel centre of the scene at the given size, culling back
-/// faces as the GPU pipeline does.
-pub fn cast(scene: &Scene, width: u32, height: u32) -> HitBuffer {
-    let mesh = WorldMesh::from_scene(scene);
-    let double_sided = scene.double_sided;
+/// The most ray–triangle tests one ray-cast may make: 2²⁸, a few seconds of
+/// one core in a release build (one test is a few dozen f64 operations).
+/// The seed at 1920×1080 makes about 3·10⁶; a file of screen-sized triangles
+/// is far above.
+pub const MAX_RAY_TESTS: u64 = 1 << 28;
+
+/// A ray-cast refused before it starts.
+#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
+#[error(
+    "the f64 reference would make {tests} ray–triangle tests (each front-of-eye triangle's \
+     on-screen rectangle, in pixels), more than the {MAX_RAY_TESTS} one reference may; \
+     refused before it starts"
+)]
+pub struct TooManyRayTests {
+    /// The tests the cast would make.
+    pub tests: u64,
+}
+
+/// Each triangle's clip-space corners under the scene's camera at `aspect`.
+fn clip_corners(mesh: &WorldMesh, clip_from_world: &DMat4, t: u32) -> [DVec4; 3] {
+    mesh.tri(t)
+        .map(|i| *clip_from_world * mesh.positions[i].extend(1.0))
+}
+
+fn clip_from_world(scene: &Scene, width: u32, height: u32) -> DMat4 {
     let aspect = width as f32 / height as f32;
-    let clip_from_world =
-        (scene.camera.clip_from_view(aspect) * scene.camera.view_from_world()).as_dmat4();
+    (scene.camera.clip_from_view(aspect) * scene.camera.view_from_world()).as_dmat4()
+}
+
+/// The ray–triangle tests [`cast`] would make: one per triangle, plus each
+/// front-of-eye triangle's on-screen rectangle. Linear in the triangles.
+pub fn ray_tests(scene: &Scene, width: u32, height: u32) -> u64 {
+    let mesh = WorldMesh::from_scene(scene);
+    tests_of(&mesh, &clip_from_world(scene, width, height), width, height)
+}
+
+fn tests_of(mesh: &WorldMesh, clip_from_world: &DMat4, width: u32, height: u32) -> u64 {
+    (0..(mesh.indices.len() / 3) as u32)
+        .map(|t| {
+            let clip = clip_corners(mesh, clip_from_world, t);
+            1 + footprint(&clip, width, height).map_or(0, |f| f.rect_pixels())
+        })
+        .sum()
+}
+
+/// Ray-casts every pixel centre of the scene at the given size, culling back
+/// faces as the GPU pipeline does. Refused before it starts past
+/// [`MAX_RAY_TESTS`].
+pub fn cast(scene: &Scene, width: u32, height: u32) -> Result<HitBuffer, TooManyRayTests> {
+    let mesh = WorldMesh::from_scene(scene);
+    let clip_from_world = clip_from_world(scene, width, height);
+    let tests = tests_of(&mesh, &clip_from_world, width, height);
+    if tests > MAX_RAY_TESTS {
+        return Err(TooManyRayTests { tests });
+    }
     let world_from_clip = clip_from_world.inverse();
     let eye = scene.camera.eye.as_dvec3();
-    let (w, h) = (width as usize, height as usize);
-    let mut hits: Vec<Option<Hit>> = vec![None; w * h];
-
+    let w = width as usize;
+    let mut hits: Vec<Option<Hit>> = vec![None; w * height as usize];
     let ray_dir = |px: usize, py: usize| -> DVec3 {
         let ndc_x = (px as f64 + 0.5) / width as f64 * 2.0 - 1.0;
         let ndc_y = 1.0 - (py as f64 + 0.5) / height as f64 * 2.0;
         let far = world_from_clip * DVec4::new(ndc_x, ndc_y, 1.0, 1.0);
         far.truncate() / far.w - eye
     };
-
     for t in 0..(mesh.indices.len() / 3) as u32 {
         let [ia, ib, ic] = mesh.tri(t);
         let (a, b, c) = (mesh.positions[ia], mesh.positions[ib], mesh.positions[ic]);
-        let e1 = b - a;
-        let e2 = c - a;
+        let (e1, e2) = (b - a, c - a);
         // Counter-clockwise front faces (clockwise when mirrored); a face seen
         // edge-on or from behind is culled unless the scene is double-sided.
         let back = e1.cross(e2).dot(eye - a) * mesh.winding <= 0.0;
-        if back && !double_sided {
+        if back && !scene.double_sided {
             continue;
         }
-        let Some((x0, y0, x1, y1)) = screen_bounds(&clip_from_world, [a, b, c], width, height)
-        else {
+        let Some(f) = footprint(&clip_corners(&mesh, &clip_from_world, t), width, height) else {
             continue;
         };
-        for py in y0..=y1 {
-            for px in x0..=x1 {
-                let d = ray_dir(px, py);
-                if let Some((tt, u, v)) = intersect(eye, d, a, e1, e2) {
-                    let slot = &mut hits[py * w + px];
-                    if slot.is_none_or(|old| tt < old.t) {
-                        *slot = Some(Hit {
-                            triangle: t,
-                            bary: DVec3::new(1.0 - u - v, u, v),
-                            t: tt,
-                            back,
-                        });
-                    }
+        for py in f.y0..=f.y1 {
+            for px in f.x0..=f.x1 {
+                let Some((tt, u, v)) = intersect(eye, ray_dir(px, py), a, e1, e2) else {
+                    continue;
+                };
+                let slot = &mut hits[py * w + px];
+                if slot.is_none_or(|old| tt < old.t) {
+                    *slot = Some(Hit {
+                        triangle: t,
+                        bary: DVec3::new(1.0 - u - v, u, v),
+                        t: tt,
+                        back,
+                    });
                 }
             }
         }
     }
-    HitBuffer {
+    Ok(HitBuffer {
         width,
         height,
         hits,
         mesh,
-    }
-}
-
-/// The pixel rectangle a triangle can cover, or `None` if it is off screen.
-/// A triangle crossing the eye plane gets the whole screen (rare; correct but slow).
-fn screen_bounds(
-    clip_from_world: &DMat4,
-    verts: [DVec3; 3],
-    width: u32,
-    height: u32,
-) -> Option<(usize, usize, usize, usize)> {
-    let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
-    for v in verts {
-        let c = *clip_from_world * v.extend(1.0);
-        if c.w <= 1e-9 {
-            return Some((0, 0, width as usize - 1, height as usize - 1));
-        }
-        let sx = (c.x / c.w + 1.0) * 0.5 * width as f64;
-        let sy = (1.0 - c.y / c.w) * 0.5 * height as f64;
-        lo = lo.min(DVec3::new(sx, sy, 0.0));
-        hi = hi.max(DVec3::new(sx, sy, 0.0));
-    }
-    // Pixel centres at i + 0.5 inside [lo, hi]; one pixel of slack for rounding.
-    let x0 = (lo.x - 1.0).floor().max(0.0);
-    let y0 = (lo.y - 1.0).floor().max(0.0);
-    let x1 = (hi.x + 1.0).ceil().min(width as f64 - 1.0);
-    let y1 = (hi.y + 1.0).ceil().min(height as f64 - 1.0);
-    if x0 > x1 || y0 > y1 {
-        return None;
-    }
-    Some((x0 as usize, y0 as usize, x1 as usize, y1 as usize))
+    })
 }
 
 /// Möller–Trumbore: (t, u, v) of the ray o + t·d against triangle (a, a+e1, a+e2).

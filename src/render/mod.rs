@@ -77,15 +77,17 @@ pub enum RenderError {
     /// A shader variant could not be composed or compiled.
     #[error("shader error: {0}")]
     Shader(#[from] shader::ShaderError),
-    /// A frame that would take the rasterizer unbounded time.
+    /// A frame that would take the rasterizer too long.
     #[error(
-        "this frame would rasterize about {area:.2e} pixels (its triangles' projected area), \
-         more than the {limit:.2e} a frame may cost; refused before drawing"
+        "this frame would cost the rasterizer {:.3e} pixels ({} triangles filling at most \
+         {:.3e} pixels, counted exactly before drawing), more than the {limit:.3e} a frame \
+         may cost on this adapter; refused before drawing",
+        cost.total(), cost.triangles, cost.pixels
     )]
     TooMuchWork {
-        /// The estimate.
-        area: f64,
-        /// The limit.
+        /// The frame's cost.
+        cost: cost::FrameCost,
+        /// The adapter's limit ([`cost::frame_limit`]).
         limit: f64,
     },
     /// A wait for the GPU ran past its bound.

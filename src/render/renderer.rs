@@ -11,6 +11,7 @@ use wgpu::util::DeviceExt;
 
 use super::RenderError;
 use super::cache::{Layouts, PipelineCache, VariantInfo, Wake};
+use super::cost::{self, FrameCost};
 use super::key::PipelineKey;
 use super::pass;
 use super::shader::{Program, Specialization};
@@ -88,12 +89,6 @@ fn slot_stride(size: u64, alignment: u32) -> u64 {
     size.div_ceil(u64::from(alignment)) * u64::from(alignment)
 }
 
-/// The most rasterized area one frame may cost, in pixels: 2³², about
-/// 2,000 full 1920×1080 screens of overdraw. Ordinary scenes are orders of
-/// magnitude below (`tests/hostile.rs` measures two); a file of coincident,
-/// screen-sized triangles is far above.
-pub const MAX_FRAME_AREA: f64 = 4_294_967_296.0;
-
 /// What a raster-cost estimate was made for: the mesh, the clip transform
 /// and the target size. The estimate is kept while these stay the same, so
 /// an unchanged view (a split view's second half, the bench's repeated
@@ -132,8 +127,10 @@ pub struct Renderer {
     /// Group 1's layout, for textured meshes.
     texture_layout: wgpu::BindGroupLayout,
     meshes: Vec<GpuMesh>,
-    /// The last raster-cost estimate and what it was made for.
-    cost: Option<(CostKey, f64)>,
+    /// The last raster cost and what it was measured for.
+    cost: Option<(CostKey, FrameCost)>,
+    /// The most raster cost a frame may have on this device's adapter.
+    frame_limit: f64,
 }
 
 impl Renderer {
@@ -201,6 +198,7 @@ impl Renderer {
             texture_layout,
             meshes: Vec::new(),
             cost: None,
+            frame_limit: cost::frame_limit(device.adapter_info().device_type),
         }
     }
 
@@ -239,25 +237,30 @@ impl Renderer {
         PipelineKey::of_scene(scene, program, self.cache.mode(), format)
     }
 
-    /// Refuses a frame whose estimated raster cost ([`crate::render::cost`]) is
-    /// past [`MAX_FRAME_AREA`], before anything is submitted.
+    /// Refuses a frame whose raster cost ([`crate::render::cost`]) is past
+    /// this adapter's limit, before anything is submitted.
     fn check_work(&mut self, scene: &Scene, width: u32, height: u32) -> Result<(), RenderError> {
         let key = CostKey::of(scene, width, height);
-        let area = match &self.cost {
-            Some((k, area)) if k.same(&key) => *area,
+        let cost = match &self.cost {
+            Some((k, cost)) if k.same(&key) => *cost,
             _ => {
-                let area = crate::render::cost::raster_area(scene, width, height);
-                self.cost = Some((key, area));
-                area
+                let cost = cost::frame_cost(scene, width, height);
+                self.cost = Some((key, cost));
+                cost
             }
         };
-        if area > MAX_FRAME_AREA {
+        if cost.total() > self.frame_limit {
             return Err(RenderError::TooMuchWork {
-                area,
-                limit: MAX_FRAME_AREA,
+                cost,
+                limit: self.frame_limit,
             });
         }
         Ok(())
+    }
+
+    /// The most raster cost one frame may have here ([`cost::frame_limit`]).
+    pub fn frame_limit(&self) -> f64 {
+        self.frame_limit
     }
 
     /// Creates the pipeline for `key` unless it exists; returns whether it was created.

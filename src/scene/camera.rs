@@ -1,6 +1,6 @@
 //! The perspective camera and orbit controls in the manner of three.js OrbitControls.
 
-use glam::{Mat4, Vec3};
+use glam::{DMat4, DVec3, Mat4, Vec3};
 
 /// A perspective camera looking from `eye` at `target`, +Y up.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -29,14 +29,28 @@ impl Camera {
         }
     }
 
-    /// World to view (right-handed, looking down −Z).
+    /// World to view (right-handed, looking down −Z), +Y up. Built in f64,
+    /// so an eye 10⁻³⁰ from its target still has a direction.
     pub fn view_from_world(&self) -> Mat4 {
-        Mat4::look_at_rh(self.eye, self.target, Vec3::Y)
+        let (eye, target) = (self.eye.as_dvec3(), self.target.as_dvec3());
+        DMat4::look_at_rh(eye, target, up(target - eye)).as_mat4()
     }
 
     /// View to clip, with wgpu's depth range [0, 1].
     pub fn clip_from_view(&self, aspect: f32) -> Mat4 {
         Mat4::perspective_rh(self.fov_y_deg.to_radians(), aspect, self.near, self.far)
+    }
+}
+
+/// The up vector for a view along `forward`: +Y, except along ±Y itself,
+/// where +Y has no side to it. There it is the limit from an eye nudged
+/// towards +Z, as three.js's `lookAt` nudges: −Z looking down, +Z looking up.
+fn up(forward: DVec3) -> DVec3 {
+    let f = forward / forward.abs().max_element();
+    if f.x == 0.0 && f.z == 0.0 {
+        DVec3::Z * f.y.signum()
+    } else {
+        DVec3::Y
     }
 }
 
@@ -91,7 +105,9 @@ impl OrbitCamera {
         let offset = c.eye - c.target;
         let dist = offset.length() * (c.fov_y_deg.to_radians() / 2.0).tan();
         let forward = (-offset).normalize_or_zero();
-        let right = forward.cross(Vec3::Y).normalize_or_zero();
+        let right = forward
+            .cross(up(forward.as_dvec3()).as_vec3())
+            .normalize_or_zero();
         let up = right.cross(forward);
         let delta = (-right * dx + up * dy) * (2.0 * dist / height);
         c.eye += delta;

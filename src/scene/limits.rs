@@ -18,6 +18,14 @@ pub const MAX_SHININESS: f32 = 10_000.0;
 pub const MAX_COORDINATE: f32 = 1e30;
 /// Largest image side `render` accepts (the device's limit may be lower).
 pub const MAX_SIDE: u32 = 16_384;
+/// Bytes a rendered pixel holds on its way to a PNG: the colour target and
+/// the depth buffer (4 each, host memory on a software rasterizer), the
+/// readback buffer (4), the RGBA image (4) and its RGB copy for the PNG (3).
+pub const IMAGE_BYTES_PER_PIXEL: u64 = 19;
+/// The most bytes a rendered image may hold ([`IMAGE_BYTES_PER_PIXEL`]
+/// each): 2 GiB, so 10,000×10,000 is accepted and 16,384×16,384 (5.1 GB)
+/// refused before anything is allocated.
+pub const MAX_IMAGE_BYTES: u64 = 2 << 30;
 /// Largest segment count a procedural model accepts (2048² quads is ~8M triangles).
 pub const MAX_SEGMENTS: u32 = 2048;
 /// Smallest segment count that still closes a surface.
@@ -63,6 +71,19 @@ pub enum LimitError {
     NoDirection {
         /// The vector, as written.
         value: String,
+    },
+    /// An image whose pixels would hold more than [`MAX_IMAGE_BYTES`].
+    #[error(
+        "{width}x{height} would hold {bytes} bytes on its way to the file \
+         ({IMAGE_BYTES_PER_PIXEL} a pixel), more than the {MAX_IMAGE_BYTES} accepted"
+    )]
+    ImageTooLarge {
+        /// Width asked for.
+        width: u32,
+        /// Height asked for.
+        height: u32,
+        /// Bytes it would hold.
+        bytes: u64,
     },
     /// More lights than the shader holds.
     #[error("{count} lights in all, at most {MAX_LIGHTS} are supported")]
@@ -150,6 +171,12 @@ pub fn direction(v: Vec3) -> Result<Vec3, LimitError> {
     }
 }
 
+/// The most far/near ratio accepted: 10⁶. The depth buffer holds
+/// 1 − near/z in f32 (about 6·10⁻⁸ apart near 1), so at the far plane two
+/// surfaces 6% of the distance apart still sort; a denormal near plane
+/// (`clip=1e-45,1000`) puts every depth at 1 and lost half the torus.
+pub const MAX_DEPTH_RATIO: f32 = 1e6;
+
 /// Widest and narrowest vertical field of view accepted, in degrees.
 pub const FOV_RANGE: (f32, f32) = (1.0, 179.0);
 
@@ -178,6 +205,13 @@ pub fn camera(c: &super::Camera) -> Result<(), LimitError> {
             value: format!("near {} and far {}", c.near, c.far),
             min: "0 < near".into(),
             max: "near < far".into(),
+        });
+    }
+    if c.far / c.near > MAX_DEPTH_RATIO {
+        return Err(LimitError::OutOfRange {
+            value: format!("near {} and far {}", c.near, c.far),
+            min: "far/near ≤ 1e6 (depth precision)".into(),
+            max: format!("near ≥ far/1e6 = {}", c.far / MAX_DEPTH_RATIO),
         });
     }
     Ok(())
@@ -209,6 +243,22 @@ pub fn side(s: u32) -> Result<u32, LimitError> {
     }
 }
 
+/// An image size: each side in `1..=MAX_SIDE`, and its pixels within
+/// [`MAX_IMAGE_BYTES`].
+pub fn image(width: u32, height: u32) -> Result<(u32, u32), LimitError> {
+    side(width)?;
+    side(height)?;
+    let bytes = u64::from(width) * u64::from(height) * IMAGE_BYTES_PER_PIXEL;
+    if bytes > MAX_IMAGE_BYTES {
+        return Err(LimitError::ImageTooLarge {
+            width,
+            height,
+            bytes,
+        });
+    }
+    Ok((width, height))
+}
+
 /// A light count: at most `MAX_LIGHTS`.
 pub fn light_count(count: usize) -> Result<usize, LimitError> {
     if count <= MAX_LIGHTS {
@@ -233,6 +283,13 @@ mod tests {
         assert!(segments(MAX_SEGMENTS).is_ok() && segments(MAX_SEGMENTS + 1).is_err());
         assert!(light_count(MAX_LIGHTS).is_ok() && light_count(MAX_LIGHTS + 1).is_err());
         assert!(side(MAX_SIDE).is_ok() && side(0).is_err());
+        assert!(image(10_000, 10_000).is_ok());
+        // 16,384² × 19 bytes = 5.1 GB, as `render` peaked at before the limit.
+        assert!(matches!(
+            image(MAX_SIDE, MAX_SIDE),
+            Err(LimitError::ImageTooLarge { .. })
+        ));
+        assert!(image(MAX_SIDE, 1).is_ok() && image(0, 1).is_err());
     }
 
     #[test]

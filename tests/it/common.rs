@@ -92,12 +92,14 @@ pub fn render_raw_f32(ctx: &GpuContext, scene: &Scene, width: u32, height: u32) 
 /// ray-cast per pixel centre, shaded with renormalized normals, as display
 /// values.
 pub fn reference(scene: &Scene, width: u32, height: u32) -> CoverageImage {
-    phong_lab::reference::raycast::cast(scene, width, height).shade(
-        scene.shading,
-        &scene.reference_material(),
-        &scene.reference_lighting(),
-        phong_lab::model::NormalHandling::Renormalize,
-    )
+    phong_lab::reference::raycast::cast(scene, width, height)
+        .unwrap()
+        .shade(
+            scene.shading,
+            &scene.reference_material(),
+            &scene.reference_lighting(),
+            phong_lab::model::NormalHandling::Renormalize,
+        )
 }
 
 /// Renders and converts to a coverage image.

@@ -48,7 +48,7 @@ fn raw(ctx: &GpuContext, scene: &Scene) -> CoverageImage {
 }
 
 fn reference(scene: &Scene) -> CoverageImage {
-    raycast::cast(scene, W, H).intensities(
+    raycast::cast(scene, W, H).unwrap().intensities(
         scene.shading,
         &scene.reference_material(),
         &scene.reference_lighting(),
@@ -524,7 +524,7 @@ fn gouraud_pixels_stay_within_their_vertex_intensities() {
     let mut scene = (case("Gouraud convexity").build)().unwrap();
     scene.shading = Shading::Gouraud;
     let img = raw(ctx, &scene);
-    let hits = raycast::cast(&scene, W, H);
+    let hits = raycast::cast(&scene, W, H).unwrap();
     let (m, l) = (scene.reference_material(), scene.reference_lighting());
     let mut checked = 0;
     for (i, px) in img.iter().enumerate() {

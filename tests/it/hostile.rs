@@ -355,11 +355,8 @@ fn a_frame_of_coincident_triangles_is_refused_before_it_is_submitted() {
     let glb = coincident(200_000);
     let imported = import::load_bytes(&glb, "coincident.glb", Resources::None, None).unwrap();
     let scene = Scene::from_import(imported);
-    let area = cost::raster_area(&scene, 640, 480);
-    assert!(
-        area > phong_lab::render::renderer::MAX_FRAME_AREA,
-        "{area:e}"
-    );
+    let area = cost::frame_cost(&scene, 640, 480).total();
+    assert!(area > cost::CPU_FRAME_LIMIT, "{area:e}");
     let dir = scratch("coincident");
     let path = dir.join("coincident.glb");
     std::fs::write(&path, &glb).unwrap();
@@ -386,17 +383,19 @@ fn a_frame_of_coincident_triangles_is_refused_before_it_is_submitted() {
 fn ordinary_scenes_cost_far_less_than_the_limit() {
     use phong_lab::render::cost;
     use phong_lab::scene::{ModelChoice, Scene};
-    let limit = phong_lab::render::renderer::MAX_FRAME_AREA;
-    // The seed (800 triangles: every one is measured, no sampling): its
-    // rasterized area, back faces included, is a few times the pixels it
-    // covers at 640×480 (about 64,000, tests/reference.rs).
-    let seed = cost::raster_area(&Scene::seed(), 640, 480);
+    let limit = cost::CPU_FRAME_LIMIT;
+    // The seed (1,600 triangles, every one counted): its cost, back faces
+    // and 4 px a triangle included, is a few times the pixels it covers at
+    // 640×480 (about 64,000, tests/reference.rs).
+    let seed = cost::frame_cost(&Scene::seed(), 640, 480).total();
     assert!((64_000.0..4.0 * 64_000.0).contains(&seed), "{seed}");
-    // A fine procedural mesh at the largest bench size.
+    // A fine procedural mesh at the largest bench size: 261,120 triangles,
+    // so about 10⁶ of its 3.0·10⁶ are the 4 px a triangle. A 50th of a
+    // software rasterizer's limit (under a 5th of a second on lavapipe).
     let big = Scene::with_model(ModelChoice::Sphere { segments: 512 }).unwrap();
-    let area = cost::raster_area(&big, 1920, 1080);
+    let area = cost::frame_cost(&big, 1920, 1080).total();
     eprintln!("seed at 640×480: {seed:.0} px; 512-segment sphere at 1080p: {area:.3e} px");
-    assert!(area < limit / 100.0, "{area:e}");
+    assert!(area < limit / 50.0, "{area:e}");
 }
 
 #[test]
@@ -458,12 +457,9 @@ fn a_camera_inside_a_fine_mesh_is_not_refused() {
     // eye (nothing to draw), a ring crosses the eye plane.
     let mut s = Scene::with_model(ModelChoice::Sphere { segments: 256 }).unwrap();
     s.camera.eye = glam::Vec3::new(0.0, 0.0, 2.0);
-    let area = cost::raster_area(&s, 1920, 1080);
+    let area = cost::frame_cost(&s, 1920, 1080).total();
     eprintln!("inside the sphere: {area:.3e} px");
-    assert!(
-        area < phong_lab::render::renderer::MAX_FRAME_AREA,
-        "{area:e}"
-    );
+    assert!(area < cost::CPU_FRAME_LIMIT, "{area:e}");
 }
 
 #[test]

@@ -6,6 +6,7 @@
 mod common;
 
 mod bench;
+mod bounds;
 mod cli;
 mod expectations;
 mod gltf;

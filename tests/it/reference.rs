@@ -173,7 +173,7 @@ fn specular_peak_sits_at_the_analytic_mirror_point() {
 
     // The check has teeth: with R or V negated (either one; both give −R·V),
     // the same peak finder lands far from the mirror point.
-    let hits = raycast::cast(&scene, W, H);
+    let hits = raycast::cast(&scene, W, H).unwrap();
     let m = scene.reference_material();
     let flipped = (0..hits.hits.len()).map(|i| {
         let Some(s) = hits.surface(i) else { return 0.0 };
@@ -201,7 +201,7 @@ fn phong_renormalizes_interpolated_normals() {
     let mut scene = Scene::with_model(ModelChoice::Sphere { segments: 8 }).unwrap();
     scene.shading = Shading::Phong;
     let gpu = common::render_coverage(ctx, &scene, W, H);
-    let hits = raycast::cast(&scene, W, H);
+    let hits = raycast::cast(&scene, W, H).unwrap();
     let (m, l) = (scene.reference_material(), scene.reference_lighting());
     let good = compare(
         &gpu,
