@@ -194,6 +194,16 @@ pub fn all() -> Vec<HardCase> {
             },
         },
         HardCase {
+            name: "tiny normals",
+            expect: "normals 10⁻²⁵ long still have a direction: lit as unit normals (their square would underflow f32)",
+            build: || {
+                let s = sphere(32)?;
+                let mut m = (**s.mesh()).clone();
+                m.normals.iter_mut().for_each(|n| *n *= 1e-25);
+                Ok(with_mesh(s, m))
+            },
+        },
+        HardCase {
             name: "cancelling normals",
             expect: "vertex normals alternate +z and −z: the interpolated normal passes through 0; no NaN",
             build: || {

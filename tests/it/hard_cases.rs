@@ -339,6 +339,30 @@ fn zero_length_normals_give_ambient_only() {
     });
 }
 
+/// The largest |GPU − reference| over pixels both cover, in intensity units.
+fn max_error(gpu: &CoverageImage, reference: &CoverageImage) -> f64 {
+    compare(gpu, reference).shading.max / 255.0
+}
+
+#[test]
+fn tiny_normals_match_the_reference_at_every_pixel() {
+    // The WGSL's safe_normalize against its f64 mirror, every pixel (p99
+    // would let a guard that drops a few pixels through): a threshold
+    // raised past 10⁻²⁵, or a square taken before the scaling, shows here;
+    // and a normal with no direction at all gives the reference's ambient.
+    // Flat lights the face's own normal, so the vertex normals' length
+    // doesn't reach it (and a pixel on an edge may see the neighbouring face).
+    for name in ["tiny normals", "zero-length normals"] {
+        each_scheme(name, |shading, scene, img| {
+            if shading == Shading::Flat {
+                return;
+            }
+            let e = max_error(img, &reference(scene));
+            assert!(e <= RAW_TOLERANCE, "{name} ({}): max error {e:.2e}", shading.name());
+        });
+    }
+}
+
 #[test]
 fn cancelling_normals_match_the_reference() {
     assert_matches_reference("cancelling normals", RAW_TOLERANCE);
