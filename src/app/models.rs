@@ -36,8 +36,12 @@ impl PhongApp {
         let scene = match self.resolve_pending_link(&imported) {
             Some(scene) => scene,
             None => {
-                if self.view.smooth_normals {
-                    imported.smooth();
+                if self.view.smooth_normals
+                    && let Err(e) = imported.smooth()
+                {
+                    // Past the budget: say so, keep the scene on screen.
+                    self.readout.error = Some(format!("{name}: {e}"));
+                    return;
                 }
                 let shading = self.scene.shading;
                 let mut scene = Scene::from_import(imported);

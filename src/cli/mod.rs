@@ -564,8 +564,8 @@ impl SceneArgs {
     /// A resolver's refusal, named by the flag that set the value.
     fn flag_error_of(&self, e: ResolveError) -> CliError {
         match e {
-            ResolveError::State(StateError::Scene(source)) => source.into(),
-            ResolveError::State(StateError::Camera(source)) => CliError::Scene {
+            ResolveError::State(StateError::Scene { error, .. }) => error.into(),
+            ResolveError::State(StateError::Camera { error: source, .. }) => CliError::Scene {
                 flag: "--camera-eye/--camera-target/--fov",
                 source: SceneError {
                     field: Field::Camera,
@@ -652,7 +652,7 @@ impl SceneArgs {
             SceneName::File(path) => {
                 let mut imported = import::load_file(path, self.gltf_scene)?;
                 if self.smooth_normals {
-                    imported.smooth();
+                    imported.smooth()?;
                 }
                 say_notes(path, &imported);
                 let scene = Scene::from_import(imported);

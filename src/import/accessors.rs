@@ -176,6 +176,8 @@ pub(super) struct Placement {
     pub(super) world: Mat4,
     pub(super) node: usize,
     pub(super) mesh: usize,
+    /// The mesh's default morph weights here ([`super::morph::default_weights`]).
+    pub(super) weights: Vec<f32>,
 }
 
 /// One primitive's attributes, read and checked; shared with every other
@@ -371,4 +373,66 @@ where
         T::U16 => quantized!(u16, 65535.0),
         T::U32 => return None,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// One-element VEC3 accessors over `data`: (component type, normalized,
+    /// byte offset) each.
+    fn document(kinds: &[(u32, bool, usize)], len: usize) -> gltf::Document {
+        let views: Vec<_> = kinds
+            .iter()
+            .map(|&(_, _, at)| serde_json::json!({"buffer": 0, "byteOffset": at, "byteLength": 6}))
+            .collect();
+        let accessors: Vec<_> = kinds
+            .iter()
+            .enumerate()
+            .map(|(i, &(t, normalized, _))| {
+                serde_json::json!({"bufferView": i, "componentType": t, "normalized": normalized,
+                    "count": 1, "type": "VEC3"})
+            })
+            .collect();
+        let json = serde_json::json!({"asset": {"version": "2.0"},
+            "buffers": [{"byteLength": len}], "bufferViews": views, "accessors": accessors});
+        let root: gltf::json::Root = serde_json::from_value(json).unwrap();
+        gltf::Document::from_json_without_validation(root)
+    }
+
+    #[test]
+    fn normalized_integers_read_their_end_points_exactly() {
+        // glTF 2.0 §3.11: a normalized signed c reads max(c / (2ⁿ⁻¹ − 1), −1),
+        // an unsigned one c / (2ⁿ − 1). So ±32767 and ±127 are exactly ±1,
+        // and −32768 and −128 clamp to −1 (dividing by 2ⁿ⁻¹ instead, or not
+        // clamping, misses by 3·10⁻⁵ or more: exact equality catches both).
+        let mut data = Vec::new();
+        for c in [32767i16, -32767, -32768] {
+            data.extend(c.to_le_bytes());
+        }
+        data.extend([127u8, (-127i8) as u8, (-128i8) as u8, 0]);
+        data.extend([0xff, 0xff, 0, 0, 0, 0]);
+        const I16: u32 = 5122;
+        const I8: u32 = 5120;
+        const U16: u32 = 5123;
+        let doc = document(
+            &[
+                (I16, true, 0),
+                (I8, true, 6),
+                (U16, true, 10),
+                (I16, false, 0),
+            ],
+            data.len(),
+        );
+        let buffers: Vec<Bytes> = vec![Arc::new(data)];
+        let read = |i: usize| {
+            let a = doc.accessors().nth(i).unwrap();
+            read_vec3(&a, &buffers).unwrap()[0]
+        };
+        assert_eq!(read(0), Vec3::new(1.0, -1.0, -1.0));
+        assert_eq!(read(1), Vec3::new(1.0, -1.0, -1.0));
+        assert_eq!(read(2), Vec3::new(1.0, 0.0, 0.0));
+        // Not normalized: the integers as they are.
+        assert_eq!(read(3), Vec3::new(32767.0, -32767.0, -32768.0));
+    }
 }

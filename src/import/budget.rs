@@ -89,10 +89,12 @@ pub(super) fn plan(
     let mut triangles: u64 = 0;
     // One textured primitive gives every vertex of the mesh coordinates.
     let textured = scene_primitives(scene).any(|p| texture_set(&p).is_some());
+    let mut morph_peak: u64 = 0;
     let mut stack: Vec<gltf::Node> = scene.nodes().collect();
     while let Some(node) = stack.pop() {
         stack.extend(node.children());
         let Some(mesh) = node.mesh() else { continue };
+        let weights = super::morph::default_weights(&node, &mesh);
         for prim in mesh.primitives() {
             let Some(position) = prim.get(&gltf::Semantic::Positions) else {
                 continue; // Refused with its name when it is read.
@@ -122,21 +124,16 @@ pub(super) fn plan(
                 texcoords.clone(),
                 prim.indices(),
             ];
-            for a in used.into_iter().flatten() {
-                if decoded.insert(a.index()) {
-                    let count = element_count(doc, &a);
-                    // Decoded as f32 ×3 (attributes), ×2 (texture
-                    // coordinates) or u32 (indices).
-                    let each = match a.dimensions() {
-                        gltf::accessor::Dimensions::Scalar => 4,
-                        gltf::accessor::Dimensions::Vec2 => 8,
-                        _ => 12,
-                    };
-                    budget.spend(count.saturating_mul(each), || {
-                        format!("accessor {} ({count} elements)", a.index())
-                    })?;
-                }
+            // Morph targets at the default weights: their displacements,
+            // decoded once, and one instance's morphed copy at a time.
+            let targets = super::morph::weighted(&prim, &weights);
+            let displacements = targets
+                .iter()
+                .flat_map(|(t, _)| super::morph::displacement_accessors(&prim, t));
+            for a in used.into_iter().flatten().chain(displacements) {
+                spend_decoded(doc, &a, &mut decoded, budget)?;
             }
+            morph_peak = morph_peak.max(super::morph::morph_bytes(&prim, &weights, vertices));
             // A Draco stream: the decoder's own copy of what it decodes.
             if let Some(d) = draco.get(&(mesh.index(), prim.index()))
                 && draco_counted.insert((mesh.index(), prim.index()))
@@ -172,5 +169,30 @@ pub(super) fn plan(
             })?;
         }
     }
-    Ok(())
+    budget.spend(morph_peak, || {
+        "the morphed copy of a primitive at its default weights".into()
+    })
+}
+
+/// Counts accessor `a` decoded, once per load (`decoded` holds those
+/// counted): as f32 ×3 (attributes, morph displacements), ×2 (texture
+/// coordinates) or u32 (indices).
+fn spend_decoded(
+    doc: &gltf::Document,
+    a: &gltf::Accessor,
+    decoded: &mut HashSet<usize>,
+    budget: &mut Budget,
+) -> Result<(), Invalid> {
+    if !decoded.insert(a.index()) {
+        return Ok(());
+    }
+    let count = element_count(doc, a);
+    let each = match a.dimensions() {
+        gltf::accessor::Dimensions::Scalar => 4,
+        gltf::accessor::Dimensions::Vec2 => 8,
+        _ => 12,
+    };
+    budget.spend(count.saturating_mul(each), || {
+        format!("accessor {} ({count} elements)", a.index())
+    })
 }

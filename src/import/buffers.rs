@@ -1,30 +1,39 @@
 //! Buffers: the GLB chunk, `data:` URIs, files beside a `.gltf` (confined to
 //! its folder, [`super::read`]), and meshopt-compressed views decoded.
+//!
+//! Every buffer's bytes are held once: a decoded `Vec` is moved into its
+//! [`Bytes`], never copied, so what the budget counts is what is held (a
+//! copy made while the first still lived was uncounted: issue 24, item 7).
 
 use super::*;
 
 /// One buffer's bytes. Buffers that name the same source share them: the
-/// GLB chunk is never copied, and an external file is read once.
-pub(super) type Bytes = Arc<[u8]>;
+/// GLB chunk is never copied, and an external file is read once. An `Arc`
+/// of the `Vec` itself, so that making one moves the bytes instead of
+/// copying them (`Arc<[u8]>::from(Vec)` copies).
+pub(super) type Bytes = Arc<Vec<u8>>;
 
 /// The buffers' bytes, each source read once and every byte counted against
 /// the load's budget before it is read or decoded.
 pub(super) fn load_buffers(
     doc: &gltf::Document,
-    blob: Option<&[u8]>,
+    blob: Option<Vec<u8>>,
     file: &str,
     resources: &Resources,
     budget: &mut Budget,
     compression: &Compression,
 ) -> Result<Vec<Bytes>, LoadError> {
     let invalid = invalid_in(file);
-    let blob: Option<Bytes> = blob.map(Arc::from);
+    let blob: Option<Bytes> = blob.map(Arc::new);
     if let Some(b) = &blob {
         budget
             .spend(b.len() as u64, || "the GLB binary chunk".into())
             .map_err(|e| invalid(e.0))?;
     }
-    let mut files: HashMap<std::path::PathBuf, Bytes> = HashMap::new();
+    let mut files = Files {
+        read: HashMap::new(),
+        wanted: declared_lengths(doc, resources, compression),
+    };
     let mut out = Vec::new();
     let mut placeholders: Vec<(usize, Vec<u8>)> = Vec::new();
     for b in doc.buffers() {
@@ -40,7 +49,7 @@ pub(super) fn load_buffers(
                 })
                 .map_err(|e| invalid(e.0))?;
             placeholders.push((b.index(), vec![0; len as usize]));
-            out.push(Bytes::from(Vec::new()));
+            out.push(Bytes::default());
             continue;
         }
         let data = match b.source() {
@@ -51,18 +60,11 @@ pub(super) fn load_buffers(
                 ))
             })?,
             gltf::buffer::Source::Uri(uri) => match uri.strip_prefix("data:") {
-                Some(rest) => Arc::from(
+                Some(rest) => Arc::new(
                     data_uri(rest, &format!("buffer {}", b.index()), budget)
                         .map_err(|e| invalid(e.0))?,
                 ),
-                None => external(
-                    uri,
-                    &format!("buffer {}", b.index()),
-                    file,
-                    resources,
-                    budget,
-                    &mut files,
-                )?,
+                None => external_buffer(uri, b.index(), file, resources, budget, &mut files)?,
             },
         };
         if (data.len() as u64) < b.length() as u64 {
@@ -79,9 +81,74 @@ pub(super) fn load_buffers(
         decode_view(doc, c, &out, &mut placeholders).map_err(|e| invalid(e.0))?;
     }
     for (i, data) in placeholders {
-        out[i] = Bytes::from(data);
+        // Moved, not copied: the decoded bytes are held once.
+        out[i] = Arc::new(data);
     }
     Ok(out)
+}
+
+/// The external files buffers name: those read so far, and how many bytes
+/// of each the buffers that name it declare (the most of them).
+pub(super) struct Files {
+    pub(super) read: HashMap<std::path::PathBuf, Bytes>,
+    pub(super) wanted: HashMap<std::path::PathBuf, u64>,
+}
+
+/// For each external file a buffer names, the most bytes any buffer naming
+/// it declares: the file is read once, up to that, however long it is. A
+/// URI that does not resolve is left out here and refused with its name
+/// when its buffer is read.
+pub(super) fn declared_lengths(
+    doc: &gltf::Document,
+    resources: &Resources,
+    compression: &Compression,
+) -> HashMap<std::path::PathBuf, u64> {
+    let mut wanted = HashMap::new();
+    let Resources::Dir(dir) = resources else {
+        return wanted;
+    };
+    for b in doc.buffers() {
+        if compression.placeholders.contains(&b.index()) {
+            continue;
+        }
+        if let gltf::buffer::Source::Uri(uri) = b.source()
+            && !uri.starts_with("data:")
+            && let Ok(path) = read::confined(dir, uri)
+        {
+            let most = wanted.entry(path).or_insert(0u64);
+            *most = (*most).max(b.length() as u64);
+        }
+    }
+    wanted
+}
+
+/// Buffer `index`'s external file: read once, at most the bytes the
+/// buffers naming it declare ([`declared_lengths`]), counted before it is read.
+pub(super) fn external_buffer(
+    uri: &str,
+    index: usize,
+    file: &str,
+    resources: &Resources,
+    budget: &mut Budget,
+    files: &mut Files,
+) -> Result<Bytes, LoadError> {
+    let what = format!("buffer {index}");
+    let (path, io) = confine(uri, &what, file, resources)?;
+    if let Some(bytes) = files.read.get(&path) {
+        return Ok(bytes.clone());
+    }
+    let declared = files.wanted.get(&path).copied().unwrap_or(0);
+    if declared > MAX_FILE_BYTES {
+        return Err(io(format!(
+            "its buffers declare {declared} bytes, more than the {MAX_FILE_BYTES} read of a file"
+        )));
+    }
+    budget
+        .spend(declared, || what.clone())
+        .map_err(|e| io(e.0))?;
+    let bytes: Bytes = Arc::new(read::read_prefix(&path, declared).map_err(|e| io(e.to_string()))?);
+    files.read.insert(path, bytes.clone());
+    Ok(bytes)
 }
 
 /// Decodes one compressed view into its placeholder parent (a view whose
@@ -163,16 +230,17 @@ pub(super) fn data_uri(rest: &str, what: &str, budget: &mut Budget) -> Result<Ve
         .map_err(|e| Invalid(format!("{what}: data URI is not valid base64: {e}")))
 }
 
-/// An external buffer or image (`what`): confined to the model's folder, a
-/// regular file, read once however many buffers name it, within the budget.
-pub(super) fn external(
+/// Makes [`LoadError::Io`]s about reading `what` (`uri`).
+pub(super) type IoError = Box<dyn Fn(String) -> LoadError>;
+
+/// The path `uri` names beside the model (confined to its folder), and a
+/// maker of errors about reading it as `what`.
+pub(super) fn confine(
     uri: &str,
     what: &str,
     file: &str,
     resources: &Resources,
-    budget: &mut Budget,
-    files: &mut HashMap<std::path::PathBuf, Bytes>,
-) -> Result<Bytes, LoadError> {
+) -> Result<(std::path::PathBuf, IoError), LoadError> {
     let Resources::Dir(dir) = resources else {
         return Err(LoadError::Invalid {
             file: file.to_string(),
@@ -182,15 +250,26 @@ pub(super) fn external(
             ),
         });
     };
-    let io = |reason: String| LoadError::Io {
-        file: file.to_string(),
-        what: format!("{what} ({})", printable(uri)),
+    let (file, what) = (file.to_string(), format!("{what} ({})", printable(uri)));
+    let io: IoError = Box::new(move |reason: String| LoadError::Io {
+        file: file.clone(),
+        what: what.clone(),
         reason,
-    };
+    });
     let path = read::confined(dir, uri).map_err(|e| io(e.to_string()))?;
-    if let Some(bytes) = files.get(&path) {
-        return Ok(bytes.clone());
-    }
+    Ok((path, io))
+}
+
+/// An external image (`what`): confined to the model's folder, a regular
+/// file, read whole within the budget (an image declares no length).
+pub(super) fn external(
+    uri: &str,
+    what: &str,
+    file: &str,
+    resources: &Resources,
+    budget: &mut Budget,
+) -> Result<Bytes, LoadError> {
+    let (path, io) = confine(uri, what, file, resources)?;
     let limit = MAX_FILE_BYTES.min(budget.left());
     let bytes: Bytes = match read::read_regular(&path, limit) {
         Err(read::ReadError::TooLarge(_)) if limit < MAX_FILE_BYTES => {
@@ -199,11 +278,10 @@ pub(super) fn external(
                 budget.limit
             )));
         }
-        other => Arc::from(other.map_err(|e| io(e.to_string()))?),
+        other => Arc::new(other.map_err(|e| io(e.to_string()))?),
     };
     budget
         .spend(bytes.len() as u64, || what.to_string())
         .map_err(|e| io(e.0))?;
-    files.insert(path, bytes.clone());
     Ok(bytes)
 }

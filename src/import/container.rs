@@ -115,12 +115,17 @@ pub(super) fn integral_floats_to_integers(value: &mut serde_json::Value) {
 /// The JSON as the spec reads it, in the form gltf-json's types accept:
 /// integral numbers as integers, and no animations (phong-lab draws the
 /// rest pose; a channel may lack its `node`, which the spec allows and
-/// gltf-json's types do not).
-pub(super) fn normalize(value: &mut serde_json::Value) {
+/// gltf-json's types do not). Returns how many animations were removed,
+/// for the load's notes.
+pub(super) fn normalize(value: &mut serde_json::Value) -> usize {
     integral_floats_to_integers(value);
-    if let Some(root) = value.as_object_mut() {
-        root.remove("animations");
-    }
+    let removed = value
+        .as_object_mut()
+        .and_then(|root| root.remove("animations"));
+    removed
+        .as_ref()
+        .and_then(|a| a.as_array())
+        .map_or(0, Vec::len)
 }
 
 /// What gltf-json's validation reports that the glTF 2.0 spec allows, or
@@ -190,11 +195,12 @@ pub(super) fn container(bytes: &[u8]) -> Result<Chunks<'_>, ContainerError> {
 
 /// Parses the JSON (and GLB container), normalizes it ([`normalize`]),
 /// runs phong-lab's own checks, then validates it with the gltf crate's
-/// rules less what the spec allows.
+/// rules less what the spec allows. Also returns how many animations the
+/// file has (they are not played, and not in the document).
 pub(super) fn parse_document(
     bytes: &[u8],
     file: &str,
-) -> Result<(gltf::Gltf, Compression), LoadError> {
+) -> Result<(gltf::Gltf, Compression, usize), LoadError> {
     let parse = |reason: String| LoadError::Parse {
         file: file.to_string(),
         reason,
@@ -204,7 +210,7 @@ pub(super) fn parse_document(
     let mut value: serde_json::Value =
         serde_json::from_slice(&text).map_err(|e| parse(format!("JSON error: {e}")))?;
     drop(text);
-    normalize(&mut value);
+    let animations = normalize(&mut value);
     check_raw_indices(&value).map_err(|e| invalid(e.0))?;
     let compression =
         Compression::of(&value, bytes.starts_with(b"glTF")).map_err(|e| invalid(e.0))?;
@@ -223,7 +229,7 @@ pub(super) fn parse_document(
         document: gltf::Document::from_json_without_validation(json),
         blob,
     };
-    Ok((gltf, compression))
+    Ok((gltf, compression, animations))
 }
 
 /// Checks that the nodes form a forest (each node has at most one parent,

@@ -38,7 +38,9 @@ pub struct DracoError(pub String);
 /// than `max_bytes` (the accessors' declared sizes, which the load's budget
 /// counted), and one that decodes to other counts than `points` and
 /// `triangles` before anything is read out of it. `wanted` gives each
-/// attribute's name, id and components.
+/// attribute's name, id and components: its accessor's, which the stream's
+/// attribute must have too (a 2-component POSITION is refused, never
+/// padded with z = 0).
 pub fn decode(
     bytes: &[u8],
     wanted: &[(String, u32, usize)],
@@ -85,6 +87,12 @@ pub fn decode(
                 "{name} names Draco attribute {id}, which the stream lacks"
             ))
         })?;
+        if usize::from(a.num_components()) != *components {
+            return Err(DracoError(format!(
+                "{name} is Draco attribute {id} of {} component(s), but its accessor has {components}",
+                a.num_components()
+            )));
+        }
         let mut values = a.read_f32s(n, *components);
         if a.normalized() {
             let max = match a.data_type() {

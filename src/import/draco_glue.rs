@@ -93,9 +93,18 @@ pub(super) fn decode_draco(
     let mut wanted = Vec::new();
     let mut targets = Vec::new();
     for (semantic, accessor) in prim.attributes() {
-        let Some((n, components)) = draco_name(&semantic) else {
+        let Some(n) = draco_name(&semantic) else {
             continue;
         };
+        // The accessor's shape, which the stream's attribute must match.
+        let components = accessor.dimensions().multiplicity();
+        if matches!(semantic, S::TexCoords(_)) && components != 2 {
+            return Err(invalid(format!(
+                "{n} accessor {} is {:?}; glTF requires VEC2",
+                accessor.index(),
+                accessor.dimensions()
+            )));
+        }
         if accessor.count() != points {
             return Err(invalid(format!(
                 "{n} accessor {} has {} elements, but POSITION has {points}",
@@ -105,7 +114,7 @@ pub(super) fn decode_draco(
         }
         if let Some((_, id)) = d.attributes.iter().find(|(a, _)| *a == n) {
             wanted.push((n, *id, components));
-            targets.push((semantic, accessor.index()));
+            targets.push((semantic, accessor.index(), components));
         }
     }
     let counts = (points as u64, index.count() as u64 / 3);
@@ -118,21 +127,29 @@ pub(super) fn decode_draco(
             index.count()
         )));
     }
-    for ((semantic, accessor), (n, values)) in targets.into_iter().zip(out.attributes) {
+    for ((semantic, accessor, components), (n, values)) in targets.into_iter().zip(out.attributes) {
         if values.iter().any(|v| !v.is_finite()) {
             return Err(invalid(format!("its Draco {n} holds NaN or Inf")));
         }
+        // POSITION and NORMAL are Vec3 and TEXCOORD_n Vec2
+        // (check_attribute_types), COLOR_0 Vec3 or Vec4 (alpha unused).
         match semantic {
             S::Positions | S::Normals => {
                 let v = values.chunks_exact(3).map(Vec3::from_slice).collect();
                 decoded.vec3.insert(accessor, Arc::new(v));
             }
             S::Colors(_) => {
-                let v = values.chunks_exact(4).map(Vec3::from_slice).collect();
+                let v = values
+                    .chunks_exact(components)
+                    .map(Vec3::from_slice)
+                    .collect();
                 decoded.colors.insert(accessor, Arc::new(v));
             }
             _ => {
-                let v = values.chunks_exact(2).map(Vec2::from_slice).collect();
+                let v = values
+                    .chunks_exact(components)
+                    .map(Vec2::from_slice)
+                    .collect();
                 decoded.vec2.insert(accessor, Arc::new(v));
             }
         }
@@ -141,15 +158,14 @@ pub(super) fn decode_draco(
     Ok(())
 }
 
-/// The glTF attribute names phong-lab reads from a Draco stream, with the
-/// components it reads of each.
-pub(super) fn draco_name(s: &gltf::Semantic) -> Option<(String, usize)> {
+/// The glTF attribute names phong-lab reads from a Draco stream.
+pub(super) fn draco_name(s: &gltf::Semantic) -> Option<String> {
     use gltf::Semantic as S;
     match s {
-        S::Positions => Some(("POSITION".to_string(), 3)),
-        S::Normals => Some(("NORMAL".to_string(), 3)),
-        S::Colors(0) => Some(("COLOR_0".to_string(), 4)),
-        S::TexCoords(n) => Some((format!("TEXCOORD_{n}"), 2)),
+        S::Positions => Some("POSITION".to_string()),
+        S::Normals => Some("NORMAL".to_string()),
+        S::Colors(0) => Some("COLOR_0".to_string()),
+        S::TexCoords(n) => Some(format!("TEXCOORD_{n}")),
         _ => None,
     }
 }

@@ -75,12 +75,13 @@ pub(super) fn flatten(
             )));
         }
         if let Some(mesh) = node.mesh() {
+            let at = Placement {
+                world: mesh_world(&node, world, out),
+                node: node.index(),
+                mesh: mesh.index(),
+                weights: super::morph::default_weights(&node, &mesh),
+            };
             for prim in mesh.primitives() {
-                let at = Placement {
-                    world,
-                    node: node.index(),
-                    mesh: mesh.index(),
-                };
                 add_primitive(out, &prim, buffers, &mut decoded, &at, file)?;
                 out.specular = out.specular.or_else(|| specular_of(&prim));
             }
@@ -93,6 +94,18 @@ pub(super) fn flatten(
         }
     }
     Ok((raw_lights, decoded.texture))
+}
+
+/// Where `node`'s mesh is drawn: at the node's `world` transform, except a
+/// skinned mesh. glTF 2.0 §3.7.3 applies only the joints' transforms to
+/// one, ignoring its node's; phong-lab does not apply the joints, so it
+/// draws the bind pose, the positions as the file gives them (noted).
+fn mesh_world(node: &gltf::Node, world: Mat4, out: &mut Imported) -> Mat4 {
+    if node.skin().is_none() {
+        return world;
+    }
+    out.left_out.skinned += 1;
+    Mat4::IDENTITY
 }
 
 pub(super) fn add_primitive(
@@ -125,6 +138,10 @@ pub(super) fn add_primitive(
     check_attribute_types(prim).map_err(|e| invalid(e.0))?;
     decode_draco(prim, at.mesh, buffers, decoded, &invalid)?;
     let a = read_attributes(prim, buffers, decoded, &invalid)?;
+    if prim.morph_targets().next().is_some() {
+        out.left_out.morphed += 1;
+    }
+    let a = super::morph::morph(prim, a, &at.weights, buffers, decoded, &invalid)?;
     let triangles = triangulate(mode, &a.indices);
     if out.mesh.triangle_count() + triangles.len() > MAX_TRIANGLES {
         return Err(invalid(format!(

@@ -644,6 +644,39 @@ mod tests {
     }
 
     #[test]
+    fn the_quaternion_filter_puts_each_component_where_the_spec_says() {
+        // Stored (2048, −1024, 512, 4093): 4093 | 3 = 4095 is the scale and
+        // 4093 & 3 = 1 the index of the largest component (y), so the three
+        // stored values are z, w, x in that order (the spec's "(i + 1) % 4"
+        // onward, as meshoptimizer's decodeFilterQuat writes them). By hand:
+        // each is v / 4095 · √½, e.g. 2048 / 4095 · 0.7071068 = 0.353640,
+        // · 32767 = 11587.7 → 11588; −1024 → −5794; 512 → 2897; and the
+        // largest is √(1 − x² − y² − z²) = 0.914252 · 32767 = 29957.3 →
+        // 29957. None lies near a .5, so f32 rounding cannot move one.
+        let mut q = [0u8; 8];
+        for (i, v) in [2048i16, -1024, 512, 4093].into_iter().enumerate() {
+            q[2 * i..2 * i + 2].copy_from_slice(&v.to_le_bytes());
+        }
+        quaternion(&mut q);
+        let got: Vec<i16> = q
+            .chunks_exact(2)
+            .map(|c| i16::from_le_bytes([c[0], c[1]]))
+            .collect();
+        assert_eq!(got, [2897, 29957, 11588, -5794]);
+        // Largest component last (index 3): the stored three are x, y, z.
+        let mut q = [0u8; 8];
+        for (i, v) in [2048i16, -1024, 512, 4095].into_iter().enumerate() {
+            q[2 * i..2 * i + 2].copy_from_slice(&v.to_le_bytes());
+        }
+        quaternion(&mut q);
+        let got: Vec<i16> = q
+            .chunks_exact(2)
+            .map(|c| i16::from_le_bytes([c[0], c[1]]))
+            .collect();
+        assert_eq!(got, [11588, -5794, 2897, 29957]);
+    }
+
+    #[test]
     fn malformed_streams_are_errors_not_panics() {
         let mut out = vec![0u8; 64 * 4];
         for src in [

@@ -28,7 +28,7 @@ use std::sync::Arc;
 use base64::Engine as _;
 use glam::{Mat3, Mat4, Vec2, Vec3};
 
-use crate::scene::{Light, LightKind, Mesh, Scene, seed};
+use crate::scene::{Framing, Light, LightKind, Mesh, Scene, seed};
 
 mod accessors;
 mod budget;
@@ -41,6 +41,7 @@ mod flatten;
 mod materials;
 mod mesh_ops;
 pub mod meshopt;
+mod morph;
 pub mod read;
 pub mod resolve;
 mod texture;
@@ -56,7 +57,7 @@ use materials::*;
 use texture::*;
 
 pub use extensions::{EXTENSIONS, Extension, SUPPORTED_REQUIRED_EXTENSIONS};
-pub use mesh_ops::smooth_normals;
+pub use mesh_ops::{smooth_cost, smooth_normals};
 
 /// Largest file or external buffer read (bytes).
 pub const MAX_FILE_BYTES: u64 = 1 << 30;
@@ -83,19 +84,10 @@ pub const LOAD_BUDGET: u64 = if cfg!(target_arch = "wasm32") {
     3 << 30
 };
 
-/// Text from a file, safe for a terminal: control characters (escape
-/// sequences among them) are written as `\u{…}`.
-pub fn printable(s: &str) -> String {
-    s.chars()
-        .flat_map(|c| {
-            if c.is_control() {
-                c.escape_unicode().collect::<Vec<_>>()
-            } else {
-                vec![c]
-            }
-        })
-        .collect()
-}
+/// Text from a file, safe for a terminal: the one quoting helper every
+/// message uses ([`crate::scene::quote`]), which writes control and bidi
+/// characters as `\u{…}` and cuts a text past a message's length.
+pub use crate::scene::quote::printable;
 
 /// Makes [`LoadError::Invalid`]s about `file`.
 fn invalid_in(file: &str) -> impl Fn(String) -> LoadError + '_ {
@@ -169,16 +161,69 @@ pub struct Imported {
     /// The base-colour texture that is drawn as white because no image of
     /// it is PNG or JPEG (its only image is in an extension's format).
     pub texture_undecodable: Option<usize>,
+    /// What the file has that is not drawn (for [`Imported::notes`]).
+    pub left_out: LeftOut,
     /// The bytes the load counted against [`LOAD_BUDGET`] before allocating.
     pub budgeted_bytes: u64,
+    /// The budget the load was counted against ([`LOAD_BUDGET`], or the
+    /// limit given to [`load_bytes_within`]): [`Imported::smooth`] counts
+    /// against it too.
+    pub budget_limit: u64,
+    /// The file, as errors name it.
+    pub name: String,
     /// The file, by size and content (what a link names it by).
     pub source: crate::scene::FileId,
+}
+
+/// What a file has that phong-lab draws without, counted for the notes.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct LeftOut {
+    /// Animations: none is played, the rest pose is drawn.
+    pub animations: usize,
+    /// Cameras: the view is framed on the model instead.
+    pub cameras: usize,
+    /// Instances of skinned meshes, drawn in their bind pose.
+    pub skinned: usize,
+    /// Primitive instances with morph targets, drawn at their default weights.
+    pub morphed: usize,
+}
+
+impl LeftOut {
+    /// One note per kind left out.
+    fn notes(&self) -> impl Iterator<Item = String> {
+        let LeftOut {
+            animations,
+            cameras,
+            skinned,
+            morphed,
+        } = *self;
+        [
+            (animations > 0).then(|| {
+                format!("{animations} animation(s) are not played: the rest pose is drawn")
+            }),
+            (cameras > 0).then(|| {
+                format!("{cameras} camera(s) of the file are not used: the view is framed on the model")
+            }),
+            (skinned > 0).then(|| {
+                format!(
+                    "{skinned} skinned mesh instance(s) are drawn in their bind pose: the skin's joints are not applied, and the mesh's own node transform is ignored as glTF §3.7.3 says"
+                )
+            }),
+            (morphed > 0).then(|| {
+                format!(
+                    "{morphed} primitive(s) with morph targets are drawn at their default weights only (morph animation is not played)"
+                )
+            }),
+        ]
+        .into_iter()
+        .flatten()
+    }
 }
 
 impl Imported {
     /// What the load left out or added, for the viewer to say (none if nothing).
     pub fn notes(&self) -> Option<String> {
-        let mut notes = Vec::new();
+        let mut notes: Vec<String> = self.left_out.notes().collect();
         if self.skipped_primitives > 0 {
             notes.push(format!(
                 "{} primitive(s) of points or lines are not drawn",
@@ -203,10 +248,23 @@ impl Imported {
     }
 
     /// Welds the mesh and gives it smooth normals ([`smooth_normals`]),
-    /// noting it in `source`.
-    pub fn smooth(&mut self) {
+    /// noting it in `source`; refused, the mesh unchanged, where what that
+    /// allocates ([`smooth_cost`]) would take the load past its budget.
+    pub fn smooth(&mut self) -> Result<(), LoadError> {
+        let mut budget = Budget {
+            limit: self.budget_limit,
+            spent: self.budgeted_bytes,
+        };
+        let vertices = self.mesh.positions.len();
+        budget
+            .spend(smooth_cost(&self.mesh), || {
+                format!("smoothing its normals ({vertices} vertices welded)")
+            })
+            .map_err(|e| invalid_in(&self.name)(e.0))?;
         self.mesh = smooth_normals(&self.mesh);
+        self.budgeted_bytes = budget.spent;
         self.source.smoothed = true;
+        Ok(())
     }
 }
 
@@ -296,7 +354,7 @@ fn load_inner(
             json.len()
         )));
     }
-    let (gltf, compression) = parse_document(bytes, file)?;
+    let (mut gltf, compression, animations) = parse_document(bytes, file)?;
     let doc = &gltf.document;
     check_required_extensions(doc).map_err(|e| invalid(e.0))?;
     let parent = check_hierarchy(doc).map_err(|e| invalid(e.0))?;
@@ -307,7 +365,7 @@ fn load_inner(
     plan(doc, &scene, &compression.draco, &mut budget).map_err(|e| invalid(e.0))?;
     let buffers = load_buffers(
         doc,
-        gltf.blob.as_deref(),
+        gltf.blob.take(),
         file,
         &resources,
         &mut budget,
@@ -325,7 +383,14 @@ fn load_inner(
         flat_normals_added: false,
         textures_ignored: 0,
         texture_undecodable: None,
+        left_out: LeftOut {
+            animations,
+            cameras: doc.cameras().count(),
+            ..LeftOut::default()
+        },
         budgeted_bytes: 0,
+        budget_limit: limit,
+        name: file.to_string(),
         source: crate::scene::FileId::of(bytes),
     };
     let (raw_lights, texture) = flatten(&scene, &buffers, file, &mut out, compression.draco)?;
@@ -336,6 +401,9 @@ fn load_inner(
             out.skipped_primitives
         )));
     }
+    // Refused here, naming the model's extent, not later as a camera or
+    // light flag the user never gave (issue 24 item 17).
+    crate::scene::Framing::of(out.mesh.bounds()).map_err(|e| invalid(e.to_string()))?;
     if let Some(index) = texture {
         out.mesh.texture =
             load_texture(doc, index, &buffers, file, &resources, &mut budget)?.map(Arc::new);
@@ -359,19 +427,18 @@ impl Scene {
         if let Some(ks) = imported.specular {
             s.material.ks = ks;
         }
-        let (centre, radius) = s.mesh().bounds().map_or((Vec3::ZERO, 1.0), |(lo, hi)| {
-            ((lo + hi) * 0.5, ((hi - lo).length() * 0.5).max(1e-6))
-        });
-        s.frame(centre, radius);
-        s.lights = if imported.lights.is_empty() {
+        // load_inner refused bounds no camera can frame; an Imported built
+        // by hand past them keeps the seed's camera and light.
+        let framing = Framing::of(s.mesh().bounds()).ok();
+        if let Some(f) = &framing {
+            s.frame(f);
+        }
+        if !imported.lights.is_empty() {
+            s.lights = imported.lights;
+        } else if let Some(f) = &framing {
             // The seed's light sits where it does for the torus' outer radius.
-            vec![Light::point(
-                centre + seed::LIGHT_POSITION / seed::OUTER_RADIUS * radius,
-                seed::light_color(),
-            )]
-        } else {
-            imported.lights
-        };
+            s.lights = vec![Light::point(f.light, seed::light_color())];
+        }
         s
     }
 }

@@ -80,6 +80,24 @@ pub fn read_regular(path: &Path, limit: u64) -> Result<Vec<u8>, ReadError> {
     Ok(bytes)
 }
 
+/// Reads at most the first `limit` bytes of a regular file (all of it if it
+/// is shorter): a buffer's file is read up to what its `byteLength`
+/// declares, however long the file is. The bytes are read into one
+/// allocation of that size, never grown past it.
+pub fn read_prefix(path: &Path, limit: u64) -> Result<Vec<u8>, ReadError> {
+    let file = open_nonblocking(path)?;
+    let metadata = file.metadata()?;
+    if !metadata.file_type().is_file() {
+        return Err(ReadError::NotRegular(kind(metadata.file_type())));
+    }
+    // The file's length bounds the allocation too (a byteLength may claim
+    // more than the file holds); a file that grows meanwhile is still cut.
+    let capacity = usize::try_from(limit.min(metadata.len())).unwrap_or(usize::MAX);
+    let mut bytes = Vec::with_capacity(capacity);
+    file.take(limit).read_to_end(&mut bytes)?;
+    Ok(bytes)
+}
+
 /// The path a buffer URI names inside `dir`, or why it would leave it.
 /// `uri` is percent-decoded here; nothing is opened.
 pub fn confined(dir: &Path, uri: &str) -> Result<PathBuf, ReadError> {
@@ -193,5 +211,24 @@ mod tests {
         // /proc files report a length of 0 and are not regular files to fstat either way.
         let status = read_regular(Path::new("/proc/self/status"), 8);
         assert!(status.is_err(), "{status:?}");
+    }
+
+    #[test]
+    fn a_prefix_read_stops_at_its_limit_and_at_the_file_s_end() {
+        let path = std::env::temp_dir().join(format!("phong-lab-prefix-{}", std::process::id()));
+        std::fs::write(&path, b"0123456789").unwrap();
+        let short = read_prefix(&path, 4).map_err(|e| e.to_string());
+        let whole = read_prefix(&path, 1 << 20).map_err(|e| e.to_string());
+        let _ = std::fs::remove_file(&path);
+        assert_eq!(short.as_deref(), Ok(&b"0123"[..]));
+        // Asked for more than the file holds: all of it, and no more
+        // allocated than it holds.
+        let whole = whole.unwrap();
+        assert_eq!(whole, b"0123456789");
+        assert!(whole.capacity() <= 10 + 32, "{}", whole.capacity());
+        assert!(matches!(
+            read_prefix(Path::new("/dev/zero"), 8),
+            Err(ReadError::NotRegular("a device"))
+        ));
     }
 }

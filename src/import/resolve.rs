@@ -58,7 +58,7 @@ pub fn resolve(state: &State, file: Option<GivenFile>) -> Result<Resolved, Resol
             let scene = match file.ok_or_else(|| ResolveError::NeedsFile(model.describe()))? {
                 GivenFile::Loaded(mut imported) => {
                     if id.smoothed {
-                        imported.smooth();
+                        imported.smooth()?;
                     }
                     Scene::from_import(imported)
                 }
@@ -83,7 +83,7 @@ pub fn builtin(index: usize, smoothed: bool) -> Result<Scene, ResolveError> {
         .ok_or(ResolveError::NoSuchAsset(index))?;
     let mut imported = load_bytes(bytes, name, Resources::None, None)?;
     if smoothed {
-        imported.smooth();
+        imported.smooth()?;
     }
     Ok(Scene::from_import(imported))
 }

@@ -45,8 +45,8 @@ pub(super) fn load_texture(
             .ok_or_else(|| invalid(format!("{what}: its view lies outside its buffer")))?,
         (None, Some(uri)) => {
             owned = match uri.strip_prefix("data:") {
-                Some(rest) => Arc::from(data_uri(rest, &what, budget).map_err(|e| invalid(e.0))?),
-                None => external(uri, &what, file, resources, budget, &mut HashMap::new())?,
+                Some(rest) => Arc::new(data_uri(rest, &what, budget).map_err(|e| invalid(e.0))?),
+                None => external(uri, &what, file, resources, budget)?,
             };
             &owned
         }
@@ -57,6 +57,13 @@ pub(super) fn load_texture(
         }
     };
     let sampling = sampling_of(&texture.sampler());
+    // What the decoder may hold besides the pixels (metadata among it), first:
+    // the pixels' own cost is checked against what is left after it.
+    budget
+        .spend(crate::scene::texture::DECODER_MARGIN, || {
+            format!("{what}'s decoder (its metadata and buffers)")
+        })
+        .map_err(|e| invalid(e.0))?;
     let t = crate::scene::texture::decode(bytes, sampling, budget.left())
         .map_err(|e| invalid(format!("{what}: {e}")))?;
     let (w, h) = t.size();
@@ -160,4 +167,45 @@ pub(super) fn texture_coordinates(
         )));
     }
     Ok(Some(uvs))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::texture::{Filter as F, Sampling, Wrap};
+
+    /// The sampling of a document whose only sampler is `sampler`.
+    fn sampling(sampler: serde_json::Value) -> Sampling {
+        let json = serde_json::json!({"asset": {"version": "2.0"}, "samplers": [sampler]});
+        let root: gltf::json::Root = serde_json::from_value(json).unwrap();
+        let doc = gltf::Document::from_json_without_validation(root);
+        sampling_of(&doc.samplers().next().unwrap())
+    }
+
+    #[test]
+    fn each_min_filter_maps_to_its_filter_and_mip_filter() {
+        // glTF 2.0 §5.26 (the GL enums): NEAREST and LINEAR sample level 0
+        // only (no mip filter); X_MIPMAP_Y filters X within a level and Y
+        // between levels.
+        for (min, filter, mipmaps) in [
+            (9728, F::Nearest, None),
+            (9729, F::Linear, None),
+            (9984, F::Nearest, Some(F::Nearest)),
+            (9985, F::Linear, Some(F::Nearest)),
+            (9986, F::Nearest, Some(F::Linear)),
+            (9987, F::Linear, Some(F::Linear)),
+        ] {
+            let s = sampling(serde_json::json!({"minFilter": min}));
+            assert_eq!((s.min, s.mipmaps), (filter, mipmaps), "minFilter {min}");
+            // The magnification filter is its own (the default here).
+            assert_eq!(s.mag, F::Linear, "minFilter {min}");
+        }
+        let s = sampling(serde_json::json!({"magFilter": 9728, "wrapS": 33071, "wrapT": 33648}));
+        assert_eq!(
+            (s.mag, s.wrap_u, s.wrap_v),
+            (F::Nearest, Wrap::ClampToEdge, Wrap::MirroredRepeat)
+        );
+        // No minFilter: glTF leaves it to the implementation; trilinear here.
+        assert_eq!(sampling(serde_json::json!({})), Sampling::default());
+    }
 }

@@ -12,13 +12,13 @@
 
 use std::fmt::Write as _;
 
-use super::Named;
-use super::state::{FileId, LightState, ModelRef, State, StateError, TERMS_EXPECTED, VERSION};
+use super::limits::{self, LimitError};
+use super::quote::Quoted;
+use super::state::{
+    FileId, LightState, ModelRef, Origin, State, StateError, TERMS_EXPECTED, VERSION, floats,
+};
+use super::{Field, Named, SceneError};
 use crate::model::Terms;
-
-fn floats(v: &[f32]) -> String {
-    v.iter().map(f32::to_string).collect::<Vec<_>>().join(",")
-}
 
 fn model(m: ModelRef) -> String {
     let smooth = |s: bool| if s { ":s" } else { "" };
@@ -110,6 +110,7 @@ struct Value<'a> {
 impl Value<'_> {
     fn bad(&self, expected: &'static str) -> StateError {
         StateError::BadValue {
+            origin: Origin::Link,
             key: self.key.into(),
             value: self.text.into(),
             expected,
@@ -157,13 +158,13 @@ impl Value<'_> {
             ["seed"] if !smoothed => ModelRef::Seed,
             ["edited"] if !smoothed => ModelRef::Edited,
             ["sphere", n] if !smoothed => ModelRef::Sphere {
-                segments: num(n)? as u32,
+                segments: segments(num(n)?)?,
             },
             ["torus", n] if !smoothed => ModelRef::Torus {
-                segments: num(n)? as u32,
+                segments: segments(num(n)?)?,
             },
             ["asset", i] => ModelRef::Asset {
-                index: num(i)? as usize,
+                index: i.parse().map_err(|_| self.bad(expected))?,
                 smoothed,
             },
             ["file", bytes, hash] => ModelRef::File(FileId {
@@ -215,6 +216,23 @@ impl Value<'_> {
     }
 }
 
+/// A segment count as written. One past `u32` is refused here with its own
+/// number, as the scene refuses one past [`limits::MAX_SEGMENTS`]: an
+/// `as u32` once drew `sphere:4294967304` with 8 segments.
+fn segments(n: u64) -> Result<u32, StateError> {
+    u32::try_from(n).map_err(|_| StateError::Scene {
+        origin: Origin::Link,
+        error: SceneError {
+            field: Field::Segments,
+            source: LimitError::OutOfRange {
+                value: n.to_string(),
+                min: limits::MIN_SEGMENTS.to_string(),
+                max: limits::MAX_SEGMENTS.to_string(),
+            },
+        },
+    })
+}
+
 /// Sets one key of `state` from its value.
 fn set(state: &mut State, v: &Value) -> Result<(), StateError> {
     let num = |v: &Value| v.text.parse::<f32>().map_err(|_| v.bad("a number"));
@@ -253,14 +271,16 @@ pub fn decode(fragment: &str) -> Result<State, StateError> {
     let mut parts = text.split('&');
     let version = parts.next().unwrap_or("");
     let Some(number) = version.strip_prefix('v') else {
-        return Err(StateError::NoVersion(text.chars().take(40).collect()));
+        return Err(StateError::NoVersion(Quoted::within(&text, 40)));
     };
     if number != VERSION.to_string() {
         return Err(StateError::Version {
-            found: number.chars().take(20).collect(),
+            origin: Origin::Link,
+            found: Quoted::within(number, 20),
         });
     }
     let mut state = State {
+        origin: Origin::Link,
         version: VERSION,
         ..State::default()
     };
@@ -274,4 +294,102 @@ pub fn decode(fragment: &str) -> Result<State, StateError> {
         set(&mut state, &Value { key, text: value })?;
     }
     Ok(state)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::quote::MAX_VALUE_CHARS;
+
+    /// The message of `link`'s refusal, by decode or by the scene it makes.
+    fn refusal(link: &str) -> String {
+        match decode(link).and_then(|s| s.scene(None)) {
+            Ok(_) => panic!("{link:.60} was accepted"),
+            Err(e) => e.to_string(),
+        }
+    }
+
+    #[test]
+    fn a_segment_count_past_u32_is_refused_with_its_own_number() {
+        // Issue 24 item 13: `as u32` drew sphere:4294967304 (2³² + 8) with 8
+        // segments, and said "2 is outside 3..=2048" of 4294967298.
+        for (link, number) in [
+            ("v1&m=sphere:4294967304", "4294967304"),
+            ("v1&m=torus:4294967298", "4294967298"),
+        ] {
+            let err = decode(link).unwrap_err().to_string();
+            assert!(
+                err.contains(&format!("{number} is outside 3..=2048")),
+                "{link}: {err}"
+            );
+        }
+        // Inside u32 the scene's limit says it, with the same words.
+        assert!(refusal("v1&m=sphere:5000").contains("5000 is outside 3..=2048"));
+        let sphere = refusal("v1&m=sphere:4294967295");
+        assert!(sphere.contains("4294967295 is outside"), "{sphere}");
+        let state = decode("v1&m=torus:64").unwrap();
+        assert_eq!(state.model, Some(ModelRef::Torus { segments: 64 }));
+        // An index past u64 (and past usize on wasm32) is no index.
+        assert!(matches!(
+            decode("v1&m=asset:99999999999999999999"),
+            Err(StateError::BadValue { .. })
+        ));
+    }
+
+    /// The longest refusal of a link, in characters: two quoted texts (key
+    /// and value) of at most `MAX_VALUE_CHARS` each plus the cut's note
+    /// ("… (100000 bytes in all)", 23), and the longest fixed wording (the
+    /// model's list of forms, about 130 with its frame) with room to spare.
+    const MAX_REFUSAL_CHARS: usize = 2 * (MAX_VALUE_CHARS + 23) + 200;
+
+    #[test]
+    fn a_refusal_has_no_control_character_and_is_bounded() {
+        // Issue 24 items 15 and 16: the values reached the terminal raw
+        // (clear screen, an OSC title-set, BEL, a bidi override) and whole.
+        let long = "x".repeat(100_000);
+        let links = [
+            "v1&%1b[2J%1b]0;owned%07=1".to_string(),
+            "v1&sh=%1b[31mred%1b[0m".to_string(),
+            "v1&n=%e2%80%aeevil".to_string(),
+            "v1&m=%c2%9b31m".to_string(),
+            "%1b[2J".to_string(),
+            "v%1b[2J".to_string(),
+            "v1&l=p%1b:1,2,3:1,1,1".to_string(),
+            format!("v1&n={long}"),
+            format!("v1&{long}=1"),
+            format!("v1&sh={long}"),
+            format!("v{long}"),
+            format!("v1&t={long}"),
+        ];
+        for link in &links {
+            let err = refusal(link);
+            assert!(
+                !err.chars().any(|c| c.is_control() || c == '\u{202e}'),
+                "{link:.60}: {err:?}"
+            );
+            assert!(
+                err.chars().count() <= MAX_REFUSAL_CHARS,
+                "{link:.60}: {} characters: {err:.300}",
+                err.chars().count()
+            );
+        }
+        // The escapes are shown, not dropped.
+        assert!(refusal(&links[0]).contains("\\u{1b}[2J\\u{1b}]0;owned\\u{7}"));
+        assert!(refusal(&links[7]).contains("(100000 bytes in all)"));
+    }
+
+    #[test]
+    fn a_link_s_errors_say_the_link() {
+        for link in [
+            "v1&xf=1,0,0,0,0,1,0,0,0,0,1,0,0,0,0,inf",
+            "v1&fov=0",
+            "v1&ka=-1,0,0",
+        ] {
+            let err = refusal(link);
+            assert!(err.starts_with("the link's"), "{link}: {err}");
+        }
+        // Values as the link wrote them, not as Rust debugs an Option.
+        let err = refusal("v1&xf=1,0,0,0,0,1,0,0,0,0,1,0,0,0,0,inf");
+        assert!(err.contains("'1,0,0,0,0,1,0,0,0,0,1,0,0,0,0,inf'"), "{err}");
+    }
 }

@@ -10,6 +10,7 @@ pub mod hard_cases;
 pub mod limits;
 pub mod link;
 pub mod mesh;
+pub mod quote;
 pub mod seed;
 pub mod state;
 pub mod surface;
@@ -452,14 +453,9 @@ impl Scene {
         Ok(())
     }
 
-    /// Points the camera at a sphere (centre, radius) so it fills the view as the seed torus does.
-    pub fn frame(&mut self, centre: Vec3, radius: f32) {
-        // The seed torus is seen from its eye's distance: keep that ratio.
-        let distance = radius * seed::EYE.length() / seed::OUTER_RADIUS;
-        self.camera.target = centre;
-        self.camera.eye = centre + Vec3::Z * distance;
-        self.camera.near = distance * 0.004;
-        self.camera.far = distance * 40.0;
+    /// Points the camera as `framing` says, keeping its field of view.
+    pub fn frame(&mut self, framing: &Framing) {
+        self.camera = framing.camera(self.camera);
     }
 
     /// Whether vertex colours take part: the mesh has them and they are switched on.
@@ -541,6 +537,107 @@ impl Scene {
             attenuation: self.attenuation.coefficients().map(|k| k.map(f64::from)),
             terms: self.active_terms(),
         }
+    }
+}
+
+/// Where a model's bounds put the camera and the seed's light: as the seed
+/// places them for its torus, scaled to the bounds' sphere.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Framing {
+    /// The point looked at: the bounds' centre.
+    pub target: Vec3,
+    /// The eye, on +Z from the target.
+    pub eye: Vec3,
+    /// The near plane.
+    pub near: f32,
+    /// The far plane.
+    pub far: f32,
+    /// Where the seed's light goes, for a model that brings none.
+    pub light: Vec3,
+}
+
+/// A model's bounds that no f32 camera within [`limits`] can frame.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("the model's extent ({lo} to {hi}) is too large or too far out to frame: {what}: {error}")]
+pub struct FrameError {
+    /// The bounds' low corner, x,y,z.
+    pub lo: String,
+    /// The bounds' high corner.
+    pub hi: String,
+    /// What falls outside the limits: the camera's eye or target, the light.
+    pub what: &'static str,
+    /// How (boxed: the error stays small on the happy path).
+    #[source]
+    pub error: Box<LimitError>,
+}
+
+impl Framing {
+    /// The framing of `bounds` (a mesh's (lo, hi); `None`, an empty mesh's:
+    /// a unit sphere at the origin). Computed in f64, where the box of two
+    /// f32 corners can't overflow (in f32, (hi − lo)² did past 1.8·10¹⁹, and
+    /// the NaN camera was blamed on camera flags never given); refused,
+    /// naming the extent, where the result is no camera and light that
+    /// [`limits`] accept.
+    pub fn of(bounds: Option<(Vec3, Vec3)>) -> Result<Self, FrameError> {
+        let (centre, radius) = bounds.map_or((glam::DVec3::ZERO, 1.0), |(lo, hi)| {
+            let (lo, hi) = (lo.as_dvec3(), hi.as_dvec3());
+            ((lo + hi) * 0.5, ((hi - lo).length() * 0.5).max(1e-6))
+        });
+        // The seed torus is seen from its eye's distance: keep that ratio.
+        let scale = radius / f64::from(seed::OUTER_RADIUS);
+        let distance = scale * seed::EYE.as_dvec3().length();
+        let refuse = move |what| {
+            move |error| {
+                let corner = |v: Vec3| format!("{:e},{:e},{:e}", v.x, v.y, v.z);
+                let (lo, hi) = bounds.map_or(("none".into(), "none".into()), |(lo, hi)| {
+                    (corner(lo), corner(hi))
+                });
+                FrameError {
+                    lo,
+                    hi,
+                    what,
+                    error: Box::new(error),
+                }
+            }
+        };
+        let framing = Framing {
+            target: point(centre).map_err(refuse("the camera's target"))?,
+            eye: point(centre + glam::DVec3::Z * distance).map_err(refuse("the camera's eye"))?,
+            near: (distance * 0.004) as f32,
+            far: (distance * 40.0) as f32,
+            light: point(centre + seed::LIGHT_POSITION.as_dvec3() * scale)
+                .map_err(refuse("the seed's light"))?,
+        };
+        limits::camera(&framing.camera(Camera::seed())).map_err(refuse("the camera"))?;
+        Ok(framing)
+    }
+
+    /// `base` (its field of view) pointed as this framing says.
+    pub fn camera(&self, base: Camera) -> Camera {
+        Camera {
+            eye: self.eye,
+            target: self.target,
+            near: self.near,
+            far: self.far,
+            ..base
+        }
+    }
+}
+
+/// `v` as an f32 point, where each coordinate is within
+/// [`limits::MAX_COORDINATE`] (NaN is not).
+fn point(v: glam::DVec3) -> Result<Vec3, LimitError> {
+    let max = f64::from(limits::MAX_COORDINATE);
+    match v
+        .to_array()
+        .into_iter()
+        .find(|x| x.is_nan() || x.abs() > max)
+    {
+        None => Ok(v.as_vec3()),
+        Some(x) => Err(LimitError::TooLarge {
+            value: format!("{x:.3e}"),
+            max: format!("{:e} in magnitude", limits::MAX_COORDINATE),
+        }),
     }
 }
 

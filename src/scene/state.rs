@@ -12,6 +12,7 @@ use serde::{Deserialize, Serialize};
 
 pub use super::file_id::FileId;
 use super::limits::LimitError;
+use super::quote::{self, Quoted};
 use super::{
     Attenuation, Camera, Light, LightKind, ModelChoice, Scene, SceneError, Shading, assets, limits,
 };
@@ -147,11 +148,53 @@ impl From<LightState> for Light {
     }
 }
 
+/// Where a state was read from: what its errors call it.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Origin {
+    /// A link (`--link`, a page's address), or a scene's own state, which
+    /// is written as one.
+    #[default]
+    Link,
+    /// A preset file (JSON).
+    Preset,
+}
+
+impl Origin {
+    /// A value's name as this origin spells it: the link's key or the
+    /// preset's field.
+    fn key(self, link: &str, preset: &str) -> Quoted {
+        Quoted::new(match self {
+            Origin::Link => link,
+            Origin::Preset => preset,
+        })
+    }
+}
+
+impl std::fmt::Display for Origin {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Origin::Link => "the link",
+            Origin::Preset => "the preset",
+        })
+    }
+}
+
+/// The floats as a link writes them: each in Rust's shortest form that
+/// reads back to the same bits, comma-separated. Messages show a value the
+/// user gave this way, as they wrote it.
+pub(crate) fn floats(v: &[f32]) -> String {
+    v.iter().map(f32::to_string).collect::<Vec<_>>().join(",")
+}
+
 /// Everything the panel sets, each value present only where it differs
 /// from the seed's.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct State {
+    /// Where the state was read from, for its errors' words; never written,
+    /// and no preset may set it.
+    #[serde(skip)]
+    pub origin: Origin,
     /// The format's version ([`VERSION`]).
     pub version: u32,
     /// The model (absent: the seed torus).
@@ -210,31 +253,37 @@ pub struct State {
     pub transform: Option<[f32; 16]>,
 }
 
-/// Why a link or preset can't be used. Each names what is wrong.
+/// Why a link or preset can't be used. Each names what is wrong, and says
+/// "the link" or "the preset" as it came from one. Every text of the
+/// user's it shows is [`Quoted`] (escaped and cut) when the error is made.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum StateError {
     /// Not a link of this format.
     #[error("the link does not start with a version (v{VERSION}&…): '{0}'")]
-    NoVersion(String),
+    NoVersion(Quoted),
     /// Another version of the format.
-    #[error("the link is of version {found}; this phong-lab reads version {VERSION}")]
+    #[error("{origin} is of version {found}; this phong-lab reads version {VERSION}")]
     Version {
+        /// A link or a preset.
+        origin: Origin,
         /// The version found.
-        found: String,
+        found: Quoted,
     },
     /// A key this version doesn't have.
     #[error("the link has an unknown key '{0}'")]
-    UnknownKey(String),
+    UnknownKey(Quoted),
     /// A key given twice.
     #[error("the link gives '{0}' twice")]
-    Repeated(String),
-    /// A value that doesn't parse.
-    #[error("the link's '{key}' is '{value}', not {expected}")]
+    Repeated(Quoted),
+    /// A value that doesn't parse or can't be used.
+    #[error("{origin}'s '{key}' is '{value}', not {expected}")]
     BadValue {
-        /// The key.
-        key: String,
-        /// The value.
-        value: String,
+        /// A link or a preset.
+        origin: Origin,
+        /// The link's key or the preset's field.
+        key: Quoted,
+        /// The value, as written.
+        value: Quoted,
         /// What it should be.
         expected: &'static str,
     },
@@ -242,23 +291,36 @@ pub enum StateError {
     #[error("the link's '{key}' is '{value}', not a {what}: expected {expected}")]
     BadName {
         /// The key.
-        key: String,
+        key: Quoted,
         /// The value.
-        value: String,
+        value: Quoted,
         /// What it should name.
         what: &'static str,
         /// The names there are.
         expected: String,
     },
-    /// A preset file that isn't one.
+    /// A preset file that isn't one: the JSON parser's message, which
+    /// quotes the file's keys and values.
     #[error("not a phong-lab preset: {0}")]
-    Json(String),
+    Json(Quoted),
     /// A value outside the scene's limits.
-    #[error("the link's scene: {0}")]
-    Scene(#[from] SceneError),
+    #[error("{origin}'s scene: {error}")]
+    Scene {
+        /// A link or a preset.
+        origin: Origin,
+        /// What is outside which limit.
+        #[source]
+        error: SceneError,
+    },
     /// A camera that can't look.
-    #[error("the link's camera: {0}")]
-    Camera(#[source] LimitError),
+    #[error("{origin}'s camera: {error}")]
+    Camera {
+        /// A link or a preset.
+        origin: Origin,
+        /// What is wrong with it.
+        #[source]
+        error: LimitError,
+    },
 }
 
 /// `a` if it differs (bit for bit) from `seed`.
@@ -278,6 +340,7 @@ impl State {
         let model = ModelRef::of(scene);
         let (c, sc) = (&scene.camera, &seed.camera);
         State {
+            origin: Origin::Link,
             version: VERSION,
             model: differs(model, ModelRef::Seed),
             shading: differs(scene.shading, seed.shading),
@@ -320,7 +383,7 @@ impl State {
         m.shininess = self.n.unwrap_or(seed.material.shininess);
         scene.ambient = v(self.ia, seed.ambient);
         scene.terms = match &self.terms {
-            Some(t) => parse_terms(t)?,
+            Some(t) => self.parse_terms(t)?,
             None => seed.terms,
         };
         scene.lights = match &self.lights {
@@ -337,14 +400,34 @@ impl State {
             .transform
             .map_or(Mat4::IDENTITY, |t| Mat4::from_cols_array(&t));
         if !scene.world_from_local.is_finite() {
-            return Err(StateError::BadValue {
-                key: "xf".into(),
-                value: format!("{:?}", self.transform),
-                expected: "16 finite numbers",
-            });
+            let t = self.transform.unwrap_or_default();
+            return Err(self.bad(("xf", "transform"), &floats(&t), "16 finite numbers"));
         }
-        scene.validate()?;
-        Ok(())
+        scene.validate().map_err(|e| self.scene_error(e))
+    }
+
+    /// A value this state holds that can't be used, named as its origin
+    /// names it (`(link key, preset field)`).
+    fn bad(&self, (link, preset): (&str, &str), value: &str, expected: &'static str) -> StateError {
+        StateError::BadValue {
+            origin: self.origin,
+            key: self.origin.key(link, preset),
+            value: value.into(),
+            expected,
+        }
+    }
+
+    /// A scene value outside its limit, from this state's origin.
+    fn scene_error(&self, error: SceneError) -> StateError {
+        StateError::Scene {
+            origin: self.origin,
+            error,
+        }
+    }
+
+    /// "ADS" → all three terms; any subset of those letters, each once.
+    fn parse_terms(&self, t: &str) -> Result<Terms, StateError> {
+        Terms::from_letters(t).ok_or_else(|| self.bad(("t", "terms"), t, TERMS_EXPECTED))
     }
 
     /// The camera: the state's values over `seed`'s, checked.
@@ -357,7 +440,10 @@ impl State {
             near,
             far,
         };
-        limits::camera(&c).map_err(StateError::Camera)?;
+        limits::camera(&c).map_err(|error| StateError::Camera {
+            origin: self.origin,
+            error,
+        })?;
         Ok(c)
     }
 
@@ -365,7 +451,7 @@ impl State {
     /// `mesh` (a built-in model's or the user's file, already loaded).
     pub fn scene(&self, mesh: Option<Scene>) -> Result<Scene, StateError> {
         let mut scene = match (self.model().procedural(), mesh) {
-            (Some(model), _) => Scene::with_model(model)?,
+            (Some(model), _) => Scene::with_model(model).map_err(|e| self.scene_error(e))?,
             (None, Some(s)) => s,
             (None, None) => Scene::seed(),
         };
@@ -378,26 +464,96 @@ impl State {
         serde_json::to_string_pretty(self).unwrap_or_default()
     }
 
-    /// From a preset file.
+    /// From a preset file. The parser's message quotes the file's own keys
+    /// and values, so it is quoted whole, at a message's length.
     pub fn from_json(text: &str) -> Result<Self, StateError> {
-        let s: State = serde_json::from_str(text).map_err(|e| StateError::Json(e.to_string()))?;
+        let mut s: State = serde_json::from_str(text).map_err(|e| {
+            StateError::Json(Quoted::within(&e.to_string(), quote::MAX_MESSAGE_CHARS))
+        })?;
+        s.origin = Origin::Preset;
         if s.version != VERSION {
             return Err(StateError::Version {
-                found: s.version.to_string(),
+                origin: Origin::Preset,
+                found: s.version.to_string().as_str().into(),
             });
         }
         Ok(s)
     }
 }
 
-/// "ADS" → all three terms; any subset of those letters, each once.
-fn parse_terms(t: &str) -> Result<Terms, StateError> {
-    Terms::from_letters(t).ok_or_else(|| StateError::BadValue {
-        key: "t".into(),
-        value: t.into(),
-        expected: TERMS_EXPECTED,
-    })
-}
-
 /// What a term switch's value must be, in every message that refuses one.
 pub const TERMS_EXPECTED: &str = "a subset of the letters A, D, S, each once";
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::quote::MAX_MESSAGE_CHARS;
+
+    /// The message of the preset `json`'s refusal, by the parser or by the
+    /// scene it makes.
+    fn refusal(json: &str) -> String {
+        match State::from_json(json).and_then(|s| s.scene(None)) {
+            Ok(_) => panic!("{json:.60} was accepted"),
+            Err(e) => e.to_string(),
+        }
+    }
+
+    #[test]
+    fn a_preset_s_errors_say_the_preset_and_its_values_as_written() {
+        // Issue 24 item 18: these said "the link's …", and the transform
+        // came out as Rust's debug text, `Some([inf, 0.0, …])`.
+        let identity_but_inf = "[1e300,0,0,0,0,1,0,0,0,0,1,0,0,0,0,1]";
+        let cases = [
+            (
+                format!(r#"{{"version": 1, "transform": {identity_but_inf}}}"#),
+                "the preset's 'transform' is 'inf,0,0,0,0,1,0,0,0,0,1,0,0,0,0,1', not 16 finite",
+            ),
+            (
+                r#"{"version": 1, "terms": "\u001b[2JAD"}"#.into(),
+                "the preset's 'terms' is '\\u{1b}[2JAD', not a subset",
+            ),
+            (
+                r#"{"version": 1, "fov": 0}"#.into(),
+                "the preset's camera: ",
+            ),
+            (
+                r#"{"version": 1, "ka": [-1, 0, 0]}"#.into(),
+                "the preset's scene: k_a",
+            ),
+            (r#"{"version": 2}"#.into(), "the preset is of version 2"),
+        ];
+        for (json, want) in &cases {
+            let err = refusal(json);
+            assert!(err.contains(want), "{json}: {err}");
+            assert!(
+                !err.contains("link") && !err.contains("Some("),
+                "{json}: {err}"
+            );
+        }
+        // A state that came from no preset (a link's, a scene's) says the link.
+        let state = State {
+            version: VERSION,
+            fov: Some(0.0),
+            ..State::default()
+        };
+        let err = state.scene(None).unwrap_err().to_string();
+        assert!(err.starts_with("the link's camera: "), "{err}");
+    }
+
+    #[test]
+    fn a_preset_parser_s_message_is_quoted() {
+        // Issue 24 items 15 and 16: the JSON parser's message, which names
+        // an unknown key, was passed through raw and whole.
+        let err = refusal(r#"{"version": 1, "\u001b[2J\u001b]0;owned\u0007": 1}"#);
+        assert!(!err.chars().any(char::is_control), "{err:?}");
+        assert!(err.contains("\\u{1b}[2J\\u{1b}]0;owned\\u{7}"), "{err}");
+        let long = format!(r#"{{"version": 1, "{}": 1}}"#, "x".repeat(100_000));
+        let err = refusal(&long);
+        // The message at its cut, the cut's note (23) and the prefix (24).
+        assert!(
+            err.chars().count() <= MAX_MESSAGE_CHARS + 23 + 24,
+            "{} characters",
+            err.chars().count()
+        );
+    }
+}

@@ -119,28 +119,42 @@ fn level_sizes(width: u32, height: u32) -> impl Iterator<Item = (u32, u32)> {
 /// What a `width` × `height` image costs the load: the decoder's own
 /// buffer (at most 8 bytes a pixel, a 16-bit RGBA PNG) and its RGBA8 copy
 /// (4) while both are alive, then the mip chain kept on the CPU and its copy
-/// on the GPU.
+/// on the GPU. What the decoder may hold besides the pixels its header
+/// accounts for is [`DECODER_MARGIN`], counted apart.
 pub fn decode_cost(width: u32, height: u32) -> u64 {
     width as u64 * height as u64 * 12 + 2 * chain_bytes(width, height)
 }
 
+/// What a decoder may allocate besides the pixels its header accounts for:
+/// the PNG decoder's line and chunk buffers and every chunk of metadata (an
+/// `iCCP` profile inflated, text, EXIF) together. Its row buffers are a few
+/// rows of at most 64 KiB at 8192 16-bit RGBA texels, far under this; a
+/// profile that inflates past it is skipped by the decoder, unallocated
+/// (real ones are a few KiB to a few hundred), and other metadata past it
+/// refuses the image.
+pub const DECODER_MARGIN: u64 = 4 << 20;
+
 /// Decodes a PNG or JPEG into a texture with its mip chain, refusing it
-/// before decoding if it is too large or would cost more than `budget` bytes.
+/// before decoding if it is too large or would cost more than `budget` bytes
+/// ([`decode_cost`]). The decoder may allocate the pixels its header gives
+/// and at most [`DECODER_MARGIN`] besides.
 pub fn decode(bytes: &[u8], sampling: Sampling, budget: u64) -> Result<Texture, TextureError> {
     use image::{ImageFormat, ImageReader};
-    let reader = || {
-        ImageReader::new(std::io::Cursor::new(bytes))
-            .with_guessed_format()
-            .map_err(|e| TextureError::Decode(e.to_string()))
-    };
-    match reader()?.format() {
-        Some(ImageFormat::Png | ImageFormat::Jpeg) => {}
+    let format = ImageReader::new(std::io::Cursor::new(bytes))
+        .with_guessed_format()
+        .map_err(|e| TextureError::Decode(e.to_string()))?
+        .format();
+    let png = match format {
+        Some(ImageFormat::Png) => true,
+        Some(ImageFormat::Jpeg) => false,
         Some(other) => return Err(TextureError::Format(format!("{other:?}"))),
         None => return Err(TextureError::Format("of no format it recognizes".into())),
-    }
-    let (width, height) = reader()?
-        .into_dimensions()
-        .map_err(|e| TextureError::Decode(e.to_string()))?;
+    };
+    let (width, height) = if png {
+        png_size(bytes).ok_or_else(|| TextureError::Decode("it has no PNG header".into()))?
+    } else {
+        jpeg_size(bytes)?
+    };
     if width > MAX_TEXTURE_SIDE || height > MAX_TEXTURE_SIDE || width == 0 || height == 0 {
         return Err(TextureError::TooLarge { width, height });
     }
@@ -151,17 +165,12 @@ pub fn decode(bytes: &[u8], sampling: Sampling, budget: u64) -> Result<Texture, 
             left: budget,
         });
     }
-    let mut r = reader()?;
-    // A second guard: the decoder itself refuses to allocate past the budget.
-    let mut limits = image::Limits::default();
-    limits.max_image_width = Some(MAX_TEXTURE_SIDE);
-    limits.max_image_height = Some(MAX_TEXTURE_SIDE);
-    limits.max_alloc = Some(budget);
-    r.limits(limits);
-    let rgba = r
-        .decode()
-        .map_err(|e| TextureError::Decode(e.to_string()))?
-        .into_rgba8();
+    let image = if png {
+        decode_png(bytes)?
+    } else {
+        decode_jpeg(bytes, width, height)?
+    };
+    let rgba = image.into_rgba8();
     if rgba.dimensions() != (width, height) {
         return Err(TextureError::Decode(format!(
             "it decoded to {}×{}, not the {width}×{height} of its header",
@@ -175,6 +184,58 @@ pub fn decode(bytes: &[u8], sampling: Sampling, budget: u64) -> Result<Texture, 
         rgba.into_raw(),
         sampling,
     ))
+}
+
+/// A PNG's size from its IHDR, the chunk the format puts first, read from
+/// the bytes themselves: no decoder runs (one would read every chunk before
+/// the image data, metadata included, to give it).
+fn png_size(bytes: &[u8]) -> Option<(u32, u32)> {
+    let be = |at: usize| Some(u32::from_be_bytes(bytes.get(at..at + 4)?.try_into().ok()?));
+    (bytes.get(12..16)? == b"IHDR").then_some(())?;
+    Some((be(16)?, be(20)?))
+}
+
+/// A JPEG's size from its headers (their segments are at most 64 KiB each
+/// and stored, not compressed: they are bounded by the file's own bytes).
+fn jpeg_size(bytes: &[u8]) -> Result<(u32, u32), TextureError> {
+    image::ImageReader::with_format(std::io::Cursor::new(bytes), image::ImageFormat::Jpeg)
+        .into_dimensions()
+        .map_err(|e| TextureError::Decode(e.to_string()))
+}
+
+/// The decoder's limits: sides up to [`MAX_TEXTURE_SIDE`] and at most
+/// `max_alloc` bytes.
+fn limits(max_alloc: u64) -> image::Limits {
+    let mut limits = image::Limits::default();
+    limits.max_image_width = Some(MAX_TEXTURE_SIDE);
+    limits.max_image_height = Some(MAX_TEXTURE_SIDE);
+    limits.max_alloc = Some(max_alloc);
+    limits
+}
+
+/// A PNG decoded with its metadata and buffers limited to
+/// [`DECODER_MARGIN`]: the decoder is made here, not by `ImageReader`, which
+/// would give its PNG decoder the pixels' allowance too, so that an `iCCP`
+/// profile could take as much again as the image. The pixel buffer itself
+/// is the header's `width · height · channels · bytes`, which the caller
+/// checked against the budget.
+fn decode_png(bytes: &[u8]) -> Result<image::DynamicImage, TextureError> {
+    let decoder = image::codecs::png::PngDecoder::with_limits(
+        std::io::Cursor::new(bytes),
+        limits(DECODER_MARGIN),
+    )
+    .map_err(|e| TextureError::Decode(e.to_string()))?;
+    image::DynamicImage::from_decoder(decoder).map_err(|e| TextureError::Decode(e.to_string()))
+}
+
+/// A JPEG decoded within its pixels (4 bytes a pixel at most: the decoder
+/// gives 8-bit grey, RGB or CMYK) plus [`DECODER_MARGIN`].
+fn decode_jpeg(bytes: &[u8], width: u32, height: u32) -> Result<image::DynamicImage, TextureError> {
+    let pixels = width as u64 * height as u64 * 4;
+    let mut r =
+        image::ImageReader::with_format(std::io::Cursor::new(bytes), image::ImageFormat::Jpeg);
+    r.limits(limits(pixels + DECODER_MARGIN));
+    r.decode().map_err(|e| TextureError::Decode(e.to_string()))
 }
 
 impl Texture {

@@ -358,7 +358,11 @@ fn tiny_normals_match_the_reference_at_every_pixel() {
                 return;
             }
             let e = max_error(img, &reference(scene));
-            assert!(e <= RAW_TOLERANCE, "{name} ({}): max error {e:.2e}", shading.name());
+            assert!(
+                e <= RAW_TOLERANCE,
+                "{name} ({}): max error {e:.2e}",
+                shading.name()
+            );
         });
     }
 }

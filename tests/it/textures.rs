@@ -320,7 +320,7 @@ fn smooth_normals_keep_a_uv_seam_and_share_its_normal() {
     // same at vertices 1 and 4.
     m.positions[3].z = 1.0;
     let before = m.positions.len();
-    imported.smooth();
+    imported.smooth().unwrap();
     let m = &imported.mesh;
     assert_eq!(
         m.positions.len(),
