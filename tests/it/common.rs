@@ -217,3 +217,119 @@ pub fn glb_chunks(bytes: &[u8]) -> (&[u8], &[u8]) {
     let bin_at = 20 + json_len;
     (json, &bytes[bin_at + 8..bin_at + 8 + u32_at(bin_at)])
 }
+
+/// The environment variable that turns [`rss_probe`] on: the JSON list of
+/// `phong-lab`'s arguments, and optionally an address-space limit.
+#[cfg(target_os = "linux")]
+const PROBE_ARGS: &str = "PHONG_LAB_RSS_PROBE_ARGS";
+#[cfg(target_os = "linux")]
+const PROBE_LIMIT: &str = "PHONG_LAB_RSS_PROBE_LIMIT";
+#[cfg(target_os = "linux")]
+const PROBE_MARK: &str = "rss-probe:";
+
+/// Runs `phong-lab args` to its end (under `RLIMIT_AS` of `address_limit`
+/// bytes if given) and returns its exit code (-1 if a signal ended it), its
+/// stderr and its peak resident memory in bytes.
+///
+/// A child's `ru_maxrss` starts at its parent's high-water mark (Linux
+/// carries it over `fork` and `exec`), and this test binary's mark is
+/// whatever its other tests once held: a child spawned here once measured
+/// exactly this process's 231 MB. So the child is spawned from a fresh copy
+/// of this binary running only [`rss_probe`], whose own mark is a few MB,
+/// below any render's.
+#[cfg(target_os = "linux")]
+pub fn run_with_peak(args: &[&std::ffi::OsStr], address_limit: Option<u64>) -> (i32, String, u64) {
+    let list: Vec<String> = args
+        .iter()
+        .map(|a| a.to_string_lossy().into_owned())
+        .collect();
+    let mut c = std::process::Command::new(std::env::current_exe().unwrap());
+    c.args([
+        "--exact",
+        "common::rss_probe",
+        "--nocapture",
+        "--test-threads",
+        "1",
+    ])
+    .env(PROBE_ARGS, serde_json::to_string(&list).unwrap());
+    if let Some(limit) = address_limit {
+        c.env(PROBE_LIMIT, limit.to_string());
+    }
+    let out = c.output().unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let line = stdout
+        .lines()
+        .find_map(|l| l.split_once(PROBE_MARK).map(|(_, rest)| rest))
+        .unwrap_or_else(|| panic!("no probe result: {stdout}"));
+    let mut fields = line.split_whitespace().map(|f| f.parse::<i64>().unwrap());
+    let (code, peak) = (fields.next().unwrap(), fields.next().unwrap());
+    (
+        code as i32,
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+        peak as u64,
+    )
+}
+
+/// Not a test: [`run_with_peak`]'s measuring process, idle unless its
+/// environment variable is set. It runs `phong-lab`, waits for it with
+/// `wait4` (which std does not expose) to read its `ru_maxrss`, forwards its
+/// stderr and prints "rss-probe: CODE PEAK_BYTES".
+#[cfg(target_os = "linux")]
+#[test]
+#[allow(clippy::zombie_processes)]
+fn rss_probe() {
+    use std::io::{Read as _, Write as _};
+    let Ok(args) = std::env::var(PROBE_ARGS) else {
+        return;
+    };
+    let args: Vec<String> = serde_json::from_str(&args).unwrap();
+    let mut c = std::process::Command::new(env!("CARGO_BIN_EXE_phong-lab"));
+    c.args(&args)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped());
+    if let Ok(limit) = std::env::var(PROBE_LIMIT) {
+        let limit: u64 = limit.parse().unwrap();
+        // SAFETY: setrlimit is async-signal-safe; it runs in the child before exec.
+        unsafe {
+            use std::os::unix::process::CommandExt as _;
+            c.pre_exec(move || {
+                let r = libc::rlimit {
+                    rlim_cur: limit,
+                    rlim_max: limit,
+                };
+                if libc::setrlimit(libc::RLIMIT_AS, &r) == 0 {
+                    Ok(())
+                } else {
+                    Err(std::io::Error::last_os_error())
+                }
+            });
+        }
+    }
+    let mut child = c.spawn().unwrap();
+    let mut err = String::new();
+    child
+        .stderr
+        .take()
+        .unwrap()
+        .read_to_string(&mut err)
+        .unwrap();
+    let (mut status, mut usage) = (0, unsafe { std::mem::zeroed::<libc::rusage>() });
+    loop {
+        // SAFETY: the child's own pid, not yet waited for; both out-pointers are valid.
+        let pid = unsafe { libc::wait4(child.id() as i32, &mut status, 0, &mut usage) };
+        if pid == child.id() as i32 {
+            break;
+        }
+        let e = std::io::Error::last_os_error();
+        assert_eq!(e.kind(), std::io::ErrorKind::Interrupted, "wait4: {e}");
+    }
+    let code = if libc::WIFEXITED(status) {
+        libc::WEXITSTATUS(status)
+    } else {
+        -1
+    };
+    eprint!("{err}");
+    // The kernel reports KiB.
+    println!("{PROBE_MARK} {code} {}", usage.ru_maxrss as u64 * 1024);
+    std::io::stdout().flush().unwrap();
+}

@@ -509,44 +509,6 @@ fn grid_of_triangles(n: usize) -> Vec<u8> {
     positions_glb(&bin, [0.0, 0.0, 0.0], [1.0 + d, 1.0 + d, 0.0])
 }
 
-/// Runs `cmd` to its end and returns its exit code (-1 if a signal ended
-/// it), its stderr and its peak resident memory in bytes (`ru_maxrss` of
-/// this one child, from `wait4`; the kernel reports KiB).
-#[cfg(target_os = "linux")]
-// Waited for with wait4, which std does not expose, to read its rusage.
-#[allow(clippy::zombie_processes)]
-fn run_with_peak(cmd: &mut std::process::Command) -> (i32, String, u64) {
-    use std::io::Read as _;
-    let mut child = cmd
-        .stdout(std::process::Stdio::null())
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .unwrap();
-    let mut err = String::new();
-    child
-        .stderr
-        .take()
-        .unwrap()
-        .read_to_string(&mut err)
-        .unwrap();
-    let (mut status, mut usage) = (0, unsafe { std::mem::zeroed::<libc::rusage>() });
-    loop {
-        // SAFETY: the child's own pid, not yet waited for; both out-pointers are valid.
-        let pid = unsafe { libc::wait4(child.id() as i32, &mut status, 0, &mut usage) };
-        if pid == child.id() as i32 {
-            break;
-        }
-        let e = std::io::Error::last_os_error();
-        assert_eq!(e.kind(), std::io::ErrorKind::Interrupted, "wait4: {e}");
-    }
-    let code = if libc::WIFEXITED(status) {
-        libc::WEXITSTATUS(status)
-    } else {
-        -1
-    };
-    (code, err, usage.ru_maxrss as u64 * 1024)
-}
-
 /// The 2-million-triangle grid, written once per test into its own folder.
 #[cfg(target_os = "linux")]
 fn grid_file(name: &str) -> (PathBuf, u64) {
@@ -560,18 +522,19 @@ fn grid_file(name: &str) -> (PathBuf, u64) {
 
 /// What a load holds is bounded by what its budget counted: the process's
 /// peak memory while loading and rendering a 2-million-triangle file, less
-/// that of rendering the seed (the device, the driver, the binary), is a
-/// fraction of the bytes the loader budgeted.
+/// that of rendering the seed (the device, the driver, the binary), is at
+/// most the bytes the loader budgeted.
 #[cfg(target_os = "linux")]
 #[test]
 fn peak_memory_stays_within_what_the_budget_counted() {
     let (path, budgeted) = grid_file("peak");
     let dir = path.parent().unwrap().to_path_buf();
+    let out = dir.join("out.png");
     let render = |scene: &str| {
-        let mut c = std::process::Command::new(env!("CARGO_BIN_EXE_phong-lab"));
-        c.args(["render", "--scene", scene, "--size", "64x64", "--out"])
-            .arg(dir.join("out.png"));
-        run_with_peak(&mut c)
+        let args = ["render", "--scene", scene, "--size", "64x64", "--out"];
+        let mut args: Vec<&std::ffi::OsStr> = args.iter().map(std::ffi::OsStr::new).collect();
+        args.push(out.as_os_str());
+        common::run_with_peak(&args, None)
     };
     let (code, err, base) = render("seed");
     assert_eq!(code, 0, "{err}");
@@ -584,14 +547,18 @@ fn peak_memory_stays_within_what_the_budget_counted() {
     );
     let _ = std::fs::remove_dir_all(&dir);
     // The budget counts the file's bytes, the decoded attributes, the
-    // flattened mesh and two GPU copies (smooth and flat, though one render
-    // uploads only one); on lavapipe "GPU" memory is this process's memory.
-    // Measured 2026-12-14 on lavapipe, debug build: 0.36 (864 MB budgeted,
-    // 314 MB over the seed's 582 MB peak). The bound is twice that: room for
-    // allocator and driver slack, not for another copy of the mesh (a second
-    // CPU copy of the flattened mesh alone would add 0.17).
+    // flattened mesh and two GPU copies (smooth and flat); one render
+    // uploads one, but its transient interleaved copy and the mapped staging
+    // buffer take the other's place (on lavapipe "GPU" memory is this
+    // process's memory). Measured 2026-12-17 on lavapipe, debug build, from
+    // a clean probe (common::run_with_peak): 0.97 (864 MB budgeted, 835 MB
+    // over the seed's 102 MB peak). The 0.36 once recorded here compared
+    // children that inherited this test binary's own high-water mark. The
+    // promise is the budget: at most 1× it, plus 64 MiB of allocator and
+    // driver slack (a second CPU copy of the flattened mesh is 144 MB).
+    let slack = (64u64 << 20) as f64 / budgeted as f64;
     assert!(
-        ratio <= 0.75,
+        ratio <= 1.0 + slack,
         "peak memory is {ratio:.2}× the budgeted bytes"
     );
 }
@@ -604,24 +571,8 @@ fn peak_memory_stays_within_what_the_budget_counted() {
 fn a_load_fits_an_address_space_of_its_budget_plus_a_gibibyte() {
     let (path, budgeted) = grid_file("rlimit");
     let limit = budgeted + (1 << 30);
-    let mut c = std::process::Command::new(env!("CARGO_BIN_EXE_phong-lab"));
-    c.args(["bench", "--load"]).arg(&path);
-    // SAFETY: setrlimit is async-signal-safe; it runs in the child before exec.
-    unsafe {
-        use std::os::unix::process::CommandExt as _;
-        c.pre_exec(move || {
-            let r = libc::rlimit {
-                rlim_cur: limit,
-                rlim_max: limit,
-            };
-            if libc::setrlimit(libc::RLIMIT_AS, &r) == 0 {
-                Ok(())
-            } else {
-                Err(std::io::Error::last_os_error())
-            }
-        });
-    }
-    let (code, err, peak) = run_with_peak(&mut c);
+    let args = ["bench".as_ref(), "--load".as_ref(), path.as_os_str()];
+    let (code, err, peak) = common::run_with_peak(&args, Some(limit));
     eprintln!("bench --load under RLIMIT_AS {limit}: exit {code}, peak RSS {peak} bytes");
     let _ = std::fs::remove_dir_all(path.parent().unwrap());
     assert_eq!(

@@ -42,51 +42,14 @@ fn f32_bytes(values: &[[f32; 3]]) -> Vec<u8> {
 /// One triangle in the z = 0 plane.
 const TRIANGLE: [[f32; 3]; 3] = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]];
 
-/// Runs `cmd` to its end: its exit code (-1 if a signal ended it), its
-/// stderr, and its peak resident memory in bytes (`ru_maxrss` of this one
-/// child from `wait4`, as hostile.rs measures it; the kernel reports KiB).
-#[cfg(target_os = "linux")]
-// Waited for with wait4, which std does not expose, to read its rusage.
-#[allow(clippy::zombie_processes)]
-fn run_with_peak(cmd: &mut std::process::Command) -> (i32, String, u64) {
-    use std::io::Read as _;
-    let mut child = cmd
-        .stdout(std::process::Stdio::null())
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .unwrap();
-    let mut err = String::new();
-    child
-        .stderr
-        .take()
-        .unwrap()
-        .read_to_string(&mut err)
-        .unwrap();
-    let (mut status, mut usage) = (0, unsafe { std::mem::zeroed::<libc::rusage>() });
-    loop {
-        // SAFETY: the child's own pid, not yet waited for; both out-pointers are valid.
-        let pid = unsafe { libc::wait4(child.id() as i32, &mut status, 0, &mut usage) };
-        if pid == child.id() as i32 {
-            break;
-        }
-        let e = std::io::Error::last_os_error();
-        assert_eq!(e.kind(), std::io::ErrorKind::Interrupted, "wait4: {e}");
-    }
-    let code = if libc::WIFEXITED(status) {
-        libc::WEXITSTATUS(status)
-    } else {
-        -1
-    };
-    (code, err, usage.ru_maxrss as u64 * 1024)
-}
-
 /// `phong-lab render` of `scene` at 64×64 into `dir`.
 #[cfg(target_os = "linux")]
 fn render(scene: &str, dir: &Path) -> (i32, String, u64) {
-    let mut c = std::process::Command::new(env!("CARGO_BIN_EXE_phong-lab"));
-    c.args(["render", "--scene", scene, "--size", "64x64", "--out"])
-        .arg(dir.join("out.png"));
-    run_with_peak(&mut c)
+    let out = dir.join("out.png");
+    let args = ["render", "--scene", scene, "--size", "64x64", "--out"];
+    let mut args: Vec<&std::ffi::OsStr> = args.iter().map(std::ffi::OsStr::new).collect();
+    args.push(out.as_os_str());
+    common::run_with_peak(&args, None)
 }
 
 /// Renders the model at `path` (which loads, `budgeted` bytes counted) and
