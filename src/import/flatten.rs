@@ -51,12 +51,56 @@ pub(super) fn flatten(
     out: &mut Imported,
     draco: HashMap<(usize, usize), super::draco::Primitive>,
 ) -> Result<(Vec<RawLight>, Option<usize>), LoadError> {
-    let invalid = invalid_in(file);
     let mut raw_lights = Vec::new();
     let mut decoded = Decoded {
         draco,
         ..Decoded::default()
     };
+    // Single-sided primitives first, then double-sided ones, so that each
+    // kind is one range of triangles (`Mesh::double_sided_from`).
+    for double_sided in [false, true] {
+        let start = out.mesh.triangle_count();
+        let pass = Pass {
+            double_sided,
+            first: !double_sided,
+        };
+        walk(
+            scene,
+            buffers,
+            out,
+            &mut decoded,
+            &mut raw_lights,
+            pass,
+            file,
+        )?;
+        if double_sided && out.mesh.triangle_count() > start {
+            out.mesh.double_sided_from = Some(start);
+        }
+    }
+    Ok((raw_lights, decoded.texture))
+}
+
+/// Which primitives one walk over the nodes adds.
+#[derive(Clone, Copy)]
+struct Pass {
+    /// Those whose material is double-sided, or the others.
+    double_sided: bool,
+    /// The first walk: it collects the lights and counts what is left out.
+    first: bool,
+}
+
+/// One walk over the scene's nodes without recursion, adding the primitives
+/// `pass` selects in world space to `out`.
+fn walk(
+    scene: &gltf::Scene,
+    buffers: &[Bytes],
+    out: &mut Imported,
+    decoded: &mut Decoded,
+    raw_lights: &mut Vec<RawLight>,
+    pass: Pass,
+    file: &str,
+) -> Result<(), LoadError> {
+    let invalid = invalid_in(file);
     // (node, parent's world transform).
     let mut stack: Vec<(gltf::Node, Mat4)> = scene.nodes().map(|n| (n, Mat4::IDENTITY)).collect();
     while let Some((node, parent_world)) = stack.pop() {
@@ -76,35 +120,42 @@ pub(super) fn flatten(
         }
         if let Some(mesh) = node.mesh() {
             let at = Placement {
-                world: mesh_world(&node, world, out),
+                world: mesh_world(&node, world, out, pass.first),
                 node: node.index(),
                 mesh: mesh.index(),
                 weights: super::morph::default_weights(&node, &mesh),
             };
-            for prim in mesh.primitives() {
-                add_primitive(out, &prim, buffers, &mut decoded, &at, file)?;
+            let chosen = mesh
+                .primitives()
+                .filter(|p| p.material().double_sided() == pass.double_sided);
+            for prim in chosen {
+                add_primitive(out, &prim, buffers, decoded, &at, file)?;
                 out.specular = out.specular.or_else(|| specular_of(&prim));
             }
         }
-        if let Some(light) = node.light() {
+        if pass.first
+            && let Some(light) = node.light()
+        {
             raw_lights.extend(raw_light(&light, world));
         }
         for c in node.children() {
             stack.push((c, world));
         }
     }
-    Ok((raw_lights, decoded.texture))
+    Ok(())
 }
 
 /// Where `node`'s mesh is drawn: at the node's `world` transform, except a
 /// skinned mesh. glTF 2.0 §3.7.3 applies only the joints' transforms to
 /// one, ignoring its node's; phong-lab does not apply the joints, so it
 /// draws the bind pose, the positions as the file gives them (noted).
-fn mesh_world(node: &gltf::Node, world: Mat4, out: &mut Imported) -> Mat4 {
+fn mesh_world(node: &gltf::Node, world: Mat4, out: &mut Imported, count: bool) -> Mat4 {
     if node.skin().is_none() {
         return world;
     }
-    out.left_out.skinned += 1;
+    if count {
+        out.left_out.skinned += 1;
+    }
     Mat4::IDENTITY
 }
 

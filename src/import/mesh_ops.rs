@@ -56,6 +56,7 @@ pub fn smooth_normals(mesh: &Mesh) -> Mesh {
         texture: mesh.texture.clone(),
         positions,
         indices,
+        double_sided_from: mesh.double_sided_from,
     }
 }
 

@@ -32,6 +32,8 @@ pub struct WorldMesh {
     indices: Vec<u32>,
     /// +1, or −1 when the transform mirrors (front faces then wind clockwise).
     winding: f64,
+    /// The first triangle of the file's double-sided materials (`Mesh::double_sided_start`).
+    double_sided_from: usize,
 }
 
 impl WorldMesh {
@@ -71,6 +73,7 @@ impl WorldMesh {
                 .map(|c| c.iter().map(|c| c.as_dvec3()).collect()),
             indices: scene.mesh().indices.clone(),
             winding: sign,
+            double_sided_from: scene.mesh().double_sided_start(),
         }
     }
 
@@ -165,9 +168,11 @@ pub fn cast(scene: &Scene, width: u32, height: u32) -> Result<HitBuffer, TooMany
         let (a, b, c) = (mesh.positions[ia], mesh.positions[ib], mesh.positions[ic]);
         let (e1, e2) = (b - a, c - a);
         // Counter-clockwise front faces (clockwise when mirrored); a face seen
-        // edge-on or from behind is culled unless the scene is double-sided.
+        // edge-on or from behind is culled unless the scene, or the file's
+        // material of its triangle, is double-sided.
         let back = e1.cross(e2).dot(eye - a) * mesh.winding <= 0.0;
-        if back && !scene.double_sided {
+        let two_sided = scene.double_sided || t as usize >= mesh.double_sided_from;
+        if back && !two_sided {
             continue;
         }
         let Some(f) = footprint(&clip_corners(&mesh, &clip_from_world, t), width, height) else {

@@ -182,6 +182,13 @@ impl PipelineCache {
         &self.variants
     }
 
+    /// The pipeline for `key`, once [`PipelineCache::ensure`] made it.
+    pub fn get(&self, key: PipelineKey) -> Result<&wgpu::RenderPipeline, RenderError> {
+        self.pipelines
+            .get(&key)
+            .ok_or_else(|| RenderError::Gpu("a pipeline vanished from the cache".into()))
+    }
+
     /// The pipeline for `key`, created now unless it exists or a worker has it.
     pub fn ensure(
         &mut self,
@@ -189,12 +196,7 @@ impl PipelineCache {
         key: PipelineKey,
     ) -> Result<(&wgpu::RenderPipeline, bool), RenderError> {
         let created = self.make(device, key)?;
-        match self.pipelines.get(&key) {
-            Some(p) => Ok((p, created)),
-            None => Err(RenderError::Gpu(
-                "a pipeline vanished from the cache".into(),
-            )),
-        }
+        Ok((self.get(key)?, created))
     }
 
     fn make(&mut self, device: &wgpu::Device, key: PipelineKey) -> Result<bool, RenderError> {

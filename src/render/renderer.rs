@@ -14,7 +14,7 @@ use super::cache::{Layouts, PipelineCache, VariantInfo, Wake};
 use super::cost::{self, FrameCost};
 use super::key::PipelineKey;
 use super::pass;
-use super::shader::{Program, Specialization};
+use super::shader::{FeatureKey, Program, Specialization};
 use super::uniforms::{FrameUniforms, Vertex};
 use crate::scene::{Mesh, Scene, Shading};
 
@@ -407,7 +407,23 @@ impl Renderer {
         };
         let mut key = self.pipeline_key(scene, program, target.format);
         key.features.unclamped = options.raw_intensities;
-        let (pipeline, _) = self.cache.ensure(device, key)?;
+        // The file's double-sided materials are the mesh's last triangles,
+        // drawn with culling off, unless the scene makes every face double-sided.
+        let split = (!scene.double_sided)
+            .then(|| scene.mesh().double_sided_start())
+            .filter(|&s| s < scene.mesh().triangle_count());
+        let both = PipelineKey {
+            features: FeatureKey {
+                double_sided: true,
+                ..key.features
+            },
+            ..key
+        };
+        if split.is_some() {
+            self.cache.ensure(device, both)?;
+        }
+        self.cache.ensure(device, key)?;
+        let pipeline = self.cache.get(key)?;
         let mesh = &self.meshes[mesh];
         let mut pass = pass::begin(
             encoder,
@@ -434,7 +450,16 @@ impl Renderer {
         if let Some((set, index)) = options.statistics {
             pass.begin_pipeline_statistics_query(set, index);
         }
-        pass.draw_indexed(0..mesh.index_count, 0, 0..1);
+        match split {
+            None => pass.draw_indexed(0..mesh.index_count, 0, 0..1),
+            Some(t) => {
+                // Below the triangle count, so 3·t fits in the u32 index count.
+                let at = 3 * t as u32;
+                pass.draw_indexed(0..at, 0, 0..1);
+                pass.set_pipeline(self.cache.get(both)?);
+                pass.draw_indexed(at..mesh.index_count, 0, 0..1);
+            }
+        }
         if options.statistics.is_some() {
             pass.end_pipeline_statistics_query();
         }

@@ -25,12 +25,24 @@ pub struct Mesh {
     pub texture: Option<Arc<Texture>>,
     /// Three indices per triangle.
     pub indices: Vec<u32>,
+    /// The first of the triangles whose material is double-sided (glTF's
+    /// `doubleSided`): they are kept last, so that they draw as one range
+    /// with culling off. `None`: every triangle is single-sided.
+    pub double_sided_from: Option<usize>,
 }
 
 impl Mesh {
     /// Number of triangles.
     pub fn triangle_count(&self) -> usize {
         self.indices.len() / 3
+    }
+
+    /// The triangle where the double-sided ones begin (the triangle count
+    /// when there are none): triangles below it cull their back faces.
+    pub fn double_sided_start(&self) -> usize {
+        self.double_sided_from
+            .unwrap_or(usize::MAX)
+            .min(self.triangle_count())
     }
 
     /// The vertices of triangle `t`.
@@ -142,6 +154,7 @@ impl Mesh {
             colors: self.colors.as_ref().map(|_| Vec::new()),
             uvs: self.uvs.as_ref().map(|_| Vec::new()),
             texture: self.texture.clone(),
+            double_sided_from: self.double_sided_from,
             ..Mesh::default()
         };
         for t in 0..self.triangle_count() {

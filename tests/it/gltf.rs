@@ -560,3 +560,90 @@ fn meshopt_files_decode_to_what_gltfpack_wrote_uncompressed() {
         );
     }
 }
+
+/// Two squares seen from behind (wound clockwise towards the eye at +Z):
+/// the left one's material is `doubleSided`, listed first; the right one's
+/// is not.
+fn back_facing_squares() -> Vec<u8> {
+    let square = |x0: f32| {
+        // Counter-clockwise seen from −Z, so the eye at +Z sees the back.
+        let (x1, y0, y1) = (x0 + 1.0, -0.5f32, 0.5f32);
+        [
+            [x0, y0, 0.0],
+            [x0, y1, 0.0],
+            [x1, y1, 0.0],
+            [x0, y0, 0.0],
+            [x1, y1, 0.0],
+            [x1, y0, 0.0],
+        ]
+    };
+    let mut bin = Vec::new();
+    for p in square(-1.2).iter().chain(square(0.2).iter()) {
+        for c in p {
+            bin.extend_from_slice(&c.to_le_bytes());
+        }
+    }
+    let accessor = |view: usize, x0: f32| {
+        serde_json::json!({"bufferView": view, "componentType": 5126, "count": 6,
+            "type": "VEC3", "min": [x0, -0.5, 0.0], "max": [x0 + 1.0, 0.5, 0.0]})
+    };
+    let json = serde_json::json!({
+        "asset": {"version": "2.0"},
+        "scenes": [{"nodes": [0]}],
+        "nodes": [{"mesh": 0}],
+        "materials": [{"doubleSided": true}, {}],
+        "meshes": [{"primitives": [
+            {"attributes": {"POSITION": 0}, "material": 0},
+            {"attributes": {"POSITION": 1}, "material": 1}]}],
+        "buffers": [{"byteLength": bin.len()}],
+        "bufferViews": [{"buffer": 0, "byteLength": 72}, {"buffer": 0, "byteOffset": 72, "byteLength": 72}],
+        "accessors": [accessor(0, -1.2), accessor(1, 0.2)],
+    });
+    common::glb(&serde_json::to_vec(&json).unwrap(), &bin)
+}
+
+#[test]
+fn each_material_s_double_sided_flag_is_honoured_on_the_gpu_and_in_the_reference() {
+    let imported =
+        import::load_bytes(&back_facing_squares(), "squares.glb", Resources::None, None).unwrap();
+    // The double-sided primitive is moved after the single-sided one.
+    assert_eq!(imported.mesh.double_sided_from, Some(2));
+    let ctx = common::gpu();
+    let (w, h) = (64, 48);
+    for shading in Shading::ALL {
+        let mut scene = Scene::from_import(imported.clone());
+        scene.shading = *shading;
+        scene.camera.eye = glam::Vec3::new(0.0, 0.0, 3.0);
+        scene.camera.target = glam::Vec3::ZERO;
+        let halves = |img: &metric::CoverageImage| {
+            let count = |left: bool| {
+                (0..img.len())
+                    .filter(|&i| ((i % w as usize) < w as usize / 2) == left && img[i].is_some())
+                    .count()
+            };
+            (count(true), count(false))
+        };
+        let gpu = common::render_coverage(ctx, &scene, w, h);
+        let reference = common::reference(&scene, w, h);
+        let (left, right) = halves(&gpu);
+        // The double-sided square shows (lit from its back), the other is
+        // culled. A unit at 3 from the eye is 10.4 px of the 48 (fov 75°),
+        // so a square covers about 108 pixels.
+        assert!(
+            left > 80 && right == 0,
+            "{}: {left} and {right}",
+            shading.name()
+        );
+        assert_eq!(halves(&reference).1, 0);
+        let c = metric::compare(&gpu, &reference);
+        // Edge pixels may break ties differently: at most the square's outline.
+        assert!(c.geometric_pixels() <= 60, "{}: {c:?}", shading.name());
+        // The back lit with the normal negated, as the reference lights it:
+        // within the 1 level the seed's references hold to.
+        assert!(c.shading.p99 <= 1.0, "{}: {c:?}", shading.name());
+        // The panel's switch wins: every face double-sided.
+        scene.double_sided = true;
+        let (_, right) = halves(&common::render_coverage(ctx, &scene, w, h));
+        assert!(right > 80, "{}: the switch shows {right}", shading.name());
+    }
+}

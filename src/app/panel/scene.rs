@@ -42,7 +42,11 @@ pub(super) fn material_section(ui: &mut Ui, scene: &mut Scene) {
         ui.checkbox(&mut scene.terms.diffuse, "diffuse");
         ui.checkbox(&mut scene.terms.specular, "specular");
     });
-    ui.checkbox(&mut scene.double_sided, "double-sided");
+    ui.checkbox(&mut scene.double_sided, "all double-sided")
+        .on_hover_text(
+            "On: every face is lit from both sides. Off: back faces are culled, \
+             except where a file's material says doubleSided.",
+        );
 }
 
 /// The specular lobe (every registered one), with the lobe's own note.
