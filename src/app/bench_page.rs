@@ -15,6 +15,7 @@
 //!
 //! The query parser is plain Rust, tested natively; the loop is the browser's.
 
+use crate::scene::quote::Quoted;
 use crate::scene::state::{ModelRef, State, StateError, VERSION};
 use crate::scene::{Shading, limits, link};
 
@@ -46,7 +47,7 @@ pub enum QueryError {
     #[error(
         "unknown query key '{0}' (the bench page takes bench, shading, w, h, frames, segments)"
     )]
-    UnknownKey(String),
+    UnknownKey(Quoted),
     /// The link fragment does not read.
     #[error("the page's link: {0}")]
     Link(#[from] StateError),
@@ -58,8 +59,8 @@ pub enum QueryError {
     BadValue {
         /// The key.
         key: &'static str,
-        /// The value given.
-        value: String,
+        /// The value given, quoted.
+        value: Quoted,
         /// What it takes.
         expected: String,
     },
@@ -68,7 +69,7 @@ pub enum QueryError {
 fn bad(key: &'static str, value: &str, expected: impl Into<String>) -> QueryError {
     QueryError::BadValue {
         key,
-        value: value.chars().take(64).collect(),
+        value: Quoted::new(value),
         expected: expected.into(),
     }
 }
@@ -173,7 +174,7 @@ fn request(pairs: &[(&str, &str)], fragment: &str) -> Result<BenchRequest, Query
                 limits::segments(n).map_err(|e| bad("segments", value, e.to_string()))?;
                 short.segments = Some(n);
             }
-            other => return Err(QueryError::UnknownKey(other.chars().take(64).collect())),
+            other => return Err(QueryError::UnknownKey(Quoted::new(other))),
         }
     }
     let given = [
@@ -575,7 +576,7 @@ mod tests {
             );
         }
         let e = parse("?bench=seed&frame=10", "").unwrap().unwrap_err();
-        assert_eq!(e, QueryError::UnknownKey("frame".into()));
+        assert_eq!(e, QueryError::UnknownKey(Quoted::new("frame")));
         let e = parse("?bench=seed", "#v1&n=3").unwrap().unwrap_err();
         assert_eq!(e, QueryError::Both("bench"));
         let e = parse("?bench=1&shading=flat", "#v1&n=3")

@@ -236,7 +236,8 @@ pub fn parse_budget(s: &str) -> Result<f64, ValueError> {
     })?;
     if !v.is_finite() || v <= 0.0 || v > 255.0 {
         return Err(ValueError::Malformed(format!(
-            "must be more than 0 and at most 255 levels, got '{s}'"
+            "must be more than 0 and at most 255 levels, got '{}'",
+            crate::scene::quote::quote(s)
         )));
     }
     Ok(v)
@@ -353,7 +354,8 @@ pub fn parse_scene(s: &str) -> Result<SceneName, ValueError> {
                 Ok(SceneName::File(PathBuf::from(s)))
             } else {
                 Err(ValueError::Malformed(format!(
-                    "expected seed, sphere, torus or a .gltf/.glb file, got '{s}'"
+                    "expected seed, sphere, torus or a .gltf/.glb file, got '{}'",
+                    crate::scene::quote::quote(s)
                 )))
             }
         }

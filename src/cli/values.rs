@@ -91,7 +91,10 @@ pub fn parse_shininess(s: &str) -> Result<f32, ValueError> {
 /// WIDTHxHEIGHT with each side in `[1, limits::MAX_SIDE]`.
 pub fn parse_size(s: &str) -> Result<(u32, u32), ValueError> {
     let (w, h) = s.split_once(['x', 'X']).ok_or_else(|| {
-        ValueError::Malformed(format!("expected WIDTHxHEIGHT such as 640x480, got '{s}'"))
+        ValueError::Malformed(format!(
+            "expected WIDTHxHEIGHT such as 640x480, got '{}'",
+            crate::scene::quote::quote(s)
+        ))
     })?;
     let side = |t: &str| -> Result<u32, ValueError> {
         let v: u32 = t

@@ -123,3 +123,40 @@ fn sampler_descriptor(s: Sampling) -> wgpu::SamplerDescriptor<'static> {
         ..Default::default()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn without_mipmapping_no_mip_level_is_ever_sampled() {
+        for min in [Filter::Nearest, Filter::Linear] {
+            let d = sampler_descriptor(Sampling {
+                min,
+                mipmaps: None,
+                ..Sampling::default()
+            });
+            // The level of detail clamped to the base level: whatever the
+            // mip filter, levels 1… are out of reach.
+            assert_eq!((d.lod_min_clamp, d.lod_max_clamp), (0.0, 0.0));
+        }
+    }
+
+    #[test]
+    fn each_mip_filter_reaches_the_mip_levels_with_its_own_mode() {
+        for (mip, mode) in [
+            (Filter::Nearest, wgpu::MipmapFilterMode::Nearest),
+            (Filter::Linear, wgpu::MipmapFilterMode::Linear),
+        ] {
+            let d = sampler_descriptor(Sampling {
+                min: Filter::Linear,
+                mipmaps: Some(mip),
+                ..Sampling::default()
+            });
+            assert_eq!(d.mipmap_filter, mode);
+            // 32 covers every level a 2³²-texel side could have.
+            assert!(d.lod_max_clamp >= 32.0, "{:?}", d.lod_max_clamp);
+            assert_eq!(d.min_filter, wgpu::FilterMode::Linear);
+        }
+    }
+}

@@ -155,6 +155,11 @@ pub fn position(v: Vec3) -> Result<Vec3, LimitError> {
     Ok(v)
 }
 
+/// `v` as the command line and links write it: x,y,z.
+pub fn xyz(v: Vec3) -> String {
+    format!("{},{},{}", v.x, v.y, v.z)
+}
+
 /// A light direction: a position with a usable length. Large finite vectors
 /// are fine: the length is taken after scaling by the largest component, so
 /// that its square cannot overflow f32.
@@ -165,9 +170,7 @@ pub fn direction(v: Vec3) -> Result<Vec3, LimitError> {
     if usable {
         Ok(v)
     } else {
-        Err(LimitError::NoDirection {
-            value: format!("{v}"),
-        })
+        Err(LimitError::NoDirection { value: xyz(v) })
     }
 }
 
@@ -187,7 +190,7 @@ pub fn camera(c: &super::Camera) -> Result<(), LimitError> {
     position(c.target)?;
     if direction(c.eye - c.target).is_err() {
         return Err(LimitError::OutOfRange {
-            value: format!("eye {} at target {}", c.eye, c.target),
+            value: format!("eye {} at target {}", xyz(c.eye), xyz(c.target)),
             min: "an eye apart".into(),
             max: "from its target".into(),
         });
