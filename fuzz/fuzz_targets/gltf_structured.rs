@@ -5,7 +5,14 @@
 //! written as a GLB and loaded under a small budget. The load must return Ok
 //! or Err, never panic, hang (libFuzzer's `-timeout`) or allocate past what
 //! the budget allows (`-malloc_limit_mb`, see `docs/gltf.md#fuzzing`).
+//! Beside the fuzzed arrays it may add a textured triangle whose PNG holds
+//! a large `iCCP` profile and a hostile header, a meshopt placeholder of
+//! zero blocks, and a camera; a camera the limits accept must give finite
+//! matrices and a bounded frame cost.
 #![no_main]
+
+#[path = "../../tests/it/builders.rs"]
+mod builders;
 
 use libfuzzer_sys::arbitrary::{self, Arbitrary};
 use libfuzzer_sys::fuzz_target;
@@ -116,6 +123,147 @@ struct Shape {
     instances: u16,
     roots: Vec<u32>,
     bin: Vec<u8>,
+    texture: Option<TextureShape>,
+    meshopt: Option<MeshoptShape>,
+    camera: Option<CameraShape>,
+}
+
+/// A textured triangle whose PNG has an `iCCP` profile of `1 + 258·k`
+/// zero bytes and the header's width and height.
+#[derive(Arbitrary, Debug)]
+struct TextureShape {
+    profile_k: u32,
+    width: Count,
+    height: Count,
+}
+
+/// A meshopt attribute view of `count` zero elements over a fallback
+/// buffer of `length` bytes, as a triangle's positions.
+#[derive(Arbitrary, Debug)]
+struct MeshoptShape {
+    count: Count,
+    length: Count,
+    stride: u8,
+}
+
+#[derive(Arbitrary, Debug)]
+struct CameraShape {
+    eye: [f32; 3],
+    target: [f32; 3],
+    fov: f32,
+    near: f32,
+    far: f32,
+}
+
+/// Standard base64 with padding, for `data:` URIs.
+fn base64(bytes: &[u8]) -> String {
+    const ABC: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    let mut out = String::new();
+    for chunk in bytes.chunks(3) {
+        let b = [chunk[0], *chunk.get(1).unwrap_or(&0), *chunk.get(2).unwrap_or(&0)];
+        let n = (b[0] as u32) << 16 | (b[1] as u32) << 8 | b[2] as u32;
+        for i in 0..4 {
+            if i <= chunk.len() {
+                out.push(ABC[(n >> (18 - 6 * i)) as usize & 63] as char);
+            } else {
+                out.push('=');
+            }
+        }
+    }
+    out
+}
+
+fn data_uri(bytes: &[u8]) -> String {
+    format!("data:application/octet-stream;base64,{}", base64(bytes))
+}
+
+/// The PNG of `t`: a 1×1 image's data under a header of `t`'s size, and the profile.
+fn png(t: &TextureShape) -> Vec<u8> {
+    let mut png = builders::png_with_profile(t.profile_k as usize % (1 << 20));
+    // IHDR's width and height sit at bytes 16..24 (signature 8, length 4, type 4).
+    let side = |c: &Count| (c.value() as u32).to_be_bytes();
+    png[16..20].copy_from_slice(&side(&t.width));
+    png[20..24].copy_from_slice(&side(&t.height));
+    let crc = builders::crc32(&png[12..29]);
+    png[29..33].copy_from_slice(&crc.to_be_bytes());
+    png
+}
+
+/// The extras: buffers, views, accessors and one mesh's primitives, to be
+/// appended after the fuzzed ones (whose counts are given).
+fn extras(shape: &Shape, doc: &mut Value) {
+    let mut prims = Vec::new();
+    if let Some(t) = &shape.texture {
+        let mut bytes: Vec<u8> = [0.0f32, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0]
+            .iter()
+            .chain([0.0f32, 0.0, 1.0, 0.0, 0.0, 1.0].iter())
+            .flat_map(|c| c.to_le_bytes())
+            .collect();
+        let image = png(t);
+        bytes.extend(&image);
+        let buffer = push(doc, "buffers", json!({"byteLength": bytes.len(), "uri": data_uri(&bytes)}));
+        let views = [(0, 36), (36, 24), (60, image.len())]
+            .map(|(o, l)| push(doc, "bufferViews", json!({"buffer": buffer, "byteOffset": o, "byteLength": l})));
+        let pos = push(doc, "accessors", json!({"bufferView": views[0], "componentType": 5126,
+            "count": 3, "type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 0]}));
+        let uv = push(doc, "accessors", json!({"bufferView": views[1], "componentType": 5126,
+            "count": 3, "type": "VEC2"}));
+        let img = push(doc, "images", json!({"bufferView": views[2], "mimeType": "image/png"}));
+        let tex = push(doc, "textures", json!({"source": img}));
+        let mat = push(doc, "materials", json!({"pbrMetallicRoughness": {"baseColorTexture": {"index": tex}}}));
+        prims.push(json!({"attributes": {"POSITION": pos, "TEXCOORD_0": uv}, "material": mat}));
+    }
+    if let Some(m) = &shape.meshopt {
+        let count = m.count.value() % (1 << 22);
+        let stream = builders::zero_attribute_stream(count as usize);
+        let data = push(doc, "buffers", json!({"byteLength": stream.len(), "uri": data_uri(&stream)}));
+        let fallback = push(doc, "buffers", json!({"byteLength": m.length.value(),
+            "extensions": {"EXT_meshopt_compression": {"fallback": true}}}));
+        let view = push(doc, "bufferViews", json!({"buffer": fallback, "byteLength": m.length.value(),
+            "extensions": {"EXT_meshopt_compression": {"buffer": data, "byteOffset": 0,
+                "byteLength": stream.len(), "byteStride": m.stride, "count": count, "mode": "ATTRIBUTES"}}}));
+        let pos = push(doc, "accessors", json!({"bufferView": view, "componentType": 5126,
+            "count": count, "type": "VEC3", "min": [0, 0, 0], "max": [0, 0, 0]}));
+        prims.push(json!({"attributes": {"POSITION": pos}}));
+        doc["extensionsUsed"] = json!(["EXT_meshopt_compression"]);
+    }
+    if !prims.is_empty() {
+        let mesh = push(doc, "meshes", json!({"primitives": prims}));
+        let node = push(doc, "nodes", json!({"mesh": mesh}));
+        doc["scenes"][0]["nodes"].as_array_mut().unwrap().push(json!(node));
+    }
+}
+
+/// Appends `item` to the document's array `key`; its index.
+fn push(doc: &mut Value, key: &str, item: Value) -> usize {
+    if !doc[key].is_array() {
+        doc[key] = json!([]);
+    }
+    let list = doc[key].as_array_mut().unwrap();
+    list.push(item);
+    list.len() - 1
+}
+
+/// A camera the limits accept gives finite matrices and a cost that is a
+/// number, and the ray-cast's count returns.
+fn check_camera(scene: &mut phong_lab::scene::Scene, c: &CameraShape) {
+    use phong_lab::scene::{Camera, limits};
+    let camera = Camera {
+        eye: c.eye.into(),
+        target: c.target.into(),
+        fov_y_deg: c.fov,
+        near: c.near,
+        far: c.far,
+    };
+    if limits::camera(&camera).is_err() {
+        return;
+    }
+    scene.camera = camera;
+    assert!(camera.view_from_world().is_finite(), "{camera:?}");
+    assert!(camera.clip_from_view(4.0 / 3.0).is_finite(), "{camera:?}");
+    let cost = phong_lab::render::cost::frame_cost(scene, 64, 48);
+    assert!(cost.total().is_finite(), "{camera:?}: {cost:?}");
+    let _ = phong_lab::reference::raycast::ray_tests(scene, 64, 48);
 }
 
 fn pick(i: u8, n: usize) -> usize {
@@ -273,7 +421,7 @@ fn document(shape: &Shape) -> Vec<u8> {
     let accessors: Vec<Value> = shape.accessors.iter().map(|a| accessor(a, views.len())).collect();
     let meshes = meshes(shape, accessors.len());
     let (nodes, roots) = nodes(shape, meshes.len());
-    let doc = json!({
+    let mut doc = json!({
         "asset": { "version": "2.0" },
         "scene": 0,
         "scenes": [{ "nodes": roots }],
@@ -283,9 +431,13 @@ fn document(shape: &Shape) -> Vec<u8> {
         "bufferViews": views,
         "buffers": buffers(shape),
     });
+    extras(shape, &mut doc);
     glb(&serde_json::to_vec(&doc).unwrap(), &shape.bin)
 }
 
 fuzz_target!(|shape: Shape| {
-    let _ = phong_lab::fuzz_gltf_bytes_within(&document(&shape), BUDGET);
+    let loaded = phong_lab::fuzz_gltf_bytes_within(&document(&shape), BUDGET);
+    if let (Ok(mut scene), Some(c)) = (loaded, &shape.camera) {
+        check_camera(&mut scene, c);
+    }
 });

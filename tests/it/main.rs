@@ -7,6 +7,7 @@ mod common;
 
 mod bench;
 mod bounds;
+mod builders;
 mod cli;
 mod expectations;
 mod gltf;
