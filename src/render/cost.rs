@@ -57,7 +57,13 @@ impl FrameCost {
     }
 }
 
-/// The raster cost of one frame of `scene` at `width`×`height`.
+/// Triangles per chunk of the count: a fixed size, so that the sum's
+/// order, and so its last bit, never depends on the threads that ran it.
+const CHUNK: usize = 1 << 16;
+
+/// The raster cost of one frame of `scene` at `width`×`height`. Natively
+/// the chunks are counted on every core (an orbiting viewer counts a
+/// 4-million-triangle mesh each frame); the sum is taken in chunk order.
 pub fn frame_cost(scene: &Scene, width: u32, height: u32) -> FrameCost {
     let mesh = scene.mesh();
     let triangles = mesh.triangle_count();
@@ -70,14 +76,60 @@ pub fn frame_cost(scene: &Scene, width: u32, height: u32) -> FrameCost {
         .as_dmat4();
     let corner =
         |i: u32| -> DVec4 { clip_from_local * mesh.positions[i as usize].as_dvec3().extend(1.0) };
-    let pixels = (0..triangles)
-        .map(|t| {
-            let clip = mesh.triangle(t).map(corner);
-            footprint(&clip, width, height).map_or(0.0, |f| f.pixels)
-        })
-        .sum();
+    let chunk = |c: usize| -> f64 {
+        (c * CHUNK..((c + 1) * CHUNK).min(triangles))
+            .map(|t| {
+                let clip = mesh.triangle(t).map(corner);
+                footprint(&clip, width, height).map_or(0.0, |f| f.pixels)
+            })
+            .sum()
+    };
+    let sums = each_chunk(triangles.div_ceil(CHUNK), chunk);
     FrameCost {
         triangles: triangles as u64,
-        pixels,
+        pixels: sums.iter().sum(),
     }
+}
+
+/// `f` of each chunk index in `0..chunks`, in order: on worker threads
+/// natively, in turn in the browser (one thread).
+fn each_chunk(chunks: usize, f: impl Fn(usize) -> f64 + Sync) -> Vec<f64> {
+    #[cfg(not(target_arch = "wasm32"))]
+    if chunks > 1 {
+        use std::sync::atomic::{AtomicUsize, Ordering};
+        let workers = std::thread::available_parallelism()
+            .map_or(1, |n| n.get())
+            .min(chunks);
+        let next = AtomicUsize::new(0);
+        let mut sums = vec![0.0; chunks];
+        let whole = std::thread::scope(|s| {
+            let handles: Vec<_> = (0..workers)
+                .map(|_| {
+                    s.spawn(|| {
+                        let mut mine = Vec::new();
+                        loop {
+                            let c = next.fetch_add(1, Ordering::Relaxed);
+                            if c >= chunks {
+                                return mine;
+                            }
+                            mine.push((c, f(c)));
+                        }
+                    })
+                })
+                .collect();
+            let mut whole = true;
+            for h in handles {
+                match h.join() {
+                    Ok(done) => done.into_iter().for_each(|(c, v)| sums[c] = v),
+                    Err(_) => whole = false,
+                }
+            }
+            whole
+        });
+        // A worker that panicked lost its chunks: never count them as 0.
+        if whole {
+            return sums;
+        }
+    }
+    (0..chunks).map(f).collect()
 }
