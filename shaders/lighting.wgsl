@@ -52,6 +52,8 @@ struct Frame {
     // src/render/shader.rs; read by the uber variant only).
     counts: vec4<u32>,
     lights: array<Light, 16>,
+    // The user's model's parameters (`@param`), in slot order.
+    user: array<vec4<f32>, 2>,
 }
 
 @group(0) @binding(0) var<uniform> frame: Frame;
@@ -126,6 +128,10 @@ struct Shade {
     specular: vec3<f32>,
 }
 
+#if USER_MODEL
+// light_term and phong_parts are the user's model's (src/render/shader.rs,
+// USER_PARTS_WGSL): the lab's per-light model is not compiled beside it.
+#else
 // One light's diffuse and specular contribution. l is the unit direction
 // towards the light (or zero), n the unit normal (or zero), v towards the eye.
 fn light_term(n: vec3<f32>, v: vec3<f32>, l: vec3<f32>, radiance: vec3<f32>, tint: vec3<f32>) -> Shade {
@@ -176,6 +182,7 @@ fn phong_parts(p: vec3<f32>, n_in: vec3<f32>, tint: vec3<f32>) -> Shade {
 #endif
     return s;
 }
+#endif
 
 // The model at one surface point: both parts summed.
 fn phong_model(p: vec3<f32>, n_in: vec3<f32>, tint: vec3<f32>) -> vec3<f32> {

@@ -41,6 +41,11 @@ fn main() -> ExitCode {
         Some(Command::Link(args)) => phong_lab::cli::link_text(&args)
             .map(|text| print!("{text}"))
             .map_err(anyhow::Error::from),
+        Some(Command::Grade(args)) => match grade(&args) {
+            Ok(true) => Ok(()),
+            Ok(false) => return ExitCode::FAILURE,
+            Err(e) => Err(e),
+        },
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -87,6 +92,24 @@ fn bench(args: &phong_lab::cli::BenchArgs, explicit_scene: bool) -> anyhow::Resu
         std::env::set_var("__GL_SHADER_DISK_CACHE", "0");
     }
     Ok(phong_lab::bench::run_cli(&args.options(explicit_scene)?)?)
+}
+
+/// `phong-lab grade`: the report on stdout (text or JSON); whether it passed.
+#[cfg(not(target_arch = "wasm32"))]
+fn grade(args: &phong_lab::cli::GradeArgs) -> anyhow::Result<bool> {
+    let model = phong_lab::cli::read_model(&args.file)?;
+    let ctx = GpuContext::headless()?;
+    let options = phong_lab::bench::grade::Options {
+        strict: args.strict,
+        time: true,
+    };
+    let report = phong_lab::bench::grade::grade(&ctx, &model, args.against, options)?;
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&report)?);
+    } else {
+        print!("{}", report.text());
+    }
+    Ok(report.pass)
 }
 
 /// `phong-lab render`: the scene through the shared renderer, to a PNG.

@@ -5,6 +5,7 @@
 //! image with the f64 reference of the analytic surface.
 
 pub mod csv;
+pub mod grade;
 pub mod plot;
 pub mod sweep;
 pub mod timing;

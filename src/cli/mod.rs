@@ -6,6 +6,7 @@
 //! other module imports it.
 
 use std::path::PathBuf;
+use std::sync::Arc;
 
 mod values;
 
@@ -24,7 +25,9 @@ use crate::model::{Lobe, Terms};
 use crate::render::shader::ShaderError;
 use crate::scene::limits::{self, LimitError};
 use crate::scene::link;
+use crate::scene::quote::quote;
 use crate::scene::state::{LightState, ModelRef, State, StateError};
+use crate::scene::user_model::UserModel;
 use crate::scene::{Field, Light, LightKind, ModelChoice, Scene, SceneError, Shading};
 
 /// A command line that names something phong-lab can't do.
@@ -52,6 +55,20 @@ pub enum CliError {
     /// FILE is not a scene phong-lab reads.
     #[error("FILE: {0}")]
     File(String),
+    /// The `--model` file was refused.
+    #[error("--model {0}")]
+    Model(#[from] crate::scene::user_model::ModelError),
+    /// The `--model` file can't be read.
+    #[error("--model {}: {source}", path.display())]
+    ModelFile {
+        /// The path given.
+        path: PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// A `--param` that the model doesn't declare, or out of its range.
+    #[error("--param {0}")]
+    Param(String),
     /// `phong-lab shader` could not compose, validate or translate.
     #[error(transparent)]
     Shader(#[from] ShaderError),
@@ -146,6 +163,9 @@ pub enum Command {
     /// Print the link fragment of a scene (for `#…` after the web page's
     /// address, or `--link` on render and view).
     Link(LinkArgs),
+    /// Grade your own model file against a built-in model on the seed and
+    /// every hard case; exit status 0 only if it passes.
+    Grade(GradeArgs),
 }
 
 /// `phong-lab link`'s flags.
@@ -167,6 +187,50 @@ pub fn link_text(args: &LinkArgs) -> Result<String, CliError> {
     } else {
         format!("{}\n", link::encode(&state))
     })
+}
+
+/// Reads and validates a model file: at most [`crate::scene::user_model::MAX_BYTES`]
+/// (one byte more is read, to tell), as UTF-8.
+pub fn read_model(path: &std::path::Path) -> Result<Arc<UserModel>, CliError> {
+    use std::io::Read as _;
+    let io = |source| CliError::ModelFile {
+        path: path.to_path_buf(),
+        source,
+    };
+    let mut bytes = Vec::new();
+    std::fs::File::open(path)
+        .map_err(io)?
+        .take(crate::scene::user_model::MAX_BYTES as u64 + 1)
+        .read_to_end(&mut bytes)
+        .map_err(io)?;
+    let text = String::from_utf8(bytes).map_err(|_| {
+        io(std::io::Error::new(
+            std::io::ErrorKind::InvalidData,
+            "not UTF-8 text",
+        ))
+    })?;
+    let name = path.file_name().map_or_else(
+        || path.display().to_string(),
+        |n| n.to_string_lossy().into_owned(),
+    );
+    Ok(UserModel::new(&name, &text)?)
+}
+
+/// `phong-lab grade`'s flags.
+#[derive(Args, Debug)]
+pub struct GradeArgs {
+    /// The model file to grade (docs/your-model.md).
+    #[arg(value_name = "FILE.wgsl")]
+    pub file: PathBuf,
+    /// The built-in model it should reproduce.
+    #[arg(long, value_name = "LOBE", default_value = "phong")]
+    pub against: Lobe,
+    /// The report as JSON (docs/your-model.md#grades-json).
+    #[arg(long)]
+    pub json: bool,
+    /// Let the robustness cases decide too.
+    #[arg(long)]
+    pub strict: bool,
 }
 
 /// `phong-lab bench`'s flags.
@@ -377,6 +441,12 @@ pub struct SceneArgs {
     /// Tessellation of the procedural models (sphere, torus), 3 to 2048.
     #[arg(long, default_value_t = 64, value_parser = parse_segments, allow_hyphen_values = true)]
     pub segments: u32,
+    /// Your own shading model: a WGSL file defining `fn shade` (docs/your-model.md).
+    #[arg(long, value_name = "FILE.wgsl")]
+    pub model: Option<PathBuf>,
+    /// A value for one of the model's `@param`s, as NAME=VALUE (repeatable).
+    #[arg(long, value_name = "NAME=VALUE", requires = "model")]
+    pub param: Vec<String>,
     /// The interpolation scheme.
     #[arg(long, value_enum, default_value_t = Shading::Phong)]
     pub shading: Shading,
@@ -527,14 +597,52 @@ impl SceneArgs {
     /// The flags are an overlay on a [`State`] (the model's own, or the
     /// one --link or --preset gives), and the one resolver makes the scene.
     pub fn build(&self) -> Result<Scene, CliError> {
-        if let Some((flag, state)) = self.state()? {
-            return self.scene_of_state(flag, &state);
+        let mut scene = if let Some((flag, state)) = self.state()? {
+            self.scene_of_state(flag, &state)?
+        } else {
+            let (mut state, file) = self.base()?;
+            self.overlay(&mut state)?;
+            resolve(&state, file)
+                .map(|r| r.scene)
+                .map_err(|e| self.flag_error_of(e))?
+        };
+        scene.user = self.user_model()?;
+        Ok(scene)
+    }
+
+    /// `--model` and its `--param`s.
+    fn user_model(&self) -> Result<Option<crate::scene::user_model::UserChoice>, CliError> {
+        let Some(path) = &self.model else {
+            return Ok(None);
+        };
+        let model = read_model(path)?;
+        let mut choice = model.choice();
+        for p in &self.param {
+            let (name, value) = p
+                .split_once('=')
+                .ok_or_else(|| CliError::Param(format!("{}: expected NAME=VALUE", quote(p))))?;
+            let slot = model
+                .params
+                .iter()
+                .position(|q| q.name == name)
+                .ok_or_else(|| {
+                    CliError::Param(format!(
+                        "{}: the model declares no @param {}",
+                        quote(p),
+                        quote(name)
+                    ))
+                })?;
+            let q = &model.params[slot];
+            let v: f32 = value
+                .parse()
+                .ok()
+                .filter(|v: &f32| (q.min..=q.max).contains(v))
+                .ok_or_else(|| {
+                    CliError::Param(format!("{}: {name} takes {} to {}", quote(p), q.min, q.max))
+                })?;
+            choice.values[slot] = v;
         }
-        let (mut state, file) = self.base()?;
-        self.overlay(&mut state)?;
-        resolve(&state, file)
-            .map(|r| r.scene)
-            .map_err(|e| self.flag_error_of(e))
+        Ok(Some(choice))
     }
 
     /// The flags over `state`: each one given sets its value.

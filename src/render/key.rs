@@ -2,7 +2,7 @@
 //! scene alone. Scene → feature key is the first step of the one path to a
 //! frame (key → pipeline → pass).
 
-use super::shader::{FeatureKey, MAX_LIGHTS, Program, Specialization};
+use super::shader::{FeatureKey, MAX_LIGHTS, Program, Specialization, UserKey};
 use crate::model::Lobe;
 use crate::scene::{LightKind, Scene};
 
@@ -28,15 +28,22 @@ pub fn feature_key(scene: &Scene, program: Program) -> FeatureKey {
     };
     let point_lights = count(LightKind::Point);
     let directional_lights = count(LightKind::Directional).min(MAX_LIGHTS as u8 - point_lights);
+    // A user's model is the whole per-light model: no lab diffuse or lobe.
+    let user = scene.user.as_ref().map(|u| UserKey {
+        spliced: u.model.spliced,
+        ambient: u.model.has_ambient,
+        setter: u.model.setter,
+    });
+    let lab = user.is_none();
     FeatureKey {
         program,
         point_lights,
         directional_lights,
         ambient: terms.ambient,
-        diffuse: terms.diffuse,
-        specular: terms.specular,
+        diffuse: terms.diffuse && lab,
+        specular: terms.specular && lab,
         // Without a specular term no lobe is compiled: one key for all.
-        lobe: if terms.specular {
+        lobe: if terms.specular && lab {
             scene.material.specular
         } else {
             Lobe::default()
@@ -47,6 +54,7 @@ pub fn feature_key(scene: &Scene, program: Program) -> FeatureKey {
         double_sided: scene.double_sided,
         mirrored: scene.mirrored(),
         unclamped: false,
+        user,
     }
 }
 
@@ -61,6 +69,7 @@ pub fn cache_key(mut k: FeatureKey, mode: Specialization) -> FeatureKey {
         // The floor reads positions alone: no colour buffer or texture either.
         k.vertex_colors = false;
         k.textured = false;
+        k.user = None;
     }
     if k.program == Program::Floor || mode == Specialization::Uber {
         k.point_lights = 0;

@@ -48,6 +48,21 @@ pub struct FeatureKey {
     pub mirrored: bool,
     /// Write the raw intensities, unclamped (for float targets and the NaN checks).
     pub unclamped: bool,
+    /// The user's own model in place of the lab's (`scene::user_model`).
+    pub user: Option<UserKey>,
+}
+
+/// What a pipeline needs of a user's model: its spliced text (interned,
+/// so the key stays `Copy`), whether it has its own ambient, its parameters.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct UserKey {
+    /// The renamed file and its prelude ([`crate::scene::user_model::UserModel::spliced`]).
+    pub spliced: &'static str,
+    /// The file defines `ambient`.
+    pub ambient: bool,
+    /// `fn user_set_params()`, which copies the sliders' uniforms into the
+    /// file's parameters ([`crate::scene::user_model::UserModel::setter`]).
+    pub setter: &'static str,
 }
 
 /// How the uber variant treats a feature.
@@ -134,6 +149,12 @@ pub const FEATURES: &[Feature] = &[
         mark: " 2-sided",
         on: |k| k.double_sided,
     },
+    Feature {
+        define: "USER_MODEL",
+        runtime: Runtime::Static,
+        mark: " user",
+        on: |k| k.user.is_some(),
+    },
     // No WGSL tests it: the pipeline's front face does.
     Feature {
         define: "MIRRORED",
@@ -187,6 +208,7 @@ impl FeatureKey {
             double_sided: false,
             mirrored: false,
             unclamped: false,
+            user: None,
         }
     }
 
@@ -292,12 +314,60 @@ fn lobe_source(key: &FeatureKey, mode: Specialization) -> String {
     out
 }
 
-/// The WGSL for `key`: lighting.wgsl, its lobe files and shading.wgsl, specialized.
+/// The user's model spliced in, and the `phong_parts` that calls it per light.
+fn user_source(user: &UserKey) -> String {
+    let ambient = if user.ambient {
+        "user_ambient(frame.ambient.rgb, m)"
+    } else {
+        "frame.ambient.rgb * m.ka"
+    };
+    format!(
+        "{}\n{}\n{}",
+        user.spliced,
+        user.setter,
+        USER_PARTS_WGSL.replace("USER_AMBIENT", ambient)
+    )
+}
+
+/// The model at one surface point with the user's `shade` per light (what
+/// lighting.wgsl's `phong_parts` is without one). Everything lands in the
+/// untinted part: k_a and k_d already carry the vertex colour.
+const USER_PARTS_WGSL: &str = "
+fn phong_parts(p: vec3<f32>, n_in: vec3<f32>, tint: vec3<f32>) -> Shade {
+    user_set_params();
+    let m = user_Material(frame.ka.rgb * tint, frame.kd.rgb * tint, frame.ks.rgb, frame.params.x);
+    var s = Shade(vec3<f32>(0.0), vec3<f32>(0.0));
+#when AMBIENT
+    s.specular += USER_AMBIENT;
+#endif
+#when POINT_LIGHTS
+    for (var i = 0u; i < POINT_LIGHT_COUNT; i++) {
+        var radiance = frame.lights[i].color.rgb;
+#when ATTENUATION
+        radiance *= attenuation(frame.lights[i].vector.xyz - p);
+#endif
+        let light = user_Light(frame.lights[i].vector.xyz, false, radiance);
+        s.specular += user_shade(p, n_in, vec3<f32>(0.0), light, m);
+    }
+#endif
+#when DIRECTIONAL_LIGHTS
+    for (var i = 0u; i < DIRECTIONAL_LIGHT_COUNT; i++) {
+        let l = frame.lights[POINT_LIGHT_COUNT + i];
+        s.specular += user_shade(p, n_in, vec3<f32>(0.0), user_Light(l.vector.xyz, true, l.color.rgb), m);
+    }
+#endif
+    return s;
+}
+";
+
+/// The WGSL for `key`: lighting.wgsl, its lobe files (or the user's model)
+/// and shading.wgsl, specialized.
 pub fn compose(key: &FeatureKey, mode: Specialization) -> Result<String, ShaderError> {
-    let raw = format!(
-        "{LIGHTING_WGSL}\n{}\n{SHADING_WGSL}",
-        lobe_source(key, mode)
-    );
+    let model = match &key.user {
+        Some(user) => user_source(user),
+        None => lobe_source(key, mode),
+    };
+    let raw = format!("{LIGHTING_WGSL}\n{model}\n{SHADING_WGSL}");
     let defines = key.defines();
     let text = preprocess(&raw, |name| defines.contains(&name), mode)?;
     let (points, directionals) = match mode {

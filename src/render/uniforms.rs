@@ -46,6 +46,8 @@ pub struct FrameUniforms {
     pub counts: [u32; 4],
     /// Point lights first, then directional lights.
     pub lights: [GpuLight; MAX_LIGHTS],
+    /// The user's model's parameters, in slot order (`@param`).
+    pub user: [[f32; 4]; 2],
 }
 
 impl FrameUniforms {
@@ -107,8 +109,20 @@ impl FrameUniforms {
             },
             counts: [count[0], count[1], flags, 0],
             lights,
+            user: user_params(scene),
         }
     }
+}
+
+/// The user's model's parameter values, 8 slots (unused ones 0).
+fn user_params(scene: &Scene) -> [[f32; 4]; 2] {
+    let mut out = [[0.0; 4]; 2];
+    if let Some(u) = &scene.user {
+        for (i, v) in u.values.iter().take(8).enumerate() {
+            out[i / 4][i % 4] = *v;
+        }
+    }
+    out
 }
 
 /// One vertex as the pipelines read it (`VertexIn` in shading.wgsl).

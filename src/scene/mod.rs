@@ -15,6 +15,7 @@ pub mod seed;
 pub mod state;
 pub mod surface;
 pub mod texture;
+pub mod user_model;
 
 pub use camera::{Camera, OrbitCamera};
 pub use file_id::FileId;
@@ -338,6 +339,9 @@ pub struct Scene {
     pub camera: Camera,
     /// Interpolation scheme.
     pub shading: Shading,
+    /// The user's own model, which replaces the lab's per-light model
+    /// (`user_model`); `None`: the lab's, with `material.specular`'s lobe.
+    pub user: Option<user_model::UserChoice>,
 }
 
 impl Scene {
@@ -365,6 +369,7 @@ impl Scene {
             ambient: Vec3::splat(seed::AMBIENT_INTENSITY),
             camera: Camera::seed(),
             shading: Shading::Phong,
+            user: None,
         }
     }
 

@@ -12,6 +12,7 @@ mod cli;
 mod expectations;
 mod gltf;
 mod gltf_transforms;
+mod grade;
 mod hard_cases;
 mod hostile;
 mod idle;

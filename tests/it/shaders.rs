@@ -9,6 +9,17 @@ use phong_lab::render::shader::{self, FeatureKey, Program, Specialization};
 use phong_lab::render::uniforms::{FrameUniforms, GpuLight, Vertex};
 use phong_lab::scene::{Scene, Shading};
 
+/// The shipped Blinn-Phong example as a pipeline key's user model.
+fn user_key() -> phong_lab::render::shader::UserKey {
+    let text = include_str!("../../examples/models/blinn.wgsl");
+    let m = phong_lab::scene::user_model::UserModel::new("blinn.wgsl", text).unwrap();
+    phong_lab::render::shader::UserKey {
+        spliced: m.spliced,
+        ambient: m.has_ambient,
+        setter: m.setter,
+    }
+}
+
 /// Every key a scene can reach, up to light counts: each program, each
 /// combination of the boolean features, and light counts 0, 1, 2 and 16.
 fn reachable_keys() -> Vec<FeatureKey> {
@@ -36,6 +47,9 @@ fn reachable_keys() -> Vec<FeatureKey> {
                     double_sided: on(5),
                     mirrored: on(6),
                     unclamped: bits % 3 == 0,
+                    // A user's model on one key in eleven: it meets every
+                    // program, light count and static feature.
+                    user: (bits % 11 == 0).then(user_key),
                 });
             }
         }
@@ -108,6 +122,36 @@ fn fragment_glsl(key: &FeatureKey) -> String {
     let v = shader::validate(&src).unwrap();
     v.to_glsl_es300(key.program.entry_points().1, naga::ShaderStage::Fragment)
         .unwrap()
+}
+
+#[test]
+fn only_a_user_model_s_variant_holds_its_code() {
+    let mut scene = Scene::seed();
+    let plain = code(
+        &shader::compose(
+            &feature_key(&scene, Program::Shaded(Shading::Phong)),
+            Specialization::Specialized,
+        )
+        .unwrap(),
+    );
+    assert!(
+        !plain.contains("user_"),
+        "the seed's variant names a user item"
+    );
+    let text = include_str!("../../examples/models/lambert.wgsl");
+    scene.user = Some(
+        phong_lab::scene::user_model::UserModel::new("lambert.wgsl", text)
+            .unwrap()
+            .choice(),
+    );
+    let key = feature_key(&scene, Program::Shaded(Shading::Phong));
+    let user = code(&shader::compose(&key, Specialization::Specialized).unwrap());
+    assert!(user.contains("fn user_shade(") && user.contains("user_albedo = frame.user[0].x"));
+    // The lab's own per-light model and lobe are not compiled beside it.
+    assert!(
+        !user.contains("fn light_term(") && !user.contains("fn specular_lobe("),
+        "{user}"
+    );
 }
 
 #[test]
@@ -262,6 +306,7 @@ fn frame_uniforms_match_the_wgsl_struct_layout() {
         "params" => offset_of!(FrameUniforms, params),
         "counts" => offset_of!(FrameUniforms, counts),
         "lights" => offset_of!(FrameUniforms, lights),
+        "user" => offset_of!(FrameUniforms, user),
         other => panic!("WGSL field {other} has no Rust counterpart"),
     };
     for m in members {
@@ -272,7 +317,7 @@ fn frame_uniforms_match_the_wgsl_struct_layout() {
             "offset of Frame.{name}"
         );
     }
-    assert_eq!(members.len(), 10, "every Rust field has a WGSL one");
+    assert_eq!(members.len(), 11, "every Rust field has a WGSL one");
 
     let (handle, ty) = find("Light");
     let naga::TypeInner::Struct { members, .. } = &ty.inner else {

@@ -1,0 +1,594 @@
+//! A user's own shading model: one WGSL file defining the whole per-light
+//! model, validated by naga on its own (so that a line and column are the
+//! file's), confined to its functions, and renamed for splicing into the
+//! lab's shader (`render::shader::compose`), where it replaces the lab's model.
+//!
+//! The file defines
+//!
+//! ```wgsl
+//! fn shade(p: vec3<f32>, n: vec3<f32>, eye: vec3<f32>, light: Light, m: Material) -> vec3<f32>
+//! ```
+//!
+//! called once per light, per vertex under Gouraud and per fragment under
+//! Phong and Flat, with the structs [`PRELUDE`] declares. The lab sums the
+//! lights and adds I_a·k_a, unless the file also defines
+//! `fn ambient(ia: vec3<f32>, m: Material) -> vec3<f32>`. Parameters are
+//! declared in comments, `// @param NAME MIN MAX DEFAULT`, and read in the
+//! file as private `f32` globals of that name. docs/your-model.md is the
+//! student's page.
+
+use std::fmt;
+use std::sync::{Arc, Mutex};
+
+use naga::{AddressSpace, Block, Statement};
+
+/// The largest file accepted.
+pub const MAX_BYTES: usize = 64 << 10;
+/// The most `@param`s one file may declare (two `vec4`s of uniforms).
+pub const MAX_PARAMS: usize = 8;
+/// The prefix every item of the file gets in the spliced shader.
+pub const PREFIX: &str = "user_";
+
+/// What the lab declares for the file, after its own text (so that the
+/// file's lines keep their numbers). All vectors are in view space, where
+/// the eye sits at the origin.
+pub const PRELUDE: &str = "
+// A point light's position, or a directional light's unit direction
+// towards the light, in view space.
+struct Light {
+    vector: vec3<f32>,
+    directional: bool,
+    // I_p: the light's colour times its intensity (and its attenuation).
+    color: vec3<f32>,
+}
+
+// k_a and k_d already multiplied by the vertex colour, where there is one.
+struct Material {
+    ka: vec3<f32>,
+    kd: vec3<f32>,
+    ks: vec3<f32>,
+    n: f32,
+}
+";
+
+/// Checks the file's `shade` against its documented signature.
+const SHADE_CHECK: &str = "
+fn lab_check_shade(p: vec3<f32>, n: vec3<f32>, eye: vec3<f32>, light: Light, m: Material) -> vec3<f32> {
+    return shade(p, n, eye, light, m);
+}
+";
+
+/// Checks an `ambient`, where the file defines one.
+const AMBIENT_CHECK: &str = "
+fn lab_check_ambient(ia: vec3<f32>, m: Material) -> vec3<f32> {
+    return ambient(ia, m);
+}
+";
+
+/// One `// @param NAME MIN MAX DEFAULT` line: a slider.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Param {
+    /// The name the file reads it by.
+    pub name: String,
+    /// Smallest value.
+    pub min: f32,
+    /// Largest value.
+    pub max: f32,
+    /// Its value until the user moves it.
+    pub default: f32,
+}
+
+/// Why a model file was refused; where it has one, the line and column (1-based) in the file.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub struct ModelError {
+    /// The file's name.
+    pub file: String,
+    /// Line and column in the file.
+    pub at: Option<(u32, u32)>,
+    /// What is wrong.
+    pub reason: String,
+}
+
+impl fmt::Display for ModelError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self.at {
+            Some((line, col)) => write!(f, "{}:{line}:{col}: {}", self.file, self.reason),
+            None => write!(f, "{}: {}", self.file, self.reason),
+        }
+    }
+}
+
+/// A validated model file, ready to splice.
+#[derive(Debug, PartialEq)]
+pub struct UserModel {
+    /// The file's name, for messages and links.
+    pub name: String,
+    /// Its text as given.
+    pub source: String,
+    /// FNV-1a of the text: the model's identity in links and pipeline keys.
+    pub hash: u64,
+    /// Its sliders, in declaration order (slot i is uniform `user[i / 4][i % 4]`).
+    pub params: Vec<Param>,
+    /// The file defines its own `ambient`.
+    pub has_ambient: bool,
+    /// The text with every item renamed (`user_` + name) and the prelude,
+    /// interned: what the shader splices, and the pipeline key's part.
+    pub spliced: &'static str,
+    /// `fn user_set_params()`: the uniforms `frame.user` copied into the
+    /// file's parameters, interned likewise.
+    pub setter: &'static str,
+}
+
+impl UserModel {
+    /// Validates `source` (named `name` in messages) and prepares it for splicing.
+    pub fn new(name: &str, source: &str) -> Result<Arc<UserModel>, ModelError> {
+        let refuse = |at: Option<(u32, u32)>, reason: String| ModelError {
+            file: crate::scene::quote::quote(name),
+            at,
+            reason,
+        };
+        if source.len() > MAX_BYTES {
+            return Err(refuse(
+                None,
+                format!(
+                    "{} bytes; a model file may hold at most {MAX_BYTES}",
+                    source.len()
+                ),
+            ));
+        }
+        let params = parse_params(source).map_err(|(line, e)| refuse(Some((line, 1)), e))?;
+        let items = check_module(source, &params, false).map_err(|(at, e)| refuse(at, e))?;
+        let has_ambient = items.iter().any(|i| i == "ambient");
+        check_module(source, &params, has_ambient).map_err(|(at, e)| refuse(at, e))?;
+        let renamed = rename(source, &items);
+        let spliced = intern(format!(
+            "// The user's model ({}), every item renamed.\n{renamed}\n{}",
+            crate::scene::quote::quote(name),
+            rename(&prelude(&params), &items)
+        ));
+        let setter = intern(setter(&params));
+        Ok(Arc::new(UserModel {
+            setter,
+            name: name.to_string(),
+            source: source.to_string(),
+            hash: fnv1a(source.as_bytes()),
+            params,
+            has_ambient,
+            spliced,
+        }))
+    }
+
+    /// A choice of this model with its parameters at their defaults.
+    pub fn choice(self: &Arc<Self>) -> UserChoice {
+        UserChoice {
+            model: self.clone(),
+            values: self.defaults(),
+        }
+    }
+
+    /// The parameters' defaults, in slot order.
+    pub fn defaults(&self) -> Vec<f32> {
+        self.params.iter().map(|p| p.default).collect()
+    }
+}
+
+/// A scene's user model and its parameters' values (slot order).
+#[derive(Clone, Debug, PartialEq)]
+pub struct UserChoice {
+    /// The validated file.
+    pub model: Arc<UserModel>,
+    /// One value per `@param`.
+    pub values: Vec<f32>,
+}
+
+/// `fn user_set_params()` for `params`: slot i is `frame.user[i / 4][i % 4]`.
+fn setter(params: &[Param]) -> String {
+    let mut out = String::from("fn user_set_params() {\n");
+    for (i, p) in params.iter().enumerate() {
+        let lane = ["x", "y", "z", "w"][i % 4];
+        out.push_str(&format!(
+            "    {PREFIX}{} = frame.user[{}].{lane};\n",
+            p.name,
+            i / 4
+        ));
+    }
+    out.push_str("}\n");
+    out
+}
+
+/// The prelude with the parameters' private globals.
+fn prelude(params: &[Param]) -> String {
+    let mut out = PRELUDE.to_string();
+    for p in params {
+        out.push_str(&format!("var<private> {}: f32;\n", p.name));
+    }
+    out
+}
+
+/// FNV-1a, 64 bits: a stable identity for a text (not a defence).
+pub fn fnv1a(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| {
+        (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3)
+    })
+}
+
+/// A text kept for the program's life, once per distinct text: pipeline
+/// keys hold it, so that a key says which model it compiles.
+fn intern(s: String) -> &'static str {
+    static SEEN: Mutex<Vec<&'static str>> = Mutex::new(Vec::new());
+    let mut seen = SEEN.lock().unwrap_or_else(|e| e.into_inner());
+    if let Some(old) = seen.iter().find(|old| **old == s) {
+        return old;
+    }
+    let leaked: &'static str = Box::leak(s.into_boxed_str());
+    seen.push(leaked);
+    leaked
+}
+
+/// The `@param` lines; an error names its line.
+fn parse_params(source: &str) -> Result<Vec<Param>, (u32, String)> {
+    let mut out: Vec<Param> = Vec::new();
+    for (i, line) in source.lines().enumerate() {
+        let Some(rest) = line.trim_start().strip_prefix("//") else {
+            continue;
+        };
+        let Some(rest) = rest.trim_start().strip_prefix("@param") else {
+            continue;
+        };
+        let line_no = i as u32 + 1;
+        let p = parse_param(rest).map_err(|e| (line_no, e))?;
+        if out.iter().any(|o| o.name == p.name) {
+            return Err((line_no, format!("@param {} is declared twice", p.name)));
+        }
+        out.push(p);
+        if out.len() > MAX_PARAMS {
+            return Err((line_no, format!("at most {MAX_PARAMS} @params")));
+        }
+    }
+    Ok(out)
+}
+
+fn parse_param(rest: &str) -> Result<Param, String> {
+    let usage = "expected // @param NAME MIN MAX DEFAULT, e.g. // @param roughness 0.01 1 0.5";
+    let words: Vec<&str> = rest.split_whitespace().collect();
+    let [name, min, max, default] = words[..] else {
+        return Err(usage.into());
+    };
+    let ident = name.starts_with(|c: char| c.is_ascii_alphabetic() || c == '_')
+        && name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
+    if !ident {
+        return Err(format!(
+            "@param name '{}' is not an identifier",
+            crate::scene::quote::quote(name)
+        ));
+    }
+    let num = |t: &str| t.parse::<f32>().ok().filter(|v| v.is_finite());
+    let (Some(min), Some(max), Some(default)) = (num(min), num(max), num(default)) else {
+        return Err(format!(
+            "{usage}: MIN, MAX and DEFAULT must be finite numbers"
+        ));
+    };
+    if !(min < max && (min..=max).contains(&default)) {
+        return Err(format!(
+            "@param {name}: needs MIN < MAX and MIN ≤ DEFAULT ≤ MAX"
+        ));
+    }
+    Ok(Param {
+        name: name.to_string(),
+        min,
+        max,
+        default,
+    })
+}
+
+type Refusal = (Option<(u32, u32)>, String);
+
+/// Parses and validates the file with the prelude (and the signature
+/// checks), refuses what leaves its functions, and returns the names of the
+/// file's module-level items.
+fn check_module(source: &str, params: &[Param], ambient: bool) -> Result<Vec<String>, Refusal> {
+    let mut text = format!("{source}\n{}{SHADE_CHECK}", prelude(params));
+    if ambient {
+        text.push_str(AMBIENT_CHECK);
+    }
+    let at = |loc: Option<naga::SourceLocation>| -> Option<(u32, u32)> {
+        loc.map(|l| (l.line_number, l.line_position))
+    };
+    let in_file =
+        |pos: Option<(u32, u32)>| pos.filter(|(line, _)| *line as usize <= source.lines().count());
+    let module = naga::front::wgsl::parse_str(&text).map_err(|e| {
+        let pos = at(e.location(&text));
+        (
+            in_file(pos),
+            signature_hint(pos.is_some() && in_file(pos).is_none(), e.message()),
+        )
+    })?;
+    let mut validator = naga::valid::Validator::new(
+        naga::valid::ValidationFlags::all(),
+        naga::valid::Capabilities::empty(),
+    );
+    validator.validate(&module).map_err(|e| {
+        let pos = at(e.location(&text));
+        let message = e.as_inner().to_string();
+        (
+            in_file(pos),
+            signature_hint(pos.is_some() && in_file(pos).is_none(), &message),
+        )
+    })?;
+    confine(&module, &text)?;
+    check_directives(source)?;
+    Ok(items(&module))
+}
+
+/// A message from the lab's own checks, after the file: the signature is wrong.
+fn signature_hint(in_prelude: bool, message: &str) -> String {
+    if in_prelude {
+        format!(
+            "the file must define fn shade(p: vec3<f32>, n: vec3<f32>, eye: vec3<f32>, light: Light, \
+             m: Material) -> vec3<f32> (and, if any, fn ambient(ia: vec3<f32>, m: Material) -> \
+             vec3<f32>): {message}"
+        )
+    } else {
+        message.to_string()
+    }
+}
+
+/// Refuses globals other than private ones, entry points, overrides and loops.
+fn confine(module: &naga::Module, text: &str) -> Result<(), Refusal> {
+    let here = |span: naga::Span| {
+        let l = span.location(text);
+        Some((l.line_number, l.line_position))
+    };
+    for (h, g) in module.global_variables.iter() {
+        if g.space != AddressSpace::Private {
+            let span = module.global_variables.get_span(h);
+            return Err((
+                here(span),
+                format!(
+                    "global '{}' is in the {:?} address space: a model may only declare \
+                     var<private> globals (no bindings, buffers or textures)",
+                    g.name.as_deref().unwrap_or("?"),
+                    g.space
+                ),
+            ));
+        }
+    }
+    if let Some(ep) = module.entry_points.first() {
+        return Err((
+            None,
+            format!("entry point '{}': a model declares functions only", ep.name),
+        ));
+    }
+    if let Some((h, o)) = module.overrides.iter().next() {
+        let span = module.overrides.get_span(h);
+        let name = o.name.as_deref().unwrap_or("?");
+        return Err((
+            here(span),
+            format!("override '{name}': a model may not declare overrides"),
+        ));
+    }
+    for (_, f) in module.functions.iter() {
+        if let Some(span) = find_loop(&f.body) {
+            return Err((
+                here(span),
+                "a loop: a model may not loop (each light is one call; unroll what you need)"
+                    .into(),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The span of the first loop in `block`, nested blocks included.
+fn find_loop(block: &Block) -> Option<naga::Span> {
+    for (s, span) in block.span_iter() {
+        let inner = match s {
+            Statement::Loop { .. } => return Some(*span),
+            Statement::Block(b) => find_loop(b),
+            Statement::If { accept, reject, .. } => find_loop(accept).or_else(|| find_loop(reject)),
+            Statement::Switch { cases, .. } => cases.iter().find_map(|c| find_loop(&c.body)),
+            _ => None,
+        };
+        if inner.is_some() {
+            return inner;
+        }
+    }
+    None
+}
+
+/// Refuses `enable` and `requires` directives (naga keeps no trace of them).
+fn check_directives(source: &str) -> Result<(), Refusal> {
+    for (i, line) in source.lines().enumerate() {
+        let code = line.split("//").next().unwrap_or("").trim_start();
+        for word in ["enable", "requires", "diagnostic"] {
+            if code
+                .strip_prefix(word)
+                .is_some_and(|r| r.starts_with(char::is_whitespace))
+            {
+                return Err((
+                    Some((i as u32 + 1, 1)),
+                    format!("'{word}' directive: a model may not change the shader's extensions"),
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The names of the module's items: functions, named types, constants and globals.
+fn items(module: &naga::Module) -> Vec<String> {
+    let mut out: Vec<String> = Vec::new();
+    let names = module
+        .functions
+        .iter()
+        .filter_map(|(_, f)| f.name.clone())
+        .chain(module.types.iter().filter_map(|(_, t)| t.name.clone()))
+        .chain(module.constants.iter().filter_map(|(_, c)| c.name.clone()))
+        .chain(
+            module
+                .global_variables
+                .iter()
+                .filter_map(|(_, g)| g.name.clone()),
+        );
+    for n in names {
+        if !n.starts_with("lab_check_") && !out.contains(&n) {
+            out.push(n);
+        }
+    }
+    out
+}
+
+/// `text` with every identifier naming one of `items` prefixed, except
+/// after a `.` (a member) and in a struct's member declarations. Comments
+/// are kept as they are.
+fn rename(text: &str, items: &[String]) -> String {
+    let mut out = String::with_capacity(text.len() + 64);
+    let b = text.as_bytes();
+    let (mut i, mut in_struct, mut depth) = (0, false, 0i32);
+    let mut prev_sig = b' ';
+    while i < b.len() {
+        let c = b[i];
+        if text[i..].starts_with("//") {
+            let end = text[i..].find('\n').map_or(b.len(), |e| i + e);
+            out.push_str(&text[i..end]);
+            i = end;
+            continue;
+        }
+        if text[i..].starts_with("/*") {
+            let end = text[i + 2..].find("*/").map_or(b.len(), |e| i + 2 + e + 2);
+            out.push_str(&text[i..end]);
+            i = end;
+            continue;
+        }
+        if c.is_ascii_alphabetic() || c == b'_' {
+            let start = i;
+            while i < b.len() && (b[i].is_ascii_alphanumeric() || b[i] == b'_') {
+                i += 1;
+            }
+            let word = &text[start..i];
+            let next = text[i..].trim_start().chars().next();
+            let member_decl = in_struct && depth == 1 && next == Some(':');
+            if prev_sig != b'.' && !member_decl && items.iter().any(|n| n == word) {
+                out.push_str(PREFIX);
+            }
+            out.push_str(word);
+            prev_sig = b'a';
+            continue;
+        }
+        match c {
+            b'{' => {
+                if depth == 0 && prev_struct_header(&out) {
+                    in_struct = true;
+                }
+                depth += 1;
+            }
+            b'}' => {
+                depth -= 1;
+                if depth == 0 {
+                    in_struct = false;
+                }
+            }
+            _ => {}
+        }
+        if !c.is_ascii_whitespace() {
+            prev_sig = c;
+        }
+        out.push(c as char);
+        i += 1;
+    }
+    out
+}
+
+/// Whether the text written so far ends in `struct NAME` (before a `{`).
+fn prev_struct_header(out: &str) -> bool {
+    let mut words = out.split_whitespace().rev();
+    let _name = words.next();
+    words.next() == Some("struct")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const PHONG: &str = "
+// @param boost 0 2 1
+fn shade(p: vec3<f32>, n: vec3<f32>, eye: vec3<f32>, light: Light, m: Material) -> vec3<f32> {
+    let nn = normalize(n);
+    return m.kd * max(dot(nn, normalize(light.vector - p)), 0.0) * light.color * boost;
+}
+";
+
+    #[test]
+    fn a_model_validates_and_its_items_are_renamed() {
+        let m = UserModel::new("phong.wgsl", PHONG).unwrap();
+        assert_eq!(
+            m.params,
+            vec![Param {
+                name: "boost".into(),
+                min: 0.0,
+                max: 2.0,
+                default: 1.0
+            }]
+        );
+        assert!(m.spliced.contains("fn user_shade("), "{}", m.spliced);
+        assert!(m.spliced.contains("light: user_Light"), "{}", m.spliced);
+        assert!(m.spliced.contains("* user_boost"), "{}", m.spliced);
+        // Members keep their names, after a dot and in the struct.
+        assert!(m.spliced.contains("m.kd") && m.spliced.contains("    kd: vec3<f32>"));
+        assert!(!m.has_ambient);
+        // The renamed text validates on its own.
+        naga::front::wgsl::parse_str(m.spliced).unwrap();
+    }
+
+    fn refused(src: &str) -> ModelError {
+        UserModel::new("bad.wgsl", src).unwrap_err()
+    }
+
+    #[test]
+    fn each_way_out_of_the_function_is_refused_with_its_place() {
+        let syntax = refused("fn shade(p: vec3<f32>) -> vec3<f32> {\n    return p +;\n}\n");
+        assert_eq!(syntax.at.map(|a| a.0), Some(2), "{syntax}");
+        let binding = refused(&format!(
+            "@group(0) @binding(0) var<uniform> u: vec4<f32>;\n{PHONG}"
+        ));
+        assert_eq!(binding.at.map(|a| a.0), Some(1), "{binding}");
+        assert!(binding.reason.contains("private"), "{binding}");
+        let looped = PHONG.replace("let nn = normalize(n);", "var nn = n;\n    loop { break; }");
+        let e = refused(&looped);
+        assert!(
+            e.reason.contains("loop") && e.at.map(|a| a.0) == Some(5),
+            "{e}"
+        );
+        let big = format!("{PHONG}//{}\n", "x".repeat(MAX_BYTES));
+        assert!(
+            refused(&big).reason.contains("at most"),
+            "{}",
+            refused(&big)
+        );
+        let enable = refused(&format!("enable f16;\n{PHONG}"));
+        assert_eq!(enable.at.map(|a| a.0), Some(1), "{enable}");
+        let entry = refused(&format!(
+            "{PHONG}\n@fragment fn fs() -> @location(0) vec4<f32> {{ return vec4<f32>(1.0); }}\n"
+        ));
+        assert!(entry.reason.contains("entry point"), "{entry}");
+    }
+
+    #[test]
+    fn a_wrong_signature_names_the_signature() {
+        let e = refused("fn shade(p: vec3<f32>) -> vec3<f32> {\n    return p;\n}\n");
+        assert!(
+            e.reason.contains("fn shade(p: vec3<f32>, n: vec3<f32>"),
+            "{e}"
+        );
+        let e = refused("fn nothing() {}\n");
+        assert!(e.reason.contains("must define fn shade"), "{e}");
+    }
+
+    #[test]
+    fn params_are_checked_by_line() {
+        let e = refused(&format!("// @param r 1 0 0.5\n{PHONG}"));
+        assert_eq!(e.at, Some((1, 1)), "{e}");
+        let e = refused(&format!("// @param 9x 0 1 0.5\n{PHONG}"));
+        assert!(e.reason.contains("identifier"), "{e}");
+    }
+}
