@@ -74,12 +74,20 @@ pub enum BenchError {
         /// The plotting library's message.
         reason: String,
     },
-    /// A sweep counted past its limit before it starts.
-    #[error(
-        "the sweep would take {0}; refused before it starts (--no-limit runs it anyway, \
-         unless one frame is past the adapter's frame limit)"
-    )]
+    /// A sweep counted past its time limit before it starts.
+    #[error("the sweep would take {0}; refused before it starts (--no-limit runs it anyway)")]
     TooMuchWork(work::Work),
+    /// A swept frame past the adapter's frame limit, counted before the sweep starts.
+    #[error(
+        "one of the sweep's frames would cost the rasterizer {cost:.3e} pixels, more than the \
+         {limit:.3e} a frame may cost on this adapter; refused before it starts"
+    )]
+    FrameTooCostly {
+        /// The costliest frame.
+        cost: f64,
+        /// The adapter's frame limit.
+        limit: f64,
+    },
     /// A mesh reference past its ray-test limit.
     #[error("the reference: {0}")]
     RayCast(#[from] crate::reference::raycast::TooManyRayTests),
@@ -127,12 +135,14 @@ pub fn run_cli(args: &BenchOptions) -> Result<(), BenchError> {
         return run_variants(&ctx, args);
     }
     let config = sweep_config(args)?;
-    println!("work: {}\n", work::estimate(&config, info.device_type)?);
+    let work = work::estimate(&config, info.device_type)?;
+    println!("work: {work}\n");
+    work::check(work, info.device_type, config.no_limit)?;
     let bar = indicatif::ProgressBar::new(config.len() as u64);
     bar.set_style(indicatif::ProgressStyle::with_template(
         "{bar:40} {pos}/{len} {elapsed} {msg}",
     )?);
-    let rows = work::run(&ctx, &config, |msg, rows| {
+    let rows = sweep::run(&ctx, &config, |msg, rows| {
         bar.set_message(msg.to_string());
         bar.inc(rows as u64);
     })?;

@@ -15,10 +15,11 @@ use crate::render::{GpuContext, cost};
 pub const MAX_SECONDS: f64 = 900.0;
 
 /// Nominal fill rate of a software rasterizer, pixels a second: lavapipe
-/// on this project's 2-core CI machine fills about 3·10⁷ (`docs/limits.md`).
+/// on this project's 2-core CI machine fills 3·10⁷ to 1.5·10⁸ (`docs/bounds.md`).
 const CPU_FILL: f64 = 3e7;
-/// Nominal fill rate of a GPU, pixels a second: a low-end integrated GPU's
-/// order of magnitude (an H100 fills more than ten times this).
+/// Nominal fill rate of a GPU, pixels a second: a mid-range GPU's order of
+/// magnitude (an H100 fills more than ten times this; a low-end integrated
+/// GPU may take ten times the nominal seconds).
 const GPU_FILL: f64 = 1e10;
 /// Nominal ray–triangle tests a second of the f64 reference (one core).
 const RAY_TESTS: f64 = 5e7;
@@ -34,6 +35,8 @@ pub struct Work {
     pub worst_frame: f64,
     /// Ray–triangle tests of the mesh references.
     pub ray_tests: u64,
+    /// The costliest single reference's ray tests.
+    pub worst_reference: u64,
     /// Whether the adapter is a software rasterizer.
     pub software: bool,
 }
@@ -78,12 +81,15 @@ pub fn estimate(config: &SweepConfig, device_type: wgpu::DeviceType) -> Result<W
         raster: 0.0,
         worst_frame: 0.0,
         ray_tests: 0,
+        worst_reference: 0,
         software: device_type == wgpu::DeviceType::Cpu,
     };
     for &(width, height) in &config.resolutions {
         for base in &config.scenes {
             if base.surface().is_none() && !base.uses_texture() {
-                work.ray_tests += raycast::ray_tests(base, width, height);
+                let tests = raycast::ray_tests(base, width, height);
+                work.ray_tests += tests;
+                work.worst_reference = work.worst_reference.max(tests);
             }
             for scene in tessellations(base, config)? {
                 let frame = cost::frame_cost(&scene, width, height).total();
@@ -108,12 +114,72 @@ pub fn run(
     sweep::run(ctx, config, progress)
 }
 
-/// Refuses `work` past [`MAX_SECONDS`], or with a frame past the adapter's
-/// frame limit, unless `no_limit`.
+/// Refuses `work` past [`MAX_SECONDS`] unless `no_limit`, and, whatever
+/// `no_limit` says, a frame past the adapter's frame limit or a reference
+/// past [`raycast::MAX_RAY_TESTS`]: each by its own cause.
 pub fn check(work: Work, device_type: wgpu::DeviceType, no_limit: bool) -> Result<(), BenchError> {
-    let too_long = work.seconds() > MAX_SECONDS && !no_limit;
-    if too_long || work.worst_frame > cost::frame_limit(device_type) {
+    let limit = cost::frame_limit(device_type);
+    if work.worst_frame > limit {
+        return Err(BenchError::FrameTooCostly {
+            cost: work.worst_frame,
+            limit,
+        });
+    }
+    if work.worst_reference > raycast::MAX_RAY_TESTS {
+        return Err(raycast::TooManyRayTests {
+            tests: work.worst_reference,
+        }
+        .into());
+    }
+    if work.seconds() > MAX_SECONDS && !no_limit {
         return Err(BenchError::TooMuchWork(work));
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn work(frames: u64, raster: f64, worst_frame: f64, worst_reference: u64) -> Work {
+        Work {
+            frames,
+            raster,
+            worst_frame,
+            ray_tests: worst_reference,
+            worst_reference,
+            software: true,
+        }
+    }
+
+    #[test]
+    fn a_sweep_past_its_time_runs_only_with_no_limit() {
+        let cpu = wgpu::DeviceType::Cpu;
+        // 901 nominal seconds of raster at the software rate.
+        let long = work(1000, CPU_FILL * (MAX_SECONDS + 1.0), 1e6, 0);
+        assert!(matches!(
+            check(long, cpu, false),
+            Err(BenchError::TooMuchWork(_))
+        ));
+        assert!(check(long, cpu, true).is_ok());
+        let short = work(1000, CPU_FILL * (MAX_SECONDS - 1.0), 1e6, 0);
+        assert!(check(short, cpu, false).is_ok());
+    }
+
+    #[test]
+    fn a_frame_or_a_reference_past_its_limit_is_refused_even_with_no_limit() {
+        let cpu = wgpu::DeviceType::Cpu;
+        let frame = work(1, 1.0, cost::CPU_FRAME_LIMIT * 1.01, 0);
+        assert!(matches!(
+            check(frame, cpu, true),
+            Err(BenchError::FrameTooCostly { .. })
+        ));
+        // The same frame is fine on a GPU's limit.
+        assert!(check(frame, wgpu::DeviceType::DiscreteGpu, true).is_ok());
+        let reference = work(1, 1.0, 1.0, raycast::MAX_RAY_TESTS + 1);
+        assert!(matches!(
+            check(reference, cpu, true),
+            Err(BenchError::RayCast(_))
+        ));
+    }
 }

@@ -498,7 +498,8 @@ pub struct SceneArgs {
     /// Switch the specular term off.
     #[arg(long)]
     pub no_specular: bool,
-    /// Light back faces (with the normal negated) instead of culling them.
+    /// Light every back face (with the normal negated) instead of culling it;
+    /// without it a file's doubleSided materials are still double-sided.
     #[arg(long)]
     pub double_sided: bool,
     /// Ignore a glTF file's vertex colours (the panel's "file colours" off).
@@ -584,7 +585,7 @@ pub struct RenderArgs {
     #[command(flatten)]
     pub scene: SceneArgs,
     /// Image size as WIDTHxHEIGHT, each side 1 to 16384, and at most 2 GiB of image
-    /// memory (19 bytes a pixel: 10000x10000 fits, 16384x16384 does not).
+    /// memory (20 bytes a pixel: 10000x10000 fits, 16384x16384 does not).
     #[arg(long, value_name = "WxH", default_value = "640x480", value_parser = parse_size, allow_hyphen_values = true)]
     pub size: (u32, u32),
     /// The PNG to write.

@@ -92,7 +92,12 @@ pub(super) fn morph(
     }
     if let Some(i) = positions.iter().position(|p| !p.is_finite()) {
         return Err(invalid(format!(
-            "vertex {i} is NaN or Inf at the default morph weights {weights:?}"
+            "vertex {i} is NaN or Inf at the default morph weights {}",
+            weights
+                .iter()
+                .map(f32::to_string)
+                .collect::<Vec<_>>()
+                .join(",")
         )));
     }
     a.positions = Arc::new(positions);

@@ -10,9 +10,9 @@
 //! them count, back faces too: the bound is conservative, never an estimate.
 //!
 //! The limit depends on the adapter's type, which a run can't change: a
-//! software rasterizer fills about 3·10⁷ pixels a second on this project's
-//! 2-core CI machine (lavapipe, measured in `docs/limits.md`), a GPU a
-//! thousand times that.
+//! software rasterizer fills 3·10⁷ to 1.5·10⁸ pixels a second on this
+//! project's 2-core CI machine (lavapipe, measured in `docs/bounds.md`), a
+//! GPU a hundred to a thousand times that.
 
 use glam::DVec4;
 
@@ -24,8 +24,8 @@ use crate::scene::Scene;
 pub const TRIANGLE_COST: f64 = 4.0;
 
 /// The most raster cost one frame may have on a GPU, in pixels: 2³², about
-/// 2,000 full 1920×1080 screens of overdraw, well under a second on any
-/// discrete or integrated GPU.
+/// 2,000 full 1920×1080 screens of overdraw: a fraction of a second on a
+/// discrete GPU, a few seconds on a low-end integrated one.
 pub const GPU_FRAME_LIMIT: f64 = 4_294_967_296.0;
 
 /// The most raster cost one frame may have on a software rasterizer

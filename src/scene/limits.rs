@@ -18,13 +18,15 @@ pub const MAX_SHININESS: f32 = 10_000.0;
 pub const MAX_COORDINATE: f32 = 1e30;
 /// Largest image side `render` accepts (the device's limit may be lower).
 pub const MAX_SIDE: u32 = 16_384;
-/// Bytes a rendered pixel holds on its way to a PNG: the colour target and
-/// the depth buffer (4 each, host memory on a software rasterizer), the
-/// readback buffer (4), the RGBA image (4) and its RGB copy for the PNG (3).
-pub const IMAGE_BYTES_PER_PIXEL: u64 = 19;
+/// Bytes a rendered pixel holds on its way to a PNG, at the peak: the colour
+/// target and the depth buffer (4 each, host memory on a software
+/// rasterizer), and the readback's mapped buffer, its copy and the unpadded
+/// image (4 each, held at once in `OffscreenTarget::read_bytes`); the RGB
+/// copy for the PNG (3) comes after the mapped buffer is gone.
+pub const IMAGE_BYTES_PER_PIXEL: u64 = 20;
 /// The most bytes a rendered image may hold ([`IMAGE_BYTES_PER_PIXEL`]
-/// each): 2 GiB, so 10,000×10,000 is accepted and 16,384×16,384 (5.1 GB)
-/// refused before anything is allocated.
+/// each): 2 GiB, so 10,000×10,000 (2.0 GB) is accepted and 16,384×16,384
+/// (5.4 GB) refused before anything is allocated.
 pub const MAX_IMAGE_BYTES: u64 = 2 << 30;
 /// Largest segment count a procedural model accepts (2048² quads is ~8M triangles).
 pub const MAX_SEGMENTS: u32 = 2048;
@@ -287,7 +289,7 @@ mod tests {
         assert!(light_count(MAX_LIGHTS).is_ok() && light_count(MAX_LIGHTS + 1).is_err());
         assert!(side(MAX_SIDE).is_ok() && side(0).is_err());
         assert!(image(10_000, 10_000).is_ok());
-        // 16,384² × 19 bytes = 5.1 GB, as `render` peaked at before the limit.
+        // 16,384² × 20 bytes = 5.4 GB; `render` peaked at 5,255 MB before the limit.
         assert!(matches!(
             image(MAX_SIDE, MAX_SIDE),
             Err(LimitError::ImageTooLarge { .. })

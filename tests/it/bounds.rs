@@ -151,8 +151,8 @@ fn a_software_rasterizer_gets_a_frame_limit_it_can_meet() {
 #[test]
 fn triangles_behind_the_eye_cost_the_ray_cast_nothing() {
     // 20,000 triangles behind the eye and one in front: the old ray-cast gave
-    // each of the 20,000 the whole screen (4.6·10⁸ tests at 160×90 would be
-    // minutes in a debug build).
+    // each of the 20,000 the whole screen (2.9·10⁸ tests at 160×90, minutes
+    // in a debug build).
     let mut tris = vec![[[-1.0, -1.0, 5.0], [1.0, -1.0, 5.0], [0.0, 1.0, 5.0]]; 20_000];
     tris.push([[-0.2, -0.2, -1.0], [0.2, -0.2, -1.0], [0.0, 0.2, -1.0]]);
     let mut scene = scene_of(&triangles_glb(&tris));
@@ -228,7 +228,7 @@ fn the_bench_counts_its_work_and_refuses_before_it_starts() {
 
 #[test]
 fn an_image_past_its_memory_bound_is_refused_before_anything_is_allocated() {
-    // 16,384² × 19 bytes = 5.1 GB: `render` once peaked at 5,255 MB here.
+    // 16,384² × 20 bytes = 5.4 GB: `render` once peaked at 5,255 MB here.
     let o = phong_lab(&["render", "--size", "16384x16384", "--out", "/dev/null"]);
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(!o.status.success() && err.contains("bytes"), "{err}");

@@ -384,7 +384,7 @@ fn ordinary_scenes_cost_far_less_than_the_limit() {
     use phong_lab::render::cost;
     use phong_lab::scene::{ModelChoice, Scene};
     let limit = cost::CPU_FRAME_LIMIT;
-    // The seed (1,600 triangles, every one counted): its cost, back faces
+    // The seed (800 triangles, every one counted): its cost, back faces
     // and 4 px a triangle included, is a few times the pixels it covers at
     // 640×480 (about 64,000, tests/reference.rs).
     let seed = cost::frame_cost(&Scene::seed(), 640, 480).total();
