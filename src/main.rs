@@ -31,7 +31,7 @@ fn main() -> ExitCode {
             .any(|id| m.value_source(id) == Some(clap::parser::ValueSource::CommandLine))
     });
     let result = match cli.command {
-        None => phong_lab::app::run_native(phong_lab::scene::Scene::seed()),
+        None => phong_lab::app::run_native(phong_lab::scene::Scene::seed(), None),
         Some(Command::View(args)) => view(&args),
         Some(Command::Render(args)) => render(&args),
         Some(Command::Bench(args)) => bench(&args, bench_scene),
@@ -76,8 +76,10 @@ fn report(e: &anyhow::Error) -> String {
 /// `phong-lab view`: the viewer on the flags' scene.
 #[cfg(not(target_arch = "wasm32"))]
 fn view(args: &phong_lab::cli::ViewArgs) -> anyhow::Result<()> {
-    let scene = args.scene_args()?.build()?;
-    phong_lab::app::run_native(scene)
+    let scene_args = args.scene_args()?;
+    let scene = scene_args.build()?;
+    // Your model's file is watched and reloaded on save.
+    phong_lab::app::run_native(scene, scene_args.model.clone())
 }
 
 /// `phong-lab bench`, with the drivers' on-disk shader caches off so that

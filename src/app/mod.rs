@@ -15,6 +15,7 @@ mod recover;
 mod share;
 #[cfg(target_arch = "wasm32")]
 pub mod web;
+mod your_model;
 
 use std::sync::Arc;
 
@@ -135,6 +136,12 @@ pub struct PhongApp {
     /// restart after a lost device reopens the one on screen).
     #[cfg(not(target_arch = "wasm32"))]
     file_paths: std::collections::HashMap<u64, std::path::PathBuf>,
+    /// Your model's file, watched (`view --model`), and its path (the
+    /// lost-device restart opens it again).
+    #[cfg(not(target_arch = "wasm32"))]
+    model_watch: Option<std::sync::mpsc::Receiver<your_model::Reloaded>>,
+    #[cfg(not(target_arch = "wasm32"))]
+    model_path: Option<std::path::PathBuf>,
     /// Paths the native file dialog picked, from its thread.
     #[cfg(not(target_arch = "wasm32"))]
     dialog: Option<std::sync::mpsc::Receiver<std::path::PathBuf>>,
@@ -157,6 +164,22 @@ impl PhongApp {
     pub fn recovering_from_lost_devices(mut self) -> Self {
         self.recover = true;
         self
+    }
+
+    /// Watches your model's file and reloads it when it changes (`view --model`).
+    #[cfg(not(target_arch = "wasm32"))]
+    pub fn watching_model(mut self, path: Option<std::path::PathBuf>, ctx: &egui::Context) -> Self {
+        self.model_watch = path.clone().map(|p| your_model::watch(p, ctx.clone()));
+        self.model_path = path;
+        self
+    }
+
+    /// A reload of your model, as the file watch delivers one (the tests' way in).
+    pub fn reload_your_model(
+        &mut self,
+        r: Result<Arc<crate::scene::user_model::UserModel>, crate::scene::user_model::ModelError>,
+    ) {
+        self.apply_reload(r);
     }
 
     /// What the lost device said, if it was lost.
@@ -207,6 +230,7 @@ impl PhongApp {
             readout: Readout {
                 adapter: context::adapter_label(&rs.adapter.get_info()),
                 models: models.iter().map(|(n, _)| n.clone()).collect(),
+                your_model: scene.user.clone(),
                 ..Default::default()
             },
             models,
@@ -254,6 +278,10 @@ impl PhongApp {
             scene,
             #[cfg(not(target_arch = "wasm32"))]
             dialog: None,
+            #[cfg(not(target_arch = "wasm32"))]
+            model_watch: None,
+            #[cfg(not(target_arch = "wasm32"))]
+            model_path: None,
             #[cfg(not(target_arch = "wasm32"))]
             loading: Vec::new(),
             #[cfg(target_arch = "wasm32")]
@@ -694,6 +722,7 @@ impl eframe::App for PhongApp {
         }
         let started = Instant::now();
         self.handle_files(ui.ctx());
+        self.poll_your_model();
         self.update_measurement(&ui.ctx().clone(), frame);
         egui::Panel::left("parameters")
             .resizable(false)
@@ -753,7 +782,7 @@ pub fn configure_wgpu(setup: &mut egui_wgpu::WgpuSetup) {
 
 /// Opens the desktop viewer on `scene`.
 #[cfg(not(target_arch = "wasm32"))]
-pub fn run_native(scene: Scene) -> anyhow::Result<()> {
+pub fn run_native(scene: Scene, model: Option<std::path::PathBuf>) -> anyhow::Result<()> {
     let mut options = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default()
             .with_inner_size([1280.0, 800.0])
@@ -767,7 +796,10 @@ pub fn run_native(scene: Scene) -> anyhow::Result<()> {
     eframe::run_native(
         "phong-lab",
         options,
-        Box::new(move |cc| Ok(Box::new(PhongApp::new(cc, scene)?.recovering_from_lost_devices()))),
+        Box::new(move |cc| {
+            let app = PhongApp::new(cc, scene)?.watching_model(model, &cc.egui_ctx);
+            Ok(Box::new(app.recovering_from_lost_devices()))
+        }),
     )
     .map_err(|e| {
         anyhow::anyhow!(

@@ -10,8 +10,16 @@ use super::PhongApp;
 /// The command line that reopens the viewer on `link`, with the file at
 /// `path` when the link names one.
 #[cfg_attr(target_arch = "wasm32", allow(dead_code))]
-pub fn relaunch_args(link: &str, path: Option<&std::path::Path>) -> Vec<std::ffi::OsString> {
+pub fn relaunch_args(
+    link: &str,
+    path: Option<&std::path::Path>,
+    model: Option<&std::path::Path>,
+) -> Vec<std::ffi::OsString> {
     let mut args: Vec<std::ffi::OsString> = vec!["view".into(), "--link".into(), link.into()];
+    if let Some(m) = model {
+        args.push("--model".into());
+        args.push(m.as_os_str().to_owned());
+    }
     if let Some(p) = path {
         args.push("--scene".into());
         args.push(p.as_os_str().to_owned());
@@ -49,7 +57,12 @@ impl PhongApp {
             .scene
             .file()
             .and_then(|id| self.file_paths.get(&id.hash));
-        let args = relaunch_args(&self.readout.link, path.map(|p| p.as_path()));
+        // Your model, where it is on screen, from the file it is watched in.
+        let model = self
+            .model_path
+            .as_deref()
+            .filter(|_| self.scene.user.is_some());
+        let args = relaunch_args(&self.readout.link, path.map(|p| p.as_path()), model);
         let spawned = std::env::current_exe()
             .and_then(|exe| std::process::Command::new(exe).args(&args).spawn());
         match spawned {
@@ -82,8 +95,13 @@ mod tests {
 
     #[test]
     fn the_relaunch_carries_the_link_and_the_file() {
-        let args = relaunch_args("v1&n=3", Some(std::path::Path::new("/m/a b.glb")));
+        let args = relaunch_args("v1&n=3", Some(std::path::Path::new("/m/a b.glb")), None);
         assert_eq!(args, ["view", "--link", "v1&n=3", "--scene", "/m/a b.glb"]);
-        assert_eq!(relaunch_args("v1", None), ["view", "--link", "v1"]);
+        assert_eq!(relaunch_args("v1", None, None), ["view", "--link", "v1"]);
+        let with_model = relaunch_args("v1", None, Some(std::path::Path::new("/m/mine.wgsl")));
+        assert_eq!(
+            with_model,
+            ["view", "--link", "v1", "--model", "/m/mine.wgsl"]
+        );
     }
 }

@@ -58,14 +58,6 @@ pub enum CliError {
     /// The `--model` file was refused.
     #[error("--model {0}")]
     Model(#[from] crate::scene::user_model::ModelError),
-    /// The `--model` file can't be read.
-    #[error("--model {}: {source}", path.display())]
-    ModelFile {
-        /// The path given.
-        path: PathBuf,
-        /// Why.
-        source: std::io::Error,
-    },
     /// A `--param` that the model doesn't declare, or out of its range.
     #[error("--param {0}")]
     Param(String),
@@ -189,31 +181,9 @@ pub fn link_text(args: &LinkArgs) -> Result<String, CliError> {
     })
 }
 
-/// Reads and validates a model file: at most [`crate::scene::user_model::MAX_BYTES`]
-/// (one byte more is read, to tell), as UTF-8.
+/// Reads and validates a model file ([`UserModel::read`]).
 pub fn read_model(path: &std::path::Path) -> Result<Arc<UserModel>, CliError> {
-    use std::io::Read as _;
-    let io = |source| CliError::ModelFile {
-        path: path.to_path_buf(),
-        source,
-    };
-    let mut bytes = Vec::new();
-    std::fs::File::open(path)
-        .map_err(io)?
-        .take(crate::scene::user_model::MAX_BYTES as u64 + 1)
-        .read_to_end(&mut bytes)
-        .map_err(io)?;
-    let text = String::from_utf8(bytes).map_err(|_| {
-        io(std::io::Error::new(
-            std::io::ErrorKind::InvalidData,
-            "not UTF-8 text",
-        ))
-    })?;
-    let name = path.file_name().map_or_else(
-        || path.display().to_string(),
-        |n| n.to_string_lossy().into_owned(),
-    );
-    Ok(UserModel::new(&name, &text)?)
+    Ok(UserModel::read(path)?)
 }
 
 /// `phong-lab grade`'s flags.

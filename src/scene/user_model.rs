@@ -158,6 +158,27 @@ impl UserModel {
         }))
     }
 
+    /// Reads and validates the model file at `path`: at most [`MAX_BYTES`]
+    /// (one byte more is read, to tell), as UTF-8; named by its file name.
+    pub fn read(path: &std::path::Path) -> Result<Arc<UserModel>, ModelError> {
+        use std::io::Read as _;
+        let name = path.file_name().map_or_else(
+            || path.display().to_string(),
+            |n| n.to_string_lossy().into_owned(),
+        );
+        let refuse = |reason: String| ModelError {
+            file: crate::scene::quote::quote(&name),
+            at: None,
+            reason,
+        };
+        let mut bytes = Vec::new();
+        std::fs::File::open(path)
+            .and_then(|f| f.take(MAX_BYTES as u64 + 1).read_to_end(&mut bytes))
+            .map_err(|e| refuse(e.to_string()))?;
+        let text = String::from_utf8(bytes).map_err(|_| refuse("not UTF-8 text".into()))?;
+        UserModel::new(&name, &text)
+    }
+
     /// A choice of this model with its parameters at their defaults.
     pub fn choice(self: &Arc<Self>) -> UserChoice {
         UserChoice {

@@ -28,3 +28,4 @@ mod shaders;
 mod share;
 mod snapshots;
 mod textures;
+mod your_model;

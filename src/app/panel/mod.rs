@@ -16,6 +16,7 @@ use glam::Vec3;
 
 use crate::model::Lobe;
 use crate::scene::limits::{MAX_COEFFICIENT, MAX_LIGHTS, MAX_SHININESS, MIN_SEGMENTS};
+use crate::scene::user_model::UserChoice;
 use crate::scene::{
     Attenuation, Light, LightKind, ModelChoice, Scene, SceneError, Shading, hard_cases, seed,
 };
@@ -217,6 +218,9 @@ pub struct Readout {
     pub auto_message: Option<String>,
     /// "Measure this scene": progress, then the result.
     pub measure: Option<MeasureReadout>,
+    /// Your own model as last loaded (`view --model`), which the specular
+    /// picker offers beside the built-in lobes.
+    pub your_model: Option<crate::scene::user_model::UserChoice>,
     /// The loaded hard case's name and expectation.
     pub hard_case: Option<(String, String)>,
     /// Models the picker lists after the built-ins (shipped assets, opened files).

@@ -14,7 +14,7 @@ pub(super) fn shading_section(ui: &mut Ui, scene: &mut Scene) {
     });
 }
 
-pub(super) fn material_section(ui: &mut Ui, scene: &mut Scene) {
+pub(super) fn material_section(ui: &mut Ui, scene: &mut Scene, yours: Option<&UserChoice>) {
     ui.separator();
     ui.label("Material");
     let m = &mut scene.material;
@@ -36,7 +36,7 @@ pub(super) fn material_section(ui: &mut Ui, scene: &mut Scene) {
                 .prefix("n = "),
         );
     });
-    specular_picker(ui, &mut m.specular);
+    model_picker(ui, scene, yours);
     ui.horizontal(|ui| {
         ui.checkbox(&mut scene.terms.ambient, "ambient");
         ui.checkbox(&mut scene.terms.diffuse, "diffuse");
@@ -49,18 +49,46 @@ pub(super) fn material_section(ui: &mut Ui, scene: &mut Scene) {
         );
 }
 
-/// The specular lobe (every registered one), with the lobe's own note.
-pub(super) fn specular_picker(ui: &mut Ui, specular: &mut Lobe) {
+/// The model: a built-in lobe (every registered one), or your own model
+/// where one is loaded, with its `@param` sliders.
+fn model_picker(ui: &mut Ui, scene: &mut Scene, yours: Option<&UserChoice>) {
+    let label = |u: &UserChoice| format!("your model ({})", u.model.name);
+    let selected = scene
+        .user
+        .as_ref()
+        .map_or_else(|| scene.material.specular.title().to_string(), label);
     egui::ComboBox::from_label("specular")
-        .selected_text(specular.title())
+        .selected_text(selected)
         .show_ui(ui, |ui| {
             for &m in Lobe::ALL {
-                let r = ui.selectable_value(specular, m, m.title());
+                let on = scene.user.is_none() && scene.material.specular == m;
+                let r = ui.selectable_label(on, m.title());
+                if r.clicked() {
+                    scene.material.specular = m;
+                    scene.user = None;
+                }
                 track(ui, m.title(), r.rect);
             }
+            if let Some(y) = yours {
+                let on = scene
+                    .user
+                    .as_ref()
+                    .is_some_and(|u| u.model.hash == y.model.hash);
+                if ui.selectable_label(on, label(y)).clicked() {
+                    scene.user = Some(y.clone());
+                }
+            }
         });
-    if !specular.note().is_empty() {
-        ui.small(specular.note());
+    match &mut scene.user {
+        Some(u) => {
+            for (p, v) in u.model.params.iter().zip(&mut u.values) {
+                ui.add(egui::Slider::new(v, p.min..=p.max).text(&p.name));
+            }
+        }
+        None if !scene.material.specular.note().is_empty() => {
+            ui.small(scene.material.specular.note());
+        }
+        None => {}
     }
 }
 
@@ -172,7 +200,7 @@ pub(super) struct Material;
 
 impl Section for Material {
     fn show(&self, ui: &mut Ui, p: &mut PanelCtx<'_>) {
-        material_section(ui, p.scene);
+        material_section(ui, p.scene, p.readout.your_model.as_ref());
     }
 }
 

@@ -1,0 +1,100 @@
+//! Your own model in the viewer: the model picker offers it (the panel's
+//! `Readout::your_model`), and the file `view --model` named is watched and
+//! reloaded when it changes. The watch polls the file's length and
+//! modification time every [`POLL`] on a thread of its own (std only, no
+//! watcher crate): a save that writes a new file and renames it over the old
+//! one is seen like any other. A file that no longer validates leaves the last
+//! good model on screen and shows naga's message with its line and column.
+
+use super::*;
+use crate::scene::user_model::{ModelError, UserChoice, UserModel};
+
+/// How often the watched file is looked at: a save shows within a second.
+#[cfg(not(target_arch = "wasm32"))]
+pub const POLL: std::time::Duration = std::time::Duration::from_millis(250);
+
+/// What the watching thread sends: a model that validated, or why not.
+pub(super) type Reloaded = Result<Arc<UserModel>, ModelError>;
+
+/// Starts watching `path`; each change is validated on the watching thread
+/// and sent, with a repaint asked of `ctx`. The thread ends when the
+/// receiver is dropped.
+#[cfg(not(target_arch = "wasm32"))]
+pub(super) fn watch(
+    path: std::path::PathBuf,
+    ctx: egui::Context,
+) -> std::sync::mpsc::Receiver<Reloaded> {
+    let (tx, rx) = std::sync::mpsc::channel();
+    let stamp = |p: &std::path::Path| {
+        std::fs::metadata(p)
+            .ok()
+            .map(|m| (m.len(), m.modified().ok()))
+    };
+    std::thread::spawn(move || {
+        let mut last = stamp(&path);
+        loop {
+            std::thread::sleep(POLL);
+            let now = stamp(&path);
+            // A half-written file (an editor between truncate and write) is
+            // seen again at the next poll, when its stamp moves on.
+            if now == last || now.is_none() {
+                continue;
+            }
+            last = now;
+            if tx.send(UserModel::read(&path)).is_err() {
+                return;
+            }
+            ctx.request_repaint();
+        }
+    });
+    rx
+}
+
+/// `choice`'s model swapped for `model`, keeping the values of parameters
+/// that are still declared with the same name.
+pub(super) fn reloaded(old: Option<&UserChoice>, model: Arc<UserModel>) -> UserChoice {
+    let mut next = model.choice();
+    if let Some(old) = old {
+        for (i, p) in model.params.iter().enumerate() {
+            let kept = old.model.params.iter().position(|q| q.name == p.name);
+            if let Some(v) = kept
+                .map(|j| old.values[j])
+                .filter(|v| (p.min..=p.max).contains(v))
+            {
+                next.values[i] = v;
+            }
+        }
+    }
+    next
+}
+
+impl PhongApp {
+    /// Takes what the watch sent, and keeps the picker's copy of your model
+    /// in step with the panel's slider edits.
+    pub(super) fn poll_your_model(&mut self) {
+        #[cfg(not(target_arch = "wasm32"))]
+        while let Some(r) = self.model_watch.as_ref().and_then(|rx| rx.try_recv().ok()) {
+            self.apply_reload(r);
+        }
+        if let Some(u) = &self.scene.user {
+            self.readout.your_model = Some(u.clone());
+        }
+    }
+
+    /// A reload: the new model on screen where yours was, or the error.
+    pub(super) fn apply_reload(&mut self, r: Reloaded) {
+        match r {
+            Ok(model) => {
+                let next = reloaded(self.readout.your_model.as_ref(), model);
+                if self.scene.user.is_some() {
+                    self.scene.user = Some(next.clone());
+                }
+                self.readout.your_model = Some(next);
+                self.readout.error = None;
+            }
+            Err(e) => {
+                self.readout.error = Some(format!("your model: {e} (the last good one stays)"))
+            }
+        }
+    }
+}

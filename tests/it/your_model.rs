@@ -1,0 +1,138 @@
+//! Your own model in the viewer: the picker's entry and its sliders, a
+//! reload with a broken file keeping the last good model, and the file
+//! watch reloading after a save.
+
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable as _;
+use phong_lab::app::PhongApp;
+use phong_lab::app::panel::{Readout, ViewOptions, panel_ui};
+use phong_lab::scene::Scene;
+use phong_lab::scene::user_model::UserModel;
+
+fn example(name: &str) -> Arc<UserModel> {
+    let path = format!("{}/examples/models/{name}", env!("CARGO_MANIFEST_DIR"));
+    UserModel::read(std::path::Path::new(&path)).unwrap()
+}
+
+#[test]
+fn the_picker_offers_your_model_and_its_sliders() {
+    let readout = Readout {
+        your_model: Some(example("lambert.wgsl").choice()),
+        ..Default::default()
+    };
+    let mut h = Harness::builder().build_ui_state(
+        move |ui, scene: &mut Scene| {
+            panel_ui(ui, scene, &mut ViewOptions::default(), &readout);
+        },
+        Scene::seed(),
+    );
+    h.run();
+    assert!(h.state().user.is_none());
+    h.get_by_value("Phong (R·V)").click();
+    h.run();
+    h.get_by_label("your model (lambert.wgsl)").click();
+    h.run();
+    assert_eq!(
+        h.state().user.as_ref().map(|u| u.model.name.as_str()),
+        Some("lambert.wgsl")
+    );
+    // Its @param is a slider of its own.
+    assert!(h.query_all_by_label_contains("albedo").next().is_some());
+    // A built-in lobe takes the model's place again.
+    h.get_by_value("your model (lambert.wgsl)").click();
+    h.run();
+    h.get_by_label("Blinn-Phong (N·H)").click();
+    h.run();
+    assert!(h.state().user.is_none());
+}
+
+fn viewer_on(scene: Scene) -> Harness<'static, PhongApp> {
+    let mut setup = egui_kittest::wgpu::default_wgpu_setup();
+    phong_lab::app::configure_wgpu(&mut setup);
+    Harness::builder()
+        .with_size(egui::vec2(1000.0, 900.0))
+        .wgpu_setup(setup)
+        .build_eframe(move |cc| PhongApp::new(cc, scene).expect("the app starts"))
+}
+
+#[test]
+fn a_broken_reload_keeps_the_last_good_model_and_says_where() {
+    let mut scene = Scene::seed();
+    scene.user = Some(example("phong.wgsl").choice());
+    let mut h = viewer_on(scene);
+    h.run_steps(2);
+    let broken = UserModel::new(
+        "phong.wgsl",
+        "fn shade(p: vec3<f32>) -> vec3<f32> {\n    return p +;\n}\n",
+    );
+    h.state_mut().reload_your_model(broken);
+    h.run_steps(2);
+    let user = h.state().scene().user.clone().expect("still your model");
+    assert_eq!(user.model.hash, example("phong.wgsl").hash);
+    assert!(
+        h.query_by_label_contains("phong.wgsl:2:").is_some(),
+        "the error with its line"
+    );
+    // A good reload replaces it.
+    h.state_mut().reload_your_model(Ok(example("blinn.wgsl")));
+    h.run_steps(2);
+    let user = h.state().scene().user.clone().unwrap();
+    assert_eq!(user.model.hash, example("blinn.wgsl").hash);
+}
+
+#[test]
+fn the_file_watch_reloads_after_a_save() {
+    let dir = std::env::temp_dir().join(format!("phong-lab-watch-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("mine.wgsl");
+    let phong = std::fs::read_to_string(format!(
+        "{}/examples/models/phong.wgsl",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .unwrap();
+    std::fs::write(&path, &phong).unwrap();
+    let mut scene = Scene::seed();
+    scene.user = Some(UserModel::read(&path).unwrap().choice());
+    let watched = path.clone();
+    let mut setup = egui_kittest::wgpu::default_wgpu_setup();
+    phong_lab::app::configure_wgpu(&mut setup);
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1000.0, 900.0))
+        .wgpu_setup(setup)
+        .build_eframe(move |cc| {
+            PhongApp::new(cc, scene)
+                .expect("the app starts")
+                .watching_model(Some(watched), &cc.egui_ctx)
+        });
+    h.run_steps(2);
+    // An editor's save: a new file renamed over the old one.
+    let edited = phong.replace("m.kd * n_dot_l", "m.kd * n_dot_l * 0.5");
+    std::fs::write(dir.join("mine.wgsl.tmp"), &edited).unwrap();
+    std::fs::rename(dir.join("mine.wgsl.tmp"), &path).unwrap();
+    let started = Instant::now();
+    let want = phong_lab::scene::user_model::fnv1a(edited.as_bytes());
+    // Polled every 250 ms: within a second, 3 s on a loaded CI machine.
+    while started.elapsed() < Duration::from_secs(3) {
+        h.run_steps(1);
+        if h.state()
+            .scene()
+            .user
+            .as_ref()
+            .is_some_and(|u| u.model.hash == want)
+        {
+            break;
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let got = h.state().scene().user.as_ref().map(|u| u.model.hash);
+    let _ = std::fs::remove_dir_all(&dir);
+    assert_eq!(
+        got,
+        Some(want),
+        "not reloaded within {:?}",
+        started.elapsed()
+    );
+}
