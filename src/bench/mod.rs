@@ -211,6 +211,20 @@ const MAX_LOADS: usize = 21;
 /// is then at most the deadline plus one load (each bounded by the load budget).
 const MIN_LOADS: usize = 1;
 
+/// Runs `load` ([`MIN_LOADS`] to [`MAX_LOADS`] times) until `deadline`
+/// has passed since `started`; the milliseconds each took.
+fn timed_loads(
+    started: std::time::Instant,
+    deadline: std::time::Duration,
+    mut load: impl FnMut() -> Result<f64, BenchError>,
+) -> Result<Vec<f64>, BenchError> {
+    let mut times = Vec::new();
+    while times.len() < MAX_LOADS && (times.len() < MIN_LOADS || started.elapsed() < deadline) {
+        times.push(load()?);
+    }
+    Ok(times)
+}
+
 /// CPU time of loading a glTF file: the median and spread of up to 21 loads
 /// after one warm-up (which also brings the file into the page cache),
 /// fewer where the warm-up and they would run past [`LOAD_DEADLINE`].
@@ -227,14 +241,12 @@ fn time_load(path: &Path) -> Result<(), BenchError> {
     };
     let started = std::time::Instant::now();
     once()?;
-    let mut times = Vec::new();
     let mut triangles = 0;
-    while times.len() < MAX_LOADS && (times.len() < MIN_LOADS || started.elapsed() < LOAD_DEADLINE)
-    {
+    let mut times = timed_loads(started, LOAD_DEADLINE, || {
         let (ms, t) = once()?;
-        times.push(ms);
         triangles = t;
-    }
+        Ok(ms)
+    })?;
     times.sort_by(f64::total_cmp);
     println!(
         "load {}: {triangles} triangles, median {:.2} ms (min {:.2}, max {:.2}) over {} loads{}, {} build",
@@ -255,4 +267,34 @@ fn time_load(path: &Path) -> Result<(), BenchError> {
         }
     );
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::time::{Duration, Instant};
+
+    #[test]
+    fn bench_load_stops_at_its_deadline_and_makes_one_load_at_least() {
+        // Loads of 20 ms against a 50 ms deadline: 3 of them (the third
+        // starts at 40 ms), never the 21.
+        let slow = || {
+            std::thread::sleep(Duration::from_millis(20));
+            Ok(20.0)
+        };
+        let n = timed_loads(Instant::now(), Duration::from_millis(50), slow)
+            .unwrap()
+            .len();
+        assert!((2..=4).contains(&n), "{n}");
+        // A deadline already past: the one load every report needs.
+        let past = timed_loads(Instant::now(), Duration::ZERO, || Ok(1.0)).unwrap();
+        assert_eq!(past.len(), MIN_LOADS);
+        // Quick loads: all 21.
+        assert_eq!(
+            timed_loads(Instant::now(), LOAD_DEADLINE, || Ok(0.0))
+                .unwrap()
+                .len(),
+            MAX_LOADS
+        );
+    }
 }

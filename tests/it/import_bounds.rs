@@ -371,3 +371,40 @@ fn animations_cameras_skins_and_morph_targets_left_out_are_noted() {
         "{note}"
     );
 }
+
+#[test]
+fn default_morph_weights_move_the_normals_too() {
+    // One target displacing vertex 0's normal by +X, at mesh weight 0.5:
+    // the normal becomes (0.5, 0, 1), made unit on load as every file normal is.
+    let mut bin = f32_bytes(&TRIANGLE);
+    bin.extend(f32_bytes(&[[0.0, 0.0, 1.0]; 3]));
+    bin.extend(f32_bytes(&[
+        [1.0, 0.0, 0.0],
+        [0.0, 0.0, 0.0],
+        [0.0, 0.0, 0.0],
+    ]));
+    let json = json!({
+        "asset": {"version": "2.0"},
+        "scenes": [{"nodes": [0]}],
+        "nodes": [{"mesh": 0}],
+        "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "NORMAL": 1},
+            "targets": [{"NORMAL": 2}]}], "weights": [0.5]}],
+        "buffers": [{"byteLength": bin.len()}],
+        "bufferViews": (0..3).map(|i| json!({"buffer": 0, "byteOffset": 36 * i, "byteLength": 36}))
+            .collect::<Vec<_>>(),
+        "accessors": [
+            {"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 0]},
+            {"bufferView": 1, "componentType": 5126, "count": 3, "type": "VEC3"},
+            {"bufferView": 2, "componentType": 5126, "count": 3, "type": "VEC3"},
+        ],
+    });
+    let glb = common::glb(&serde_json::to_vec(&json).unwrap(), &bin);
+    let m = import::load_bytes(&glb, "normals.glb", Resources::None, None).unwrap();
+    let n = m.mesh.normals[0];
+    // 1e-6: f32 rounding of a normalize.
+    assert!(
+        (n - glam::Vec3::new(0.5, 0.0, 1.0).normalize()).length() < 1e-6,
+        "{n}"
+    );
+    assert_eq!(m.mesh.normals[1], glam::Vec3::Z);
+}
