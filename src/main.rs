@@ -99,7 +99,17 @@ fn bench(args: &phong_lab::cli::BenchArgs, explicit_scene: bool) -> anyhow::Resu
 /// `phong-lab grade`: the report on stdout (text or JSON); whether it passed.
 #[cfg(not(target_arch = "wasm32"))]
 fn grade(args: &phong_lab::cli::GradeArgs) -> anyhow::Result<bool> {
-    let model = phong_lab::cli::read_model(&args.file)?;
+    let model = match phong_lab::cli::read_model(&args.file) {
+        Ok(m) => m,
+        // An autograder reads JSON either way: a refused file is a failed grade.
+        Err(e) if args.json => {
+            let v = serde_json::json!({"file": args.file.display().to_string(), "pass": false,
+                "error": e.to_string(), "cases": []});
+            println!("{}", serde_json::to_string_pretty(&v)?);
+            return Err(e.into());
+        }
+        Err(e) => return Err(e.into()),
+    };
     let ctx = GpuContext::headless()?;
     let options = phong_lab::bench::grade::Options {
         strict: args.strict,

@@ -60,6 +60,9 @@ impl PhongApp {
         let mut key =
             bytemuck::bytes_of(&FrameUniforms::new(s, width as f32 / height as f32)).to_vec();
         key.extend_from_slice(&(std::sync::Arc::as_ptr(s.mesh()) as usize).to_le_bytes());
+        // Your model's identity: a reload with the same values is a new image.
+        let model = s.user.as_ref().map_or(0, |u| u.model.hash);
+        key.extend_from_slice(&model.to_le_bytes());
         key.extend_from_slice(&[
             s.shading as u8,
             u8::from(s.double_sided),

@@ -41,7 +41,9 @@ pub(super) fn watch(
                 continue;
             }
             last = now;
-            if tx.send(UserModel::read(&path)).is_err() {
+            let checked = UserModel::read(&path)
+                .and_then(|m| crate::render::shader::check_user(&m).map(|()| m));
+            if tx.send(checked).is_err() {
                 return;
             }
             ctx.request_repaint();

@@ -211,7 +211,7 @@ impl<'a> Grader<'a> {
         model: &Arc<UserModel>,
         against: Lobe,
     ) -> Result<CaseResult, GradeError> {
-        let (w, h) = SIZE;
+        let (w, _) = SIZE;
         let user = with_model(seed, Some(model), against);
         let builtin = with_model(seed, None, against);
         let reference = reference(&builtin, Some(display_of))?;
@@ -219,13 +219,22 @@ impl<'a> Grader<'a> {
         let c = metric::compare(&image, &reference);
         let b = metric::compare(&self.display(&builtin)?, &reference);
         let flat = seed.shading == Shading::Flat;
-        let over_three = over(&image, &reference, 3.0 / 255.0);
-        let bound_ok = if flat {
-            over_three.len() as f64 <= FLAT_EDGE_FRACTION * c.shading.count as f64
-        } else {
-            c.shading.max <= SEED_MAX
+        // Each bound, or the built-in model's own value where this adapter
+        // and size leave the built-in further off (the bounds were derived
+        // at 640×480, where Flat's edge pixels are a smaller share).
+        let share = |img: &CoverageImage, n: usize| {
+            over(img, &reference, 3.0 / 255.0).len() as f64 / n.max(1) as f64
         };
-        let pass = c.shading.mean <= SEED_MEAN && c.shading.p99 <= SEED_P99 && bound_ok;
+        let builtin_image = self.display(&builtin)?;
+        let bound_ok = if flat {
+            share(&image, c.shading.count)
+                <= FLAT_EDGE_FRACTION.max(share(&builtin_image, b.shading.count))
+        } else {
+            c.shading.max <= SEED_MAX.max(b.shading.max)
+        };
+        let pass = c.shading.mean <= SEED_MEAN.max(b.shading.mean)
+            && c.shading.p99 <= SEED_P99.max(b.shading.p99)
+            && bound_ok;
         let worst = if flat { 3.0 } else { SEED_MAX };
         let counts = self.range(&user)?;
         Ok(CaseResult {
@@ -239,9 +248,8 @@ impl<'a> Grader<'a> {
             max: c.shading.max,
             builtin_p99: b.shading.p99,
             pass: pass && counts == (0, 0),
-            first_bad_pixel: (!pass)
-                .then(|| first(&over(&image, &reference, worst / 255.0), w, h))
-                .flatten(),
+            first_bad_pixel: (!pass || counts != (0, 0))
+                .then(|| first_bad(&image, &reference, worst / 255.0, w)),
         })
     }
 
@@ -265,7 +273,7 @@ impl<'a> Grader<'a> {
         against: Lobe,
         decides: bool,
     ) -> Result<CaseResult, GradeError> {
-        let (w, h) = SIZE;
+        let (w, _) = SIZE;
         let user = with_model(scene, Some(model), against);
         let builtin = with_model(scene, None, against);
         let reference = reference(&builtin, None)?;
@@ -292,9 +300,7 @@ impl<'a> Grader<'a> {
             max: c.shading.max,
             builtin_p99: b.shading.p99,
             pass,
-            first_bad_pixel: (!pass)
-                .then(|| first(&over(&image, &reference, bound), w, h))
-                .flatten(),
+            first_bad_pixel: (!pass).then(|| first_bad(&image, &reference, bound, w)),
         })
     }
 
@@ -372,8 +378,20 @@ fn over(image: &CoverageImage, reference: &CoverageImage, bound: f64) -> Vec<usi
         .collect()
 }
 
-fn first(indices: &[usize], w: u32, _h: u32) -> Option<(u32, u32)> {
-    indices.first().map(|&i| (i as u32 % w, i as u32 / w))
+/// Where a failed case goes wrong: the first pixel (row-major) over `bound`
+/// or not finite, else (a failure of the mean) the worst pixel.
+fn first_bad(image: &CoverageImage, reference: &CoverageImage, bound: f64, w: u32) -> (u32, u32) {
+    let at = |i: usize| (i as u32 % w, i as u32 / w);
+    if let Some(&i) = over(image, reference, bound).first() {
+        return at(i);
+    }
+    let error = |i: usize| match (image[i], reference[i]) {
+        (Some(a), Some(b)) => (a - b).abs().max_element(),
+        _ => 0.0,
+    };
+    at((0..image.len())
+        .max_by(|&a, &b| error(a).total_cmp(&error(b)))
+        .unwrap_or(0))
 }
 
 impl Report {

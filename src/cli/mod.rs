@@ -181,9 +181,12 @@ pub fn link_text(args: &LinkArgs) -> Result<String, CliError> {
     })
 }
 
-/// Reads and validates a model file ([`UserModel::read`]).
+/// Reads and validates a model file ([`UserModel::read`]), then spliced
+/// into the lab's shader ([`crate::render::shader::check_user`]).
 pub fn read_model(path: &std::path::Path) -> Result<Arc<UserModel>, CliError> {
-    Ok(UserModel::read(path)?)
+    let model = UserModel::read(path)?;
+    crate::render::shader::check_user(&model)?;
+    Ok(model)
 }
 
 /// `phong-lab grade`'s flags.

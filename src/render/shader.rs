@@ -360,6 +360,35 @@ fn phong_parts(p: vec3<f32>, n_in: vec3<f32>, tint: vec3<f32>) -> Shade {
 }
 ";
 
+/// Validates `model` spliced into the lab's shader, in every scheme with a
+/// point and a directional light (what naga checks only from a reachable
+/// entry point: a derivative in Gouraud's vertex stage, say). The file was
+/// validated on its own first ([`crate::scene::user_model::UserModel::new`]).
+pub fn check_user(
+    model: &crate::scene::user_model::UserModel,
+) -> Result<(), crate::scene::user_model::ModelError> {
+    let user = UserKey {
+        spliced: model.spliced,
+        ambient: model.has_ambient,
+        setter: model.setter,
+    };
+    for &shading in Shading::ALL {
+        let mut key = FeatureKey::seed(Program::Shaded(shading));
+        key.directional_lights = 1;
+        key.diffuse = false;
+        key.specular = false;
+        key.user = Some(user);
+        let fail = |e: ShaderError| crate::scene::user_model::ModelError {
+            file: crate::scene::quote::quote(&model.name),
+            at: None,
+            reason: format!("in the lab's shader under {}: {e}", shading.name()),
+        };
+        let src = compose(&key, Specialization::Specialized).map_err(fail)?;
+        validate(&src).map_err(fail)?;
+    }
+    Ok(())
+}
+
 /// The WGSL for `key`: lighting.wgsl, its lobe files (or the user's model)
 /// and shading.wgsl, specialized.
 pub fn compose(key: &FeatureKey, mode: Specialization) -> Result<String, ShaderError> {

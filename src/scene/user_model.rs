@@ -337,8 +337,8 @@ fn check_module(source: &str, params: &[Param], ambient: bool) -> Result<Vec<Str
         )
     })?;
     confine(&module, &text)?;
-    check_directives(source)?;
-    Ok(items(&module))
+    check_text(source)?;
+    Ok(items(&module, source))
 }
 
 /// A message from the lab's own checks, after the file: the signature is wrong.
@@ -397,7 +397,69 @@ fn confine(module: &naga::Module, text: &str) -> Result<(), Refusal> {
             ));
         }
     }
+    for (h, t) in module.types.iter() {
+        if let naga::TypeInner::Array { size, .. } = t.inner
+            && !matches!(size, naga::ArraySize::Constant(n) if n.get() <= MAX_ARRAY)
+        {
+            let span = module.types.get_span(h);
+            return Err((
+                here(span),
+                format!("an array of more than {MAX_ARRAY} elements"),
+            ));
+        }
+    }
+    let calls = expanded_calls(module);
+    if calls > MAX_CALLS {
+        return Err((
+            None,
+            format!(
+                "its functions call each other {calls} times or more per light, past {MAX_CALLS}"
+            ),
+        ));
+    }
     Ok(())
+}
+
+/// The most elements an array of the file may have.
+pub const MAX_ARRAY: u32 = 1024;
+/// The most function calls one light's `shade` may expand to, inlined.
+pub const MAX_CALLS: u64 = 4096;
+
+/// How many calls the costliest function expands to once every call is
+/// inlined (WGSL has no recursion, so the call graph has no cycle; naga
+/// orders each callee before its callers), saturating.
+fn expanded_calls(module: &naga::Module) -> u64 {
+    let mut cost: Vec<u64> = Vec::with_capacity(module.functions.len());
+    for (_, f) in module.functions.iter() {
+        let mut total: u64 = 1;
+        each_call(&f.body, &mut |callee: naga::Handle<naga::Function>| {
+            let c = cost.get(callee.index()).copied().unwrap_or(MAX_CALLS + 1);
+            total = total.saturating_add(c);
+        });
+        cost.push(total);
+    }
+    cost.into_iter().max().unwrap_or(0)
+}
+
+fn each_call(block: &Block, f: &mut impl FnMut(naga::Handle<naga::Function>)) {
+    for s in block.iter() {
+        match s {
+            Statement::Call { function, .. } => f(*function),
+            Statement::Block(b) => each_call(b, f),
+            Statement::If { accept, reject, .. } => {
+                each_call(accept, f);
+                each_call(reject, f);
+            }
+            Statement::Switch { cases, .. } => cases.iter().for_each(|c| each_call(&c.body, f)),
+            Statement::Loop {
+                body, continuing, ..
+            } => {
+                each_call(body, f);
+                each_call(continuing, f);
+            }
+            _ => {}
+        }
+    }
 }
 
 /// The span of the first loop in `block`, nested blocks included.
@@ -417,28 +479,92 @@ fn find_loop(block: &Block) -> Option<naga::Span> {
     None
 }
 
-/// Refuses `enable` and `requires` directives (naga keeps no trace of them).
-fn check_directives(source: &str) -> Result<(), Refusal> {
-    for (i, line) in source.lines().enumerate() {
-        let code = line.split("//").next().unwrap_or("").trim_start();
-        for word in ["enable", "requires", "diagnostic"] {
-            if code
-                .strip_prefix(word)
-                .is_some_and(|r| r.starts_with(char::is_whitespace))
-            {
+/// Identifier prefixes the lab keeps for itself, and names its shader
+/// replaces or holds at module level.
+const RESERVED_PREFIXES: &[&str] = &["user_", "lab_", "__"];
+const RESERVED_WORDS: &[&str] = &["POINT_LIGHT_COUNT", "DIRECTIONAL_LIGHT_COUNT"];
+
+/// Refuses what naga accepts but the lab's shader can't hold: directives
+/// (`enable`, `requires`, `diagnostic` at module level), identifiers with a
+/// reserved prefix or name, and lines the shader's preprocessor would read
+/// (`#…`). Each by its line.
+fn check_text(source: &str) -> Result<(), Refusal> {
+    let code = without_comments(source);
+    let line_of = |offset: usize| code[..offset].matches('\n').count() as u32 + 1;
+    let (mut rest, mut offset, mut depth, mut prev) = (code.as_str(), 0usize, 0i32, ';');
+    while !rest.is_empty() {
+        let (tok, ident) = token(rest);
+        if ident {
+            let directive = ["enable", "requires", "diagnostic"].contains(&tok);
+            if directive && depth == 0 && matches!(prev, ';' | '}') {
                 return Err((
-                    Some((i as u32 + 1, 1)),
-                    format!("'{word}' directive: a model may not change the shader's extensions"),
+                    Some((line_of(offset), 1)),
+                    format!("'{tok}' directive: a model may not change the shader's extensions"),
                 ));
             }
+            let reserved = RESERVED_PREFIXES.iter().any(|p| tok.starts_with(p))
+                || RESERVED_WORDS.contains(&tok);
+            if reserved {
+                return Err((
+                    Some((line_of(offset), 1)),
+                    format!("'{tok}': names starting user_, lab_ or __ are the lab's own"),
+                ));
+            }
+            prev = 'a';
+        } else if let Some(c) = tok.chars().next().filter(|c| !c.is_whitespace()) {
+            match c {
+                '{' => depth += 1,
+                '}' => depth -= 1,
+                _ => {}
+            }
+            prev = c;
         }
+        rest = &rest[tok.len()..];
+        offset += tok.len();
+    }
+    if let Some(i) = code.lines().position(|l| l.trim_start().starts_with('#')) {
+        return Err((Some((i as u32 + 1, 1)), "a line starting with '#'".into()));
     }
     Ok(())
 }
 
-/// The names of the module's items: functions, named types, constants and globals.
-fn items(module: &naga::Module) -> Vec<String> {
-    let mut out: Vec<String> = Vec::new();
+/// Names declared at module level: the identifier after `fn`, `struct`,
+/// `const`, `alias`, `override` or `var…` at brace depth 0.
+fn declared(source: &str) -> Vec<String> {
+    let code = without_comments(source);
+    let (mut rest, mut depth, mut after_kw, mut in_var) = (code.as_str(), 0i32, false, 0i32);
+    let mut out = Vec::new();
+    while !rest.is_empty() {
+        let (tok, ident) = token(rest);
+        rest = &rest[tok.len()..];
+        match (ident, tok) {
+            (true, "fn" | "struct" | "const" | "alias" | "override") if depth == 0 => {
+                after_kw = true
+            }
+            (true, "var") if depth == 0 => {
+                after_kw = true;
+                in_var = 1;
+            }
+            (true, _) if after_kw && in_var != 2 => {
+                out.push(tok.to_string());
+                after_kw = false;
+                in_var = 0;
+            }
+            (false, "<") if in_var == 1 => in_var = 2,
+            (false, ">") if in_var == 2 => in_var = 1,
+            (false, "{") => depth += 1,
+            (false, "}") => depth -= 1,
+            _ => {}
+        }
+    }
+    out
+}
+
+/// The names of the module's items: functions, named types, constants and
+/// globals, and every name declared at module level in `source` (naga
+/// drops an abstract-typed `const PI = 3.14;` from its module).
+fn items(module: &naga::Module, source: &str) -> Vec<String> {
+    let mut out: Vec<String> = declared(source);
     let names = module
         .functions
         .iter()
@@ -459,51 +585,94 @@ fn items(module: &naga::Module) -> Vec<String> {
     out
 }
 
-/// `text` with every identifier naming one of `items` prefixed, except
-/// after a `.` (a member) and in a struct's member declarations. Comments
-/// are kept as they are.
-fn rename(text: &str, items: &[String]) -> String {
-    let mut out = String::with_capacity(text.len() + 64);
-    let b = text.as_bytes();
-    let (mut i, mut in_struct, mut depth) = (0, false, 0i32);
-    let mut prev_sig = b' ';
-    while i < b.len() {
-        let c = b[i];
-        if text[i..].starts_with("//") {
-            let end = text[i..].find('\n').map_or(b.len(), |e| i + e);
-            out.push_str(&text[i..end]);
-            i = end;
-            continue;
-        }
-        if text[i..].starts_with("/*") {
-            let end = text[i + 2..].find("*/").map_or(b.len(), |e| i + 2 + e + 2);
-            out.push_str(&text[i..end]);
-            i = end;
-            continue;
-        }
-        if c.is_ascii_alphabetic() || c == b'_' {
-            let start = i;
-            while i < b.len() && (b[i].is_ascii_alphanumeric() || b[i] == b'_') {
-                i += 1;
+/// `text` without its comments (`//` to the end of the line, `/* */`
+/// nested, as WGSL has them), each comment a space.
+pub(crate) fn without_comments(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    let mut rest = text;
+    let mut depth = 0usize;
+    while let Some(c) = rest.chars().next() {
+        if depth == 0 && rest.starts_with("//") {
+            let end = rest.find('\n').unwrap_or(rest.len());
+            out.push(' ');
+            rest = &rest[end..];
+        } else if rest.starts_with("/*") {
+            depth += 1;
+            rest = &rest[2..];
+        } else if depth > 0 && rest.starts_with("*/") {
+            depth -= 1;
+            rest = &rest[2..];
+            if depth == 0 {
+                out.push(' ');
             }
-            let word = &text[start..i];
-            let next = text[i..].trim_start().chars().next();
+        } else {
+            if depth == 0 || c == '\n' {
+                out.push(c);
+            }
+            rest = &rest[c.len_utf8()..];
+        }
+    }
+    out
+}
+
+/// One token of WGSL text for renaming: an ASCII identifier, a number
+/// (with its suffixes and exponent), or any other character.
+fn token(rest: &str) -> (&str, bool) {
+    let b = rest.as_bytes();
+    let word = |i: usize| i < b.len() && (b[i].is_ascii_alphanumeric() || b[i] == b'_');
+    if b[0].is_ascii_digit() || (b[0] == b'.' && b.len() > 1 && b[1].is_ascii_digit()) {
+        // 1e-3, 0x1p4, 2u, 1.5h: letters, digits, dots and an exponent's sign.
+        let mut i = 1;
+        while i < b.len() {
+            let sign =
+                (b[i] == b'-' || b[i] == b'+') && matches!(b[i - 1], b'e' | b'E' | b'p' | b'P');
+            if !(word(i) || b[i] == b'.' || sign) {
+                break;
+            }
+            i += 1;
+        }
+        return (&rest[..i], false);
+    }
+    if b[0].is_ascii_alphabetic() || b[0] == b'_' {
+        let mut i = 1;
+        while word(i) {
+            i += 1;
+        }
+        return (&rest[..i], true);
+    }
+    let n = rest.chars().next().map_or(1, char::len_utf8);
+    (&rest[..n], false)
+}
+
+/// `text` (without comments) with every identifier naming one of `items`
+/// prefixed, except after a `.` (a member) and in a struct's member
+/// declarations.
+fn rename(text: &str, items: &[String]) -> String {
+    let text = without_comments(text);
+    let mut out = String::with_capacity(text.len() + 64);
+    let (mut rest, mut in_struct, mut depth) = (text.as_str(), false, 0i32);
+    let mut prev_sig = ' ';
+    while !rest.is_empty() {
+        let (tok, ident) = token(rest);
+        rest = &rest[tok.len()..];
+        if ident {
+            let next = rest.trim_start().chars().next();
             let member_decl = in_struct && depth == 1 && next == Some(':');
-            if prev_sig != b'.' && !member_decl && items.iter().any(|n| n == word) {
+            if prev_sig != '.' && !member_decl && items.iter().any(|n| n == tok) {
                 out.push_str(PREFIX);
             }
-            out.push_str(word);
-            prev_sig = b'a';
+            out.push_str(tok);
+            prev_sig = 'a';
             continue;
         }
-        match c {
-            b'{' => {
+        match tok {
+            "{" => {
                 if depth == 0 && prev_struct_header(&out) {
                     in_struct = true;
                 }
                 depth += 1;
             }
-            b'}' => {
+            "}" => {
                 depth -= 1;
                 if depth == 0 {
                     in_struct = false;
@@ -511,11 +680,10 @@ fn rename(text: &str, items: &[String]) -> String {
             }
             _ => {}
         }
-        if !c.is_ascii_whitespace() {
+        if let Some(c) = tok.chars().next().filter(|c| !c.is_whitespace()) {
             prev_sig = c;
         }
-        out.push(c as char);
-        i += 1;
+        out.push_str(tok);
     }
     out
 }
@@ -603,6 +771,53 @@ fn shade(p: vec3<f32>, n: vec3<f32>, eye: vec3<f32>, light: Light, m: Material) 
         );
         let e = refused("fn nothing() {}\n");
         assert!(e.reason.contains("must define fn shade"), "{e}");
+    }
+
+    #[test]
+    fn renaming_keeps_literals_unicode_and_consts_whole() {
+        // A parameter named e beside 1e-3 and 2u; a Unicode local; an
+        // abstract const, which naga's module leaves out of its constants.
+        let src = "// @param e 0 2 1\nconst PI = 3.14159;\n\
+            fn shade(p: vec3<f32>, n: vec3<f32>, eye: vec3<f32>, light: Light, m: Material) -> vec3<f32> {\n\
+            let θ = 1e-3 + f32(2u) * PI;\n    return m.kd * e * θ;\n}\n";
+        let m = UserModel::new("lit.wgsl", src).unwrap();
+        assert!(
+            m.spliced.contains("1e-3 + f32(2u) * user_PI"),
+            "{}",
+            m.spliced
+        );
+        assert!(m.spliced.contains("let θ"), "{}", m.spliced);
+        assert!(m.spliced.contains("m.kd * user_e"), "{}", m.spliced);
+        naga::front::wgsl::parse_str(&format!(
+            "{}\n{}",
+            m.spliced,
+            m.setter.replace("frame.user[0].x", "1.0")
+        ))
+        .unwrap();
+    }
+
+    #[test]
+    fn reserved_names_directives_and_costly_files_are_refused() {
+        let e = refused(&format!("{PHONG}\nfn user_helper() {{}}\n"));
+        assert!(e.reason.contains("the lab's own"), "{e}");
+        let e = refused(&format!("diagnostic(off, derivative_uniformity);\n{PHONG}"));
+        assert!(
+            e.reason.contains("directive") && e.at.map(|a| a.0) == Some(1),
+            "{e}"
+        );
+        let e = refused(&format!("{PHONG}\nvar<private> big: array<f32, 100000>;\n"));
+        assert!(e.reason.contains("array"), "{e}");
+        // f0 calls nothing; each f_k calls f_(k-1) twice: 2^13 calls inlined.
+        let mut chain = String::from("fn f0(x: f32) -> f32 { return x; }\n");
+        for k in 1..14 {
+            chain.push_str(&format!(
+                "fn f{k}(x: f32) -> f32 {{ return f{}(x) + f{}(x + 1.0); }}\n",
+                k - 1,
+                k - 1
+            ));
+        }
+        let e = refused(&format!("{chain}{PHONG}"));
+        assert!(e.reason.contains("call each other"), "{e}");
     }
 
     #[test]
