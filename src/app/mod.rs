@@ -139,7 +139,7 @@ pub struct PhongApp {
     /// Your model's file, watched (`view --model`), and its path (the
     /// lost-device restart opens it again).
     #[cfg(not(target_arch = "wasm32"))]
-    model_watch: Option<std::sync::mpsc::Receiver<your_model::Reloaded>>,
+    model_watch: Option<your_model::ModelWatch>,
     #[cfg(not(target_arch = "wasm32"))]
     model_path: Option<std::path::PathBuf>,
     /// Paths the native file dialog picked, from its thread.

@@ -16,23 +16,42 @@ pub const POLL: std::time::Duration = std::time::Duration::from_millis(250);
 /// What the watching thread sends: a model that validated, or why not.
 pub(super) type Reloaded = Result<Arc<UserModel>, ModelError>;
 
-/// Starts watching `path`; each change is validated on the watching thread
-/// and sent, with a repaint asked of `ctx`. The thread ends when the
-/// receiver is dropped.
+/// The watching thread: what it sends, and the means to stop it. Dropping
+/// the watch stops the thread and waits for it (at most one [`POLL`]), so no
+/// thread outlives the viewer that started it.
 #[cfg(not(target_arch = "wasm32"))]
-pub(super) fn watch(
-    path: std::path::PathBuf,
-    ctx: egui::Context,
-) -> std::sync::mpsc::Receiver<Reloaded> {
+pub(super) struct ModelWatch {
+    pub(super) rx: std::sync::mpsc::Receiver<Reloaded>,
+    stop: Arc<std::sync::atomic::AtomicBool>,
+    thread: Option<std::thread::JoinHandle<()>>,
+}
+
+#[cfg(not(target_arch = "wasm32"))]
+impl Drop for ModelWatch {
+    fn drop(&mut self) {
+        self.stop.store(true, std::sync::atomic::Ordering::Relaxed);
+        if let Some(t) = self.thread.take() {
+            let _ = t.join();
+        }
+    }
+}
+
+/// Starts watching `path`; each change is validated on the watching thread
+/// and sent, with a repaint asked of `ctx`.
+#[cfg(not(target_arch = "wasm32"))]
+pub(super) fn watch(path: std::path::PathBuf, ctx: egui::Context) -> ModelWatch {
+    use std::sync::atomic::{AtomicBool, Ordering};
     let (tx, rx) = std::sync::mpsc::channel();
+    let stop = Arc::new(AtomicBool::new(false));
+    let stopped = stop.clone();
     let stamp = |p: &std::path::Path| {
         std::fs::metadata(p)
             .ok()
             .map(|m| (m.len(), m.modified().ok()))
     };
-    std::thread::spawn(move || {
+    let thread = std::thread::spawn(move || {
         let mut last = stamp(&path);
-        loop {
+        while !stopped.load(Ordering::Relaxed) {
             std::thread::sleep(POLL);
             let now = stamp(&path);
             // A half-written file (an editor between truncate and write) is
@@ -49,7 +68,11 @@ pub(super) fn watch(
             ctx.request_repaint();
         }
     });
-    rx
+    ModelWatch {
+        rx,
+        stop,
+        thread: Some(thread),
+    }
 }
 
 /// `choice`'s model swapped for `model`, keeping the values of parameters
@@ -75,7 +98,7 @@ impl PhongApp {
     /// in step with the panel's slider edits.
     pub(super) fn poll_your_model(&mut self) {
         #[cfg(not(target_arch = "wasm32"))]
-        while let Some(r) = self.model_watch.as_ref().and_then(|rx| rx.try_recv().ok()) {
+        while let Some(r) = self.model_watch.as_ref().and_then(|w| w.rx.try_recv().ok()) {
             self.apply_reload(r);
         }
         if let Some(u) = &self.scene.user {
