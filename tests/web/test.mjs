@@ -249,6 +249,11 @@ for (const run of RUNS) {
     if (m.type() !== 'error') return;
     // Where it came from: a resource that failed to load names itself here.
     const where = m.location() && m.location().url;
+    // The browser's own favicon request: the WebGPU probe loads the served
+    // script as a page, for which Chromium asks /favicon.ico on its own, and
+    // the 404 can land after the errors are cleared (seen once in CI). The
+    // app's page declares no icon and requests none.
+    if (where && where.endsWith('/favicon.ico')) return;
     errors.push(where ? `${m.text()} (${where})` : m.text());
   });
   page.on('pageerror', (e) => errors.push(String(e)));
