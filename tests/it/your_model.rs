@@ -136,3 +136,48 @@ fn the_file_watch_reloads_after_a_save() {
         started.elapsed()
     );
 }
+
+#[test]
+fn a_split_half_can_show_the_built_in_beside_your_model() {
+    use phong_lab::app::panel::Half;
+    use phong_lab::model::Lobe;
+    use phong_lab::scene::Shading;
+    let mut scene = Scene::seed();
+    scene.user = Some(example("lambert.wgsl").choice());
+    let half = |builtin| Half {
+        shading: Shading::Phong,
+        specular: Lobe::Blinn,
+        builtin,
+    };
+    assert!(half(false).apply(&scene).user.is_some(), "your model");
+    let b = half(true).apply(&scene);
+    assert!(
+        b.user.is_none() && b.material.specular == Lobe::Blinn,
+        "the built-in"
+    );
+    assert!(half(true).label().contains("(built-in)"));
+}
+
+#[test]
+fn your_model_is_compared_with_the_lobe_picked_under_it() {
+    let readout = Readout {
+        your_model: Some(example("lambert.wgsl").choice()),
+        ..Default::default()
+    };
+    let mut scene = Scene::seed();
+    scene.user = readout.your_model.clone();
+    let mut h = Harness::builder().build_ui_state(
+        move |ui, scene: &mut Scene| {
+            panel_ui(ui, scene, &mut ViewOptions::default(), &readout);
+        },
+        scene,
+    );
+    h.run();
+    h.get_by_value("Phong (R·V)").click();
+    h.run();
+    h.get_by_label("Blinn-Phong (N·H)").click();
+    h.run();
+    // The reference lobe changed; your model stayed on screen.
+    assert_eq!(h.state().material.specular, phong_lab::model::Lobe::Blinn);
+    assert!(h.state().user.is_some());
+}

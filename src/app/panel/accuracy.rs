@@ -66,6 +66,13 @@ pub(super) fn accuracy_body(
     if view.split {
         for (i, (half, side)) in view.halves.iter_mut().zip(["left", "right"]).enumerate() {
             half_picker(ui, i, side, half);
+            // Your model | built-in: either half may show the built-in lobe.
+            if readout.your_model.is_some() {
+                ui.checkbox(
+                    &mut half.builtin,
+                    format!("{side}: the built-in lobe, not your model"),
+                );
+            }
         }
     }
     ui.horizontal(|ui| {

@@ -51,6 +51,9 @@ pub struct Half {
     pub shading: Shading,
     /// The specular model.
     pub specular: Lobe,
+    /// Show the built-in lobe even where the scene draws your own model
+    /// (the split "your model | built-in").
+    pub builtin: bool,
 }
 
 impl Half {
@@ -59,6 +62,9 @@ impl Half {
         let mut s = scene.clone();
         s.shading = self.shading;
         s.material.specular = self.specular;
+        if self.builtin {
+            s.user = None;
+        }
         s
     }
 
@@ -66,7 +72,9 @@ impl Half {
     /// (N·H)" for a lobe other than the default.
     pub fn label(self) -> String {
         let scheme = self.shading.title();
-        if self.specular == Lobe::default() {
+        if self.builtin {
+            format!("{scheme}, {} (built-in)", self.specular.title())
+        } else if self.specular == Lobe::default() {
             scheme.to_string()
         } else {
             format!("{scheme}, {}", self.specular.title())
@@ -110,10 +118,12 @@ impl Default for ViewOptions {
                 Half {
                     shading: Shading::Gouraud,
                     specular: Lobe::Phong,
+                    builtin: false,
                 },
                 Half {
                     shading: Shading::Phong,
                     specular: Lobe::Phong,
+                    builtin: false,
                 },
             ],
             split_at: 0.5,

@@ -84,6 +84,15 @@ fn model_picker(ui: &mut Ui, scene: &mut Scene, yours: Option<&UserChoice>) {
             for (p, v) in u.model.params.iter().zip(&mut u.values) {
                 ui.add(egui::Slider::new(v, p.min..=p.max).text(&p.name));
             }
+            // What the heat-map's f64 reference (and the split's built-in
+            // half) is: the lobe your model is compared with.
+            egui::ComboBox::from_label("compared with")
+                .selected_text(scene.material.specular.title())
+                .show_ui(ui, |ui| {
+                    for &m in Lobe::ALL {
+                        ui.selectable_value(&mut scene.material.specular, m, m.title());
+                    }
+                });
         }
         None if !scene.material.specular.note().is_empty() => {
             ui.small(scene.material.specular.note());
