@@ -136,6 +136,8 @@ pub struct PhongApp {
     /// restart after a lost device reopens the one on screen).
     #[cfg(not(target_arch = "wasm32"))]
     file_paths: std::collections::HashMap<u64, std::path::PathBuf>,
+    /// When the model editor's text last changed, until it is compiled.
+    editor_edit_at: Option<Instant>,
     /// Your model's file, watched (`view --model`), and its path (the
     /// lost-device restart opens it again).
     #[cfg(not(target_arch = "wasm32"))]
@@ -180,6 +182,18 @@ impl PhongApp {
         r: Result<Arc<crate::scene::user_model::UserModel>, crate::scene::user_model::ModelError>,
     ) {
         self.apply_reload(r);
+    }
+
+    /// Replaces the model editor's text, as typing does (the tests' way in;
+    /// the browser test types into the editor itself).
+    pub fn edit_model_text(&mut self, text: &str) {
+        self.view.model_text = text.to_string();
+        self.editor_edit_at = Some(Instant::now());
+    }
+
+    /// Why the editor's text did not compile, if it did not.
+    pub fn model_error(&self) -> Option<&str> {
+        self.readout.model_error.as_deref()
     }
 
     /// What the lost device said, if it was lost.
@@ -278,6 +292,7 @@ impl PhongApp {
             scene,
             #[cfg(not(target_arch = "wasm32"))]
             dialog: None,
+            editor_edit_at: None,
             #[cfg(not(target_arch = "wasm32"))]
             model_watch: None,
             #[cfg(not(target_arch = "wasm32"))]
@@ -534,6 +549,7 @@ impl PhongApp {
             self.auto();
         }
         self.measure_requested |= actions.measure;
+        self.poll_editor(ctx, actions.model_edited);
         if let Some(i) = actions.open_model {
             self.current_model = Some(i);
             self.open_model(i);

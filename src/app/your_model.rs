@@ -75,6 +75,9 @@ pub(super) fn watch(path: std::path::PathBuf, ctx: egui::Context) -> ModelWatch 
     }
 }
 
+/// How long after the editor's last keystroke its text is compiled.
+pub const EDIT_PAUSE: std::time::Duration = std::time::Duration::from_millis(400);
+
 /// `choice`'s model swapped for `model`, keeping the values of parameters
 /// that are still declared with the same name.
 pub(super) fn reloaded(old: Option<&UserChoice>, model: Arc<UserModel>) -> UserChoice {
@@ -103,6 +106,35 @@ impl PhongApp {
         }
         if let Some(u) = &self.scene.user {
             self.readout.your_model = Some(u.clone());
+        }
+    }
+
+    /// The editor's text, compiled once it has rested [`EDIT_PAUSE`]; a
+    /// repaint is asked for then, so an idle viewer stays idle otherwise.
+    pub(super) fn poll_editor(&mut self, ctx: &egui::Context, edited: bool) {
+        if edited {
+            self.editor_edit_at = Some(Instant::now());
+        }
+        let Some(at) = self.editor_edit_at else {
+            return;
+        };
+        let rested = at.elapsed();
+        if rested < EDIT_PAUSE {
+            ctx.request_repaint_after(EDIT_PAUSE - rested);
+            return;
+        }
+        self.editor_edit_at = None;
+        let compiled = UserModel::new("editor.wgsl", &self.view.model_text)
+            .and_then(|m| crate::render::shader::check_user(&m).map(|()| m));
+        match compiled {
+            Ok(m) => {
+                let next = reloaded(self.readout.your_model.as_ref(), m);
+                // Typing a model shows it.
+                self.scene.user = Some(next.clone());
+                self.readout.your_model = Some(next);
+                self.readout.model_error = None;
+            }
+            Err(e) => self.readout.model_error = Some(format!("{e} (the last good model stays)")),
         }
     }
 

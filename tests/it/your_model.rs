@@ -181,3 +181,39 @@ fn your_model_is_compared_with_the_lobe_picked_under_it() {
     assert_eq!(h.state().material.specular, phong_lab::model::Lobe::Blinn);
     assert!(h.state().user.is_some());
 }
+
+#[test]
+fn the_editor_compiles_after_a_pause_and_a_broken_line_keeps_the_last_good_model() {
+    let mut h = viewer_on(Scene::seed());
+    h.run_steps(2);
+    let phong = phong_lab::app::panel::editor::START;
+    let wait = |h: &mut Harness<'static, PhongApp>, done: &dyn Fn(&PhongApp) -> bool| {
+        // The pause is 400 ms; 3 s for a loaded CI machine.
+        let started = Instant::now();
+        while started.elapsed() < Duration::from_secs(3) && !done(h.state()) {
+            h.run_steps(1);
+            std::thread::sleep(Duration::from_millis(20));
+        }
+    };
+    h.state_mut().edit_model_text(phong);
+    wait(&mut h, &|a| a.scene().user.is_some());
+    let good = phong_lab::scene::user_model::fnv1a(phong.as_bytes());
+    assert_eq!(
+        h.state().scene().user.as_ref().map(|u| u.model.hash),
+        Some(good)
+    );
+    // A broken line: the error names the editor's line, the model stays.
+    let broken = phong.replacen("let N = normalize(n);", "let N = normalize(n) +;", 1);
+    h.state_mut().edit_model_text(&broken);
+    wait(&mut h, &|a| a.model_error().is_some());
+    let e = h.state().model_error().unwrap_or("").to_string();
+    assert!(e.contains("editor.wgsl:5:"), "{e}");
+    assert_eq!(
+        h.state().scene().user.as_ref().map(|u| u.model.hash),
+        Some(good)
+    );
+    // Fixed: compiled again, the error gone.
+    h.state_mut().edit_model_text(phong);
+    wait(&mut h, &|a| a.model_error().is_none());
+    assert!(h.state().model_error().is_none());
+}

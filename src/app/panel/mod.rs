@@ -6,6 +6,7 @@
 //! the viewport so it can be tested headless on its own.
 
 mod accuracy;
+pub mod editor;
 mod model;
 mod scene;
 mod share;
@@ -101,6 +102,8 @@ pub struct ViewOptions {
     pub open_path: String,
     /// Weld and smooth imported meshes.
     pub smooth_normals: bool,
+    /// The model editor's text (`editor`).
+    pub model_text: String,
     /// Whether the Accuracy section was open on the last frame (its plot
     /// needs frames; nothing else does).
     pub accuracy_open: bool,
@@ -132,6 +135,7 @@ impl Default for ViewOptions {
             budget: 2.0,
             open_path: String::new(),
             smooth_normals: false,
+            model_text: editor::START.to_string(),
             accuracy_open: false,
             preset_path: "phong-lab-preset.json".into(),
             image_path: "phong-lab.png".into(),
@@ -171,6 +175,8 @@ pub struct PanelActions {
     pub save_image: bool,
     /// "Save to path" was clicked (`ViewOptions::image_path`).
     pub save_image_to_path: bool,
+    /// The model editor's text changed.
+    pub model_edited: bool,
 }
 
 /// One measured configuration, for the plot.
@@ -228,9 +234,11 @@ pub struct Readout {
     pub auto_message: Option<String>,
     /// "Measure this scene": progress, then the result.
     pub measure: Option<MeasureReadout>,
-    /// Your own model as last loaded (`view --model`), which the specular
-    /// picker offers beside the built-in lobes.
+    /// Your own model as last loaded (`view --model`, the editor), which
+    /// the specular picker offers beside the built-in lobes.
     pub your_model: Option<crate::scene::user_model::UserChoice>,
+    /// Why the editor's last text did not compile (file:line:col: …).
+    pub model_error: Option<String>,
     /// The loaded hard case's name and expectation.
     pub hard_case: Option<(String, String)>,
     /// Models the picker lists after the built-ins (shipped assets, opened files).
@@ -390,6 +398,7 @@ pub const SECTIONS: &[&dyn Section] = &[
     &scene::Lights,
     &model::Model,
     &model::Cases,
+    &editor::Editor,
     &accuracy::Accuracy,
     &share::Share,
     &status::Status,
