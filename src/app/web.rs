@@ -288,6 +288,13 @@ pub fn publish(app: &PhongApp, ctx: &egui::Context, viewport: Option<egui::Rect>
             .clone()
             .map_or(JsValue::NULL, JsValue::from),
     );
+    set(
+        "modelError",
+        app.readout
+            .model_error
+            .clone()
+            .map_or(JsValue::NULL, JsValue::from),
+    );
     if let Some(v) = viewport {
         set("viewport", rect(v));
     }

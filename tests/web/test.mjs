@@ -128,6 +128,15 @@ async function stableRect(page, name) {
   throw new Error(`widget ${name} never stayed in place: ${last}`);
 }
 
+// A model short enough to type: Lambert's diffuse term.
+const LAMBERT = [
+  'fn shade(p: vec3<f32>, n: vec3<f32>, eye: vec3<f32>, light: Light, m: Material) -> vec3<f32> {',
+  '    let l = normalize(light.vector - p);',
+  '    return light.color * m.kd * max(dot(normalize(n), l), 0.0);',
+  '}',
+  '',
+].join('\n');
+
 async function shot(page, h) {
   const [x, y, w, hgt] = h.viewport;
   return PNG.sync.read(await page.screenshot({ clip: { x, y, width: w, height: hgt } }));
@@ -461,6 +470,23 @@ for (const run of RUNS) {
     check(h.heat[1] > 0, `the heat-map arrives in the browser: mean ${h.heat[0].toFixed(2)}, max ${h.heat[1].toFixed(1)} levels`);
     check(h.nanPixels === 0 || /EXT_color_buffer_float/.test(h.message ?? ''),
       `the NaN overlay arrives (${h.nanPixels} pixels flagged) or says why not: "${h.message ?? ''}"`);
+
+    // Your own model, typed into the panel's editor: a broken line says
+    // where and keeps what is drawn; the fixed model compiles and is drawn.
+    h = await clickUntil('Your model', (s) => !!s.widgets?.['model editor']);
+    const typeModel = async (text) => {
+      const at = await stableRect(page, 'model editor');
+      const [x, y] = await center(page, at, 'model editor');
+      await page.mouse.click(x, y);
+      await page.keyboard.press('Control+A');
+      await page.keyboard.type(text);
+    };
+    await typeModel('fn shade(p: vec3<f32>) -> vec3<f32> {\n    return p +;\n}\n');
+    h = await settle(page, (s) => !!s.modelError);
+    check(/editor\.wgsl:2:/.test(h.modelError), `a broken line in the editor says where: "${h.modelError}"`);
+    await typeModel(LAMBERT);
+    h = await settle(page, (s) => !s.modelError && / user/.test(s.key));
+    check(/ user/.test(h.key), `the fixed model compiles and is drawn: key "${h.key}"`);
     check(errors.length === 0, `no console errors${errors.length ? ': ' + errors.join(' | ') : ''}`);
   } catch (e) {
     check(false, `${run.name}: ${e.message}${errors.length ? '; console errors: ' + errors.join(' | ') : ''}`);

@@ -14,7 +14,7 @@ pub(super) struct Editor;
 impl Section for Editor {
     fn show(&self, ui: &mut Ui, p: &mut PanelCtx<'_>) {
         ui.separator();
-        egui::CollapsingHeader::new("Your model (WGSL)")
+        let section = egui::CollapsingHeader::new("Your model (WGSL)")
             .default_open(false)
             .show(ui, |ui| {
                 ui.small("fn shade(p, n, eye, light, m) per light; docs/your-model.md");
@@ -25,11 +25,13 @@ impl Section for Editor {
                         .desired_width(f32::INFINITY),
                 );
                 p.actions.model_edited |= r.changed();
+                track(ui, "model editor", r.rect);
                 if let Some(e) = &p.readout.model_error {
                     ui.colored_label(egui::Color32::from_rgb(230, 80, 80), e);
                 } else if p.readout.your_model.is_some() {
                     ui.small("compiled: pick \"your model\" under specular");
                 }
             });
+        track(ui, "Your model", section.header_response.rect);
     }
 }

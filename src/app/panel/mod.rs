@@ -287,6 +287,8 @@ pub const TRACKED_WIDGETS: &[&str] = &[
     "Accuracy",
     "vs Phong",
     "NaN overlay",
+    "Your model",
+    "model editor",
 ];
 
 fn track(ui: &Ui, name: &str, rect: egui::Rect) {
