@@ -96,32 +96,13 @@ fn bench(args: &phong_lab::cli::BenchArgs, explicit_scene: bool) -> anyhow::Resu
     Ok(phong_lab::bench::run_cli(&args.options(explicit_scene)?)?)
 }
 
-/// `phong-lab grade`: the report on stdout (text or JSON); whether it passed.
+/// `phong-lab grade`: the report on stdout (text or JSON); whether every file passed.
 #[cfg(not(target_arch = "wasm32"))]
 fn grade(args: &phong_lab::cli::GradeArgs) -> anyhow::Result<bool> {
-    let model = match phong_lab::cli::read_model(&args.file) {
-        Ok(m) => m,
-        // An autograder reads JSON either way: a refused file is a failed grade.
-        Err(e) if args.json => {
-            let v = serde_json::json!({"file": args.file.display().to_string(), "pass": false,
-                "error": e.to_string(), "cases": []});
-            println!("{}", serde_json::to_string_pretty(&v)?);
-            return Err(e.into());
-        }
-        Err(e) => return Err(e.into()),
-    };
     let ctx = GpuContext::headless()?;
-    let options = phong_lab::bench::grade::Options {
-        strict: args.strict,
-        time: true,
-    };
-    let report = phong_lab::bench::grade::grade(&ctx, &model, args.against, options)?;
-    if args.json {
-        println!("{}", serde_json::to_string_pretty(&report)?);
-    } else {
-        print!("{}", report.text());
-    }
-    Ok(report.pass)
+    let (out, pass) = phong_lab::cli::grade_text(&ctx, args)?;
+    print!("{out}");
+    Ok(pass)
 }
 
 /// `phong-lab render`: the scene through the shared renderer, to a PNG.

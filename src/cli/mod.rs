@@ -6,9 +6,11 @@
 //! other module imports it.
 
 use std::path::PathBuf;
-use std::sync::Arc;
 
+mod grade;
 mod values;
+
+pub use grade::{GradeArgs, grade_text, read_model};
 
 pub use values::{
     parse_attenuation, parse_coefficient, parse_light, parse_position, parse_segments,
@@ -27,7 +29,6 @@ use crate::scene::limits::{self, LimitError};
 use crate::scene::link;
 use crate::scene::quote::quote;
 use crate::scene::state::{LightState, ModelRef, State, StateError};
-use crate::scene::user_model::UserModel;
 use crate::scene::{Field, Light, LightKind, ModelChoice, Scene, SceneError, Shading};
 
 /// A command line that names something phong-lab can't do.
@@ -58,6 +59,17 @@ pub enum CliError {
     /// The `--model` file was refused.
     #[error("--model {0}")]
     Model(#[from] crate::scene::user_model::ModelError),
+    /// `grade`'s folder can't be listed.
+    #[error("{}: {source}", path.display())]
+    ModelFolder {
+        /// The folder.
+        path: PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// Grading failed on the GPU side.
+    #[error("grade: {0}")]
+    Grade(#[from] crate::bench::grade::GradeError),
     /// A `--param` that the model doesn't declare, or out of its range.
     #[error("--param {0}")]
     Param(String),
@@ -179,31 +191,6 @@ pub fn link_text(args: &LinkArgs) -> Result<String, CliError> {
     } else {
         format!("{}\n", link::encode(&state))
     })
-}
-
-/// Reads and validates a model file ([`UserModel::read`]), then spliced
-/// into the lab's shader ([`crate::render::shader::check_user`]).
-pub fn read_model(path: &std::path::Path) -> Result<Arc<UserModel>, CliError> {
-    let model = UserModel::read(path)?;
-    crate::render::shader::check_user(&model)?;
-    Ok(model)
-}
-
-/// `phong-lab grade`'s flags.
-#[derive(Args, Debug)]
-pub struct GradeArgs {
-    /// The model file to grade (docs/your-model.md).
-    #[arg(value_name = "FILE.wgsl")]
-    pub file: PathBuf,
-    /// The built-in model it should reproduce.
-    #[arg(long, value_name = "LOBE", default_value = "phong")]
-    pub against: Lobe,
-    /// The report as JSON (docs/your-model.md#grades-json).
-    #[arg(long)]
-    pub json: bool,
-    /// Let the robustness cases decide too.
-    #[arg(long)]
-    pub strict: bool,
 }
 
 /// `phong-lab bench`'s flags.

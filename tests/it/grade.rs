@@ -165,10 +165,11 @@ fn a_bad_model_file_is_refused_with_its_file_line_and_column() {
         !o.status.success() && err.contains("broken.wgsl:2:"),
         "{err}"
     );
-    // 65 KiB of text: refused by its size before it is parsed.
+    // 65 KiB of text: refused by its size before it is parsed; grade reports
+    // it as a failed grade on stdout (an autograder reads one stream).
     std::fs::write(&path, "// x\n".repeat(13_500)).unwrap();
     let o = phong_lab(&["grade", path.to_str().unwrap()]);
-    let err = String::from_utf8_lossy(&o.stderr);
+    let err = String::from_utf8_lossy(&o.stdout);
     assert!(
         !o.status.success() && err.contains("at most 65536"),
         "{err}"
@@ -199,4 +200,48 @@ fn a_model_s_parameter_reaches_the_shader() {
             .flatten()
             .all(|c| (c.z - ambient).abs() < 1.0 / 255.0 + 1e-6)
     );
+}
+
+#[test]
+fn grade_of_a_folder_grades_every_submission_and_names_the_refused_one() {
+    let dir = std::env::temp_dir().join(format!("phong-lab-class-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let models = format!("{}/examples/models", env!("CARGO_MANIFEST_DIR"));
+    std::fs::copy(format!("{models}/phong.wgsl"), dir.join("b_phong.wgsl")).unwrap();
+    std::fs::copy(
+        format!("{models}/mistake_no_gate.wgsl"),
+        dir.join("c_gate.wgsl"),
+    )
+    .unwrap();
+    std::fs::write(dir.join("a_broken.wgsl"), "fn shade( {\n").unwrap();
+    std::fs::write(dir.join("notes.txt"), "not a model").unwrap();
+    let o = phong_lab(&["grade", dir.to_str().unwrap(), "--json"]);
+    let _ = std::fs::remove_dir_all(&dir);
+    // One failed submission fails the run, as a course's CI needs.
+    assert!(!o.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let all = v
+        .as_array()
+        .expect("an array, one object per .wgsl in name order");
+    let got: Vec<(String, bool)> = all
+        .iter()
+        .map(|r| {
+            (
+                r["file"].as_str().unwrap_or("").to_string(),
+                r["pass"] == true,
+            )
+        })
+        .collect();
+    assert_eq!(got.len(), 3, "{got:?}");
+    assert!(got[0].0.ends_with("a_broken.wgsl") && !got[0].1, "{got:?}");
+    assert!(
+        all[0]["error"]
+            .as_str()
+            .unwrap_or("")
+            .contains("a_broken.wgsl:"),
+        "{}",
+        all[0]
+    );
+    assert_eq!((got[1].0.as_str(), got[1].1), ("b_phong.wgsl", true));
+    assert_eq!((got[2].0.as_str(), got[2].1), ("c_gate.wgsl", false));
 }
