@@ -168,34 +168,6 @@ impl PhongApp {
         self
     }
 
-    /// Watches your model's file and reloads it when it changes (`view --model`).
-    #[cfg(not(target_arch = "wasm32"))]
-    pub fn watching_model(mut self, path: Option<std::path::PathBuf>, ctx: &egui::Context) -> Self {
-        self.model_watch = path.clone().map(|p| your_model::watch(p, ctx.clone()));
-        self.model_path = path;
-        self
-    }
-
-    /// A reload of your model, as the file watch delivers one (the tests' way in).
-    pub fn reload_your_model(
-        &mut self,
-        r: Result<Arc<crate::scene::user_model::UserModel>, crate::scene::user_model::ModelError>,
-    ) {
-        self.apply_reload(r);
-    }
-
-    /// Replaces the model editor's text, as typing does (the tests' way in;
-    /// the browser test types into the editor itself).
-    pub fn edit_model_text(&mut self, text: &str) {
-        self.view.model_text = text.to_string();
-        self.editor_edit_at = Some(Instant::now());
-    }
-
-    /// Why the editor's text did not compile, if it did not.
-    pub fn model_error(&self) -> Option<&str> {
-        self.readout.model_error.as_deref()
-    }
-
     /// What the lost device said, if it was lost.
     pub fn device_lost(&self) -> Option<String> {
         self.lost_reason()

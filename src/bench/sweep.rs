@@ -557,9 +557,7 @@ pub(super) fn tessellations(scene: &Scene, config: &SweepConfig) -> Result<Vec<S
         .collect()
 }
 
-/// Runs the sweep, calling `progress` after each geometry with its rows.
-/// Unbounded: callers go through [`super::work::run`], which counts the
-/// work first.
+/// Runs the sweep, unbounded ([`super::work::run`] counts it first), calling `progress` per geometry.
 pub fn run(
     ctx: &GpuContext,
     config: &SweepConfig,

@@ -9,6 +9,7 @@ use clap::Args;
 use super::CliError;
 use crate::model::Lobe;
 use crate::render::GpuContext;
+use crate::scene::quote::quote;
 use crate::scene::user_model::UserModel;
 
 /// Reads and validates a model file ([`UserModel::read`]), then spliced
@@ -34,6 +35,45 @@ pub struct GradeArgs {
     /// Let the robustness cases decide too.
     #[arg(long)]
     pub strict: bool,
+}
+
+impl super::SceneArgs {
+    /// `--model` and its `--param`s.
+    pub(super) fn user_model(
+        &self,
+    ) -> Result<Option<crate::scene::user_model::UserChoice>, CliError> {
+        let Some(path) = &self.model else {
+            return Ok(None);
+        };
+        let model = read_model(path)?;
+        let mut choice = model.choice();
+        for p in &self.param {
+            let (name, value) = p
+                .split_once('=')
+                .ok_or_else(|| CliError::Param(format!("{}: expected NAME=VALUE", quote(p))))?;
+            let slot = model
+                .params
+                .iter()
+                .position(|q| q.name == name)
+                .ok_or_else(|| {
+                    CliError::Param(format!(
+                        "{}: the model declares no @param {}",
+                        quote(p),
+                        quote(name)
+                    ))
+                })?;
+            let q = &model.params[slot];
+            let v: f32 = value
+                .parse()
+                .ok()
+                .filter(|v: &f32| (q.min..=q.max).contains(v))
+                .ok_or_else(|| {
+                    CliError::Param(format!("{}: {name} takes {} to {}", quote(p), q.min, q.max))
+                })?;
+            choice.values[slot] = v;
+        }
+        Ok(Some(choice))
+    }
 }
 
 /// The files `path` names: itself, or a folder's `.wgsl` files in name order.

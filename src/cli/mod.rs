@@ -27,7 +27,6 @@ use crate::model::{Lobe, Terms};
 use crate::render::shader::ShaderError;
 use crate::scene::limits::{self, LimitError};
 use crate::scene::link;
-use crate::scene::quote::quote;
 use crate::scene::state::{LightState, ModelRef, State, StateError};
 use crate::scene::{Field, Light, LightKind, ModelChoice, Scene, SceneError, Shading};
 
@@ -569,41 +568,6 @@ impl SceneArgs {
         };
         scene.user = self.user_model()?;
         Ok(scene)
-    }
-
-    /// `--model` and its `--param`s.
-    fn user_model(&self) -> Result<Option<crate::scene::user_model::UserChoice>, CliError> {
-        let Some(path) = &self.model else {
-            return Ok(None);
-        };
-        let model = read_model(path)?;
-        let mut choice = model.choice();
-        for p in &self.param {
-            let (name, value) = p
-                .split_once('=')
-                .ok_or_else(|| CliError::Param(format!("{}: expected NAME=VALUE", quote(p))))?;
-            let slot = model
-                .params
-                .iter()
-                .position(|q| q.name == name)
-                .ok_or_else(|| {
-                    CliError::Param(format!(
-                        "{}: the model declares no @param {}",
-                        quote(p),
-                        quote(name)
-                    ))
-                })?;
-            let q = &model.params[slot];
-            let v: f32 = value
-                .parse()
-                .ok()
-                .filter(|v: &f32| (q.min..=q.max).contains(v))
-                .ok_or_else(|| {
-                    CliError::Param(format!("{}: {name} takes {} to {}", quote(p), q.min, q.max))
-                })?;
-            choice.values[slot] = v;
-        }
-        Ok(Some(choice))
     }
 
     /// The flags over `state`: each one given sets its value.

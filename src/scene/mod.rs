@@ -16,6 +16,7 @@ pub mod state;
 pub mod surface;
 pub mod texture;
 pub mod user_model;
+mod wgsl_text;
 
 pub use camera::{Camera, OrbitCamera};
 pub use file_id::FileId;
