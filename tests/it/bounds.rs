@@ -3,7 +3,6 @@
 //! ray-cast and a bench counted before they start, the render's image
 //! memory, and cameras that can't go blank.
 
-use std::process::Command;
 use std::time::{Duration, Instant};
 
 use glam::{Mat4, Vec3};
@@ -15,19 +14,10 @@ use phong_lab::scene::Scene;
 
 use crate::common;
 
-fn phong_lab(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_phong-lab"))
-        .args(args)
-        .env("RUST_LOG", "off")
-        .output()
-        .expect("run phong-lab")
-}
+use crate::common::phong_lab;
 
 fn scratch(name: &str) -> std::path::PathBuf {
-    let dir = std::env::temp_dir().join(format!("phong-lab-bounds-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    common::scratch("bounds", name)
 }
 
 /// A `.glb` of one non-indexed primitive of `triangles` (corner triples).

@@ -3,13 +3,7 @@
 
 use std::process::Command;
 
-fn phong_lab(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_phong-lab"))
-        .args(args)
-        .env("RUST_LOG", "off")
-        .output()
-        .expect("run phong-lab")
-}
+use crate::common::phong_lab;
 
 #[test]
 fn render_writes_a_png_of_the_requested_size() {

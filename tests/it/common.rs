@@ -13,6 +13,34 @@ use phong_lab::scene::Scene;
 static GPU: OnceLock<GpuContext> = OnceLock::new();
 static RENDERER: OnceLock<Mutex<Renderer>> = OnceLock::new();
 
+/// Runs the phong-lab binary with `args` to its end (logging off).
+pub fn phong_lab(args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_phong-lab"))
+        .args(args)
+        .env("RUST_LOG", "off")
+        .output()
+        .expect("run phong-lab")
+}
+
+/// A fresh, empty folder for one test: `area` (its module) and `name`
+/// keep tests apart, the process id keeps runs apart.
+pub fn scratch(area: &str, name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("phong-lab-{area}-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// The viewer started on `scene`, as `phong-lab view` starts it.
+pub fn viewer_on(scene: Scene) -> egui_kittest::Harness<'static, phong_lab::app::PhongApp> {
+    let mut setup = egui_kittest::wgpu::default_wgpu_setup();
+    phong_lab::app::configure_wgpu(&mut setup);
+    egui_kittest::Harness::builder()
+        .with_size(egui::vec2(1000.0, 900.0))
+        .wgpu_setup(setup)
+        .build_eframe(move |cc| phong_lab::app::PhongApp::new(cc, scene).expect("the app starts"))
+}
+
 /// The test binary's one adapter and device. Tests render on whatever
 /// `WGPU_BACKEND` selects; CI has only lavapipe. (`scripts/test.sh` gives
 /// Mesa a private `XDG_RUNTIME_DIR`; the tests don't touch the environment.)

@@ -3,7 +3,6 @@
 //! docs/your-model.md names, and a bad file is refused with its place.
 
 use std::collections::BTreeSet;
-use std::process::Command;
 use std::sync::Arc;
 
 use phong_lab::bench::grade::{self, Options, Report};
@@ -103,13 +102,7 @@ fn each_classic_mistake_fails_on_the_case_that_names_it() {
     assert!(f.is_superset(&all("light behind")), "{f:?}");
 }
 
-fn phong_lab(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_phong-lab"))
-        .args(args)
-        .env("RUST_LOG", "off")
-        .output()
-        .expect("run phong-lab")
-}
+use crate::common::phong_lab;
 
 #[test]
 fn grade_s_exit_status_and_json_tell_pass_from_fail() {

@@ -25,11 +25,8 @@ const HOSTILE: usize = 192 << 20;
 const SLACK: u64 = 64 << 20;
 
 /// A fresh folder under the system's temporary folder.
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("phong-lab-bounds-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+fn scratch(name: &str) -> std::path::PathBuf {
+    common::scratch("import", name)
 }
 
 fn f32_bytes(values: &[[f32; 3]]) -> Vec<u8> {

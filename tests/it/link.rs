@@ -2,8 +2,6 @@
 //! fragments, clear errors for bad ones, and the command line's `link`,
 //! `--link`, `--preset` and camera flags.
 
-use std::process::Command;
-
 use glam::{Mat4, Vec3};
 use phong_lab::import::{self, Resources};
 use phong_lab::model::{Lobe, Terms};
@@ -11,13 +9,7 @@ use phong_lab::scene::link::{decode, encode};
 use phong_lab::scene::state::{ModelRef, State, StateError};
 use phong_lab::scene::{Attenuation, Light, ModelChoice, Scene, Shading, assets};
 
-fn phong_lab(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_phong-lab"))
-        .args(args)
-        .env("RUST_LOG", "off")
-        .output()
-        .expect("run phong-lab")
-}
+use crate::common::phong_lab;
 
 /// Every value of the panel changed, to floats that have no short decimal.
 fn everything_changed() -> Scene {

@@ -4,9 +4,6 @@
 //! only what the user gave. `phong-lab link` builds the scene as `render`
 //! does and draws nothing, so these need no adapter.
 
-use std::path::PathBuf;
-use std::process::Command;
-
 use glam::{DVec3, Vec3};
 use phong_lab::scene::Framing;
 use phong_lab::scene::quote::MAX_VALUE_CHARS;
@@ -14,21 +11,11 @@ use serde_json::json;
 
 use crate::common;
 
-fn phong_lab(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_phong-lab"))
-        .args(args)
-        .env("RUST_LOG", "off")
-        .output()
-        .expect("run phong-lab")
-}
+use crate::common::phong_lab;
 
 /// A fresh folder under the system's temporary folder.
-fn scratch(name: &str) -> PathBuf {
-    let dir =
-        std::env::temp_dir().join(format!("phong-lab-messages-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+fn scratch(name: &str) -> std::path::PathBuf {
+    common::scratch("messages", name)
 }
 
 /// What phong-lab wrote on stderr for `args`, which must fail without a panic.

@@ -16,15 +16,7 @@ fn viewer() -> Harness<'static, PhongApp> {
     viewer_on(Scene::seed())
 }
 
-/// The viewer started on `scene`, as `phong-lab view` starts it.
-fn viewer_on(scene: Scene) -> Harness<'static, PhongApp> {
-    let mut setup = egui_kittest::wgpu::default_wgpu_setup();
-    phong_lab::app::configure_wgpu(&mut setup);
-    Harness::builder()
-        .with_size(egui::vec2(1000.0, 900.0))
-        .wgpu_setup(setup)
-        .build_eframe(move |cc| PhongApp::new(cc, scene).expect("the app starts"))
-}
+use crate::common::viewer_on;
 
 #[test]
 fn a_link_opens_its_scene_and_the_panel_shows_its_fragment() {

@@ -49,14 +49,7 @@ fn the_picker_offers_your_model_and_its_sliders() {
     assert!(h.state().user.is_none());
 }
 
-fn viewer_on(scene: Scene) -> Harness<'static, PhongApp> {
-    let mut setup = egui_kittest::wgpu::default_wgpu_setup();
-    phong_lab::app::configure_wgpu(&mut setup);
-    Harness::builder()
-        .with_size(egui::vec2(1000.0, 900.0))
-        .wgpu_setup(setup)
-        .build_eframe(move |cc| PhongApp::new(cc, scene).expect("the app starts"))
-}
+use crate::common::viewer_on;
 
 #[test]
 fn a_broken_reload_keeps_the_last_good_model_and_says_where() {
