@@ -653,27 +653,25 @@ mod tests {
         // · 32767 = 11587.7 → 11588; −1024 → −5794; 512 → 2897; and the
         // largest is √(1 − x² − y² − z²) = 0.914252 · 32767 = 29957.3 →
         // 29957. None lies near a .5, so f32 rounding cannot move one.
-        let mut q = [0u8; 8];
-        for (i, v) in [2048i16, -1024, 512, 4093].into_iter().enumerate() {
-            q[2 * i..2 * i + 2].copy_from_slice(&v.to_le_bytes());
-        }
-        quaternion(&mut q);
-        let got: Vec<i16> = q
-            .chunks_exact(2)
-            .map(|c| i16::from_le_bytes([c[0], c[1]]))
-            .collect();
-        assert_eq!(got, [2897, 29957, 11588, -5794]);
+        let filtered = |stored: [i16; 4]| -> Vec<i16> {
+            let mut q = [0u8; 8];
+            for (i, v) in stored.into_iter().enumerate() {
+                q[2 * i..2 * i + 2].copy_from_slice(&v.to_le_bytes());
+            }
+            quaternion(&mut q);
+            q.chunks_exact(2)
+                .map(|c| i16::from_le_bytes([c[0], c[1]]))
+                .collect()
+        };
+        assert_eq!(
+            filtered([2048, -1024, 512, 4093]),
+            [2897, 29957, 11588, -5794]
+        );
         // Largest component last (index 3): the stored three are x, y, z.
-        let mut q = [0u8; 8];
-        for (i, v) in [2048i16, -1024, 512, 4095].into_iter().enumerate() {
-            q[2 * i..2 * i + 2].copy_from_slice(&v.to_le_bytes());
-        }
-        quaternion(&mut q);
-        let got: Vec<i16> = q
-            .chunks_exact(2)
-            .map(|c| i16::from_le_bytes([c[0], c[1]]))
-            .collect();
-        assert_eq!(got, [11588, -5794, 2897, 29957]);
+        assert_eq!(
+            filtered([2048, -1024, 512, 4095]),
+            [11588, -5794, 2897, 29957]
+        );
     }
 
     #[test]

@@ -31,17 +31,7 @@ fn triangles_glb(triangles: &[[[f32; 3]; 3]]) -> Vec<u8> {
             bin.extend_from_slice(&c.to_le_bytes());
         }
     }
-    let json = serde_json::json!({
-        "asset": {"version": "2.0"},
-        "scenes": [{"nodes": [0]}],
-        "nodes": [{"mesh": 0}],
-        "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
-        "buffers": [{"byteLength": bin.len()}],
-        "bufferViews": [{"buffer": 0, "byteLength": bin.len()}],
-        "accessors": [{"bufferView": 0, "componentType": 5126, "count": triangles.len() * 3,
-            "type": "VEC3", "min": lo.to_array(), "max": hi.to_array()}],
-    });
-    common::glb(&serde_json::to_vec(&json).unwrap(), &bin)
+    common::positions_glb(&bin, lo.to_array(), hi.to_array())
 }
 
 fn scene_of(glb: &[u8]) -> Scene {

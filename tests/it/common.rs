@@ -41,6 +41,22 @@ pub fn viewer_on(scene: Scene) -> egui_kittest::Harness<'static, phong_lab::app:
         .build_eframe(move |cc| phong_lab::app::PhongApp::new(cc, scene).expect("the app starts"))
 }
 
+/// A `.glb` of one non-indexed primitive whose positions are `bin` (f32
+/// triples) within `min`..`max`.
+pub fn positions_glb(bin: &[u8], min: [f32; 3], max: [f32; 3]) -> Vec<u8> {
+    let json = serde_json::json!({
+        "asset": {"version": "2.0"},
+        "scenes": [{"nodes": [0]}],
+        "nodes": [{"mesh": 0}],
+        "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
+        "buffers": [{"byteLength": bin.len()}],
+        "bufferViews": [{"buffer": 0, "byteLength": bin.len()}],
+        "accessors": [{"bufferView": 0, "componentType": 5126, "count": bin.len() / 12,
+            "type": "VEC3", "min": min, "max": max}],
+    });
+    glb(&serde_json::to_vec(&json).unwrap(), bin)
+}
+
 /// The test binary's one adapter and device. Tests render on whatever
 /// `WGPU_BACKEND` selects; CI has only lavapipe. (`scripts/test.sh` gives
 /// Mesa a private `XDG_RUNTIME_DIR`; the tests don't touch the environment.)

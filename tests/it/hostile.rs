@@ -324,23 +324,7 @@ fn coincident(n: usize) -> Vec<u8> {
             }
         }
     }
-    positions_glb(&bin, [-50.0, -50.0, 0.0], [50.0, 50.0, 0.0])
-}
-
-/// A `.glb` of one non-indexed primitive whose positions are `bin` (f32
-/// triples) within `min`..`max`.
-fn positions_glb(bin: &[u8], min: [f32; 3], max: [f32; 3]) -> Vec<u8> {
-    let json = json!({
-        "asset": {"version": "2.0"},
-        "scenes": [{"nodes": [0]}],
-        "nodes": [{"mesh": 0}],
-        "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
-        "buffers": [{"byteLength": bin.len()}],
-        "bufferViews": [{"buffer": 0, "byteLength": bin.len()}],
-        "accessors": [{"bufferView": 0, "componentType": 5126, "count": bin.len() / 12,
-            "type": "VEC3", "min": min, "max": max}],
-    });
-    common::glb(&serde_json::to_vec(&json).unwrap(), bin)
+    common::positions_glb(&bin, [-50.0, -50.0, 0.0], [50.0, 50.0, 0.0])
 }
 
 #[test]
@@ -503,7 +487,7 @@ fn grid_of_triangles(n: usize) -> Vec<u8> {
         }
     }
     // (k - 1)·d + d may round a hair past 1: the bounds leave room.
-    positions_glb(&bin, [0.0, 0.0, 0.0], [1.0 + d, 1.0 + d, 0.0])
+    common::positions_glb(&bin, [0.0, 0.0, 0.0], [1.0 + d, 1.0 + d, 0.0])
 }
 
 /// The 2-million-triangle grid, written once per test into its own folder.

@@ -431,20 +431,7 @@ fn images_too_large_or_over_budget_are_refused_before_decoding() {
 /// A PNG signature, an IHDR chunk claiming `width` × `height` RGBA texels
 /// and an empty IDAT, CRCs included.
 fn png_claiming(width: u32, height: u32) -> Vec<u8> {
-    fn crc32(data: &[u8]) -> u32 {
-        let mut crc = !0u32;
-        for &b in data {
-            crc ^= b as u32;
-            for _ in 0..8 {
-                crc = if crc & 1 != 0 {
-                    (crc >> 1) ^ 0xEDB8_8320
-                } else {
-                    crc >> 1
-                };
-            }
-        }
-        !crc
-    }
+    use crate::builders::crc32;
     let mut ihdr = b"IHDR".to_vec();
     ihdr.extend(width.to_be_bytes());
     ihdr.extend(height.to_be_bytes());
