@@ -217,7 +217,8 @@ impl<'a> Grader<'a> {
         let reference = reference(&builtin, Some(display_of))?;
         let image = self.display(&user)?;
         let c = metric::compare(&image, &reference);
-        let b = metric::compare(&self.display(&builtin)?, &reference);
+        let builtin_image = self.display(&builtin)?;
+        let b = metric::compare(&builtin_image, &reference);
         let flat = seed.shading == Shading::Flat;
         // Each bound, or the built-in model's own value where this adapter
         // and size leave the built-in further off (the bounds were derived
@@ -225,7 +226,6 @@ impl<'a> Grader<'a> {
         let share = |img: &CoverageImage, n: usize| {
             over(img, &reference, 3.0 / 255.0).len() as f64 / n.max(1) as f64
         };
-        let builtin_image = self.display(&builtin)?;
         let bound_ok = if flat {
             share(&image, c.shading.count)
                 <= FLAT_EDGE_FRACTION.max(share(&builtin_image, b.shading.count))
