@@ -375,7 +375,7 @@ mod web {
             queue: &wgpu::Queue,
             r: &BenchRequest,
         ) -> Result<Self, PageError> {
-            let scene = resolve(&r.state, None)?.scene;
+            let scene = resolve(&r.state, None, None)?.scene;
             Ok(Frame {
                 scene,
                 renderer: Renderer::new(device),
@@ -511,7 +511,7 @@ mod tests {
             .unwrap()
             .unwrap();
         assert_eq!((r.width, r.height, r.frames), (640, 480, 200));
-        let scene = |r: &BenchRequest| resolve(&r.state, None).unwrap().scene;
+        let scene = |r: &BenchRequest| resolve(&r.state, None, None).unwrap().scene;
         let link_of = |r: &BenchRequest| link::encode(&State::of(&scene(r)));
         assert_eq!(link_of(&r), link_of(&same));
         assert_eq!(scene(&r).shading, Shading::Gouraud);
@@ -530,7 +530,7 @@ mod tests {
         let r = parse("bench=1&frames=10", "v1&m=torus:12&sp=blinn&n=64")
             .unwrap()
             .unwrap();
-        let scene = resolve(&r.state, None).unwrap().scene;
+        let scene = resolve(&r.state, None, None).unwrap().scene;
         assert_eq!(scene.material.shininess, 64.0);
         assert_eq!(scene.material.specular, crate::model::Lobe::Blinn);
     }

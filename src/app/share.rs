@@ -53,11 +53,21 @@ impl PhongApp {
             },
             _ => None,
         };
-        match resolve(&state, file) {
+        let yours = self.readout.your_model.as_ref().map(|c| c.model.clone());
+        match resolve(&state, file, yours.as_ref()) {
             Ok(resolved) => {
                 self.show_resolved(model, resolved.scene);
                 self.readout.load_note = notes;
-                self.readout.link_note = Some(format!("{what}: {}", model.describe()));
+                let mut note = format!("{what}: {}", model.describe());
+                if let (Some(r), Some(m)) = (&resolved.other_model, &yours) {
+                    note.push_str(&format!(
+                        "; it was made with {}, and yours ({} bytes, hash {:016x}) is shown",
+                        r.describe(),
+                        m.source.len(),
+                        m.hash
+                    ));
+                }
+                self.readout.link_note = Some(note);
             }
             Err(e) => {
                 if on_failure == OnFailure::Seed {
@@ -113,7 +123,9 @@ impl PhongApp {
         let ModelRef::File(wanted) = state.model() else {
             return None;
         };
-        let resolved = match resolve(&state, Some(GivenFile::Loaded(imported.clone()))) {
+        let yours = self.readout.your_model.as_ref().map(|c| c.model.clone());
+        let given = Some(GivenFile::Loaded(imported.clone()));
+        let resolved = match resolve(&state, given, yours.as_ref()) {
             Ok(r) => r,
             Err(e) => {
                 self.readout.link_note =

@@ -38,15 +38,12 @@ pub struct GradeArgs {
 }
 
 impl super::SceneArgs {
-    /// `--model` and its `--param`s.
-    pub(super) fn user_model(
+    /// `--param`s set on `choice` (the --model file's).
+    pub(super) fn set_params(
         &self,
-    ) -> Result<Option<crate::scene::user_model::UserChoice>, CliError> {
-        let Some(path) = &self.model else {
-            return Ok(None);
-        };
-        let model = read_model(path)?;
-        let mut choice = model.choice();
+        choice: &mut crate::scene::user_model::UserChoice,
+    ) -> Result<(), CliError> {
+        let model = choice.model.clone();
         for p in &self.param {
             let (name, value) = p
                 .split_once('=')
@@ -72,7 +69,7 @@ impl super::SceneArgs {
                 })?;
             choice.values[slot] = v;
         }
-        Ok(Some(choice))
+        Ok(())
     }
 }
 

@@ -28,6 +28,7 @@ use crate::render::shader::ShaderError;
 use crate::scene::limits::{self, LimitError};
 use crate::scene::link;
 use crate::scene::state::{LightState, ModelRef, State, StateError};
+use crate::scene::user_model::UserModel;
 use crate::scene::{Field, Light, LightKind, ModelChoice, Scene, SceneError, Shading};
 
 /// A command line that names something phong-lab can't do.
@@ -557,16 +558,25 @@ impl SceneArgs {
     /// The flags are an overlay on a [`State`] (the model's own, or the
     /// one --link or --preset gives), and the one resolver makes the scene.
     pub fn build(&self) -> Result<Scene, CliError> {
+        let model = self.model.as_deref().map(grade::read_model).transpose()?;
         let mut scene = if let Some((flag, state)) = self.state()? {
-            self.scene_of_state(flag, &state)?
+            self.scene_of_state(flag, &state, model.as_ref())?
         } else {
             let (mut state, file) = self.base()?;
             self.overlay(&mut state)?;
-            resolve(&state, file)
+            resolve(&state, file, None)
                 .map(|r| r.scene)
                 .map_err(|e| self.flag_error_of(e))?
         };
-        scene.user = self.user_model()?;
+        if let Some(m) = model {
+            // The state's values for this model, else its defaults; then --param.
+            let mut choice = match scene.user.take() {
+                Some(c) if std::sync::Arc::ptr_eq(&c.model, &m) => c,
+                _ => m.choice(),
+            };
+            self.set_params(&mut choice)?;
+            scene.user = Some(choice);
+        }
         Ok(scene)
     }
 
@@ -645,7 +655,12 @@ impl SceneArgs {
     /// The scene of `state` ([`resolve`]), with --scene FILE as the user's
     /// file where it names one (a different file is used with a warning on
     /// stderr).
-    fn scene_of_state(&self, flag: &'static str, state: &State) -> Result<Scene, CliError> {
+    fn scene_of_state(
+        &self,
+        flag: &'static str,
+        state: &State,
+        yours: Option<&std::sync::Arc<UserModel>>,
+    ) -> Result<Scene, CliError> {
         let model = state.model();
         let file = match (&self.scene, model) {
             (SceneName::File(path), ModelRef::File(_)) => {
@@ -658,22 +673,36 @@ impl SceneArgs {
         let shown = file
             .as_ref()
             .map(|(p, _)| import::printable(&p.display().to_string()));
-        let resolved =
-            resolve(state, file.map(|(_, i)| GivenFile::Loaded(i))).map_err(|e| match e {
+        let resolved = resolve(state, file.map(|(_, i)| GivenFile::Loaded(i)), yours).map_err(
+            |e| match e {
                 ResolveError::NeedsFile(what) => CliError::StateModel {
                     flag,
                     reason: format!("shows {what}; give that file with --scene FILE"),
+                },
+                ResolveError::NeedsModel(what) => CliError::StateModel {
+                    flag,
+                    reason: format!("shows {what}; give that file with --model FILE"),
                 },
                 ResolveError::State(source) => CliError::State { flag, source },
                 other => CliError::StateModel {
                     flag,
                     reason: other.to_string(),
                 },
-            })?;
+            },
+        )?;
         if let (Some(given), ModelRef::File(id), Some(path)) = (resolved.other_file, model, shown) {
             eprintln!(
                 "warning: {path} is not the file the link was made with ({} bytes, hash {:016x}; the link's: {} bytes, {:016x})",
                 given.bytes, given.hash, id.bytes, id.hash
+            );
+        }
+        if let (Some(r), Some(m)) = (&resolved.other_model, yours) {
+            eprintln!(
+                "warning: --model {} is not the model {flag} was made with ({}; given: {} bytes, hash {:016x})",
+                crate::scene::quote::quote(&m.name),
+                r.describe(),
+                m.source.len(),
+                m.hash
             );
         }
         Ok(resolved.scene)

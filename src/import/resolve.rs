@@ -5,6 +5,9 @@
 
 use super::{Imported, LoadError, Resources, load_bytes};
 use crate::scene::state::{ModelRef, State, StateError};
+use std::sync::Arc;
+
+use crate::scene::user_model::UserModel;
 use crate::scene::{FileId, Scene, assets};
 
 /// A state's scene, and what the caller should tell the user.
@@ -15,6 +18,10 @@ pub struct Resolved {
     /// The file given is not the one the state was made with: the given
     /// file's id (its values are applied anyway).
     pub other_file: Option<FileId>,
+    /// The model given is not the one the state names: the state's
+    /// reference (the given model is used, at its defaults where the
+    /// parameters differ in number).
+    pub other_model: Option<crate::scene::state::UserRef>,
 }
 
 /// Why a state can't become a scene.
@@ -26,6 +33,9 @@ pub enum ResolveError {
     /// The user's file, which was not given.
     #[error("it shows {0}, which was not given")]
     NeedsFile(String),
+    /// Your model, which was not given.
+    #[error("it shows {0}, which was not given")]
+    NeedsModel(String),
     /// A hand-edited mesh, which no state can carry.
     #[error("it shows {0}")]
     Edited(String),
@@ -49,8 +59,13 @@ pub enum GivenFile {
 
 /// The scene `state` describes. `file` is the user's file where the state
 /// names one: a procedural or built-in model needs none, and one given for
-/// them is ignored.
-pub fn resolve(state: &State, file: Option<GivenFile>) -> Result<Resolved, ResolveError> {
+/// them is ignored. `yours` is your model where the state names one, and
+/// likewise ignored where it names none.
+pub fn resolve(
+    state: &State,
+    file: Option<GivenFile>,
+    yours: Option<&Arc<UserModel>>,
+) -> Result<Resolved, ResolveError> {
     let model = state.model();
     let (mesh, other_file) = match model {
         ModelRef::Asset { index, smoothed } => (Some(builtin(index, smoothed)?), None),
@@ -70,9 +85,20 @@ pub fn resolve(state: &State, file: Option<GivenFile>) -> Result<Resolved, Resol
         ModelRef::Edited => return Err(ResolveError::Edited(model.describe())),
         ModelRef::Seed | ModelRef::Sphere { .. } | ModelRef::Torus { .. } => (None, None),
     };
+    let mut scene = state.scene(mesh)?;
+    let (user, other_model) = match (&state.user, yours) {
+        (None, _) => (None, None),
+        (Some(r), None) => return Err(ResolveError::NeedsModel(r.describe())),
+        (Some(r), Some(m)) => (
+            Some(state.user_choice(r, m)?),
+            (!r.names(m)).then(|| r.clone()),
+        ),
+    };
+    scene.user = user;
     Ok(Resolved {
-        scene: state.scene(mesh)?,
+        scene,
         other_file,
+        other_model,
     })
 }
 
@@ -96,18 +122,18 @@ mod tests {
     #[test]
     fn every_model_kind_resolves_or_says_what_it_needs() {
         let state = link::decode("v1&m=sphere:8&sh=flat").unwrap();
-        let r = resolve(&state, None).unwrap();
+        let r = resolve(&state, None, None).unwrap();
         assert_eq!(r.scene.shading, Shading::Flat);
         assert!(r.other_file.is_none());
         let asset = link::decode("v1&m=asset:0:s").unwrap();
-        let r = resolve(&asset, None).unwrap();
+        let r = resolve(&asset, None, None).unwrap();
         assert!(r.scene.file().is_some_and(|f| f.smoothed));
         for (fragment, needle) in [
             ("v1&m=file:10:ab", "which was not given"),
             ("v1&m=edited", "an edited mesh"),
             ("v1&m=asset:999", "built-in model 999"),
         ] {
-            let err = resolve(&link::decode(fragment).unwrap(), None).unwrap_err();
+            let err = resolve(&link::decode(fragment).unwrap(), None, None).unwrap_err();
             assert!(err.to_string().contains(needle), "{fragment}: {err}");
         }
     }
@@ -117,11 +143,11 @@ mod tests {
         let (name, bytes) = assets::BUILTIN[0];
         let load = || load_bytes(bytes, name, Resources::None, None);
         let state = link::decode("v1&m=file:10:ab&n=3").unwrap();
-        let r = resolve(&state, Some(GivenFile::Loaded(load().unwrap()))).unwrap();
+        let r = resolve(&state, Some(GivenFile::Loaded(load().unwrap())), None).unwrap();
         assert_eq!(r.scene.material.shininess, 3.0);
         assert_eq!(r.other_file, Some(load().unwrap().source));
         let shown = Scene::from_import(load().unwrap());
-        let r = resolve(&state, Some(GivenFile::Scene(shown))).unwrap();
+        let r = resolve(&state, Some(GivenFile::Scene(shown)), None).unwrap();
         assert_eq!(r.scene.material.shininess, 3.0);
         assert_eq!(r.other_file, Some(load().unwrap().source));
     }

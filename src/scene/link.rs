@@ -8,14 +8,16 @@
 //! lights (`p|d:x,y,z:r,g,b[:intensity]`, `;` between lights), `at`
 //! attenuation (kl,kq), `ds` double-sided, `vc` vertex colours (0/1), `eye`,
 //! `tgt`, `fov`, `clip` (near,far), `xf` the object transform (16 floats,
-//! column-major).
+//! column-major), `um` your model (`NAME:BYTES:HASH[:p1,p2,…]`, its
+//! parameters' values last).
 
 use std::fmt::Write as _;
 
 use super::limits::{self, LimitError};
 use super::quote::Quoted;
 use super::state::{
-    FileId, LightState, ModelRef, Origin, State, StateError, TERMS_EXPECTED, VERSION, floats,
+    FileId, LightState, ModelRef, Origin, State, StateError, TERMS_EXPECTED, UserRef, VERSION,
+    floats,
 };
 use super::{Field, Named, SceneError};
 use crate::model::Terms;
@@ -30,6 +32,14 @@ fn model(m: ModelRef) -> String {
         ModelRef::File(id) => format!("file:{}:{:016x}{}", id.bytes, id.hash, smooth(id.smoothed)),
         ModelRef::Edited => "edited".into(),
     }
+}
+
+fn user(u: &UserRef) -> String {
+    let mut out = format!("{}:{}:{:016x}", u.name, u.bytes, u.hash);
+    if !u.params.is_empty() {
+        let _ = write!(out, ":{}", floats(&u.params));
+    }
+    out
 }
 
 fn light(l: &LightState) -> String {
@@ -73,6 +83,7 @@ pub fn encode(state: &State) -> String {
     put("fov", state.fov.map(|f| f.to_string()));
     put("clip", state.clip.map(|v| floats(&v)));
     put("xf", state.transform.map(|v| floats(&v)));
+    put("um", state.user.as_ref().map(user));
     parts.join("&")
 }
 
@@ -176,6 +187,35 @@ impl Value<'_> {
         })
     }
 
+    fn user(&self) -> Result<UserRef, StateError> {
+        let expected = "NAME:BYTES:HASH[:values], the name of letters, digits, '.', '_' and '-'";
+        let parts: Vec<&str> = self.text.split(':').collect();
+        let (name, bytes, hash, values) = match parts.as_slice() {
+            [n, b, h] => (*n, *b, *h, None),
+            [n, b, h, v] => (*n, *b, *h, Some(*v)),
+            _ => return Err(self.bad(expected)),
+        };
+        if !UserRef::is_label(name) {
+            return Err(self.bad(expected));
+        }
+        let params = match values {
+            None => Vec::new(),
+            Some(v) => v
+                .split(',')
+                .map(|x| x.parse::<f32>().map_err(|_| self.bad(expected)))
+                .collect::<Result<_, _>>()?,
+        };
+        if params.len() > crate::scene::user_model::MAX_PARAMS {
+            return Err(self.bad(expected));
+        }
+        Ok(UserRef {
+            name: name.to_string(),
+            bytes: bytes.parse().map_err(|_| self.bad(expected))?,
+            hash: u64::from_str_radix(hash, 16).map_err(|_| self.bad(expected))?,
+            params,
+        })
+    }
+
     fn lights(&self) -> Result<Vec<LightState>, StateError> {
         let expected = "lights p|d:x,y,z:r,g,b[:intensity] separated by ;";
         if self.text.is_empty() {
@@ -258,6 +298,7 @@ fn set(state: &mut State, v: &Value) -> Result<(), StateError> {
         "fov" => state.fov = Some(num(v)?),
         "clip" => state.clip = Some(v.floats(v.text, "two numbers near,far")?),
         "xf" => state.transform = Some(v.floats(v.text, "16 numbers, column-major")?),
+        "um" => state.user = Some(v.user()?),
         other => return Err(StateError::UnknownKey(other.into())),
     }
     Ok(())

@@ -7,12 +7,15 @@
 //! built-in model, or says "your file" with its size and content hash, and
 //! whoever opens it supplies the file and is told whether it matches.
 
+use std::sync::Arc;
+
 use glam::{Mat4, Vec3};
 use serde::{Deserialize, Serialize};
 
 pub use super::file_id::FileId;
 use super::limits::LimitError;
 use super::quote::{self, Quoted};
+use super::user_model::{UserChoice, UserModel};
 use super::{
     Attenuation, Camera, Light, LightKind, ModelChoice, Scene, SceneError, Shading, assets, limits,
 };
@@ -251,6 +254,96 @@ pub struct State {
     /// The object transform, column-major (hard cases set one).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub transform: Option<[f32; 16]>,
+    /// Your own model (`--model`, the editor), by name and text, with its
+    /// parameters' values: whoever opens the state supplies the file.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub user: Option<UserRef>,
+}
+
+/// Your model as a state names it: the file can't travel, so its name, its
+/// size and the hash of its text do, with the values of its `@param`s.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct UserRef {
+    /// The file's name, as a label: [`UserRef::LABEL_CHARS`] only.
+    pub name: String,
+    /// The text's length in bytes.
+    pub bytes: u64,
+    /// FNV-1a (64-bit) of the text ([`UserModel::hash`]).
+    pub hash: u64,
+    /// One value per `@param`, in declaration order.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub params: Vec<f32>,
+}
+
+impl UserRef {
+    /// What a name may hold: it sits in a link between `:` and `&`.
+    pub const LABEL_CHARS: &str = "letters, digits, '.', '_' and '-'";
+    /// The longest name kept.
+    pub const MAX_LABEL: usize = 64;
+
+    /// The reference to `choice`: its name made a label (other characters
+    /// become `_`, cut at [`UserRef::MAX_LABEL`]).
+    pub fn of(choice: &UserChoice) -> Self {
+        let m = &choice.model;
+        UserRef {
+            name: m
+                .name
+                .chars()
+                .take(Self::MAX_LABEL)
+                .map(|c| if Self::label_char(c) { c } else { '_' })
+                .collect(),
+            bytes: m.source.len() as u64,
+            hash: m.hash,
+            params: choice.values.clone(),
+        }
+    }
+
+    fn label_char(c: char) -> bool {
+        c.is_ascii_alphanumeric() || matches!(c, '.' | '_' | '-')
+    }
+
+    /// Whether `name` is a label this reference can carry.
+    pub fn is_label(name: &str) -> bool {
+        !name.is_empty() && name.len() <= Self::MAX_LABEL && name.chars().all(Self::label_char)
+    }
+
+    /// Whether `model` is the file this names (same length and hash).
+    pub fn names(&self, model: &UserModel) -> bool {
+        (self.bytes, self.hash) == (model.source.len() as u64, model.hash)
+    }
+
+    /// How messages name it: `your model 'phong.wgsl' (612 bytes, hash …)`.
+    pub fn describe(&self) -> String {
+        format!(
+            "your model '{}' ({} bytes, hash {:016x})",
+            self.name, self.bytes, self.hash
+        )
+    }
+}
+
+impl State {
+    /// `model` with this state's parameter values where it has one for
+    /// each of the model's `@param`s; the defaults where the count differs
+    /// (another file). A value outside its slider's range is refused.
+    pub fn user_choice(
+        &self,
+        r: &UserRef,
+        model: &Arc<UserModel>,
+    ) -> Result<UserChoice, StateError> {
+        let mut choice = model.choice();
+        if r.params.len() != model.params.len() {
+            return Ok(choice);
+        }
+        for (v, p) in r.params.iter().zip(&model.params) {
+            if !(p.min..=p.max).contains(v) {
+                let value = format!("{}={v}", p.name);
+                return Err(self.bad(("um", "user.params"), &value, "within that @param's range"));
+            }
+        }
+        choice.values.clone_from(&r.params);
+        Ok(choice)
+    }
 }
 
 /// Why a link or preset can't be used. Each names what is wrong, and says
@@ -361,6 +454,7 @@ impl State {
             clip: ((c.near, c.far) != (sc.near, sc.far)).then_some([c.near, c.far]),
             transform: (scene.world_from_local != Mat4::IDENTITY)
                 .then(|| scene.world_from_local.to_cols_array()),
+            user: scene.user.as_ref().map(UserRef::of),
         }
     }
 
@@ -471,6 +565,9 @@ impl State {
             StateError::Json(Quoted::within(&e.to_string(), quote::MAX_MESSAGE_CHARS))
         })?;
         s.origin = Origin::Preset;
+        if let Some(u) = s.user.as_ref().filter(|u| !UserRef::is_label(&u.name)) {
+            return Err(s.bad(("um", "user.name"), &u.name, UserRef::LABEL_CHARS));
+        }
         if s.version != VERSION {
             return Err(StateError::Version {
                 origin: Origin::Preset,

@@ -441,7 +441,7 @@ fn links_written_before_the_state_hub_read_back_the_same_scene() {
         let preset: serde_json::Value = serde_json::from_str(&state.to_json()).unwrap();
         assert_eq!(preset, pin["preset"], "{link}: the state");
         let given = matches!(state.model(), ModelRef::File(_)).then(file);
-        let scene = resolve(&state, given)
+        let scene = resolve(&state, given, None)
             .unwrap_or_else(|e| panic!("{link}: {e}"))
             .scene;
         assert_eq!(encode(&State::of(&scene)), link, "the scene of {link}");

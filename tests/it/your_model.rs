@@ -210,3 +210,77 @@ fn the_editor_compiles_after_a_pause_and_a_broken_line_keeps_the_last_good_model
     wait(&mut h, &|a| a.model_error().is_none());
     assert!(h.state().model_error().is_none());
 }
+
+/// `phong-lab link`'s output for `args`, trimmed; stderr kept for warnings.
+fn link_of(args: &[&str]) -> (String, String) {
+    let out = crate::common::phong_lab(&[&["link"], args].concat());
+    let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert!(out.status.success(), "link {args:?}: {stderr}");
+    (
+        String::from_utf8_lossy(&out.stdout).trim().to_string(),
+        stderr,
+    )
+}
+
+#[test]
+fn a_link_names_your_model_by_name_and_hash_and_carries_its_parameters() {
+    let path = "examples/models/lambert.wgsl";
+    let text = std::fs::read_to_string(path).unwrap();
+    let model = example("lambert.wgsl");
+    let (link, _) = link_of(&["--model", path, "--param", "albedo=0.25"]);
+    let wanted = format!("um=lambert.wgsl:{}:{:016x}:0.25", text.len(), model.hash);
+    assert!(link.ends_with(&wanted), "{link}");
+
+    // The link with the same file gives the same link back, parameter kept.
+    let (again, stderr) = link_of(&["--link", &link, "--model", path]);
+    assert_eq!(again, link);
+    assert!(!stderr.contains("warning"), "{stderr}");
+    // --param still wins over the link's value.
+    let (moved, _) = link_of(&["--link", &link, "--model", path, "--param", "albedo=2"]);
+    assert!(moved.ends_with(":2"), "{moved}");
+
+    // Without the file, the link is refused, naming the flag that gives it.
+    let out = crate::common::phong_lab(&["render", "--link", &link, "--out", "/dev/null"]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success());
+    assert!(
+        stderr.contains("your model 'lambert.wgsl'") && stderr.contains("--model FILE"),
+        "{stderr}"
+    );
+    // Another file is used, with a warning naming both; its parameters
+    // differ in number, so it gets its own defaults.
+    let (other, stderr) = link_of(&["--link", &link, "--model", "examples/models/phong.wgsl"]);
+    assert!(
+        stderr.contains("is not the model --link was made with"),
+        "{stderr}"
+    );
+    assert!(other.contains("um=phong.wgsl:"), "{other}");
+
+    // A value outside the slider's range is refused by name.
+    let bad = link.replace(":0.25", ":7");
+    let out = crate::common::phong_lab(&["link", "--link", &bad, "--model", path]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("albedo=7"), "{stderr}");
+}
+
+#[test]
+fn a_preset_names_your_model_too() {
+    let path = "examples/models/lambert.wgsl";
+    let (json, _) = link_of(&["--model", path, "--param", "albedo=0.5", "--json"]);
+    let dir = crate::common::scratch("your_model", "preset");
+    let preset = dir.join("p.json");
+    std::fs::write(&preset, &json).unwrap();
+    let preset = preset.to_str().unwrap();
+    let (again, _) = link_of(&["--preset", preset, "--model", path, "--json"]);
+    assert_eq!(again, json);
+    assert!(json.contains("\"name\": \"lambert.wgsl\""), "{json}");
+    // A name that could not sit in a link is refused.
+    std::fs::write(dir.join("q.json"), json.replace("lambert.wgsl", "a&b")).unwrap();
+    let q = dir.join("q.json");
+    let out = crate::common::phong_lab(&["link", "--preset", q.to_str().unwrap()]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.contains("user.name") && stderr.contains("'a&b'"),
+        "{stderr}"
+    );
+}
