@@ -2,10 +2,12 @@
 //! a worker thread with its own `Renderer` on the viewer's device, so the UI
 //! stays responsive while it runs (on 2-core lavapipe the GPU is the CPU, so
 //! frames slow down, but none blocks on the sweep). The result is what the
-//! "auto" button picks from.
+//! "auto" button picks from. With your model on screen it is measured
+//! beside the built-in lobe it is compared with (`SweepConfig::yours`), and
+//! the panel plots both.
 
 use crate::bench::BenchError;
-use crate::bench::sweep::{self, Row, SweepConfig};
+use crate::bench::sweep::{Row, SweepConfig};
 use crate::render::GpuContext;
 use crate::scene::{Scene, SceneError, Shading};
 
@@ -63,6 +65,8 @@ struct Fingerprint {
     material: crate::scene::Material,
     lights: Vec<crate::scene::Light>,
     size: (u32, u32),
+    /// Your model's hash, where the scene has one.
+    user: Option<u64>,
 }
 
 impl Fingerprint {
@@ -72,6 +76,7 @@ impl Fingerprint {
             material: scene.material,
             lights: scene.lights.clone(),
             size,
+            user: scene.user.as_ref().map(|u| u.model.hash),
         }
     }
 }
@@ -84,6 +89,10 @@ pub fn config(scene: &Scene, size: (u32, u32), budget: f64) -> Result<SweepConfi
     c.resolutions = vec![size];
     c.shininess = vec![scene.material.shininess];
     c.specular = vec![scene.material.specular];
+    // Your model beside the built-in lobe it is compared with.
+    if scene.user.is_some() {
+        c.yours = vec![true, false];
+    }
     if let Some(n) = scene.model().segments() {
         c.segments.push(n);
         c.segments.sort_unstable();
@@ -206,8 +215,65 @@ impl Measurement {
 
     /// The cheapest measured (scheme, segments) whose error meets `budget`.
     pub fn pick(&self, budget: f64) -> Option<(Shading, u32)> {
-        let picks = sweep::auto_picks(&self.rows, budget);
+        let picks = crate::bench::picks::auto_picks(&self.rows, budget);
         let row = picks.into_iter().find_map(|p| p.row)?;
         Some((row.scheme.shading(), row.segments))
+    }
+}
+
+impl super::PhongApp {
+    /// Starts a requested measurement on the viewer's device, and takes in
+    /// what a running one has sent.
+    pub(super) fn update_measurement(&mut self, ctx: &egui::Context, frame: &eframe::Frame) {
+        if std::mem::take(&mut self.measure_requested)
+            && let Some(rs) = frame.wgpu_render_state()
+        {
+            let gpu = crate::render::GpuContext {
+                adapter: rs.adapter.clone(),
+                device: rs.device.clone(),
+                queue: rs.queue.clone(),
+            };
+            let size = self.viewport_size();
+            let wake = ctx.clone();
+            self.measurement = Some(Measurement::start(
+                gpu,
+                &self.scene,
+                size,
+                self.view.budget,
+                move || wake.request_repaint(),
+            ));
+        }
+        let Some(m) = &mut self.measurement else {
+            return;
+        };
+        m.poll();
+        self.readout.measure = Some(measure_readout(m, &self.scene));
+    }
+}
+
+/// The panel's view of a measurement: the shaded rows as plot points, the
+/// frontier, the setting on screen marked.
+fn measure_readout(m: &Measurement, scene: &Scene) -> super::panel::MeasureReadout {
+    let shaded: Vec<&crate::bench::sweep::Row> =
+        m.rows.iter().filter(|r| r.error.is_some()).collect();
+    let segments = scene.model().segments().unwrap_or(0);
+    super::panel::MeasureReadout {
+        label: m.label.clone(),
+        progress: m.progress,
+        points: shaded
+            .iter()
+            .map(|r| super::panel::MeasurePoint {
+                shading: r.scheme.shading(),
+                segments: r.segments,
+                ms: r.timing.median_ms,
+                p99: r.error.map_or(f64::NAN, |e| e.shading.p99),
+                yours: r.user_model.is_some(),
+                current: r.scheme.shading() == scene.shading
+                    && r.segments == segments
+                    && r.user_model.is_some() == scene.user.is_some(),
+            })
+            .collect(),
+        frontier: crate::bench::picks::frontier(&shaded),
+        error: m.error.clone(),
     }
 }

@@ -144,9 +144,12 @@ pub struct PhongApp {
     model_watch: Option<your_model::ModelWatch>,
     #[cfg(not(target_arch = "wasm32"))]
     model_path: Option<std::path::PathBuf>,
-    /// Paths the native file dialog picked, from its thread.
+    /// Paths the native file dialog picked, from its thread; the model
+    /// editor's save dialog's likewise.
     #[cfg(not(target_arch = "wasm32"))]
     dialog: Option<std::sync::mpsc::Receiver<std::path::PathBuf>>,
+    #[cfg(not(target_arch = "wasm32"))]
+    model_save: Option<std::sync::mpsc::Receiver<std::path::PathBuf>>,
     /// Files loading on worker threads: (name, where the result comes).
     #[cfg(not(target_arch = "wasm32"))]
     loading: Vec<(
@@ -181,6 +184,11 @@ impl PhongApp {
     /// The scene's link fragment, as of the last frame.
     pub fn link(&self) -> &str {
         &self.readout.link
+    }
+
+    /// The error the panel shows, if any.
+    pub fn error(&self) -> Option<&str> {
+        self.readout.error.as_deref()
     }
 
     /// What the last link or preset said.
@@ -264,6 +272,8 @@ impl PhongApp {
             scene,
             #[cfg(not(target_arch = "wasm32"))]
             dialog: None,
+            #[cfg(not(target_arch = "wasm32"))]
+            model_save: None,
             editor_edit_at: None,
             #[cfg(not(target_arch = "wasm32"))]
             model_watch: None,
@@ -425,58 +435,6 @@ impl PhongApp {
             .as_ref()
             .map_or((640, 480), |v| (v.target.width, v.target.height))
     }
-
-    /// Starts a requested measurement on the viewer's device, and takes in
-    /// what a running one has sent.
-    fn update_measurement(&mut self, ctx: &egui::Context, frame: &eframe::Frame) {
-        if std::mem::take(&mut self.measure_requested)
-            && let Some(rs) = frame.wgpu_render_state()
-        {
-            let gpu = crate::render::GpuContext {
-                adapter: rs.adapter.clone(),
-                device: rs.device.clone(),
-                queue: rs.queue.clone(),
-            };
-            let size = self.viewport_size();
-            let wake = ctx.clone();
-            self.measurement = Some(measure::Measurement::start(
-                gpu,
-                &self.scene,
-                size,
-                self.view.budget,
-                move || wake.request_repaint(),
-            ));
-        }
-        let Some(m) = &mut self.measurement else {
-            return;
-        };
-        m.poll();
-        self.readout.measure = Some(measure_readout(m, &self.scene));
-    }
-}
-
-/// The panel's view of a measurement: the shaded rows as plot points, the
-/// frontier, the setting on screen marked.
-fn measure_readout(m: &measure::Measurement, scene: &Scene) -> panel::MeasureReadout {
-    let shaded: Vec<&crate::bench::sweep::Row> =
-        m.rows.iter().filter(|r| r.error.is_some()).collect();
-    let segments = scene.model().segments().unwrap_or(0);
-    panel::MeasureReadout {
-        label: m.label.clone(),
-        progress: m.progress,
-        points: shaded
-            .iter()
-            .map(|r| panel::MeasurePoint {
-                shading: r.scheme.shading(),
-                segments: r.segments,
-                ms: r.timing.median_ms,
-                p99: r.error.map_or(f64::NAN, |e| e.shading.p99),
-                current: r.scheme.shading() == scene.shading && r.segments == segments,
-            })
-            .collect(),
-        frontier: crate::bench::sweep::frontier(&shaded),
-        error: m.error.clone(),
-    }
 }
 
 /// `scene` under another scheme (the split view's halves, the heat-map's Phong image).
@@ -544,6 +502,7 @@ impl PhongApp {
             self.open_dialog(ctx);
         }
         self.share_actions(ctx, &actions);
+        self.model_file_actions(ctx, &actions);
     }
 
     fn open_hard_case(&mut self, i: usize) {

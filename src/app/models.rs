@@ -79,6 +79,9 @@ impl PhongApp {
     /// once when it is done, and the file joins the list then.
     #[cfg(not(target_arch = "wasm32"))]
     pub(super) fn open_file(&mut self, ctx: &egui::Context, path: &std::path::Path) {
+        if Self::is_model_file(&path.to_string_lossy()) {
+            return self.open_model_path(ctx, path);
+        }
         let (tx, rx) = std::sync::mpsc::channel();
         let name = file_label(path);
         let (path, ctx) = (path.to_path_buf(), ctx.clone());
@@ -155,6 +158,13 @@ impl PhongApp {
         {
             let picked = std::mem::take(&mut *self.web.picked.borrow_mut());
             for (name, bytes) in picked {
+                if Self::is_model_file(&name) {
+                    match &bytes {
+                        Ok(b) => self.open_model_bytes(&name, b),
+                        Err(e) => self.readout.error = Some(e.to_string()),
+                    }
+                    continue;
+                }
                 if name.to_ascii_lowercase().ends_with(".json") {
                     match &bytes {
                         Ok(b) if b.len() <= 1 << 20 => {

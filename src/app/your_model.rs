@@ -1,35 +1,39 @@
 //! Your own model in the viewer: the model picker offers it (the panel's
 //! `Readout::your_model`), and the file `view --model` named is watched and
-//! reloaded when it changes. The watch polls the file's length and
-//! modification time every [`POLL`] on a thread of its own (std only, no
-//! watcher crate): a save that writes a new file and renames it over the old
-//! one is seen like any other. A file that no longer validates leaves the last
-//! good model on screen and shows naga's message with its line and column.
+//! reloaded when it changes. The watch is `notify`'s on the file's folder,
+//! not on the file: an editor that saves by writing a new file and renaming
+//! it over the old one replaces the watched inode, and only the folder sees
+//! that. Events are debounced ([`QUIET`]) on a thread of the watch's own. A
+//! file that no longer validates leaves the last good model on screen and
+//! shows naga's message with its line and column.
 
 use super::*;
 use crate::scene::user_model::{ModelError, UserChoice, UserModel};
 
-/// How often the watched file is looked at: a save shows within a second.
+/// How long the folder must be quiet after an event before the file is
+/// read: an editor's write-then-rename is one reload, and a save shows well
+/// within a second.
 #[cfg(not(target_arch = "wasm32"))]
-pub const POLL: std::time::Duration = std::time::Duration::from_millis(250);
+pub const QUIET: std::time::Duration = std::time::Duration::from_millis(100);
 
 /// What the watching thread sends: a model that validated, or why not.
 pub(super) type Reloaded = Result<Arc<UserModel>, ModelError>;
 
-/// The watching thread: what it sends, and the means to stop it. Dropping
-/// the watch stops the thread and waits for it (at most one [`POLL`]), so no
+/// The watch: `notify`'s watcher on the folder, and the thread that
+/// debounces its events and validates the file. Dropping it drops the
+/// watcher, which ends the thread's channel, and waits for the thread, so no
 /// thread outlives the viewer that started it.
 #[cfg(not(target_arch = "wasm32"))]
 pub(super) struct ModelWatch {
     pub(super) rx: std::sync::mpsc::Receiver<Reloaded>,
-    stop: Arc<std::sync::atomic::AtomicBool>,
+    watcher: Option<notify::RecommendedWatcher>,
     thread: Option<std::thread::JoinHandle<()>>,
 }
 
 #[cfg(not(target_arch = "wasm32"))]
 impl Drop for ModelWatch {
     fn drop(&mut self) {
-        self.stop.store(true, std::sync::atomic::Ordering::Relaxed);
+        self.watcher.take();
         if let Some(t) = self.thread.take() {
             let _ = t.join();
         }
@@ -37,31 +41,53 @@ impl Drop for ModelWatch {
 }
 
 /// Starts watching `path`; each change is validated on the watching thread
-/// and sent, with a repaint asked of `ctx`.
+/// and sent, with a repaint asked of `ctx`. A watch that can't start sends
+/// why, once.
 #[cfg(not(target_arch = "wasm32"))]
 pub(super) fn watch(path: std::path::PathBuf, ctx: egui::Context) -> ModelWatch {
-    use std::sync::atomic::{AtomicBool, Ordering};
+    use notify::Watcher as _;
     let (tx, rx) = std::sync::mpsc::channel();
-    let stop = Arc::new(AtomicBool::new(false));
-    let stopped = stop.clone();
-    let stamp = |p: &std::path::Path| {
-        std::fs::metadata(p)
-            .ok()
-            .map(|m| (m.len(), m.modified().ok()))
+    let (events_tx, events) = std::sync::mpsc::channel::<notify::Result<notify::Event>>();
+    let folder = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => std::path::PathBuf::from("."),
     };
+    let started = notify::recommended_watcher(events_tx).and_then(|mut w| {
+        w.watch(&folder, notify::RecursiveMode::NonRecursive)
+            .map(|()| w)
+    });
+    let watcher = match started {
+        Ok(w) => Some(w),
+        Err(e) => {
+            let _ = tx.send(Err(ModelError {
+                file: crate::scene::quote::quote(&path.display().to_string()),
+                at: None,
+                reason: format!("can't be watched ({e}); restart the viewer to reload it"),
+            }));
+            None
+        }
+    };
+    let name = path.file_name().map(|n| n.to_os_string());
     let thread = std::thread::spawn(move || {
-        let mut last = stamp(&path);
-        while !stopped.load(Ordering::Relaxed) {
-            std::thread::sleep(POLL);
-            let now = stamp(&path);
-            // A half-written file (an editor between truncate and write) is
-            // seen again at the next poll, when its stamp moves on.
-            if now == last || now.is_none() {
+        let mut last = UserModel::read(&path).ok().map(|m| m.hash);
+        // Ends when the watcher (the events' sender) is dropped.
+        while let Ok(event) = events.recv() {
+            let ours = |e: &notify::Result<notify::Event>| {
+                e.as_ref()
+                    .is_ok_and(|e| e.paths.iter().any(|p| p.file_name() == name.as_deref()))
+            };
+            if !ours(&event) {
                 continue;
             }
-            last = now;
+            while events.recv_timeout(QUIET).is_ok() {}
             let checked = UserModel::read(&path)
                 .and_then(|m| crate::render::shader::check_user(&m).map(|()| m));
+            // A save that changed nothing (or a touch) is not a reload.
+            let hash = checked.as_ref().ok().map(|m| m.hash);
+            if hash.is_some() && hash == last {
+                continue;
+            }
+            last = hash;
             if tx.send(checked).is_err() {
                 return;
             }
@@ -70,7 +96,7 @@ pub(super) fn watch(path: std::path::PathBuf, ctx: egui::Context) -> ModelWatch 
     });
     ModelWatch {
         rx,
-        stop,
+        watcher,
         thread: Some(thread),
     }
 }
@@ -118,6 +144,11 @@ impl PhongApp {
     pub fn edit_model_text(&mut self, text: &str) {
         self.view.model_text = text.to_string();
         self.editor_edit_at = Some(Instant::now());
+    }
+
+    /// The model editor's text.
+    pub fn model_text(&self) -> &str {
+        &self.view.model_text
     }
 
     /// Why the editor's text did not compile, if it did not.
@@ -181,5 +212,176 @@ impl PhongApp {
                 self.readout.error = Some(format!("your model: {e} (the last good one stays)"))
             }
         }
+    }
+}
+
+/// The name a saved model gets when it has none yet.
+const SAVE_NAME: &str = "my_model.wgsl";
+
+impl PhongApp {
+    /// The editor's "Open…" and "Save…".
+    pub(super) fn model_file_actions(
+        &mut self,
+        ctx: &egui::Context,
+        actions: &panel::PanelActions,
+    ) {
+        if actions.open_model_file {
+            self.open_model_dialog(ctx);
+        }
+        if actions.save_model_file {
+            self.save_model_file(ctx);
+        }
+        #[cfg(not(target_arch = "wasm32"))]
+        self.poll_model_save(ctx);
+    }
+
+    /// Whether `name` is a model file (`.wgsl`): opened as your model, not as a mesh.
+    pub(super) fn is_model_file(name: &str) -> bool {
+        name.to_ascii_lowercase().ends_with(".wgsl")
+    }
+
+    /// Your model from a file the user opened: shown, put in the editor,
+    /// and on the desktop watched from then on, as `view --model` does.
+    #[cfg(not(target_arch = "wasm32"))]
+    pub(super) fn open_model_path(&mut self, ctx: &egui::Context, path: &std::path::Path) {
+        let checked =
+            UserModel::read(path).and_then(|m| crate::render::shader::check_user(&m).map(|()| m));
+        if let Ok(m) = &checked {
+            self.view.model_text.clone_from(&m.source);
+            self.model_watch = Some(watch(path.to_path_buf(), ctx.clone()));
+            self.model_path = Some(path.to_path_buf());
+        }
+        self.show_opened_model(checked);
+    }
+
+    /// Your model from a file the browser read.
+    #[cfg(target_arch = "wasm32")]
+    pub(super) fn open_model_bytes(&mut self, name: &str, bytes: &[u8]) {
+        let checked = std::str::from_utf8(bytes)
+            .map_err(|_| ModelError {
+                file: crate::scene::quote::quote(name),
+                at: None,
+                reason: "not UTF-8 text".into(),
+            })
+            .and_then(|text| UserModel::new(name, text))
+            .and_then(|m| crate::render::shader::check_user(&m).map(|()| m));
+        if let Ok(m) = &checked {
+            self.view.model_text.clone_from(&m.source);
+        }
+        self.show_opened_model(checked);
+    }
+
+    /// An opened model on screen (picked under specular), or why not.
+    fn show_opened_model(&mut self, checked: Reloaded) {
+        match checked {
+            Ok(model) => {
+                let next = reloaded(self.readout.your_model.as_ref(), model);
+                self.scene.user = Some(next.clone());
+                self.readout.your_model = Some(next);
+                self.readout.model_error = None;
+                self.readout.error = None;
+            }
+            Err(e) => {
+                self.readout.error = Some(format!("your model: {e} (the last good one stays)"))
+            }
+        }
+    }
+
+    fn open_model_dialog(&mut self, ctx: &egui::Context) {
+        #[cfg(not(target_arch = "wasm32"))]
+        {
+            if self.dialog.is_some() {
+                return;
+            }
+            let (tx, rx) = std::sync::mpsc::channel();
+            let ctx = ctx.clone();
+            std::thread::spawn(move || {
+                let picked = rfd::FileDialog::new()
+                    .add_filter("your model (WGSL)", &["wgsl"])
+                    .pick_file();
+                if let Some(path) = picked {
+                    let _ = tx.send(path);
+                }
+                ctx.request_repaint();
+            });
+            self.dialog = Some(rx);
+        }
+        #[cfg(target_arch = "wasm32")]
+        web::open_file_dialog(&self.web.picked, ctx, ".wgsl");
+    }
+
+    /// The editor's text saved: on the desktop to the watched file, or where
+    /// a save dialog says (which is then watched); in the browser, a download.
+    fn save_model_file(&mut self, ctx: &egui::Context) {
+        #[cfg(not(target_arch = "wasm32"))]
+        {
+            if let Some(path) = self.model_path.clone() {
+                self.write_model(ctx, &path);
+                return;
+            }
+            if self.model_save.is_some() {
+                return;
+            }
+            let (tx, rx) = std::sync::mpsc::channel();
+            let ctx = ctx.clone();
+            std::thread::spawn(move || {
+                let chosen = rfd::FileDialog::new()
+                    .add_filter("your model (WGSL)", &["wgsl"])
+                    .set_file_name(SAVE_NAME)
+                    .save_file();
+                if let Some(path) = chosen {
+                    let _ = tx.send(path);
+                }
+                ctx.request_repaint();
+            });
+            self.model_save = Some(rx);
+        }
+        #[cfg(target_arch = "wasm32")]
+        {
+            let _ = ctx;
+            let name = self
+                .readout
+                .your_model
+                .as_ref()
+                .map_or(SAVE_NAME.to_string(), |c| c.model.name.clone());
+            let name = if name == "editor.wgsl" {
+                SAVE_NAME.into()
+            } else {
+                name
+            };
+            self.readout.link_note = Some(
+                match web::download(&name, "text/plain", self.view.model_text.as_bytes()) {
+                    Ok(()) => format!("your model downloaded as {name}"),
+                    Err(e) => format!("your model not saved: {e}"),
+                },
+            );
+        }
+    }
+
+    /// The save dialog's answer: the text written there, and watched.
+    #[cfg(not(target_arch = "wasm32"))]
+    fn poll_model_save(&mut self, ctx: &egui::Context) {
+        let Some(rx) = &self.model_save else { return };
+        match rx.try_recv() {
+            Ok(path) => {
+                self.model_save = None;
+                self.write_model(ctx, &path);
+                if self.model_path.as_deref() != Some(path.as_path()) {
+                    self.model_watch = Some(watch(path.clone(), ctx.clone()));
+                    self.model_path = Some(path);
+                }
+            }
+            Err(std::sync::mpsc::TryRecvError::Disconnected) => self.model_save = None,
+            Err(std::sync::mpsc::TryRecvError::Empty) => {}
+        }
+    }
+
+    #[cfg(not(target_arch = "wasm32"))]
+    fn write_model(&mut self, _ctx: &egui::Context, path: &std::path::Path) {
+        let shown = crate::import::printable(&path.display().to_string());
+        self.readout.link_note = Some(match std::fs::write(path, &self.view.model_text) {
+            Ok(()) => format!("your model saved to {shown}"),
+            Err(e) => format!("your model not saved: {shown}: {e}"),
+        });
     }
 }

@@ -69,6 +69,12 @@ pub const COLUMNS: &[Column] = &[
         .specular
         .name()
         .into())),
+    // A file name may hold a comma: the cell has none.
+    column!("user_model", true, Optional, |r| r
+        .user_model
+        .as_deref()
+        .unwrap_or_default()
+        .replace(|c: char| c == ',' || c.is_control(), "_")),
     column!("width", true, Needed, |r| r.width.to_string()),
     column!("height", true, Needed, |r| r.height.to_string()),
     column!("gpu_ms_median", false, Needed, |r| format!(
@@ -317,6 +323,9 @@ impl Cells<'_> {
             triangles: self.num("triangles")? as usize,
             shininess: shaded(self.num("shininess"))? as f32,
             specular: self.specular()?,
+            user_model: Some(self.text("user_model"))
+                .filter(|t| !t.is_empty())
+                .map(str::to_string),
             width: self.num("width")? as u32,
             height: self.num("height")? as u32,
             timing: self.timing()?,

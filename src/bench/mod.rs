@@ -6,6 +6,7 @@
 
 pub mod csv;
 pub mod grade;
+pub mod picks;
 pub mod plot;
 pub mod sweep;
 pub mod timing;
@@ -155,7 +156,7 @@ pub fn run_cli(args: &BenchOptions) -> Result<(), BenchError> {
     println!("wrote {} and {}\n", csv.display(), svg.display());
     println!(
         "{}",
-        sweep::picks_text(&sweep::auto_picks(&rows, args.budget), args.budget)
+        picks::picks_text(&picks::auto_picks(&rows, args.budget), args.budget)
     );
     println!("{}", sweep::verdict(&rows));
     std::io::stdout().flush().map_err(io(Path::new("stdout")))

@@ -3,7 +3,8 @@
 use std::path::Path;
 
 use super::BenchError;
-use super::sweep::{Row, Scheme, frontier};
+use super::picks::frontier;
+use super::sweep::{Row, Scheme};
 use crate::model::Lobe;
 use crate::scene::Shading;
 

@@ -29,6 +29,10 @@ pub struct SweepConfig {
     pub shininess: Vec<f32>,
     /// Specular models, each at every shininess.
     pub specular: Vec<Lobe>,
+    /// Whether a scene's own model is measured (`true`: your model where
+    /// the scene has one) and the built-in lobe in its place (`false`).
+    /// Without your model, `false` is the same as `true`.
+    pub yours: Vec<bool>,
     /// Resolutions.
     pub resolutions: Vec<(u32, u32)>,
     /// How the configurations of one geometry are timed against each other.
@@ -121,6 +125,7 @@ impl SweepConfig {
             segments: vec![8, 16, 32, 64, 128, 512, 2048],
             shininess: vec![4.0, 16.0, 128.0, 1024.0],
             specular: Lobe::ALL.to_vec(),
+            yours: vec![true],
             resolutions: vec![(1280, 720), (1920, 1080)],
             schedule: Schedule {
                 passes: 4,
@@ -142,6 +147,7 @@ impl SweepConfig {
             segments: vec![8, 32, 128],
             shininess: vec![16.0, 128.0],
             specular: vec![Lobe::Phong],
+            yours: vec![true],
             resolutions: vec![(640, 360)],
             schedule: Schedule {
                 passes: 2,
@@ -174,15 +180,19 @@ impl SweepConfig {
     /// Every point of the material axes (each lobe at each shininess): what
     /// each scheme is measured at, and what the references are shaded at.
     pub fn materials(&self) -> Vec<MaterialPoint> {
-        self.specular
-            .iter()
-            .flat_map(|&specular| {
-                self.shininess.iter().map(move |&shininess| MaterialPoint {
-                    specular,
-                    shininess,
-                })
-            })
-            .collect()
+        let mut points = Vec::new();
+        for &yours in &self.yours {
+            for &specular in &self.specular {
+                for &shininess in &self.shininess {
+                    points.push(MaterialPoint {
+                        specular,
+                        shininess,
+                        yours,
+                    });
+                }
+            }
+        }
+        points
     }
 
     /// Rows measured: per geometry and size, each scheme's floor and each
@@ -214,6 +224,9 @@ pub struct Row {
     pub shininess: f32,
     /// The specular model (a floor's is its scene's, and means nothing).
     pub specular: Lobe,
+    /// Your model's file name where the row drew yours (its error is
+    /// against `specular`'s f64 model).
+    pub user_model: Option<String>,
     /// Target width.
     pub width: u32,
     /// Target height.
@@ -313,6 +326,8 @@ pub struct MaterialPoint {
     pub specular: Lobe,
     /// The shininess exponent.
     pub shininess: f32,
+    /// The scene's own model (yours, where it has one), or the built-in lobe.
+    pub yours: bool,
 }
 
 impl MaterialPoint {
@@ -320,6 +335,9 @@ impl MaterialPoint {
     fn apply(self, scene: &mut Scene) {
         scene.material.specular = self.specular;
         scene.material.shininess = self.shininess;
+        if !self.yours {
+            scene.user = None;
+        }
     }
 
     /// The point `scene` is at.
@@ -327,10 +345,13 @@ impl MaterialPoint {
         MaterialPoint {
             specular: scene.material.specular,
             shininess: scene.material.shininess,
+            yours: scene.user.is_some(),
         }
     }
 
-    /// A hashable key (the shininess by its bits).
+    /// A hashable key (the shininess by its bits). Your model is compared
+    /// with the f64 model of the lobe picked under it, so its reference is
+    /// the built-in's: `yours` is not part of the key.
     fn key(self) -> MaterialKey {
         (self.specular, self.shininess.to_bits())
     }
@@ -364,6 +385,9 @@ impl References {
                 (m.key(), s)
             })
             .collect();
+        let mut seen = std::collections::HashSet::new();
+        let lobes: Vec<(MaterialKey, Scene)> =
+            lobes.into_iter().filter(|(k, _)| seen.insert(*k)).collect();
         if scene.uses_texture() {
             return Err(analytic::Unavailable::Textured.into());
         }
@@ -430,10 +454,13 @@ impl Bench<'_> {
                 scene: s.clone(),
             });
             for m in &materials {
-                m.apply(&mut s);
+                // From the geometry's scene each time: a point without your
+                // model must not take it from the next.
+                let mut t = s.clone();
+                m.apply(&mut t);
                 cases.push(Case {
                     scheme: Scheme::Shaded(shading),
-                    scene: s.clone(),
+                    scene: t,
                 });
             }
         }
@@ -494,6 +521,7 @@ impl Bench<'_> {
             triangles: scene.mesh().triangle_count(),
             shininess: f32::NAN,
             specular: s.material.specular,
+            user_model: None,
             width: self.target.width,
             height: self.target.height,
             timing,
@@ -516,6 +544,7 @@ impl Bench<'_> {
             let image = self.image(s)?;
             let reference = &references.images[&point.key()];
             r.shininess = point.shininess;
+            r.user_model = s.user.as_ref().map(|u| u.model.name.clone());
             r.error = Some(metric::compare(&image, reference));
             r.highlight_peak_error = (peak(&image) - peak(reference)).abs();
         }
@@ -669,132 +698,6 @@ pub fn markdown(rows: &[Row]) -> String {
             r.timing.p90_ms,
             r.ratio()
         );
-    }
-    out
-}
-
-/// One "auto" pick: the cheapest configuration meeting the budget.
-#[derive(Clone, Debug)]
-pub struct Pick {
-    /// Model name.
-    pub model: &'static str,
-    /// Resolution.
-    pub resolution: (u32, u32),
-    /// Shininess.
-    pub shininess: f32,
-    /// The specular model.
-    pub specular: Lobe,
-    /// The pick (None if nothing meets the budget).
-    pub row: Option<Row>,
-    /// The cheapest shaded configuration of all for this model and size.
-    pub cheapest: Row,
-}
-
-/// For each model, resolution and shininess: the cheapest scheme and
-/// tessellation whose error meets `budget`, and the cheapest of all.
-pub fn auto_picks(rows: &[Row], budget: f64) -> Vec<Pick> {
-    let mut picks = Vec::new();
-    let mut seen = Vec::new();
-    for r in rows.iter().filter(|r| r.error.is_some()) {
-        let key = (
-            r.model.name(),
-            r.width,
-            r.height,
-            r.specular,
-            r.shininess.to_bits(),
-        );
-        if seen.contains(&key) {
-            continue;
-        }
-        seen.push(key);
-        let group: Vec<&Row> = rows
-            .iter()
-            .filter(|o| {
-                o.error.is_some()
-                    && o.model.name() == r.model.name()
-                    && o.specular == r.specular
-                    && (o.width, o.height) == (r.width, r.height)
-            })
-            .collect();
-        let by_time = |a: &&&Row, b: &&&Row| a.timing.median_ms.total_cmp(&b.timing.median_ms);
-        // The group holds at least `r` itself.
-        let Some(cheapest) = group.iter().min_by(by_time).map(|c| (*c).clone()) else {
-            continue;
-        };
-        let row = group
-            .iter()
-            .filter(|o| o.shininess == r.shininess && o.meets(budget))
-            .min_by(by_time)
-            .map(|r| (*r).clone());
-        picks.push(Pick {
-            model: r.model.name(),
-            resolution: (r.width, r.height),
-            shininess: r.shininess,
-            specular: r.specular,
-            row,
-            cheapest,
-        });
-    }
-    picks
-}
-
-/// The picks as text, printed last.
-pub fn picks_text(picks: &[Pick], budget: f64) -> String {
-    let mut out = format!(
-        "Auto pick: the cheapest setting with shading p99 ≤ {budget} levels ({budget}/255) and coverage \
-         differing on ≤ {:.1}% of pixels\n",
-        GEOMETRIC_BUDGET * 100.0
-    );
-    for p in picks {
-        let (w, h) = p.resolution;
-        match &p.row {
-            Some(r) => {
-                let _ = writeln!(
-                    out,
-                    "  {} {w}×{h} {} n={}: {} with {} segments, {:.3} ms ({:.2}× the cheapest setting, {} {} segs, {:.3} ms)",
-                    p.model,
-                    p.specular.name(),
-                    p.shininess,
-                    r.scheme.name(),
-                    r.segments,
-                    r.timing.median_ms,
-                    r.timing.median_ms / p.cheapest.timing.median_ms,
-                    p.cheapest.scheme.name(),
-                    p.cheapest.segments,
-                    p.cheapest.timing.median_ms
-                );
-            }
-            None => {
-                let _ = writeln!(
-                    out,
-                    "  {} {w}×{h} {} n={}: nothing swept meets the budget",
-                    p.model,
-                    p.specular.name(),
-                    p.shininess
-                );
-            }
-        }
-    }
-    out
-}
-
-/// The configurations no other beats in both time and shading p99.
-pub fn frontier(rows: &[&Row]) -> Vec<usize> {
-    let mut idx: Vec<usize> = (0..rows.len()).collect();
-    idx.sort_by(|&a, &b| {
-        rows[a]
-            .timing
-            .median_ms
-            .total_cmp(&rows[b].timing.median_ms)
-    });
-    let mut best = f64::INFINITY;
-    let mut out = Vec::new();
-    for i in idx {
-        let e = rows[i].error.map_or(f64::INFINITY, |e| e.shading.p99);
-        if e < best {
-            best = e;
-            out.push(i);
-        }
     }
     out
 }

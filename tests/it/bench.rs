@@ -347,3 +347,60 @@ fn the_tables_script_keys_rows_by_every_configuration_column() {
     );
     assert!(said.starts_with("2 rows stable in both runs"), "{said}");
 }
+
+/// "Measure this scene" with your model measures it beside the built-in
+/// lobe it is compared with, in the same interleaved rounds, both against
+/// the same f64 reference: `blinn.wgsl` is the built-in Blinn-Phong, so
+/// the two agree in error (1 level: the bound `grade` holds it to).
+#[test]
+fn a_measurement_of_your_model_has_the_built_in_beside_it() {
+    use phong_lab::app::measure::Measurement;
+    let ctx = common::gpu();
+    let gpu = phong_lab::render::GpuContext {
+        adapter: ctx.adapter.clone(),
+        device: ctx.device.clone(),
+        queue: ctx.queue.clone(),
+    };
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/models/blinn.wgsl");
+    let model = phong_lab::scene::user_model::UserModel::read(std::path::Path::new(path)).unwrap();
+    let mut scene = Scene::seed();
+    scene.material.specular = phong_lab::model::Lobe::Blinn;
+    scene.user = Some(model.choice());
+    let mut m = Measurement::start(gpu, &scene, (64, 48), 2.0, || {});
+    for _ in 0..1200 {
+        m.poll();
+        if !m.running() {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+    assert!(!m.running() && m.error.is_none(), "{:?}", m.error);
+    // 3 floors, 3 schemes with your model, 3 with the built-in.
+    assert_eq!(m.rows.len(), 9);
+    for &shading in Shading::ALL {
+        let of = |yours: bool| {
+            m.rows
+                .iter()
+                .find(|r| {
+                    r.error.is_some()
+                        && r.scheme.shading() == shading
+                        && r.user_model.is_some() == yours
+                })
+                .unwrap_or_else(|| panic!("{shading:?} yours={yours}: no row"))
+        };
+        let (yours, builtin) = (of(true), of(false));
+        assert_eq!(yours.user_model.as_deref(), Some("blinn.wgsl"));
+        assert!(yours.timing.median_ms > 0.0 && builtin.timing.median_ms > 0.0);
+        let (a, b) = (
+            yours.error.unwrap().shading.p99,
+            builtin.error.unwrap().shading.p99,
+        );
+        assert!(
+            (a - b).abs() <= 1.0,
+            "{shading:?}: p99 {a} (yours) vs {b} (built-in)"
+        );
+    }
+    let mut without = scene.clone();
+    without.user = None;
+    assert!(!m.holds_for(&without, (64, 48)), "without your model");
+}

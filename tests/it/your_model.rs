@@ -101,33 +101,37 @@ fn the_file_watch_reloads_after_a_save() {
                 .watching_model(Some(watched), &cc.egui_ctx)
         });
     h.run_steps(2);
-    // An editor's save: a new file renamed over the old one.
-    let edited = phong.replace("m.kd * n_dot_l", "m.kd * n_dot_l * 0.5");
-    std::fs::write(dir.join("mine.wgsl.tmp"), &edited).unwrap();
+    // An editor's save: a new file renamed over the old one; then a save in
+    // place (truncate and write). Another file of the folder changes nothing.
+    let by_rename = phong.replace("m.kd * n_dot_l", "m.kd * n_dot_l * 0.5");
+    std::fs::write(dir.join("mine.wgsl.tmp"), &by_rename).unwrap();
     std::fs::rename(dir.join("mine.wgsl.tmp"), &path).unwrap();
-    let started = Instant::now();
-    let want = phong_lab::scene::user_model::fnv1a(edited.as_bytes());
-    // Polled every 250 ms: within a second, 3 s on a loaded CI machine.
-    while started.elapsed() < Duration::from_secs(3) {
-        h.run_steps(1);
-        if h.state()
-            .scene()
-            .user
-            .as_ref()
-            .is_some_and(|u| u.model.hash == want)
-        {
-            break;
+    let shown = |h: &Harness<'_, PhongApp>| h.state().scene().user.as_ref().map(|u| u.model.hash);
+    let wait_for = |h: &mut Harness<'_, PhongApp>, text: &str| {
+        let want = phong_lab::scene::user_model::fnv1a(text.as_bytes());
+        let started = Instant::now();
+        // Debounced 100 ms: well within a second, 3 s on a loaded CI machine.
+        while started.elapsed() < Duration::from_secs(3) && shown(h) != Some(want) {
+            h.run_steps(1);
+            std::thread::sleep(Duration::from_millis(20));
         }
-        std::thread::sleep(Duration::from_millis(20));
-    }
-    let got = h.state().scene().user.as_ref().map(|u| u.model.hash);
+        (shown(h) == Some(want), started.elapsed())
+    };
+    let (renamed, after) = wait_for(&mut h, &by_rename);
+    let in_place = phong.replace("m.kd * n_dot_l", "m.kd * n_dot_l * 0.25");
+    std::fs::write(&path, &in_place).unwrap();
+    let (written, after_write) = wait_for(&mut h, &in_place);
+    std::fs::write(dir.join("other.wgsl"), "not a model").unwrap();
+    std::thread::sleep(Duration::from_millis(300));
+    h.run_steps(2);
+    let error = h.state().error().map(str::to_string);
     let _ = std::fs::remove_dir_all(&dir);
-    assert_eq!(
-        got,
-        Some(want),
-        "not reloaded within {:?}",
-        started.elapsed()
+    assert!(renamed, "a save by rename not reloaded within {after:?}");
+    assert!(
+        written,
+        "a save in place not reloaded within {after_write:?}"
     );
+    assert_eq!(error, None, "another file of the folder was read");
 }
 
 #[test]
@@ -282,5 +286,73 @@ fn a_preset_names_your_model_too() {
     assert!(
         stderr.contains("user.name") && stderr.contains("'a&b'"),
         "{stderr}"
+    );
+}
+
+/// A file dropped on the window, as the desktop delivers one.
+#[derive(Debug)]
+struct Dropped(std::path::PathBuf);
+
+impl egui::DroppedFile for Dropped {
+    fn path(&self) -> &std::path::Path {
+        &self.0
+    }
+    fn bytes(&self) -> Result<Vec<u8>, String> {
+        std::fs::read(&self.0).map_err(|e| e.to_string())
+    }
+}
+
+#[test]
+fn a_model_file_dropped_on_the_viewer_is_shown_put_in_the_editor_and_watched() {
+    let dir = crate::common::scratch("your_model", "dropped");
+    let path = dir.join("lambert.wgsl");
+    let text = std::fs::read_to_string("examples/models/lambert.wgsl").unwrap();
+    std::fs::write(&path, &text).unwrap();
+    let mut h = viewer_on(Scene::seed());
+    h.run_steps(2);
+    h.input_mut()
+        .dropped_files
+        .push(Arc::new(Dropped(path.clone())));
+    h.run_steps(2);
+    let shown = h
+        .state()
+        .scene()
+        .user
+        .as_ref()
+        .map(|u| u.model.name.clone());
+    assert_eq!(
+        shown.as_deref(),
+        Some("lambert.wgsl"),
+        "{:?}",
+        h.state().error()
+    );
+    assert_eq!(h.state().model_text(), text);
+    // It is watched from then on, as `view --model` watches.
+    let edited = text.replace("@param albedo 0 2 1", "@param albedo 0 2 0.5");
+    std::fs::write(&path, &edited).unwrap();
+    let want = phong_lab::scene::user_model::fnv1a(edited.as_bytes());
+    let started = Instant::now();
+    while started.elapsed() < Duration::from_secs(3)
+        && h.state().scene().user.as_ref().map(|u| u.model.hash) != Some(want)
+    {
+        h.run_steps(1);
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let got = h.state().scene().user.as_ref().map(|u| u.model.hash);
+    // A broken file dropped keeps the model on screen and says where.
+    let broken = dir.join("broken.wgsl");
+    std::fs::write(&broken, "fn shade( {").unwrap();
+    h.input_mut().dropped_files.push(Arc::new(Dropped(broken)));
+    h.run_steps(2);
+    let error = h.state().error().map(str::to_string);
+    let still = h.state().scene().user.as_ref().map(|u| u.model.hash);
+    let _ = std::fs::remove_dir_all(&dir);
+    assert_eq!(got, Some(want), "the dropped file is not watched");
+    assert_eq!(still, Some(want));
+    assert!(
+        error
+            .as_deref()
+            .is_some_and(|e| e.contains("broken.wgsl:1:")),
+        "{error:?}"
     );
 }

@@ -151,14 +151,34 @@ pub(super) fn measure_plot(ui: &mut Ui, m: &MeasureReadout) {
         .allow_zoom(false)
         .allow_scroll(false)
         .show(ui, |plot| {
-            for &shading in Shading::ALL {
-                let pts: Vec<[f64; 2]> = m
-                    .points
-                    .iter()
-                    .filter(|p| p.shading == shading)
-                    .map(xy)
-                    .collect();
-                plot.points(Points::new(shading.name(), PlotPoints::from(pts)).radius(3.0));
+            let with_yours = m.points.iter().any(|p| p.yours);
+            for yours in [false, true] {
+                for &shading in Shading::ALL {
+                    let pts: Vec<[f64; 2]> = m
+                        .points
+                        .iter()
+                        .filter(|p| p.shading == shading && p.yours == yours)
+                        .map(xy)
+                        .collect();
+                    if pts.is_empty() {
+                        continue;
+                    }
+                    let name = match (yours, with_yours) {
+                        (true, _) => format!("{} (your model)", shading.name()),
+                        (false, true) => format!("{} (built-in)", shading.name()),
+                        (false, false) => shading.name().to_string(),
+                    };
+                    let shape = if yours {
+                        egui_plot::MarkerShape::Diamond
+                    } else {
+                        egui_plot::MarkerShape::Circle
+                    };
+                    plot.points(
+                        Points::new(name, PlotPoints::from(pts))
+                            .radius(3.0)
+                            .shape(shape),
+                    );
+                }
             }
             let front: Vec<[f64; 2]> = m.frontier.iter().map(|&i| xy(&m.points[i])).collect();
             plot.line(Line::new("frontier", PlotPoints::from(front)));

@@ -18,6 +18,14 @@ impl Section for Editor {
             .default_open(false)
             .show(ui, |ui| {
                 ui.small("fn shade(p, n, eye, light, m) per light; docs/your-model.md");
+                ui.horizontal(|ui| {
+                    let open = ui.button("Open…");
+                    track(ui, "Open model", open.rect);
+                    p.actions.open_model_file |= open.clicked();
+                    let save = ui.button("Save…");
+                    track(ui, "Save model", save.rect);
+                    p.actions.save_model_file |= save.clicked();
+                });
                 let r = ui.add(
                     egui::TextEdit::multiline(&mut p.view.model_text)
                         .code_editor()

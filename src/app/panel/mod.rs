@@ -177,6 +177,10 @@ pub struct PanelActions {
     pub save_image_to_path: bool,
     /// The model editor's text changed.
     pub model_edited: bool,
+    /// The editor's "Open…": a model file, shown, and watched on the desktop.
+    pub open_model_file: bool,
+    /// The editor's "Save…": its text to a file (a download in the browser).
+    pub save_model_file: bool,
 }
 
 /// One measured configuration, for the plot.
@@ -186,6 +190,8 @@ pub struct MeasurePoint {
     pub shading: Shading,
     /// Its tessellation (0 for the seed and files).
     pub segments: u32,
+    /// Drawn with your model (else the built-in lobe).
+    pub yours: bool,
     /// GPU time per pass, median, in ms.
     pub ms: f64,
     /// Shading error p99 in levels.
