@@ -57,12 +57,27 @@ impl PhongApp {
             .scene
             .file()
             .and_then(|id| self.file_paths.get(&id.hash));
-        // Your model, where it is on screen, from the file it is watched in.
-        let model = self
-            .model_path
-            .as_deref()
-            .filter(|_| self.scene.user.is_some());
-        let args = relaunch_args(&self.readout.link, path.map(|p| p.as_path()), model);
+        // Your model, where it is on screen, from the file it is watched in;
+        // the editor's, from a copy of its text (the link names it by hash).
+        let mut link = self.readout.link.clone();
+        let model = match (&self.scene.user, &self.model_path) {
+            (Some(_), Some(p)) => Some(p.clone()),
+            (Some(u), None) => {
+                let copy = std::env::temp_dir()
+                    .join(format!("phong-lab-editor-{}.wgsl", std::process::id()));
+                match std::fs::write(&copy, &u.model.source) {
+                    Ok(()) => Some(copy),
+                    Err(_) => {
+                        let mut without = self.scene.clone();
+                        without.user = None;
+                        link = crate::scene::link::encode(&crate::scene::state::State::of(&without));
+                        None
+                    }
+                }
+            }
+            (None, _) => None,
+        };
+        let args = relaunch_args(&link, path.map(|p| p.as_path()), model.as_deref());
         let spawned = std::env::current_exe()
             .and_then(|exe| std::process::Command::new(exe).args(&args).spawn());
         match spawned {
