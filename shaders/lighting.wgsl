@@ -54,6 +54,8 @@ struct Frame {
     lights: array<Light, 16>,
     // The user's model's parameters (`@param`), in slot order.
     user: array<vec4<f32>, 2>,
+    // x: the probe variant's slot to write (shaders/probe.wgsl); unused elsewhere.
+    probe: vec4<u32>,
 }
 
 @group(0) @binding(0) var<uniform> frame: Frame;
@@ -160,6 +162,9 @@ fn phong_parts(p: vec3<f32>, n_in: vec3<f32>, tint: vec3<f32>) -> Shade {
 #when AMBIENT
     s.tinted += frame.ambient.rgb * frame.ka.rgb * tint;
 #endif
+#if PROBE
+    probe_point(n_in, n, v, tint, s.tinted);
+#endif
 #when POINT_LIGHTS
     for (var i = 0u; i < POINT_LIGHT_COUNT; i++) {
         let d = frame.lights[i].vector.xyz - p;
@@ -168,6 +173,9 @@ fn phong_parts(p: vec3<f32>, n_in: vec3<f32>, tint: vec3<f32>) -> Shade {
         radiance *= attenuation(d);
 #endif
         let t = light_term(n, v, safe_normalize(d), radiance, tint);
+#if PROBE
+        probe_light(i, n, v, safe_normalize(d), radiance, t);
+#endif
         s.tinted += t.tinted;
         s.specular += t.specular;
     }
@@ -176,6 +184,9 @@ fn phong_parts(p: vec3<f32>, n_in: vec3<f32>, tint: vec3<f32>) -> Shade {
     for (var i = 0u; i < DIRECTIONAL_LIGHT_COUNT; i++) {
         let light = frame.lights[POINT_LIGHT_COUNT + i];
         let t = light_term(n, v, light.vector.xyz, light.color.rgb, tint);
+#if PROBE
+        probe_light(POINT_LIGHT_COUNT + i, n, v, light.vector.xyz, light.color.rgb, t);
+#endif
         s.tinted += t.tinted;
         s.specular += t.specular;
     }

@@ -45,6 +45,10 @@ fn texel(uvw: vec3<f32>) -> vec3<f32> {
 struct GouraudOut {
     @builtin(position) clip: vec4<f32>,
     @location(0) color: vec3<f32>,
+#if PROBE
+    // The probe's surface point (the colour is interpolated; nothing else is).
+    @location(5) view_pos: vec3<f32>,
+#endif
 #if DOUBLE_SIDED
     // Two-sided lighting: the back face's colour, with the normal negated.
     @location(1) back_color: vec3<f32>,
@@ -64,6 +68,9 @@ fn vs_gouraud(v: VertexIn) -> GouraudOut {
     let n = frame.normal_from_local * v.normal;
     var out: GouraudOut;
     out.clip = frame.clip_from_local * vec4<f32>(v.position, 1.0);
+#if PROBE
+    out.view_pos = p;
+#endif
     // Unclamped: the clamp happens per fragment, as a WebGL framebuffer
     // clamps gl_FragColor, so interpolation sees the model's intensities.
 #if TEXTURED
@@ -87,21 +94,31 @@ fn vs_gouraud(v: VertexIn) -> GouraudOut {
 
 @fragment
 fn fs_gouraud(in: GouraudOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
+    let c = gouraud_color(in, front);
+#if PROBE
+    return probe_pixel(in.view_pos, c);
+#else
+    return display(c);
+#endif
+}
+
+// The fragment's interpolated colour (front or back), the texel applied.
+fn gouraud_color(in: GouraudOut, front: bool) -> vec3<f32> {
 #if TEXTURED
     let t = texel(in.uv);
 #if DOUBLE_SIDED
     if !front {
-        return display(in.back_color * t + in.back_specular);
+        return in.back_color * t + in.back_specular;
     }
 #endif
-    return display(in.color * t + in.specular);
+    return in.color * t + in.specular;
 #else
 #if DOUBLE_SIDED
     if !front {
-        return display(in.back_color);
+        return in.back_color;
     }
 #endif
-    return display(in.color);
+    return in.color;
 #endif
 }
 
@@ -149,7 +166,11 @@ fn fs_phong(in: PhongOut, @builtin(front_facing) front: bool) -> @location(0) ve
         n = -n;
     }
 #endif
+#if PROBE
+    return probe_pixel(in.view_pos, phong_model(in.view_pos, n, tint));
+#else
     return display(phong_model(in.view_pos, n, tint));
+#endif
 }
 
 // The benchmark's floor: the least a rasterizer can do with the scheme's own

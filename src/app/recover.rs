@@ -70,7 +70,8 @@ impl PhongApp {
                     Err(_) => {
                         let mut without = self.scene.clone();
                         without.user = None;
-                        link = crate::scene::link::encode(&crate::scene::state::State::of(&without));
+                        link =
+                            crate::scene::link::encode(&crate::scene::state::State::of(&without));
                         None
                     }
                 }

@@ -12,6 +12,7 @@ use glam::DVec3;
 
 pub mod lobes;
 pub mod names;
+pub mod probe;
 
 pub use lobes::Lobe;
 pub use names::Named;

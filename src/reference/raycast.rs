@@ -153,10 +153,45 @@ pub fn cast(scene: &Scene, width: u32, height: u32) -> Result<HitBuffer, TooMany
     if tests > MAX_RAY_TESTS {
         return Err(TooManyRayTests { tests });
     }
+    let window = Window {
+        x: 0,
+        y: 0,
+        width: width as usize,
+        height: height as usize,
+    };
+    Ok(cast_window(scene, mesh, width, height, window))
+}
+
+/// The surface pixel (`x`, `y`) of a `width`×`height` image sees, if any:
+/// [`cast`] of that one pixel (the probe's). One test per triangle at most,
+/// so never refused.
+pub fn cast_pixel(scene: &Scene, width: u32, height: u32, x: u32, y: u32) -> Option<SurfacePoint> {
+    if x >= width || y >= height {
+        return None;
+    }
+    let window = Window {
+        x: x as usize,
+        y: y as usize,
+        width: 1,
+        height: 1,
+    };
+    cast_window(scene, WorldMesh::from_scene(scene), width, height, window).surface(0)
+}
+
+/// The pixels of the image a cast covers: its hits are this window's, row-major.
+#[derive(Clone, Copy)]
+struct Window {
+    x: usize,
+    y: usize,
+    width: usize,
+    height: usize,
+}
+
+fn cast_window(scene: &Scene, mesh: WorldMesh, width: u32, height: u32, win: Window) -> HitBuffer {
+    let clip_from_world = clip_from_world(scene, width, height);
     let world_from_clip = clip_from_world.inverse();
     let eye = scene.camera.eye.as_dvec3();
-    let w = width as usize;
-    let mut hits: Vec<Option<Hit>> = vec![None; w * height as usize];
+    let mut hits: Vec<Option<Hit>> = vec![None; win.width * win.height];
     let ray_dir = |px: usize, py: usize| -> DVec3 {
         let ndc_x = (px as f64 + 0.5) / width as f64 * 2.0 - 1.0;
         let ndc_y = 1.0 - (py as f64 + 0.5) / height as f64 * 2.0;
@@ -178,12 +213,14 @@ pub fn cast(scene: &Scene, width: u32, height: u32) -> Result<HitBuffer, TooMany
         let Some(f) = footprint(&clip_corners(&mesh, &clip_from_world, t), width, height) else {
             continue;
         };
-        for py in f.y0..=f.y1 {
-            for px in f.x0..=f.x1 {
+        let (x0, x1) = (f.x0.max(win.x), f.x1.min(win.x + win.width - 1));
+        let (y0, y1) = (f.y0.max(win.y), f.y1.min(win.y + win.height - 1));
+        for py in y0..=y1 {
+            for px in x0..=x1 {
                 let Some((tt, u, v)) = intersect(eye, ray_dir(px, py), a, e1, e2) else {
                     continue;
                 };
-                let slot = &mut hits[py * w + px];
+                let slot = &mut hits[(py - win.y) * win.width + (px - win.x)];
                 if slot.is_none_or(|old| tt < old.t) {
                     *slot = Some(Hit {
                         triangle: t,
@@ -195,12 +232,12 @@ pub fn cast(scene: &Scene, width: u32, height: u32) -> Result<HitBuffer, TooMany
             }
         }
     }
-    Ok(HitBuffer {
-        width,
-        height,
+    HitBuffer {
+        width: win.width as u32,
+        height: win.height as u32,
         hits,
         mesh,
-    })
+    }
 }
 
 /// Möller–Trumbore: (t, u, v) of the ray o + t·d against triangle (a, a+e1, a+e2).

@@ -55,6 +55,7 @@ pub fn feature_key(scene: &Scene, program: Program) -> FeatureKey {
         mirrored: scene.mirrored(),
         unclamped: false,
         user,
+        probe: false,
     }
 }
 

@@ -8,6 +8,7 @@ pub mod cost;
 pub mod key;
 pub mod pass;
 pub mod prefetch;
+pub mod probe;
 pub mod readback;
 pub mod renderer;
 pub mod shader;
@@ -89,6 +90,18 @@ pub enum RenderError {
         cost: cost::FrameCost,
         /// The adapter's limit ([`cost::frame_limit`]).
         limit: f64,
+    },
+    /// A probe of a pixel outside the image.
+    #[error("pixel {x},{y} is outside the {width}x{height} image (0,0 is the top left)")]
+    ProbeOutside {
+        /// The pixel's column.
+        x: u32,
+        /// Its row.
+        y: u32,
+        /// The image's width.
+        width: u32,
+        /// Its height.
+        height: u32,
     },
     /// A wait for the GPU ran past its bound.
     #[error("the GPU did not finish within {0:?}")]

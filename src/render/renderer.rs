@@ -74,6 +74,27 @@ struct GpuMesh {
     index_count: u32,
 }
 
+/// Which variant of a scene's pipeline a pass draws with.
+#[derive(Clone, Copy)]
+pub(super) struct Variant {
+    /// The entry points.
+    pub program: Program,
+    /// The colour target's format.
+    pub format: wgpu::TextureFormat,
+    /// Raw intensities, unclamped.
+    pub raw: bool,
+    /// The probe variant.
+    pub probe: bool,
+}
+
+/// A pass's pipelines and mesh, built ([`Renderer::prepare`]).
+pub(super) struct Prepared {
+    key: PipelineKey,
+    /// The double-sided pipeline and the index its triangles start at.
+    both: Option<(PipelineKey, u32)>,
+    mesh: usize,
+}
+
 /// Uniform slots in the renderer's one uniform buffer, each bound through a
 /// dynamic offset: how many differently configured passes one submission
 /// can hold.
@@ -239,7 +260,12 @@ impl Renderer {
 
     /// Refuses a frame whose raster cost ([`crate::render::cost`]) is past
     /// this adapter's limit, before anything is submitted.
-    fn check_work(&mut self, scene: &Scene, width: u32, height: u32) -> Result<(), RenderError> {
+    pub(super) fn check_work(
+        &mut self,
+        scene: &Scene,
+        width: u32,
+        height: u32,
+    ) -> Result<FrameCost, RenderError> {
         let key = CostKey::of(scene, width, height);
         let cost = match &self.cost {
             Some((k, cost)) if k.same(&key) => *cost,
@@ -255,7 +281,7 @@ impl Renderer {
                 limit: self.frame_limit,
             });
         }
-        Ok(())
+        Ok(cost)
     }
 
     /// The most raster cost one frame may have here ([`cost::frame_limit`]).
@@ -389,79 +415,126 @@ impl Renderer {
     ) -> Result<(), RenderError> {
         super::target::check_size(device, target.width, target.height)?;
         self.check_work(scene, target.width, target.height)?;
-        if options.slot >= UNIFORM_SLOTS {
-            return Err(RenderError::NoSuchSlot {
-                slot: options.slot,
-                slots: UNIFORM_SLOTS,
-            });
-        }
-        let uniforms = FrameUniforms::new(scene, target.width as f32 / target.height as f32);
-        let size = std::mem::size_of::<FrameUniforms>() as u64;
-        let offset = slot_offset(options.slot, size, self.alignment);
-        queue.write_buffer(&self.uniforms, offset, bytemuck::bytes_of(&uniforms));
-        let mesh = self.mesh_index(device, queue, scene.mesh(), scene.shading == Shading::Flat)?;
+        let offset = self.write_uniforms(queue, scene, target, options.slot, 0)?;
         let program = if options.floor {
             Program::Floor
         } else {
             Program::Shaded(scene.shading)
         };
-        let mut key = self.pipeline_key(scene, program, target.format);
-        key.features.unclamped = options.raw_intensities;
-        // The file's double-sided materials are the mesh's last triangles,
-        // drawn with culling off, unless the scene makes every face double-sided.
-        let split = (!scene.double_sided)
-            .then(|| scene.mesh().double_sided_start())
-            .filter(|&s| s < scene.mesh().triangle_count());
-        let both = PipelineKey {
-            features: FeatureKey {
-                double_sided: true,
-                ..key.features
-            },
-            ..key
+        let variant = Variant {
+            program,
+            format: target.format,
+            raw: options.raw_intensities,
+            probe: false,
         };
-        if split.is_some() {
-            self.cache.ensure(device, both)?;
-        }
-        self.cache.ensure(device, key)?;
-        let pipeline = self.cache.get(key)?;
-        let mesh = &self.meshes[mesh];
+        let prepared = self.prepare(device, queue, scene, variant)?;
         let mut pass = pass::begin(
             encoder,
             target.color,
             target.depth,
             options.timestamp_writes,
         );
-        pass.set_pipeline(pipeline);
+        if let Some((set, index)) = options.statistics {
+            pass.begin_pipeline_statistics_query(set, index);
+        }
+        self.draw(&mut pass, &prepared, offset)?;
+        if options.statistics.is_some() {
+            pass.end_pipeline_statistics_query();
+        }
+        Ok(())
+    }
+
+    /// Writes `scene`'s uniforms into slot `slot` (below [`UNIFORM_SLOTS`]),
+    /// `probe` as the probe variant's slot; returns the slot's dynamic offset.
+    pub(super) fn write_uniforms(
+        &self,
+        queue: &wgpu::Queue,
+        scene: &Scene,
+        target: &RenderTarget,
+        slot: u32,
+        probe: u32,
+    ) -> Result<u32, RenderError> {
+        if slot >= UNIFORM_SLOTS {
+            return Err(RenderError::NoSuchSlot {
+                slot,
+                slots: UNIFORM_SLOTS,
+            });
+        }
+        let mut uniforms = FrameUniforms::new(scene, target.width as f32 / target.height as f32);
+        uniforms.probe[0] = probe;
+        let size = std::mem::size_of::<FrameUniforms>() as u64;
+        let offset = slot_offset(slot, size, self.alignment);
+        queue.write_buffer(&self.uniforms, offset, bytemuck::bytes_of(&uniforms));
         // Below UNIFORM_SLOTS (checked above), so the offset fits in u32.
-        pass.set_bind_group(0, &self.bind_group, &[offset as u32]);
+        Ok(offset as u32)
+    }
+
+    /// The mesh on the GPU and the pipelines `scene` needs for `variant`, built.
+    pub(super) fn prepare(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        scene: &Scene,
+        variant: Variant,
+    ) -> Result<Prepared, RenderError> {
+        let mesh = self.mesh_index(device, queue, scene.mesh(), scene.shading == Shading::Flat)?;
+        let mut key = self.pipeline_key(scene, variant.program, variant.format);
+        key.features.unclamped = variant.raw;
+        key.features.probe = variant.probe;
+        // The file's double-sided materials are the mesh's last triangles,
+        // drawn with culling off, unless the scene makes every face double-sided.
+        let split = (!scene.double_sided)
+            .then(|| scene.mesh().double_sided_start())
+            .filter(|&s| s < scene.mesh().triangle_count());
+        let both = split.map(|t| {
+            let both = PipelineKey {
+                features: FeatureKey {
+                    double_sided: true,
+                    ..key.features
+                },
+                ..key
+            };
+            // Below the triangle count, so 3·t fits in the u32 index count.
+            (both, 3 * t as u32)
+        });
+        if let Some((both, _)) = both {
+            self.cache.ensure(device, both)?;
+        }
+        self.cache.ensure(device, key)?;
+        Ok(Prepared { key, both, mesh })
+    }
+
+    /// Draws what [`Renderer::prepare`] made ready into `pass`, with the
+    /// uniforms at `offset`.
+    pub(super) fn draw(
+        &self,
+        pass: &mut wgpu::RenderPass<'_>,
+        p: &Prepared,
+        offset: u32,
+    ) -> Result<(), RenderError> {
+        let mesh = &self.meshes[p.mesh];
+        pass.set_pipeline(self.cache.get(p.key)?);
+        pass.set_bind_group(0, &self.bind_group, &[offset]);
         pass.set_vertex_buffer(0, mesh.vertices.slice(..));
-        if key.features.vertex_colors
+        if p.key.features.vertex_colors
             && let Some(colors) = &mesh.colors
         {
             pass.set_vertex_buffer(1, colors.slice(..));
         }
-        if key.features.textured
+        if p.key.features.textured
             && let Some((uvs, group)) = &mesh.textured
         {
             pass.set_vertex_buffer(2, uvs.slice(..));
             pass.set_bind_group(1, group, &[]);
         }
         pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
-        if let Some((set, index)) = options.statistics {
-            pass.begin_pipeline_statistics_query(set, index);
-        }
-        match split {
+        match p.both {
             None => pass.draw_indexed(0..mesh.index_count, 0, 0..1),
-            Some(t) => {
-                // Below the triangle count, so 3·t fits in the u32 index count.
-                let at = 3 * t as u32;
+            Some((both, at)) => {
                 pass.draw_indexed(0..at, 0, 0..1);
                 pass.set_pipeline(self.cache.get(both)?);
                 pass.draw_indexed(at..mesh.index_count, 0, 0..1);
             }
-        }
-        if options.statistics.is_some() {
-            pass.end_pipeline_statistics_query();
         }
         Ok(())
     }

@@ -10,6 +10,11 @@ use crate::scene::Shading;
 pub const LIGHTING_WGSL: &str = include_str!("../../shaders/lighting.wgsl");
 /// The interpolation schemes' entry points.
 pub const SHADING_WGSL: &str = include_str!("../../shaders/shading.wgsl");
+/// The probe variant's slots (`shaders/probe.wgsl`): 8 for the point,
+/// 6 for each light.
+pub const PROBE_SLOTS: u32 = 8 + 6 * MAX_LIGHTS as u32;
+/// The probe variant's recording (feature PROBE).
+pub const PROBE_WGSL: &str = include_str!("../../shaders/probe.wgsl");
 
 /// The most lights one scene can have (the size of `Frame.lights`).
 pub use crate::scene::MAX_LIGHTS;
@@ -50,6 +55,9 @@ pub struct FeatureKey {
     pub unclamped: bool,
     /// The user's own model in place of the lab's (`scene::user_model`).
     pub user: Option<UserKey>,
+    /// The probe variant: the fragment returns one of its intermediates
+    /// (`shaders/probe.wgsl`, `render::probe`), not its colour.
+    pub probe: bool,
 }
 
 /// What a pipeline needs of a user's model: its spliced text (interned,
@@ -168,6 +176,12 @@ pub const FEATURES: &[Feature] = &[
         mark: " raw",
         on: |k| k.unclamped,
     },
+    Feature {
+        define: "PROBE",
+        runtime: Runtime::Static,
+        mark: " probe",
+        on: |k| k.probe,
+    },
 ];
 
 /// The lobe's index in [`Lobe::ALL`] sits in `Frame.counts.z` from this
@@ -209,6 +223,7 @@ impl FeatureKey {
             mirrored: false,
             unclamped: false,
             user: None,
+            probe: false,
         }
     }
 
@@ -329,36 +344,9 @@ fn user_source(user: &UserKey) -> String {
     )
 }
 
-/// The model at one surface point with the user's `shade` per light (what
-/// lighting.wgsl's `phong_parts` is without one). Everything lands in the
-/// untinted part: k_a and k_d already carry the vertex colour.
-const USER_PARTS_WGSL: &str = "
-fn phong_parts(p: vec3<f32>, n_in: vec3<f32>, tint: vec3<f32>) -> Shade {
-    user_set_params();
-    let m = user_Material(frame.ka.rgb * tint, frame.kd.rgb * tint, frame.ks.rgb, frame.params.x);
-    var s = Shade(vec3<f32>(0.0), vec3<f32>(0.0));
-#when AMBIENT
-    s.specular += USER_AMBIENT;
-#endif
-#when POINT_LIGHTS
-    for (var i = 0u; i < POINT_LIGHT_COUNT; i++) {
-        var radiance = frame.lights[i].color.rgb;
-#when ATTENUATION
-        radiance *= attenuation(frame.lights[i].vector.xyz - p);
-#endif
-        let light = user_Light(frame.lights[i].vector.xyz, false, radiance);
-        s.specular += user_shade(p, n_in, vec3<f32>(0.0), light, m);
-    }
-#endif
-#when DIRECTIONAL_LIGHTS
-    for (var i = 0u; i < DIRECTIONAL_LIGHT_COUNT; i++) {
-        let l = frame.lights[POINT_LIGHT_COUNT + i];
-        s.specular += user_shade(p, n_in, vec3<f32>(0.0), user_Light(l.vector.xyz, true, l.color.rgb), m);
-    }
-#endif
-    return s;
-}
-";
+/// The model at one surface point with the user's `shade` per light
+/// (`shaders/user_parts.wgsl`; `USER_AMBIENT` is replaced).
+const USER_PARTS_WGSL: &str = include_str!("../../shaders/user_parts.wgsl");
 
 /// Validates `model` spliced into the lab's shader, in every scheme with a
 /// point and a directional light (what naga checks only from a reachable
@@ -396,7 +384,12 @@ pub fn compose(key: &FeatureKey, mode: Specialization) -> Result<String, ShaderE
         Some(user) => user_source(user),
         None => lobe_source(key, mode),
     };
-    let raw = format!("{LIGHTING_WGSL}\n{model}\n{SHADING_WGSL}");
+    let probe = if key.probe {
+        format!("{PROBE_WGSL}\n{}", key.lobe.cosine().wgsl())
+    } else {
+        String::new()
+    };
+    let raw = format!("{LIGHTING_WGSL}\n{model}\n{SHADING_WGSL}\n{probe}");
     let defines = key.defines();
     let text = preprocess(&raw, |name| defines.contains(&name), mode)?;
     let (points, directionals) = match mode {
@@ -408,7 +401,8 @@ pub fn compose(key: &FeatureKey, mode: Specialization) -> Result<String, ShaderE
     };
     Ok(text
         .replace("POINT_LIGHT_COUNT", &points)
-        .replace("DIRECTIONAL_LIGHT_COUNT", &directionals))
+        .replace("DIRECTIONAL_LIGHT_COUNT", &directionals)
+        .replace("PROBE_SLOTS", &format!("{}u", PROBE_SLOTS)))
 }
 
 /// The seed scene's module, specialized: what most tests and tools validate.

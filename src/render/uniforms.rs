@@ -48,6 +48,8 @@ pub struct FrameUniforms {
     pub lights: [GpuLight; MAX_LIGHTS],
     /// The user's model's parameters, in slot order (`@param`).
     pub user: [[f32; 4]; 2],
+    /// x: the slot the probe variant writes (`render::probe`); 0 elsewhere.
+    pub probe: [u32; 4],
 }
 
 impl FrameUniforms {
@@ -110,6 +112,7 @@ impl FrameUniforms {
             counts: [count[0], count[1], flags, 0],
             lights,
             user: user_params(scene),
+            probe: [0; 4],
         }
     }
 }

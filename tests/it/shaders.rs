@@ -50,6 +50,8 @@ fn reachable_keys() -> Vec<FeatureKey> {
                     // A user's model on one key in eleven: it meets every
                     // program, light count and static feature.
                     user: (bits % 11 == 0).then(user_key),
+                    // The probe variant on one key in thirteen, likewise.
+                    probe: bits % 13 == 0,
                 });
             }
         }
@@ -152,6 +154,36 @@ fn only_a_user_model_s_variant_holds_its_code() {
         !user.contains("fn light_term(") && !user.contains("fn specular_lobe("),
         "{user}"
     );
+}
+
+#[test]
+fn only_the_probe_variant_holds_the_probe_s_code() {
+    // Every scheme, the lab's model and yours: the normal variant names no
+    // probe function or record (only the uniform block's shared `probe`
+    // field, which is layout, not code), and its fragment returns a colour;
+    // the probe variant records and returns a slot.
+    let text = include_str!("../../examples/models/lambert.wgsl");
+    let yours = phong_lab::scene::user_model::UserModel::new("lambert.wgsl", text).unwrap();
+    for &shading in Shading::ALL {
+        for user in [None, Some(yours.choice())] {
+            let mut scene = Scene::seed();
+            scene.shading = shading;
+            scene.user = user;
+            let key = feature_key(&scene, Program::Shaded(shading));
+            let plain = code(&shader::compose(&key, Specialization::Specialized).unwrap());
+            assert!(!plain.contains("probe_"), "{shading:?}: {plain}");
+            let probe = FeatureKey { probe: true, ..key };
+            let src = code(&shader::compose(&probe, Specialization::Specialized).unwrap());
+            assert!(src.contains("var<private> probe_record"), "{shading:?}");
+            assert!(src.contains("return probe_pixel("), "{shading:?}");
+            let glsl = fragment_glsl(&key);
+            assert!(!glsl.contains("probe_"), "{shading:?}: GLSL");
+            assert!(
+                fragment_glsl(&probe).contains("probe_record"),
+                "{shading:?}"
+            );
+        }
+    }
 }
 
 #[test]
@@ -307,6 +339,7 @@ fn frame_uniforms_match_the_wgsl_struct_layout() {
         "counts" => offset_of!(FrameUniforms, counts),
         "lights" => offset_of!(FrameUniforms, lights),
         "user" => offset_of!(FrameUniforms, user),
+        "probe" => offset_of!(FrameUniforms, probe),
         other => panic!("WGSL field {other} has no Rust counterpart"),
     };
     for m in members {
@@ -317,7 +350,7 @@ fn frame_uniforms_match_the_wgsl_struct_layout() {
             "offset of Frame.{name}"
         );
     }
-    assert_eq!(members.len(), 11, "every Rust field has a WGSL one");
+    assert_eq!(members.len(), 12, "every Rust field has a WGSL one");
 
     let (handle, ty) = find("Light");
     let naga::TypeInner::Struct { members, .. } = &ty.inner else {

@@ -11,6 +11,9 @@ use crate::model::{safe_normalize, specular_power};
 /// The panel's line under the picker.
 pub const NOTE: &str = "same n, no conversion: about 4n gives a highlight like Phong's at n";
 
+/// The cosine it raises to n (what the probe shows).
+pub const COSINE: super::Cosine = super::Cosine::NormalHalf;
+
 /// The WGSL mirror.
 pub const WGSL: &str = include_str!("../../../shaders/lobes/blinn.wgsl");
 

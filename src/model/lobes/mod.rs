@@ -45,6 +45,11 @@ macro_rules! lobes {
                 match self { $(Lobe::$variant => $module::NOTE,)+ }
             }
 
+            /// The cosine it raises to n: R·V or N·H.
+            pub fn cosine(self) -> Cosine {
+                match self { $(Lobe::$variant => $module::COSINE,)+ }
+            }
+
             /// The name of the WGSL function its file defines.
             pub fn wgsl_fn(self) -> &'static str {
                 match self { $(Lobe::$variant => concat!("lobe_", stringify!($module)),)+ }
@@ -63,6 +68,64 @@ lobes! {
     PhongNormalized = ("phong-normalized", "Phong, normalized", phong_normalized),
     /// Normalized Blinn-Phong: `(n+8)/8·max(N·H, 0)^n·N·L`.
     BlinnNormalized = ("blinn-normalized", "Blinn-Phong, normalized", blinn_normalized),
+}
+
+/// The cosine a lobe raises to n, and the vector it is taken with: what
+/// the probe shows beside the lobe's factor. Each lobe file declares its
+/// own (`COSINE`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Cosine {
+    /// R·V, `R = reflect(−L, N)` (Phong's).
+    ReflectView,
+    /// N·H, `H = normalize(L + V)` (Blinn-Phong's).
+    NormalHalf,
+}
+
+impl Cosine {
+    /// The vector's name: "R" or "H".
+    pub fn vector_name(self) -> &'static str {
+        match self {
+            Cosine::ReflectView => "R",
+            Cosine::NormalHalf => "H",
+        }
+    }
+
+    /// The cosine's name: "R·V" or "N·H".
+    pub fn name(self) -> &'static str {
+        match self {
+            Cosine::ReflectView => "R·V",
+            Cosine::NormalHalf => "N·H",
+        }
+    }
+
+    /// R or H for unit `n`, `v`, `l` (H is zero for L = −V, as in the lobe files).
+    pub fn vector(self, n: DVec3, v: DVec3, l: DVec3) -> DVec3 {
+        match self {
+            Cosine::ReflectView => super::reflect(-l, n),
+            Cosine::NormalHalf => super::safe_normalize(l + v),
+        }
+    }
+
+    /// R·V or N·H, given [`Cosine::vector`]'s `r`.
+    pub fn value(self, n: DVec3, v: DVec3, r: DVec3) -> f64 {
+        match self {
+            Cosine::ReflectView => r.dot(v),
+            Cosine::NormalHalf => n.dot(r),
+        }
+    }
+
+    /// The WGSL of the same two, for the probe variant:
+    /// `probe_lobe_vector(n, v, l)` and `probe_lobe_cosine(n, v, r)`.
+    pub fn wgsl(self) -> &'static str {
+        match self {
+            Cosine::ReflectView => {
+                "fn probe_lobe_vector(n: vec3<f32>, v: vec3<f32>, l: vec3<f32>) -> vec3<f32> {\n    return reflect(-l, n);\n}\nfn probe_lobe_cosine(n: vec3<f32>, v: vec3<f32>, r: vec3<f32>) -> f32 {\n    return dot(r, v);\n}\n"
+            }
+            Cosine::NormalHalf => {
+                "fn probe_lobe_vector(n: vec3<f32>, v: vec3<f32>, l: vec3<f32>) -> vec3<f32> {\n    return safe_normalize(l + v);\n}\nfn probe_lobe_cosine(n: vec3<f32>, v: vec3<f32>, r: vec3<f32>) -> f32 {\n    return dot(n, r);\n}\n"
+            }
+        }
+    }
 }
 
 /// The most lobes the uber shader's runtime switch holds (four bits of

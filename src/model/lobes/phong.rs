@@ -9,6 +9,9 @@ use crate::model::{reflect, specular_power};
 /// The panel's line under the picker.
 pub const NOTE: &str = "";
 
+/// The cosine it raises to n (what the probe shows).
+pub const COSINE: super::Cosine = super::Cosine::ReflectView;
+
 /// The WGSL mirror.
 pub const WGSL: &str = include_str!("../../../shaders/lobes/phong.wgsl");
 
