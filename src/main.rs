@@ -41,6 +41,10 @@ fn main() -> ExitCode {
         Some(Command::Link(args)) => phong_lab::cli::link_text(&args)
             .map(|text| print!("{text}"))
             .map_err(anyhow::Error::from),
+        Some(Command::Probe(args)) => GpuContext::headless()
+            .map_err(anyhow::Error::from)
+            .and_then(|ctx| Ok(phong_lab::cli::probe_text(&ctx, &args)?))
+            .map(|text| print!("{text}")),
         Some(Command::Grade(args)) => match grade(&args) {
             Ok(true) => Ok(()),
             Ok(false) => return ExitCode::FAILURE,

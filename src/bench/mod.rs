@@ -7,6 +7,7 @@
 pub mod csv;
 pub mod grade;
 pub mod picks;
+pub mod probe;
 pub mod plot;
 pub mod sweep;
 pub mod timing;

@@ -8,9 +8,11 @@
 use std::path::PathBuf;
 
 mod grade;
+mod probe;
 mod values;
 
 pub use grade::{GradeArgs, grade_text, read_model};
+pub use probe::{ProbeArgs, probe_text};
 
 pub use values::{
     parse_attenuation, parse_coefficient, parse_light, parse_position, parse_segments,
@@ -70,6 +72,9 @@ pub enum CliError {
     /// Grading failed on the GPU side.
     #[error("grade: {0}")]
     Grade(#[from] crate::bench::grade::GradeError),
+    /// The probe's passes failed or were refused (--pixel outside the image, too costly).
+    #[error("probe: {0}")]
+    Probe(#[from] crate::render::RenderError),
     /// A `--param` that the model doesn't declare, or out of its range.
     #[error("--param {0}")]
     Param(String),
@@ -170,6 +175,9 @@ pub enum Command {
     /// Grade your own model file against a built-in model on the seed and
     /// every hard case; exit status 0 only if it passes.
     Grade(GradeArgs),
+    /// Show one pixel's computation step by step: the GPU's values beside
+    /// the f64 model's.
+    Probe(ProbeArgs),
 }
 
 /// `phong-lab link`'s flags.

@@ -106,3 +106,16 @@ pub fn parse_size(s: &str) -> Result<(u32, u32), ValueError> {
     let (w, h) = (side(w)?, side(h)?);
     limits::image(w, h).map_err(ValueError::from)
 }
+
+/// X,Y: a pixel's column and row, whole numbers (checked against the image by the probe).
+pub fn parse_pixel(s: &str) -> Result<(u32, u32), ValueError> {
+    let bad = || {
+        ValueError::Malformed(format!(
+            "expected X,Y such as 320,240 (0,0 is the top left), got '{}'",
+            crate::scene::quote::quote(s)
+        ))
+    };
+    let (x, y) = s.split_once(',').ok_or_else(bad)?;
+    let whole = |t: &str| t.trim().parse::<u32>().map_err(|_| bad());
+    Ok((whole(x)?, whole(y)?))
+}

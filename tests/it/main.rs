@@ -22,6 +22,7 @@ mod lights;
 mod link;
 mod lost;
 mod messages;
+mod probe;
 mod panel;
 mod reference;
 mod shaders;

@@ -1,0 +1,158 @@
+//! The pixel probe (`bench::probe`, `render::probe`): the GPU's steps at one
+//! pixel beside the f64 model's, against independent expectations and the
+//! rendered frame.
+
+use crate::common;
+use phong_lab::bench::probe::{Probe, probe};
+use phong_lab::render::Renderer;
+use phong_lab::scene::{Scene, Shading, hard_cases};
+
+const SIZE: (u32, u32) = (640, 480);
+
+fn probe_of(scene: &Scene, pixel: (u32, u32)) -> Probe {
+    let ctx = common::gpu();
+    let mut r = Renderer::new(&ctx.device);
+    probe(ctx, &mut r, scene, SIZE, pixel).unwrap()
+}
+
+/// A plane whose normal is +z, lit by a directional light 30° above its
+/// horizon: N·L = sin 30° = 1/2, whatever the model does. The light's
+/// vector is f32 (each component rounded, 6e-8 relative), and the GPU's
+/// dot product of two f32 unit vectors adds a few ulps: 1e-6 covers both.
+#[test]
+fn n_dot_l_on_a_plane_at_a_known_angle_is_its_cosine() {
+    for &shading in Shading::ALL {
+        let mut scene = hard_cases::grazing(30.0);
+        scene.shading = shading;
+        let p = probe_of(&scene, (SIZE.0 / 2, SIZE.1 / 2));
+        let r = p.reference.as_ref().expect("the plane fills the centre");
+        let want = 0.5;
+        assert!((r.steps.lights[0].n_dot_l - want).abs() < 1e-6, "{shading:?}: f64 {r:?}");
+        let g = p.gpu.as_ref().expect("the GPU drew the centre");
+        // Under Gouraud the fragment interpolates colours: its N·L is the vertices'.
+        if shading != Shading::Gouraud {
+            assert!((g.lights[0].n_dot_l[0] - want).abs() < 1e-6, "{shading:?}: GPU {g:?}");
+            assert!((g.lights[0].n_dot_l[1] - want).abs() < 1e-6);
+        }
+    }
+}
+
+/// Pixels of the seed the torus covers, away from its silhouette (a
+/// silhouette pixel may be covered by the GPU and missed by the f64 ray, or
+/// the reverse): every 5×5 neighbourhood covered, on a coarse grid, 8 of them.
+fn seed_pixels() -> Vec<(u32, u32)> {
+    let image = common::render_rgba8(common::gpu(), &Scene::seed(), SIZE.0, SIZE.1);
+    let covered = |x: u32, y: u32| image.get_pixel(x, y).0[3] == 255;
+    let mut out = Vec::new();
+    for y in (20..SIZE.1 - 20).step_by(41) {
+        for x in (20..SIZE.0 - 20).step_by(53) {
+            if (x - 2..=x + 2).all(|a| (y - 2..=y + 2).all(|b| covered(a, b))) {
+                out.push((x, y));
+            }
+        }
+    }
+    assert!(out.len() >= 8, "{out:?}");
+    out.into_iter().step_by(3).take(8).collect()
+}
+
+/// The probe's 8-bit value is what the frame wrote at that pixel, on
+/// lavapipe exactly (the probe draws the same triangles with the same
+/// rasterization, scissored to the pixel), and within 1 level of the f64
+/// model (the seed's bound).
+#[test]
+fn the_probe_s_8_bit_value_is_the_rendered_pixel_in_every_scheme() {
+    let ctx = common::gpu();
+    for &shading in Shading::ALL {
+        let mut scene = Scene::seed();
+        scene.shading = shading;
+        let image = common::render_rgba8(ctx, &scene, SIZE.0, SIZE.1);
+        for (x, y) in seed_pixels() {
+            let p = probe_of(&scene, (x, y));
+            let g = p.gpu.as_ref().unwrap_or_else(|| panic!("{shading:?} {x},{y}: not covered"));
+            let px = image.get_pixel(x, y).0;
+            assert_eq!(g.levels, [px[0], px[1], px[2]], "{shading:?} at {x},{y}");
+            let r = p.reference.as_ref().unwrap();
+            for k in 0..3 {
+                let d = (g.levels[k] as i32 - r.levels[k] as i32).abs();
+                assert!(d <= 1, "{shading:?} at {x},{y}: GPU {:?}, f64 {:?}", g.levels, r.levels);
+            }
+        }
+    }
+}
+
+/// Under Gouraud, the vertices' colours weighted by the pixel's
+/// barycentrics give the pixel: within 1 level of what the GPU wrote (the
+/// GPU interpolates f32 colours perspective-correctly, the weights are the
+/// f64 ray's).
+#[test]
+fn gouraud_s_barycentrics_reproduce_the_pixel_from_its_vertex_colours() {
+    let ctx = common::gpu();
+    let mut scene = Scene::seed();
+    scene.shading = Shading::Gouraud;
+    let image = common::render_rgba8(ctx, &scene, SIZE.0, SIZE.1);
+    for (x, y) in seed_pixels() {
+        let p = probe_of(&scene, (x, y));
+        let vs = p.vertices.as_ref().expect("Gouraud reports the triangle");
+        let weights: f64 = vs.iter().map(|v| v.weight).sum();
+        assert!((weights - 1.0).abs() < 1e-9, "barycentrics sum to {weights}");
+        let px = image.get_pixel(x, y).0;
+        for k in 0..3 {
+            let c: f64 = vs.iter().map(|v| v.color[k] * v.weight).sum();
+            let level = (c.clamp(0.0, 1.0) * 255.0).round() as i32;
+            assert!((level - px[k] as i32).abs() <= 1, "{x},{y}: {level} vs {}", px[k]);
+        }
+    }
+}
+
+/// Every step the GPU records agrees with the f64 model's on the seed
+/// under Phong: vectors within 1e-5 (f32 arithmetic on view-space values of
+/// magnitude ~25, turned back to world space), terms within half a level.
+#[test]
+fn the_gpu_s_steps_match_the_f64_model_s_on_the_seed() {
+    let mut scene = Scene::seed();
+    scene.shading = Shading::Phong;
+    for (x, y) in seed_pixels() {
+        let p = probe_of(&scene, (x, y));
+        let (g, r) = (p.gpu.unwrap(), p.reference.unwrap());
+        let close = |a: [f64; 3], b: glam::DVec3, tol: f64, what: &str| {
+            let d = (glam::DVec3::from_array(a) - b).abs().max_element();
+            assert!(d < tol, "{x},{y} {what}: {a:?} vs {b}");
+        };
+        let s = &r.steps;
+        close(g.normal, s.normal, 1e-5, "N");
+        close(g.v, s.v, 1e-5, "V");
+        let (gl, sl) = (&g.lights[0], &s.lights[0]);
+        close(gl.l, sl.l, 1e-5, "L");
+        close(gl.lobe_vector, sl.lobe_vector, 1e-5, "R");
+        close(gl.diffuse, sl.diffuse, 0.5 / 255.0, "diffuse");
+        close(gl.specular, sl.specular, 0.5 / 255.0, "specular");
+        assert!((gl.n_dot_l[0] - sl.n_dot_l).abs() < 1e-5, "{x},{y} N·L");
+        assert!((gl.cosine[0] - sl.cosine).abs() < 1e-5, "{x},{y} R·V");
+    }
+}
+
+#[test]
+fn a_pixel_outside_the_image_or_uncovered_says_so() {
+    let out = common::phong_lab(&["probe", "--pixel", "640,10"]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success());
+    assert!(stderr.contains("pixel 640,10 is outside the 640x480 image"), "{stderr}");
+    let out = common::phong_lab(&["probe", "--pixel", "3;4"]);
+    assert!(String::from_utf8_lossy(&out.stderr).contains("expected X,Y"));
+    // The torus's hole: nothing there, on the GPU or in f64.
+    let out = common::phong_lab(&["probe", "--pixel", "320,240"]);
+    assert!(out.status.success());
+    assert!(String::from_utf8_lossy(&out.stdout).contains("no surface at this pixel"));
+}
+
+#[test]
+fn the_json_report_has_both_sides() {
+    let out = common::phong_lab(&["probe", "--pixel", "250,150", "--json", "--shading", "gouraud"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["shading"], "gouraud");
+    assert_eq!(v["cosine"], "R·V");
+    assert_eq!(v["gpu"]["levels"], v["reference"]["levels"], "{v}");
+    assert_eq!(v["vertices"].as_array().map(Vec::len), Some(3));
+    assert!(v["reference"]["steps"]["lights"][0]["n_dot_l"].is_array());
+}
