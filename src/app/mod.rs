@@ -11,6 +11,7 @@ pub mod measure;
 mod models;
 pub mod panel;
 pub mod picture;
+pub mod probe;
 mod recover;
 mod share;
 #[cfg(target_arch = "wasm32")]
@@ -138,6 +139,8 @@ pub struct PhongApp {
     file_paths: std::collections::HashMap<u64, std::path::PathBuf>,
     /// When the model editor's text last changed, until it is compiled.
     editor_edit_at: Option<Instant>,
+    /// The pixel probe's request, the probe under way, and what it probed.
+    probes: probe::ProbeState,
     /// Your model's file, watched (`view --model`), and its path (the
     /// lost-device restart opens it again).
     #[cfg(not(target_arch = "wasm32"))]
@@ -275,6 +278,7 @@ impl PhongApp {
             #[cfg(not(target_arch = "wasm32"))]
             model_save: None,
             editor_edit_at: None,
+            probes: probe::ProbeState::default(),
             #[cfg(not(target_arch = "wasm32"))]
             model_watch: None,
             #[cfg(not(target_arch = "wasm32"))]
@@ -528,6 +532,7 @@ impl PhongApp {
         let height = (rect.height() * ppp).floor() as u32;
         let response = ui.allocate_rect(rect, egui::Sense::click_and_drag());
         self.viewport_input(ui, &response, rect);
+        self.probe_input(ui, &response, rect);
         // A minimized or 0×0 window has nothing to draw into: skip the frame.
         if width == 0 || height == 0 {
             return None;
@@ -536,6 +541,7 @@ impl PhongApp {
         if let Err(e) = self.draw_all(ui.ctx(), rs, width, height) {
             self.readout.error = Some(e.to_string());
         }
+        self.update_probe(ui.ctx(), rs, (width, height));
         if let Some(destination) = self.picture_requested.take() {
             self.start_picture(rs, destination);
         }
@@ -545,6 +551,14 @@ impl PhongApp {
         let image_rect =
             egui::Rect::from_min_size(rect.min, egui::vec2(width as f32, height as f32) / ppp);
         self.paint(ui.painter(), image_rect);
+        self.paint_probe(ui.painter(), image_rect);
+        // Where the picture is, for the tests and the browser's hook (as the panel's widgets).
+        ui.ctx().data_mut(|d| {
+            d.insert_temp(
+                egui::Id::unique(("phong-lab widget", "viewport")),
+                image_rect,
+            )
+        });
         Some(image_rect)
     }
 

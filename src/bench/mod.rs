@@ -7,8 +7,8 @@
 pub mod csv;
 pub mod grade;
 pub mod picks;
-pub mod probe;
 pub mod plot;
+pub mod probe;
 pub mod sweep;
 pub mod timing;
 pub mod variants;

@@ -10,8 +10,8 @@
 use glam::{DMat4, DVec3, Vec4Swizzles as _};
 use serde::Serialize;
 
-use crate::model::probe::{self, LightSteps, Steps};
 use crate::model::NormalHandling;
+use crate::model::probe::{self, LightSteps, Steps};
 use crate::reference::raycast::{self, SurfacePoint};
 use crate::render::probe::{GpuProbe, LightSlot, Slot};
 use crate::render::{GpuContext, RenderError, Renderer};
@@ -151,7 +151,9 @@ pub fn compare(scene: &Scene, size: (u32, u32), pixel: (u32, u32), record: &GpuP
         face_normal: surface
             .filter(|_| scene.shading == Shading::Flat)
             .map(|s| s.face_normal.to_array()),
-        lights: (0..scene.lights.len()).map(|j| light_label(scene, j)).collect(),
+        lights: (0..scene.lights.len())
+            .map(|j| light_label(scene, j))
+            .collect(),
     }
 }
 
@@ -162,7 +164,11 @@ fn shader_index(scene: &Scene, j: usize) -> usize {
     match kind {
         LightKind::Point => before(LightKind::Point),
         LightKind::Directional => {
-            scene.lights.iter().filter(|l| l.kind == LightKind::Point).count()
+            scene
+                .lights
+                .iter()
+                .filter(|l| l.kind == LightKind::Point)
+                .count()
                 + before(LightKind::Directional)
         }
     }
@@ -170,7 +176,11 @@ fn shader_index(scene: &Scene, j: usize) -> usize {
 
 fn gpu_steps(scene: &Scene, size: (u32, u32), r: &GpuProbe) -> GpuSteps {
     let aspect = size.0 as f32 / size.1 as f32;
-    let world_from_view: DMat4 = scene.transforms(aspect).view_from_world.as_dmat4().inverse();
+    let world_from_view: DMat4 = scene
+        .transforms(aspect)
+        .view_from_world
+        .as_dmat4()
+        .inverse();
     let v3 = |v: [f32; 4]| glam::Vec4::from_array(v).xyz().as_dvec3();
     let point = |s: Slot| world_from_view.transform_point3(v3(r.get(s))).to_array();
     let dir = |v: [f32; 4]| world_from_view.transform_vector3(v3(v)).to_array();
@@ -178,7 +188,10 @@ fn gpu_steps(scene: &Scene, size: (u32, u32), r: &GpuProbe) -> GpuSteps {
     let lights = (0..scene.lights.len().min(crate::scene::MAX_LIGHTS))
         .map(|j| {
             let i = shader_index(scene, j);
-            let (lobe, dots) = (r.light(i, LightSlot::LobeVector), r.light(i, LightSlot::Dots));
+            let (lobe, dots) = (
+                r.light(i, LightSlot::LobeVector),
+                r.light(i, LightSlot::Dots),
+            );
             GpuLight {
                 l: dir(r.light(i, LightSlot::L)),
                 lobe_vector: dir(lobe),
@@ -214,11 +227,18 @@ fn reference(scene: &Scene, s: &SurfacePoint) -> ReferenceSteps {
         Shading::Flat => s.face_normal,
         Shading::Gouraud | Shading::Phong => s.normal,
     };
-    let steps = probe::steps(s.position, normal, s.tint, &m, &l, NormalHandling::Renormalize);
+    let steps = probe::steps(
+        s.position,
+        normal,
+        s.tint,
+        &m,
+        &l,
+        NormalHandling::Renormalize,
+    );
     let sum = match scene.shading {
-        Shading::Gouraud => vertex_colors(scene, s)
-            .iter()
-            .fold(DVec3::ZERO, |a, v| a + DVec3::from_array(v.color) * v.weight),
+        Shading::Gouraud => vertex_colors(scene, s).iter().fold(DVec3::ZERO, |a, v| {
+            a + DVec3::from_array(v.color) * v.weight
+        }),
         Shading::Flat | Shading::Phong => steps.sum,
     };
     let display = crate::model::display(sum);
@@ -237,7 +257,14 @@ fn vertex_colors(scene: &Scene, s: &SurfacePoint) -> [VertexColor; 3] {
     let weights = s.bary.to_array();
     std::array::from_fn(|k| {
         let (p, n) = s.vertices[k];
-        let c = crate::model::phong_tinted(p, n, s.vertex_tints[k], &m, &l, NormalHandling::Renormalize);
+        let c = crate::model::phong_tinted(
+            p,
+            n,
+            s.vertex_tints[k],
+            &m,
+            &l,
+            NormalHandling::Renormalize,
+        );
         VertexColor {
             position: p.to_array(),
             normal: n.to_array(),
@@ -299,9 +326,21 @@ fn light_label(scene: &Scene, j: usize) -> String {
     let l = &scene.lights[j];
     let v = l.vector;
     match l.kind {
-        LightKind::Point => format!("light {} (point at {:.4}, {:.4}, {:.4})", j + 1, v.x, v.y, v.z),
+        LightKind::Point => format!(
+            "light {} (point at {:.4}, {:.4}, {:.4})",
+            j + 1,
+            v.x,
+            v.y,
+            v.z
+        ),
         LightKind::Directional => {
-            format!("light {} (directional, towards {:.4}, {:.4}, {:.4})", j + 1, v.x, v.y, v.z)
+            format!(
+                "light {} (directional, towards {:.4}, {:.4}, {:.4})",
+                j + 1,
+                v.x,
+                v.y,
+                v.z
+            )
         }
     }
 }
@@ -315,89 +354,159 @@ fn v3(v: [f64; 3]) -> String {
     format!("({:+.6}, {:+.6}, {:+.6})", v[0], v[1], v[2])
 }
 
-impl Probe {
-    /// The table `phong-lab probe` prints: each step, the GPU's value, the
-    /// f64 model's and their largest difference (colours also in 8-bit levels).
-    pub fn text(&self) -> String {
-        let mut out = format!(
-            "pixel {},{} of {}x{}: {} scheme, {} lobe ({}); GPU (f32) beside the f64 model, world space\n",
-            self.pixel[0], self.pixel[1], self.size[0], self.size[1], self.shading.name(), self.lobe, self.cosine
+/// One step of the report: its name, the GPU's value, the f64 model's and
+/// their largest difference, as text. A light's heading has empty values.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Row {
+    /// The step ("N·L -> clamped"); indented under its light.
+    pub name: String,
+    /// The GPU's value.
+    pub gpu: String,
+    /// The f64 model's.
+    pub reference: String,
+    /// The largest difference (colours in 8-bit levels).
+    pub diff: String,
+}
+
+/// The rows of one report, built in order.
+struct Rows(Vec<Row>);
+
+impl Rows {
+    fn push(&mut self, name: &str, gpu: String, reference: String, diff: String) {
+        self.0.push(Row {
+            name: name.to_string(),
+            gpu,
+            reference,
+            diff,
+        });
+    }
+    fn vector(&mut self, name: &str, a: [f64; 3], b: DVec3) {
+        self.push(name, v3(a), v3(b.to_array()), format!("{:.2e}", diff(a, b)));
+    }
+    fn colour(&mut self, name: &str, a: [f64; 3], b: DVec3) {
+        self.push(
+            name,
+            v3(a),
+            v3(b.to_array()),
+            format!("{:.3} levels", diff(a, b) * 255.0),
         );
+    }
+    fn scalar(&mut self, name: &str, a: f64, b: f64) {
+        self.push(
+            name,
+            format!("{a:.6e}"),
+            format!("{b:.6e}"),
+            format!("{:.2e}", (a - b).abs()),
+        );
+    }
+    fn clamped(&mut self, name: &str, a: [f64; 2], b: [f64; 2]) {
+        let pair = |a: [f64; 2]| format!("{:+.6} -> {:.6}", a[0], a[1]);
+        self.push(
+            name,
+            pair(a),
+            pair(b),
+            format!("{:.2e}", (a[0] - b[0]).abs()),
+        );
+    }
+}
+
+impl Probe {
+    /// The steps, GPU beside f64, in the model's order; empty where the
+    /// pixel shows a surface to one side only (see [`Probe::text`]).
+    pub fn rows(&self) -> Vec<Row> {
+        let mut rows = Rows(Vec::new());
         let (Some(g), Some(r)) = (&self.gpu, &self.reference) else {
-            out.push_str(match (&self.gpu, &self.reference) {
-                (None, None) => "no surface at this pixel\n",
-                (Some(_), None) => "the GPU drew a surface here, the ray-cast found none (a silhouette pixel)\n",
-                _ => "the ray-cast found a surface here, the GPU drew none (a silhouette pixel)\n",
-            });
-            return out;
+            return rows.0;
         };
         let s = &r.steps;
-        let mut row = |name: &str, gpu: String, f64v: String, d: String| {
-            out.push_str(&format!("{name:<24} {gpu:<44} {f64v:<44} {d}\n"));
-        };
-        row("", "GPU".into(), "f64".into(), "largest difference".into());
-        let vrow = |row: &mut dyn FnMut(&str, String, String, String), name: &str, a: [f64; 3], b: DVec3| {
-            row(name, v3(a), v3(b.to_array()), format!("{:.2e}", diff(a, b)));
-        };
-        let crow = |row: &mut dyn FnMut(&str, String, String, String), name: &str, a: [f64; 3], b: DVec3| {
-            row(name, v3(a), v3(b.to_array()), format!("{:.3} levels", diff(a, b) * 255.0));
-        };
-        let gouraud = self.shading == Shading::Gouraud;
-        vrow(&mut row, "surface point", g.point, s.point);
-        if !gouraud {
-            vrow(&mut row, "normal as it arrived", g.normal_in, s.normal_in);
-            row(
-                "  its length",
-                format!("{:.6}", g.normal_length),
-                format!("{:.6}", s.normal_in.length()),
-                format!("{:.2e}", (g.normal_length - s.normal_in.length()).abs()),
-            );
-            vrow(&mut row, "N (renormalized)", g.normal, s.normal);
-            vrow(&mut row, "V", g.v, s.v);
-            crow(&mut row, "tint", g.tint, s.tint);
-            crow(&mut row, "ambient I_a·k_a", g.ambient, s.ambient);
+        rows.vector("surface point", g.point, s.point);
+        if self.shading != Shading::Gouraud {
+            rows.vector("normal as it arrived", g.normal_in, s.normal_in);
+            rows.scalar("  its length", g.normal_length, s.normal_in.length());
+            rows.vector("N (renormalized)", g.normal, s.normal);
+            rows.vector("V", g.v, s.v);
+            rows.colour("tint", g.tint, s.tint);
+            rows.colour("ambient I_a·k_a", g.ambient, s.ambient);
             for (j, (gl, sl)) in g.lights.iter().zip(&s.lights).enumerate() {
-                row(&self.lights[j], String::new(), String::new(), String::new());
-                vrow(&mut row, "  L", gl.l, sl.l);
-                vrow(&mut row, &format!("  {}", &self.cosine[..1]), gl.lobe_vector, sl.lobe_vector);
-                let pair = |a: [f64; 2]| format!("{:+.6} → {:.6}", a[0], a[1]);
-                row(
-                    "  N·L → clamped",
-                    pair(gl.n_dot_l),
-                    pair([sl.n_dot_l, sl.n_dot_l.max(0.0)]),
-                    format!("{:.2e}", (gl.n_dot_l[0] - sl.n_dot_l).abs()),
+                rows.push(&self.lights[j], String::new(), String::new(), String::new());
+                rows.vector("  L", gl.l, sl.l);
+                rows.vector(
+                    &format!("  {}", &self.cosine[..1]),
+                    gl.lobe_vector,
+                    sl.lobe_vector,
                 );
-                row(
-                    &format!("  {} → clamped", self.cosine),
-                    pair(gl.cosine),
-                    pair([sl.cosine, sl.cosine.clamp(0.0, 1.0)]),
-                    format!("{:.2e}", (gl.cosine[0] - sl.cosine).abs()),
+                rows.clamped(
+                    "  N·L -> clamped",
+                    gl.n_dot_l,
+                    [sl.n_dot_l, sl.n_dot_l.max(0.0)],
                 );
-                row(
-                    "  cosine^n",
-                    format!("{:.6e}", gl.power),
-                    format!("{:.6e}", sl.power),
-                    format!("{:.2e}", (gl.power - sl.power).abs()),
-                );
-                crow(&mut row, "  I_p (attenuated)", gl.radiance, sl.radiance);
-                crow(&mut row, "  diffuse", gl.diffuse, sl.diffuse);
-                crow(&mut row, "  specular", gl.specular, sl.specular);
+                let c = [sl.cosine, sl.cosine.clamp(0.0, 1.0)];
+                rows.clamped(&format!("  {} -> clamped", self.cosine), gl.cosine, c);
+                rows.scalar("  cosine^n", gl.power, sl.power);
+                rows.colour("  I_p (attenuated)", gl.radiance, sl.radiance);
+                rows.colour("  diffuse", gl.diffuse, sl.diffuse);
+                rows.colour("  specular", gl.specular, sl.specular);
             }
         }
-        let sum = DVec3::from_array(r.sum);
-        crow(&mut row, "sum", g.sum, sum);
-        crow(&mut row, "clamped", g.display, DVec3::from_array(r.display));
+        rows.colour("sum", g.sum, DVec3::from_array(r.sum));
+        rows.colour("clamped", g.display, DVec3::from_array(r.display));
         let lv = |l: [u8; 3]| format!("({}, {}, {})", l[0], l[1], l[2]);
-        let worst = (0..3)
-            .map(|k| (g.levels[k] as i32 - r.levels[k] as i32).abs())
-            .max()
-            .unwrap_or(0);
-        row("8-bit value written", lv(g.levels), lv(r.levels), format!("{worst} levels"));
+        rows.push(
+            "8-bit value written",
+            lv(g.levels),
+            lv(r.levels),
+            format!("{} levels", self.level_diff()),
+        );
+        rows.0
+    }
+
+    /// The largest difference of the 8-bit values, GPU against f64 (0 where either is missing).
+    pub fn level_diff(&self) -> i32 {
+        match (&self.gpu, &self.reference) {
+            (Some(g), Some(r)) => (0..3)
+                .map(|k| (g.levels[k] as i32 - r.levels[k] as i32).abs())
+                .max()
+                .unwrap_or(0),
+            _ => 0,
+        }
+    }
+
+    /// The first line: the pixel, the scheme and the lobe.
+    pub fn heading(&self) -> String {
+        format!(
+            "pixel {},{} of {}x{}: {} scheme, {} lobe ({}); GPU (f32) beside the f64 model, world space",
+            self.pixel[0],
+            self.pixel[1],
+            self.size[0],
+            self.size[1],
+            self.shading.name(),
+            self.lobe,
+            self.cosine
+        )
+    }
+
+    /// Why there are no rows, where there are none.
+    pub fn missing(&self) -> Option<&'static str> {
+        match (&self.gpu, &self.reference) {
+            (Some(_), Some(_)) => None,
+            (None, None) => Some("no surface at this pixel"),
+            (Some(_), None) => {
+                Some("the GPU drew a surface here, the ray-cast found none (a silhouette pixel)")
+            }
+            (None, Some(_)) => {
+                Some("the ray-cast found a surface here, the GPU drew none (a silhouette pixel)")
+            }
+        }
+    }
+
+    /// The lines after the table: Gouraud's vertices, Flat's face normal.
+    pub fn notes(&self) -> Vec<String> {
+        let mut out = Vec::new();
         if let Some(vs) = &self.vertices {
-            out.push_str("Gouraud: the model ran at the triangle's vertices (f64), and the pixel interpolates them:\n");
+            out.push("Gouraud: the model ran at the triangle's vertices (f64), and the pixel interpolates them:".into());
             for (k, v) in vs.iter().enumerate() {
-                out.push_str(&format!(
-                    "  vertex {}: at {}, normal {}, colour {}, weight {:.6}\n",
+                out.push(format!(
+                    "  vertex {}: at {}, normal {}, colour {}, weight {:.6}",
                     k + 1,
                     v3(v.position),
                     v3(v.normal),
@@ -407,7 +516,30 @@ impl Probe {
             }
         }
         if let Some(n) = self.face_normal {
-            out.push_str(&format!("Flat: the face normal is {}\n", v3(n)));
+            out.push(format!("Flat: the face normal is {}", v3(n)));
+        }
+        out
+    }
+
+    /// The table `phong-lab probe` prints: [`Probe::rows`] between the heading and the notes.
+    pub fn text(&self) -> String {
+        let mut out = self.heading() + "\n";
+        if let Some(why) = self.missing() {
+            return out + why + "\n";
+        }
+        let line = |n: &str, g: &str, r: &str, d: &str| {
+            format!("{n:<24} {g:<44} {r:<44} {d}")
+                .trim_end()
+                .to_string()
+                + "\n"
+        };
+        out.push_str(&line("", "GPU", "f64", "largest difference"));
+        for r in self.rows() {
+            out.push_str(&line(&r.name, &r.gpu, &r.reference, &r.diff));
+        }
+        for n in self.notes() {
+            out.push_str(&n);
+            out.push('\n');
         }
         out
     }

@@ -104,7 +104,7 @@ fn record(bytes: &[u8]) -> GpuProbe {
             let at = k * SLOT_STRIDE as usize;
             bytes
                 .get(at..at + 16)
-                .map_or([f32::NAN; 4], |b| bytemuck::pod_read_unaligned(b))
+                .map_or([f32::NAN; 4], bytemuck::pod_read_unaligned)
         })
         .collect();
     GpuProbe { slots }

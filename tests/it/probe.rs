@@ -27,11 +27,17 @@ fn n_dot_l_on_a_plane_at_a_known_angle_is_its_cosine() {
         let p = probe_of(&scene, (SIZE.0 / 2, SIZE.1 / 2));
         let r = p.reference.as_ref().expect("the plane fills the centre");
         let want = 0.5;
-        assert!((r.steps.lights[0].n_dot_l - want).abs() < 1e-6, "{shading:?}: f64 {r:?}");
+        assert!(
+            (r.steps.lights[0].n_dot_l - want).abs() < 1e-6,
+            "{shading:?}: f64 {r:?}"
+        );
         let g = p.gpu.as_ref().expect("the GPU drew the centre");
         // Under Gouraud the fragment interpolates colours: its N·L is the vertices'.
         if shading != Shading::Gouraud {
-            assert!((g.lights[0].n_dot_l[0] - want).abs() < 1e-6, "{shading:?}: GPU {g:?}");
+            assert!(
+                (g.lights[0].n_dot_l[0] - want).abs() < 1e-6,
+                "{shading:?}: GPU {g:?}"
+            );
             assert!((g.lights[0].n_dot_l[1] - want).abs() < 1e-6);
         }
     }
@@ -68,13 +74,21 @@ fn the_probe_s_8_bit_value_is_the_rendered_pixel_in_every_scheme() {
         let image = common::render_rgba8(ctx, &scene, SIZE.0, SIZE.1);
         for (x, y) in seed_pixels() {
             let p = probe_of(&scene, (x, y));
-            let g = p.gpu.as_ref().unwrap_or_else(|| panic!("{shading:?} {x},{y}: not covered"));
+            let g = p
+                .gpu
+                .as_ref()
+                .unwrap_or_else(|| panic!("{shading:?} {x},{y}: not covered"));
             let px = image.get_pixel(x, y).0;
             assert_eq!(g.levels, [px[0], px[1], px[2]], "{shading:?} at {x},{y}");
             let r = p.reference.as_ref().unwrap();
             for k in 0..3 {
                 let d = (g.levels[k] as i32 - r.levels[k] as i32).abs();
-                assert!(d <= 1, "{shading:?} at {x},{y}: GPU {:?}, f64 {:?}", g.levels, r.levels);
+                assert!(
+                    d <= 1,
+                    "{shading:?} at {x},{y}: GPU {:?}, f64 {:?}",
+                    g.levels,
+                    r.levels
+                );
             }
         }
     }
@@ -94,12 +108,18 @@ fn gouraud_s_barycentrics_reproduce_the_pixel_from_its_vertex_colours() {
         let p = probe_of(&scene, (x, y));
         let vs = p.vertices.as_ref().expect("Gouraud reports the triangle");
         let weights: f64 = vs.iter().map(|v| v.weight).sum();
-        assert!((weights - 1.0).abs() < 1e-9, "barycentrics sum to {weights}");
+        assert!(
+            (weights - 1.0).abs() < 1e-9,
+            "barycentrics sum to {weights}"
+        );
         let px = image.get_pixel(x, y).0;
-        for k in 0..3 {
+        for (k, &written) in px.iter().take(3).enumerate() {
             let c: f64 = vs.iter().map(|v| v.color[k] * v.weight).sum();
             let level = (c.clamp(0.0, 1.0) * 255.0).round() as i32;
-            assert!((level - px[k] as i32).abs() <= 1, "{x},{y}: {level} vs {}", px[k]);
+            assert!(
+                (level - written as i32).abs() <= 1,
+                "{x},{y}: {level} vs {written}"
+            );
         }
     }
 }
@@ -136,7 +156,10 @@ fn a_pixel_outside_the_image_or_uncovered_says_so() {
     let out = common::phong_lab(&["probe", "--pixel", "640,10"]);
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(!out.status.success());
-    assert!(stderr.contains("pixel 640,10 is outside the 640x480 image"), "{stderr}");
+    assert!(
+        stderr.contains("pixel 640,10 is outside the 640x480 image"),
+        "{stderr}"
+    );
     let out = common::phong_lab(&["probe", "--pixel", "3;4"]);
     assert!(String::from_utf8_lossy(&out.stderr).contains("expected X,Y"));
     // The torus's hole: nothing there, on the GPU or in f64.
@@ -147,12 +170,111 @@ fn a_pixel_outside_the_image_or_uncovered_says_so() {
 
 #[test]
 fn the_json_report_has_both_sides() {
-    let out = common::phong_lab(&["probe", "--pixel", "250,150", "--json", "--shading", "gouraud"]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = common::phong_lab(&[
+        "probe",
+        "--pixel",
+        "250,150",
+        "--json",
+        "--shading",
+        "gouraud",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["shading"], "gouraud");
     assert_eq!(v["cosine"], "R·V");
     assert_eq!(v["gpu"]["levels"], v["reference"]["levels"], "{v}");
     assert_eq!(v["vertices"].as_array().map(Vec::len), Some(3));
     assert!(v["reference"]["steps"]["lights"][0]["n_dot_l"].is_array());
+}
+
+/// A click in the viewer with the probe tool on probes that pixel on the
+/// viewer's device: the report is `bench::probe`'s for the same scene, size
+/// and pixel, and the arrows are painted in their colours towards where the
+/// vectors point.
+#[test]
+fn a_click_with_the_probe_tool_probes_the_pixel_and_draws_the_vectors() {
+    use egui_kittest::kittest::Queryable as _;
+    let mut h = common::viewer_on(Scene::seed());
+    h.run_steps(2);
+    h.get_by_label("Probe").click();
+    h.run_steps(1);
+    h.get_by_label("probe tool: click a pixel").click();
+    h.run_steps(2);
+    let rect = phong_lab::app::panel::widget_rect(&h.ctx, "viewport").expect("the viewport");
+    // On the torus's left arm, left of the hole.
+    let pos = rect.center() - egui::vec2(rect.width() * 0.27, 0.0);
+    let button = |pressed| egui::Event::PointerButton {
+        pos,
+        button: egui::PointerButton::Primary,
+        pressed,
+        modifiers: egui::Modifiers::default(),
+    };
+    h.event(egui::Event::PointerMoved(pos));
+    h.event(button(true));
+    h.event(button(false));
+    let started = std::time::Instant::now();
+    while h.state().probe_report().is_none() && started.elapsed().as_secs() < 10 {
+        h.run_steps(1);
+    }
+    let report = h
+        .state()
+        .probe_report()
+        .expect("a report within 10 s")
+        .clone();
+    let ppp = h.ctx.pixels_per_point();
+    let size = ((rect.width() * ppp) as u32, (rect.height() * ppp) as u32);
+    let pixel = (
+        ((pos.x - rect.min.x) * ppp) as u32,
+        ((pos.y - rect.min.y) * ppp) as u32,
+    );
+    assert_eq!(
+        (report.pixel, report.size),
+        ([pixel.0, pixel.1], [size.0, size.1])
+    );
+    let again = probe_of_size(&Scene::seed(), size, pixel);
+    let (g, want) = (
+        report.gpu.as_ref().expect("covered"),
+        again.gpu.as_ref().unwrap(),
+    );
+    assert_eq!(g.levels, want.levels);
+    assert!(report.rows().iter().any(|r| r.name == "  N·L -> clamped"));
+
+    h.run_steps(2);
+    let image = h.render().expect("the harness renders");
+    let arrows = phong_lab::app::probe::arrows(h.state().scene(), g, rect);
+    assert_eq!(arrows.len(), 4, "N, V, L and R");
+    let mut checked = 0;
+    for (from, to, v) in arrows {
+        // 80% along the shaft, in the image's pixels: that colour within 2
+        // px. An arrow seen end-on (V points at the eye) or leaving the
+        // viewport has no shaft to look at there.
+        let at = from + (to - from) * 0.8;
+        if (to - from).length() < 20.0 || !rect.shrink(3.0).contains(at) {
+            continue;
+        }
+        let at = at * ppp;
+        let c = v.color();
+        let found = (-2..=2).any(|dx: i32| {
+            (-2..=2).any(|dy: i32| {
+                let (x, y) = ((at.x as i32 + dx) as u32, (at.y as i32 + dy) as u32);
+                let p = image
+                    .get_pixel(x.min(image.width() - 1), y.min(image.height() - 1))
+                    .0;
+                (0..3).all(|k| (p[k] as i32 - [c.r(), c.g(), c.b()][k] as i32).abs() < 40)
+            })
+        });
+        assert!(found, "{v:?}'s arrow is not at {at:?}");
+        checked += 1;
+    }
+    assert!(checked >= 2, "only {checked} arrows could be looked at");
+}
+
+fn probe_of_size(scene: &Scene, size: (u32, u32), pixel: (u32, u32)) -> Probe {
+    let ctx = common::gpu();
+    let mut r = Renderer::new(&ctx.device);
+    probe(ctx, &mut r, scene, size, pixel).unwrap()
 }

@@ -8,6 +8,7 @@
 mod accuracy;
 pub mod editor;
 mod model;
+pub mod probe;
 mod scene;
 mod share;
 mod status;
@@ -111,6 +112,10 @@ pub struct ViewOptions {
     pub preset_path: String,
     /// The picture's path (desktop; the dialog's fallback).
     pub image_path: String,
+    /// The probe tool: a click on the viewport probes that pixel (Alt+click does anyway).
+    pub probe_tool: bool,
+    /// The probe's arrows drawn in the viewport.
+    pub probe_arrows: bool,
 }
 
 impl Default for ViewOptions {
@@ -139,6 +144,8 @@ impl Default for ViewOptions {
             accuracy_open: false,
             preset_path: "phong-lab-preset.json".into(),
             image_path: "phong-lab.png".into(),
+            probe_tool: false,
+            probe_arrows: true,
         }
     }
 }
@@ -245,6 +252,10 @@ pub struct Readout {
     pub your_model: Option<crate::scene::user_model::UserChoice>,
     /// Why the editor's last text did not compile (file:line:col: …).
     pub model_error: Option<String>,
+    /// The last probe's report, and whether a newer one is on its way.
+    pub probe: Option<crate::bench::probe::Probe>,
+    /// A probe is under way.
+    pub probing: bool,
     /// The loaded hard case's name and expectation.
     pub hard_case: Option<(String, String)>,
     /// Models the picker lists after the built-ins (shipped assets, opened files).
@@ -407,6 +418,7 @@ pub const SECTIONS: &[&dyn Section] = &[
     &model::Model,
     &model::Cases,
     &editor::Editor,
+    &probe::ProbeSection,
     &accuracy::Accuracy,
     &share::Share,
     &status::Status,

@@ -1,0 +1,198 @@
+//! The pixel probe in the viewer: a click with the probe tool on (or
+//! Alt+click) probes that pixel on the viewer's own device
+//! (`Renderer::start_probe`, read back on a later frame, so the browser
+//! works the same way), and the panel shows the report. The probed point's
+//! N, V and each light's L and R (or H) are drawn as arrows projected from
+//! 3D, so they stay on the point while you orbit. An edit other than the
+//! camera probes the same pixel again.
+
+use super::panel::probe::Vector;
+use super::*;
+use crate::bench::probe::{GpuSteps, Probe};
+use crate::render::probe::PendingProbe;
+
+/// What the probe holds between frames.
+#[derive(Default)]
+pub struct ProbeState {
+    /// The pixel asked for, its image size and the split half it is in.
+    asked: Option<Asked>,
+    /// The probe under way.
+    pending: Option<Pending>,
+    /// The link and camera of the scene last probed (an edit re-probes).
+    probed: Option<(String, crate::scene::Camera)>,
+}
+
+/// A probe under way: the scene, size and pixel it was started for.
+struct Pending {
+    read: PendingProbe,
+    scene: Scene,
+    size: (u32, u32),
+    pixel: (u32, u32),
+}
+
+#[derive(Clone, Copy)]
+struct Asked {
+    pixel: (u32, u32),
+    half: usize,
+}
+
+impl PhongApp {
+    /// A click on the viewport that asks for a probe: with the tool on, or with Alt held.
+    pub(super) fn probe_input(
+        &mut self,
+        ui: &egui::Ui,
+        response: &egui::Response,
+        rect: egui::Rect,
+    ) {
+        let alt = ui.input(|i| i.modifiers.alt);
+        if !(response.clicked() && (self.view.probe_tool || alt)) {
+            return;
+        }
+        let Some(pos) = response.interact_pointer_pos() else {
+            return;
+        };
+        let ppp = ui.ctx().pixels_per_point();
+        let d = (pos - rect.min) * ppp;
+        let half =
+            usize::from(self.view.split && pos.x > rect.min.x + self.view.split_at * rect.width());
+        self.probes.asked = Some(Asked {
+            pixel: (d.x.max(0.0) as u32, d.y.max(0.0) as u32),
+            half,
+        });
+        self.probes.probed = None;
+    }
+
+    /// The scene the probe reads: the half clicked in the split view.
+    fn probe_scene(&self, half: usize) -> Scene {
+        if self.view.split {
+            self.view.halves[half.min(1)].apply(&self.scene)
+        } else {
+            self.scene.clone()
+        }
+    }
+
+    /// Starts the probe asked for (or the same pixel again after an edit
+    /// other than the camera), and takes in one that has arrived.
+    pub(super) fn update_probe(
+        &mut self,
+        ctx: &egui::Context,
+        rs: &egui_wgpu::RenderState,
+        size: (u32, u32),
+    ) {
+        if let Some(p) = &self.probes.pending {
+            match p.read.collect(&rs.device) {
+                None => ctx.request_repaint(),
+                Some(Ok(record)) => {
+                    let report = crate::bench::probe::compare(&p.scene, p.size, p.pixel, &record);
+                    self.readout.probe = Some(report);
+                    self.probes.pending = None;
+                }
+                Some(Err(e)) => {
+                    self.readout.error = Some(format!("probe: {e}"));
+                    self.probes.pending = None;
+                }
+            }
+        }
+        self.readout.probing = self.probes.pending.is_some();
+        let Some(asked) = self.probes.asked else {
+            return;
+        };
+        let edited = self.probes.probed.as_ref().is_some_and(|(link, camera)| {
+            *link != self.readout.link && *camera == self.scene.camera
+        });
+        if self.probes.pending.is_some() || (self.probes.probed.is_some() && !edited) {
+            return;
+        }
+        let pixel = (asked.pixel.0.min(size.0 - 1), asked.pixel.1.min(size.1 - 1));
+        let scene = self.probe_scene(asked.half);
+        match self
+            .renderer
+            .start_probe(&rs.device, &rs.queue, &scene, size, pixel)
+        {
+            Ok(read) => {
+                self.probes.pending = Some(Pending {
+                    read,
+                    scene,
+                    size,
+                    pixel,
+                });
+                self.probes.probed = Some((self.readout.link.clone(), self.scene.camera));
+                ctx.request_repaint();
+            }
+            Err(e) => {
+                self.readout.error = Some(format!("probe: {e}"));
+                self.probes.asked = None;
+            }
+        }
+    }
+
+    /// The probed point's vectors as arrows over `image_rect`.
+    pub(super) fn paint_probe(&self, painter: &egui::Painter, image_rect: egui::Rect) {
+        let (Some(report), true) = (&self.readout.probe, self.view.probe_arrows) else {
+            return;
+        };
+        let Some(g) = &report.gpu else { return };
+        for (from, to, v) in arrows(&self.scene, g, image_rect) {
+            let stroke = egui::Stroke::new(2.0, v.color());
+            painter.arrow(from, to - from, stroke);
+        }
+        if let Some(at) = project(&self.scene, image_rect, glam::DVec3::from_array(g.point)) {
+            painter.circle_stroke(at, 4.0, egui::Stroke::new(1.5, egui::Color32::WHITE));
+        }
+    }
+}
+
+/// Where world point `p` lands in `rect` under `scene`'s camera, if in front of it.
+pub fn project(scene: &Scene, rect: egui::Rect, p: glam::DVec3) -> Option<egui::Pos2> {
+    let aspect = rect.width() / rect.height();
+    let clip_from_world = scene.camera.clip_from_view(aspect) * scene.camera.view_from_world();
+    let c = clip_from_world.as_dmat4() * p.extend(1.0);
+    if c.w <= 1e-9 {
+        return None;
+    }
+    let (x, y) = (c.x / c.w, c.y / c.w);
+    Some(egui::pos2(
+        rect.min.x + ((x + 1.0) / 2.0) as f32 * rect.width(),
+        rect.min.y + ((1.0 - y) / 2.0) as f32 * rect.height(),
+    ))
+}
+
+/// Each arrow, (from, to, vector) in `rect`: N and V once, L and R (or H)
+/// per light. Unit vectors are drawn a fifth of the view's height long at
+/// the point's distance, whatever the zoom.
+pub fn arrows(
+    scene: &Scene,
+    g: &GpuSteps,
+    rect: egui::Rect,
+) -> Vec<(egui::Pos2, egui::Pos2, Vector)> {
+    let p = glam::DVec3::from_array(g.point);
+    let distance = (scene.camera.eye.as_dvec3() - p).length();
+    let half_height = (f64::from(scene.camera.fov_y_deg).to_radians() / 2.0).tan() * distance;
+    let unit = 0.4 * half_height;
+    let Some(from) = project(scene, rect, p) else {
+        return Vec::new();
+    };
+    let mut vectors = vec![(g.normal, Vector::N), (g.v, Vector::V)];
+    for l in &g.lights {
+        vectors.push((l.l, Vector::L));
+        vectors.push((l.lobe_vector, Vector::Lobe));
+    }
+    vectors
+        .into_iter()
+        .filter_map(|(d, v)| {
+            let d = glam::DVec3::from_array(d);
+            (d.length() > 1e-9)
+                .then(|| project(scene, rect, p + d.normalize() * unit))
+                .flatten()
+                .map(|to| (from, to, v))
+        })
+        .collect()
+}
+
+/// The report on screen, for the tests.
+impl PhongApp {
+    /// The last probe's report.
+    pub fn probe_report(&self) -> Option<&Probe> {
+        self.readout.probe.as_ref()
+    }
+}
