@@ -66,7 +66,20 @@ fn probe_pixel(p: vec3<f32>, c: vec3<f32>) -> vec4<f32> {
     probe_record[0] = vec4<f32>(p, 1.0);
     probe_record[5] = vec4<f32>(c, 0.0);
     probe_record[6] = vec4<f32>(clamp(c, vec3<f32>(0.0), vec3<f32>(1.0)), 0.0);
-    return probe_record[min(frame.probe.x, PROBE_SLOTS - 1u)];
+    let r = probe_record[min(frame.probe.x, PROBE_SLOTS - 1u)];
+    // frame.probe.y: 0 the slot as it is (the probe's passes), 1 a vector
+    // as colour, 2 one lane (frame.probe.z) as grey (the term views).
+    switch frame.probe.y {
+        case 1u: {
+            return vec4<f32>(r.xyz * 0.5 + 0.5, 1.0);
+        }
+        case 2u: {
+            return vec4<f32>(vec3<f32>(r[min(frame.probe.z, 3u)]), 1.0);
+        }
+        default: {
+            return r;
+        }
+    }
 }
 
 // Your model's light i: its direction, radiance and what `shade` returned

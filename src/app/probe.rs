@@ -45,7 +45,8 @@ impl PhongApp {
         rect: egui::Rect,
     ) {
         let alt = ui.input(|i| i.modifiers.alt);
-        if !(response.clicked() && (self.view.probe_tool || alt)) {
+        let tool = self.view.probe_tool || self.view.highlight_tool || alt;
+        if !(response.clicked() && tool) {
             return;
         }
         let Some(pos) = response.interact_pointer_pos() else {
@@ -59,6 +60,17 @@ impl PhongApp {
             pixel: (d.x.max(0.0) as u32, d.y.max(0.0) as u32),
             half,
         });
+        self.probes.probed = None;
+    }
+
+    /// The pixel the probe was last asked for.
+    pub(super) fn probed_pixel(&self) -> Option<(u32, u32)> {
+        self.probes.asked.map(|a| a.pixel)
+    }
+
+    /// Asks for a probe of `pixel` (a link's `pr`), as a click does.
+    pub fn probe_pixel(&mut self, pixel: (u32, u32)) {
+        self.probes.asked = Some(Asked { pixel, half: 0 });
         self.probes.probed = None;
     }
 
@@ -97,9 +109,13 @@ impl PhongApp {
         let Some(asked) = self.probes.asked else {
             return;
         };
-        let edited = self.probes.probed.as_ref().is_some_and(|(link, camera)| {
-            *link != self.readout.link && *camera == self.scene.camera
-        });
+        // The scene's own link (without the probe's pixel), to tell an edit.
+        let now = crate::scene::link::encode(&crate::scene::state::State::of(&self.scene));
+        let edited = self
+            .probes
+            .probed
+            .as_ref()
+            .is_some_and(|(link, camera)| *link != now && *camera == self.scene.camera);
         if self.probes.pending.is_some() || (self.probes.probed.is_some() && !edited) {
             return;
         }
@@ -116,7 +132,7 @@ impl PhongApp {
                     size,
                     pixel,
                 });
-                self.probes.probed = Some((self.readout.link.clone(), self.scene.camera));
+                self.probes.probed = Some((now, self.scene.camera));
                 ctx.request_repaint();
             }
             Err(e) => {

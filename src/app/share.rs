@@ -54,6 +54,9 @@ impl PhongApp {
             _ => None,
         };
         let yours = self.readout.your_model.as_ref().map(|c| c.model.clone());
+        if let Some([x, y]) = state.probe {
+            self.probe_pixel((x, y));
+        }
         match resolve(&state, file, yours.as_ref()) {
             Ok(resolved) => {
                 self.show_resolved(model, resolved.scene);
@@ -235,7 +238,9 @@ impl PhongApp {
 
     /// The readout's link, and in the browser the page's address, kept current.
     pub(super) fn update_link(&mut self, _ctx: &egui::Context) {
-        self.readout.link = link::encode(&State::of(&self.scene));
+        let mut state = State::of(&self.scene);
+        state.probe = self.probed_pixel().map(|(x, y)| [x, y]);
+        self.readout.link = link::encode(&state);
         #[cfg(target_arch = "wasm32")]
         super::web::keep_address(&mut self.web.address, &self.readout.link, _ctx);
     }

@@ -157,23 +157,6 @@ pub fn compare(scene: &Scene, size: (u32, u32), pixel: (u32, u32), record: &GpuP
     }
 }
 
-/// Scene light `j`'s index in the shader's order: point lights, then directional.
-fn shader_index(scene: &Scene, j: usize) -> usize {
-    let kind = scene.lights[j].kind;
-    let before = |k: LightKind| scene.lights[..j].iter().filter(|l| l.kind == k).count();
-    match kind {
-        LightKind::Point => before(LightKind::Point),
-        LightKind::Directional => {
-            scene
-                .lights
-                .iter()
-                .filter(|l| l.kind == LightKind::Point)
-                .count()
-                + before(LightKind::Directional)
-        }
-    }
-}
-
 fn gpu_steps(scene: &Scene, size: (u32, u32), r: &GpuProbe) -> GpuSteps {
     let aspect = size.0 as f32 / size.1 as f32;
     let world_from_view: DMat4 = scene
@@ -187,7 +170,7 @@ fn gpu_steps(scene: &Scene, size: (u32, u32), r: &GpuProbe) -> GpuSteps {
     let rgb = |v: [f32; 4]| v3(v).to_array();
     let lights = (0..scene.lights.len().min(crate::scene::MAX_LIGHTS))
         .map(|j| {
-            let i = shader_index(scene, j);
+            let i = scene.shader_light_index(j);
             let (lobe, dots) = (
                 r.light(i, LightSlot::LobeVector),
                 r.light(i, LightSlot::Dots),

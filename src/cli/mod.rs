@@ -9,10 +9,12 @@ use std::path::PathBuf;
 
 mod grade;
 mod probe;
+mod state;
 mod values;
 
 pub use grade::{GradeArgs, grade_text, read_model};
 pub use probe::{ProbeArgs, probe_text};
+pub use state::{LinkArgs, link_text};
 
 pub use values::{
     parse_attenuation, parse_coefficient, parse_light, parse_position, parse_segments,
@@ -28,9 +30,7 @@ use crate::import::resolve::{GivenFile, ResolveError, resolve};
 use crate::model::{Lobe, Terms};
 use crate::render::shader::ShaderError;
 use crate::scene::limits::{self, LimitError};
-use crate::scene::link;
-use crate::scene::state::{LightState, ModelRef, State, StateError};
-use crate::scene::user_model::UserModel;
+use crate::scene::state::{LightState, State, StateError};
 use crate::scene::{Field, Light, LightKind, ModelChoice, Scene, SceneError, Shading};
 
 /// A command line that names something phong-lab can't do.
@@ -178,27 +178,6 @@ pub enum Command {
     /// Show one pixel's computation step by step: the GPU's values beside
     /// the f64 model's.
     Probe(ProbeArgs),
-}
-
-/// `phong-lab link`'s flags.
-#[derive(Args, Debug)]
-pub struct LinkArgs {
-    /// The scene and its parameters.
-    #[command(flatten)]
-    pub scene: SceneArgs,
-    /// Print the preset (JSON) instead of the link.
-    #[arg(long)]
-    pub json: bool,
-}
-
-/// What `phong-lab link` prints: the fragment (or the preset) of the scene.
-pub fn link_text(args: &LinkArgs) -> Result<String, CliError> {
-    let state = State::of(&args.scene.build()?);
-    Ok(if args.json {
-        state.to_json() + "\n"
-    } else {
-        format!("{}\n", link::encode(&state))
-    })
 }
 
 /// `phong-lab bench`'s flags.
@@ -424,6 +403,10 @@ pub struct SceneArgs {
     /// sweeps every lobe unless it is given.
     #[arg(long, value_enum)]
     pub specular: Option<Lobe>,
+    /// What the image shows: the model, one term alone, or a quantity as
+    /// colour (the normal in view space; N·L or R·V/N·H of the first light as grey).
+    #[arg(long, value_enum)]
+    pub view: Option<crate::model::views::TermView>,
     /// Ambient reflectance k_a, as r,g,b (each 0 to 1000) [seed: 0.25,0.25,0.85].
     #[arg(long, value_name = "R,G,B", value_parser = parse_coefficient, allow_hyphen_values = true)]
     pub ka: Option<Vec3>,
@@ -592,6 +575,7 @@ impl SceneArgs {
     fn overlay(&self, state: &mut State) -> Result<(), CliError> {
         state.shading = Some(self.shading);
         state.specular = self.specular.or(state.specular);
+        state.view = self.view.or(state.view);
         let v3 = |v: Option<Vec3>, old: Option<[f32; 3]>| v.map(|v| v.to_array()).or(old);
         state.ka = v3(self.ka, state.ka);
         state.kd = v3(self.kd, state.kd);
@@ -631,89 +615,6 @@ impl SceneArgs {
                 reason: other.to_string(),
             },
         }
-    }
-
-    /// The state --link or --preset gives, if either is.
-    fn state(&self) -> Result<Option<(&'static str, State)>, CliError> {
-        if let Some(l) = &self.link {
-            let state = link::decode(l).map_err(|source| CliError::State {
-                flag: "--link",
-                source,
-            })?;
-            return Ok(Some(("--link", state)));
-        }
-        let Some(path) = &self.preset else {
-            return Ok(None);
-        };
-        let shown = import::printable(&path.display().to_string());
-        let text =
-            crate::import::read::read_regular(path, 1 << 20).map_err(|e| CliError::PresetFile {
-                path: shown.clone(),
-                reason: e.to_string(),
-            })?;
-        let state = State::from_json(&String::from_utf8_lossy(&text)).map_err(|source| {
-            CliError::State {
-                flag: "--preset",
-                source,
-            }
-        })?;
-        Ok(Some(("--preset", state)))
-    }
-
-    /// The scene of `state` ([`resolve`]), with --scene FILE as the user's
-    /// file where it names one (a different file is used with a warning on
-    /// stderr).
-    fn scene_of_state(
-        &self,
-        flag: &'static str,
-        state: &State,
-        yours: Option<&std::sync::Arc<UserModel>>,
-    ) -> Result<Scene, CliError> {
-        let model = state.model();
-        let file = match (&self.scene, model) {
-            (SceneName::File(path), ModelRef::File(_)) => {
-                let imported = import::load_file(path, None)?;
-                say_notes(path, &imported);
-                Some((path, imported))
-            }
-            _ => None,
-        };
-        let shown = file
-            .as_ref()
-            .map(|(p, _)| import::printable(&p.display().to_string()));
-        let resolved = resolve(state, file.map(|(_, i)| GivenFile::Loaded(i)), yours).map_err(
-            |e| match e {
-                ResolveError::NeedsFile(what) => CliError::StateModel {
-                    flag,
-                    reason: format!("shows {what}; give that file with --scene FILE"),
-                },
-                ResolveError::NeedsModel(what) => CliError::StateModel {
-                    flag,
-                    reason: format!("shows {what}; give that file with --model FILE"),
-                },
-                ResolveError::State(source) => CliError::State { flag, source },
-                other => CliError::StateModel {
-                    flag,
-                    reason: other.to_string(),
-                },
-            },
-        )?;
-        if let (Some(given), ModelRef::File(id), Some(path)) = (resolved.other_file, model, shown) {
-            eprintln!(
-                "warning: {path} is not the file the link was made with ({} bytes, hash {:016x}; the link's: {} bytes, {:016x})",
-                given.bytes, given.hash, id.bytes, id.hash
-            );
-        }
-        if let (Some(r), Some(m)) = (&resolved.other_model, yours) {
-            eprintln!(
-                "warning: --model {} is not the model {flag} was made with ({}; given: {} bytes, hash {:016x})",
-                crate::scene::quote::quote(&m.name),
-                r.describe(),
-                m.source.len(),
-                m.hash
-            );
-        }
-        Ok(resolved.scene)
     }
 
     /// The model's state (the seed's values, or the file's own), and the

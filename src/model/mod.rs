@@ -13,6 +13,7 @@ use glam::DVec3;
 pub mod lobes;
 pub mod names;
 pub mod probe;
+pub mod views;
 
 pub use lobes::Lobe;
 pub use names::Named;

@@ -92,14 +92,23 @@ pub fn reference_image(
 }
 
 impl AnalyticHits {
-    /// The reference display colours of the scene's material and lighting.
+    /// The reference display colours of the scene's material and lighting,
+    /// or of the quantity its view shows.
     pub fn shade(&self, scene: &Scene) -> CoverageImage {
         let (m, l) = (scene.reference_material(), scene.reference_lighting());
+        let view_from_world = glam::DMat3::from_mat4(scene.camera.view_from_world().as_dmat4());
+        let quantity = |p: DVec3, n: DVec3| {
+            let s = model::probe::steps(p, n, DVec3::ONE, &m, &l, NormalHandling::Renormalize);
+            scene.view.of_steps(&s, view_from_world)
+        };
         self.hits
             .iter()
             .map(|h| {
-                h.map(|(p, n)| {
-                    model::display(model::phong(p, n, &m, &l, NormalHandling::Renormalize))
+                h.map(|(p, n)| match scene.view.quantity() {
+                    true => quantity(p, n).unwrap_or_default(),
+                    false => {
+                        model::display(model::phong(p, n, &m, &l, NormalHandling::Renormalize))
+                    }
                 })
             })
             .collect()

@@ -4,4 +4,5 @@
 
 pub mod analytic;
 pub mod footprint;
+pub mod highlight;
 pub mod raycast;

@@ -18,6 +18,15 @@ pub struct PipelineKey {
 /// The feature key a scene needs under `program`.
 pub fn feature_key(scene: &Scene, program: Program) -> FeatureKey {
     let terms = scene.active_terms();
+    // A quantity is read per fragment, from the probe variant's record:
+    // under Gouraud too (whose fragment has only its colour).
+    let quantity = scene.view.quantity();
+    let program = match program {
+        Program::Shaded(crate::scene::Shading::Gouraud) if quantity => {
+            Program::Shaded(crate::scene::Shading::Phong)
+        }
+        p => p,
+    };
     let count = |kind| {
         scene
             .lights
@@ -55,7 +64,7 @@ pub fn feature_key(scene: &Scene, program: Program) -> FeatureKey {
         mirrored: scene.mirrored(),
         unclamped: false,
         user,
-        probe: false,
+        probe: quantity,
     }
 }
 

@@ -167,6 +167,10 @@ impl Renderer {
         self.check_probe_work(scene, width, height, slots)?;
         let target = OffscreenTarget::new(device, width, height, PROBE_FORMAT)?;
         let view = RenderTarget::from(&target);
+        let mut scene = scene.clone();
+        // The probe shows the model's steps, whatever the image shows.
+        scene.view = crate::model::views::TermView::Model;
+        let scene = &scene;
         let variant = Variant {
             program: Program::Shaded(scene.shading),
             format: PROBE_FORMAT,
@@ -186,7 +190,7 @@ impl Renderer {
         for chunk in all.chunks(UNIFORM_SLOTS as usize) {
             let mut encoder = device.create_command_encoder(&Default::default());
             for (j, &k) in chunk.iter().enumerate() {
-                let offset = self.write_uniforms(queue, scene, &view, j as u32, k)?;
+                let offset = self.write_uniforms(queue, scene, &view, j as u32, Some(k))?;
                 {
                     let mut p = pass::begin(&mut encoder, view.color, view.depth, None);
                     p.set_scissor_rect(x, y, 1, 1);

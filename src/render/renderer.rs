@@ -415,7 +415,7 @@ impl Renderer {
     ) -> Result<(), RenderError> {
         super::target::check_size(device, target.width, target.height)?;
         self.check_work(scene, target.width, target.height)?;
-        let offset = self.write_uniforms(queue, scene, target, options.slot, 0)?;
+        let offset = self.write_uniforms(queue, scene, target, options.slot, None)?;
         let program = if options.floor {
             Program::Floor
         } else {
@@ -445,14 +445,15 @@ impl Renderer {
     }
 
     /// Writes `scene`'s uniforms into slot `slot` (below [`UNIFORM_SLOTS`]),
-    /// `probe` as the probe variant's slot; returns the slot's dynamic offset.
+    /// with `probe` the probe pass's record slot, read raw (else the
+    /// scene's view's output); returns the slot's dynamic offset.
     pub(super) fn write_uniforms(
         &self,
         queue: &wgpu::Queue,
         scene: &Scene,
         target: &RenderTarget,
         slot: u32,
-        probe: u32,
+        probe: Option<u32>,
     ) -> Result<u32, RenderError> {
         if slot >= UNIFORM_SLOTS {
             return Err(RenderError::NoSuchSlot {
@@ -461,7 +462,9 @@ impl Renderer {
             });
         }
         let mut uniforms = FrameUniforms::new(scene, target.width as f32 / target.height as f32);
-        uniforms.probe[0] = probe;
+        if let Some(k) = probe {
+            uniforms.probe = [k, 0, 0, 0];
+        }
         let size = std::mem::size_of::<FrameUniforms>() as u64;
         let offset = slot_offset(slot, size, self.alignment);
         queue.write_buffer(&self.uniforms, offset, bytemuck::bytes_of(&uniforms));
@@ -480,7 +483,7 @@ impl Renderer {
         let mesh = self.mesh_index(device, queue, scene.mesh(), scene.shading == Shading::Flat)?;
         let mut key = self.pipeline_key(scene, variant.program, variant.format);
         key.features.unclamped = variant.raw;
-        key.features.probe = variant.probe;
+        key.features.probe |= variant.probe;
         // The file's double-sided materials are the mesh's last triangles,
         // drawn with culling off, unless the scene makes every face double-sided.
         let split = (!scene.double_sided)

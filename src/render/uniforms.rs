@@ -112,8 +112,28 @@ impl FrameUniforms {
             counts: [count[0], count[1], flags, 0],
             lights,
             user: user_params(scene),
-            probe: [0; 4],
+            probe: view_output(scene),
         }
+    }
+}
+
+/// What the probe variant returns for the scene's view (`shaders/probe.wgsl`'s
+/// `probe_pixel`): [slot, mode, lane, 0]; mode 1 is a vector as colour,
+/// 2 one lane as grey. Zero (the raw slot 0) for the model and its terms.
+fn view_output(scene: &Scene) -> [u32; 4] {
+    use crate::model::views::TermView;
+    // The scene's first light's dot products: slot 8 + 6i + 2 (x N·L, y max(N·L, 0), z the cosine clamped).
+    let dots =
+        8 + 6 * if scene.lights.is_empty() {
+            0
+        } else {
+            scene.shader_light_index(0) as u32
+        } + 2;
+    match scene.view {
+        TermView::Normal => [2, 1, 0, 0],
+        TermView::NDotL => [dots, 2, 1, 0],
+        TermView::Cosine => [dots, 2, 2, 0],
+        TermView::Model | TermView::Ambient | TermView::Diffuse | TermView::Specular => [0; 4],
     }
 }
 

@@ -9,7 +9,8 @@
 //! attenuation (kl,kq), `ds` double-sided, `vc` vertex colours (0/1), `eye`,
 //! `tgt`, `fov`, `clip` (near,far), `xf` the object transform (16 floats,
 //! column-major), `um` your model (`NAME:BYTES:HASH[:p1,p2,…]`, its
-//! parameters' values last).
+//! parameters' values last), `tv` the term view, `pr` the viewer's probed
+//! pixel (x,y).
 
 use std::fmt::Write as _;
 
@@ -84,6 +85,8 @@ pub fn encode(state: &State) -> String {
     put("clip", state.clip.map(|v| floats(&v)));
     put("xf", state.transform.map(|v| floats(&v)));
     put("um", state.user.as_ref().map(user));
+    put("tv", state.view.map(|v| v.name().into()));
+    put("pr", state.probe.map(|p| format!("{},{}", p[0], p[1])));
     parts.join("&")
 }
 
@@ -299,6 +302,15 @@ fn set(state: &mut State, v: &Value) -> Result<(), StateError> {
         "clip" => state.clip = Some(v.floats(v.text, "two numbers near,far")?),
         "xf" => state.transform = Some(v.floats(v.text, "16 numbers, column-major")?),
         "um" => state.user = Some(v.user()?),
+        "tv" => state.view = Some(v.named()?),
+        "pr" => {
+            let [x, y] = v.floats::<2>(v.text, "a pixel x,y")?;
+            let whole = |f: f32| (f >= 0.0 && f.fract() == 0.0 && f < 65536.0).then_some(f as u32);
+            state.probe = Some(match (whole(x), whole(y)) {
+                (Some(x), Some(y)) => [x, y],
+                _ => return Err(v.bad("a pixel x,y of whole numbers")),
+            });
+        }
         other => return Err(StateError::UnknownKey(other.into())),
     }
     Ok(())

@@ -343,6 +343,8 @@ pub struct Scene {
     /// The user's own model, which replaces the lab's per-light model
     /// (`user_model`); `None`: the lab's, with `material.specular`'s lobe.
     pub user: Option<user_model::UserChoice>,
+    /// What the image shows: the model, a term alone, or a quantity as colour.
+    pub view: model::views::TermView,
 }
 
 impl Scene {
@@ -371,6 +373,7 @@ impl Scene {
             camera: Camera::seed(),
             shading: Shading::Phong,
             user: None,
+            view: model::views::TermView::Model,
         }
     }
 
@@ -502,10 +505,28 @@ impl Scene {
     /// Whether each term is on: switched on, and with a non-zero coefficient.
     pub fn active_terms(&self) -> model::Terms {
         let m = &self.material;
+        let view = self.view.terms();
         model::Terms {
-            ambient: self.terms.ambient && (self.ambient * m.ka).max_element() > 0.0,
-            diffuse: self.terms.diffuse && m.kd.max_element() > 0.0,
-            specular: self.terms.specular && m.ks.max_element() > 0.0,
+            ambient: self.terms.ambient
+                && view.ambient
+                && (self.ambient * m.ka).max_element() > 0.0,
+            diffuse: self.terms.diffuse && view.diffuse && m.kd.max_element() > 0.0,
+            specular: self.terms.specular && view.specular && m.ks.max_element() > 0.0,
+        }
+    }
+
+    /// Scene light `j`'s index in the shader's order: point lights, then directional.
+    pub fn shader_light_index(&self, j: usize) -> usize {
+        let before = |k: LightKind| self.lights[..j].iter().filter(|l| l.kind == k).count();
+        match self.lights[j].kind {
+            LightKind::Point => before(LightKind::Point),
+            LightKind::Directional => {
+                self.lights
+                    .iter()
+                    .filter(|l| l.kind == LightKind::Point)
+                    .count()
+                    + before(LightKind::Directional)
+            }
         }
     }
 

@@ -258,6 +258,13 @@ pub struct State {
     /// parameters' values: whoever opens the state supplies the file.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub user: Option<UserRef>,
+    /// What the image shows (absent: the model).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub view: Option<crate::model::views::TermView>,
+    /// The viewer's probed pixel (x, y from the top left), which it probes
+    /// again on opening; the scene itself ignores it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub probe: Option<[u32; 2]>,
 }
 
 /// Your model as a state names it: the file can't travel, so its name, its
@@ -455,6 +462,8 @@ impl State {
             transform: (scene.world_from_local != Mat4::IDENTITY)
                 .then(|| scene.world_from_local.to_cols_array()),
             user: scene.user.as_ref().map(UserRef::of),
+            view: differs(scene.view, crate::model::views::TermView::Model),
+            probe: None,
         }
     }
 
@@ -489,6 +498,7 @@ impl State {
             .map_or(Attenuation::Off, Attenuation::from_coefficients);
         scene.double_sided = self.double_sided.unwrap_or(seed.double_sided);
         scene.vertex_colors = self.vertex_colors.unwrap_or(seed.vertex_colors);
+        scene.view = self.view.unwrap_or_default();
         scene.camera = self.camera(seed.camera)?;
         scene.world_from_local = self
             .transform

@@ -278,3 +278,167 @@ fn probe_of_size(scene: &Scene, size: (u32, u32), pixel: (u32, u32)) -> Probe {
     let mut r = Renderer::new(&ctx.device);
     probe(ctx, &mut r, scene, size, pixel).unwrap()
 }
+
+/// The brightest pixel of the specular term alone (the unclamped float
+/// read-back), ties broken by distance to `near`.
+fn specular_peak(scene: &Scene, near: (u32, u32)) -> (u32, u32) {
+    let mut s = scene.clone();
+    s.terms = phong_lab::model::Terms {
+        ambient: false,
+        diffuse: false,
+        specular: true,
+    };
+    let raw = common::render_raw_f32(common::gpu(), &s, SIZE.0, SIZE.1);
+    let d2 = |x: u32, y: u32| (x as i64 - near.0 as i64).pow(2) + (y as i64 - near.1 as i64).pow(2);
+    let mut best = (near, f32::NEG_INFINITY);
+    for (i, p) in raw.iter().enumerate() {
+        let (x, y) = ((i as u32) % SIZE.0, (i as u32) / SIZE.0);
+        let v = p[0] + p[1] + p[2];
+        let closer = v == best.1 && d2(x, y) < d2(best.0.0, best.0.1);
+        if p[3] > 0.0 && (v > best.1 || closer) {
+            best = ((x, y), v);
+        }
+    }
+    best.0
+}
+
+/// After "highlight here" on a sphere, Phong's specular peak is within a
+/// pixel of the click (the mirror direction at the clicked point is V, so
+/// R·V = 1 there and below 1 around it); Blinn-Phong's is reported.
+#[test]
+fn highlight_here_puts_phong_s_specular_peak_under_the_click() {
+    use phong_lab::reference::highlight::highlight_here;
+    let sphere = Scene::with_model(phong_lab::scene::ModelChoice::Sphere { segments: 64 }).unwrap();
+    for (click, lobe) in [
+        ((250, 200), phong_lab::model::Lobe::Phong),
+        ((400, 300), phong_lab::model::Lobe::Phong),
+        ((250, 200), phong_lab::model::Lobe::Blinn),
+    ] {
+        let mut scene = sphere.clone();
+        scene.material.specular = lobe;
+        let moved = highlight_here(&scene, SIZE, click, 0).unwrap();
+        assert_ne!(
+            moved.lights[0].vector, scene.lights[0].vector,
+            "the light moved"
+        );
+        let peak = specular_peak(&moved, click);
+        let off = (peak.0.abs_diff(click.0), peak.1.abs_diff(click.1));
+        println!("{lobe:?}: clicked {click:?}, specular peak at {peak:?}");
+        if lobe == phong_lab::model::Lobe::Phong {
+            assert!(
+                off.0 <= 1 && off.1 <= 1,
+                "{lobe:?}: peak {peak:?}, clicked {click:?}"
+            );
+        }
+    }
+    // Off the model: said so.
+    let e = highlight_here(&sphere, SIZE, (2, 2), 0).unwrap_err();
+    assert!(e.to_string().contains("shows no surface"), "{e}");
+}
+
+/// The quantity views show, pixel by pixel, the f64 model's quantity at the
+/// surface the pixel sees (the probe's reference steps), within 1 level:
+/// the normal in view space as colour, N·L and the lobe's cosine as grey.
+#[test]
+fn each_quantity_view_shows_the_f64_quantity_at_the_pixel() {
+    use phong_lab::model::views::TermView;
+    let ctx = common::gpu();
+    let pixels = seed_pixels();
+    for &shading in &[Shading::Phong, Shading::Flat] {
+        for view in [TermView::Normal, TermView::NDotL, TermView::Cosine] {
+            let mut scene = Scene::seed();
+            scene.shading = shading;
+            scene.view = view;
+            let image = common::render_rgba8(ctx, &scene, SIZE.0, SIZE.1);
+            let view_from_world = glam::DMat3::from_mat4(scene.camera.view_from_world().as_dmat4());
+            for &(x, y) in &pixels {
+                let p = probe_of(&scene, (x, y));
+                let steps = &p.reference.as_ref().unwrap().steps;
+                let want = view.of_steps(steps, view_from_world).unwrap();
+                let px = image.get_pixel(x, y).0;
+                for k in 0..3 {
+                    let level = (want[k].clamp(0.0, 1.0) * 255.0).round() as i32;
+                    assert!(
+                        (level - px[k] as i32).abs() <= 1,
+                        "{shading:?} {view:?} at {x},{y}: {px:?} vs {want}"
+                    );
+                }
+            }
+        }
+    }
+}
+
+/// Ambient only, diffuse only and specular only add up to the model, where
+/// the model's sum is not clamped: each is the model with the other terms
+/// switched off, through the term switches.
+#[test]
+fn the_three_term_views_add_up_to_the_model() {
+    use phong_lab::model::views::TermView;
+    let ctx = common::gpu();
+    let with = |view| {
+        let mut s = Scene::seed();
+        s.view = view;
+        common::render_raw_f32(ctx, &s, SIZE.0, SIZE.1)
+    };
+    let (all, a, d, s) = (
+        with(TermView::Model),
+        with(TermView::Ambient),
+        with(TermView::Diffuse),
+        with(TermView::Specular),
+    );
+    let mut compared = 0;
+    for i in 0..all.len() {
+        if all[i][3] == 0.0 {
+            continue;
+        }
+        for k in 0..3 {
+            let sum = a[i][k] + d[i][k] + s[i][k];
+            // f32 sums in another order: 1e-5 of the unclamped intensities.
+            assert!(
+                (sum - all[i][k]).abs() < 1e-5,
+                "pixel {i}: {sum} vs {}",
+                all[i][k]
+            );
+        }
+        compared += 1;
+    }
+    assert!(compared > 10_000, "{compared}");
+    assert!(
+        s.iter().any(|p| p[0] > 0.5),
+        "specular only has a highlight"
+    );
+    assert!(
+        a.iter().all(|p| p[3] == 0.0 || (p[2] - 0.255).abs() < 1e-6),
+        "ambient is I_a·k_a"
+    );
+}
+
+/// A link's `pr` probes that pixel when the viewer opens it, `tv` sets the
+/// view, and the viewer's link carries both.
+#[test]
+fn a_link_carries_the_probed_pixel_and_the_view() {
+    let mut h = common::viewer_on(Scene::seed());
+    h.run_steps(2);
+    h.state_mut().open_link("v1&tv=normal&pr=160,450");
+    let started = std::time::Instant::now();
+    while h.state().probe_report().is_none() && started.elapsed().as_secs() < 10 {
+        h.run_steps(1);
+    }
+    let report = h.state().probe_report().expect("probed").clone();
+    assert_eq!(report.pixel, [160, 450]);
+    assert!(report.gpu.is_some(), "{:?}", report.missing());
+    assert_eq!(
+        h.state().scene().view,
+        phong_lab::model::views::TermView::Normal
+    );
+    // The probe reads the model's steps whatever the view shows.
+    assert!(report.rows().iter().any(|r| r.name == "ambient I_a·k_a"));
+    h.run_steps(1);
+    let link = h.state().link().to_string();
+    assert!(
+        link.contains("tv=normal") && link.contains("pr=160,450"),
+        "{link}"
+    );
+    let bad = phong_lab::scene::link::decode("v1&pr=1.5,2").unwrap_err();
+    assert!(bad.to_string().contains("whole numbers"), "{bad}");
+}

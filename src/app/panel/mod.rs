@@ -116,6 +116,11 @@ pub struct ViewOptions {
     pub probe_tool: bool,
     /// The probe's arrows drawn in the viewport.
     pub probe_arrows: bool,
+    /// "Highlight here": a click on the viewport moves light `highlight_light`
+    /// so that the highlight sits under the click.
+    pub highlight_tool: bool,
+    /// Which light "highlight here" moves.
+    pub highlight_light: usize,
 }
 
 impl Default for ViewOptions {
@@ -146,6 +151,8 @@ impl Default for ViewOptions {
             image_path: "phong-lab.png".into(),
             probe_tool: false,
             probe_arrows: true,
+            highlight_tool: false,
+            highlight_light: 0,
         }
     }
 }

@@ -12,6 +12,19 @@ pub(super) fn shading_section(ui: &mut Ui, scene: &mut Scene) {
             track(ui, name, r.rect);
         }
     });
+    let r = egui::ComboBox::from_label("shows")
+        .selected_text(scene.view.title())
+        .show_ui(ui, |ui| {
+            for &v in crate::model::views::TermView::ALL {
+                ui.selectable_value(&mut scene.view, v, v.title());
+            }
+        });
+    track(ui, "view", r.response.rect);
+    r.response.on_hover_text(
+        "a term alone (the term switches), or a quantity as colour: the normal in view \
+         space, N·L or the lobe's cosine of the first light; quantities are per fragment \
+         (under Gouraud too)",
+    );
 }
 
 pub(super) fn material_section(ui: &mut Ui, scene: &mut Scene, yours: Option<&UserChoice>) {
