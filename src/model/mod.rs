@@ -10,6 +10,7 @@
 
 use glam::DVec3;
 
+pub mod lobe_curve;
 pub mod lobes;
 pub mod names;
 pub mod probe;

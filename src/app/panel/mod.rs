@@ -7,6 +7,7 @@
 
 mod accuracy;
 pub mod editor;
+mod lobe;
 mod model;
 pub mod probe;
 mod scene;
@@ -121,6 +122,10 @@ pub struct ViewOptions {
     pub highlight_tool: bool,
     /// Which light "highlight here" moves.
     pub highlight_light: usize,
+    /// The lobe plot's curves switched on (`lobe::curve_count` of them).
+    pub lobe_shown: Vec<bool>,
+    /// The lobe plot against the angle on a log scale.
+    pub lobe_log: bool,
 }
 
 impl Default for ViewOptions {
@@ -153,6 +158,11 @@ impl Default for ViewOptions {
             probe_arrows: true,
             highlight_tool: false,
             highlight_light: 0,
+            // Phong and Blinn-Phong at n, and Blinn-Phong at 4n.
+            lobe_shown: (0..lobe::curve_count())
+                .map(|i| i < 2 || i == lobe::curve_count() - 1)
+                .collect(),
+            lobe_log: false,
         }
     }
 }

@@ -52,7 +52,11 @@ impl Section for ProbeSection {
         ui.separator();
         let section = egui::CollapsingHeader::new("Probe")
             .default_open(false)
-            .show(ui, |ui| body(ui, p));
+            .show(ui, |ui| {
+                body(ui, p);
+                ui.separator();
+                super::lobe::lobe_plot(ui, p);
+            });
         track(ui, "Probe", section.header_response.rect);
     }
 }
