@@ -6,6 +6,7 @@
 
 pub mod accuracy;
 pub mod bench_page;
+pub mod gizmo;
 mod layers;
 pub mod measure;
 mod models;
@@ -141,6 +142,8 @@ pub struct PhongApp {
     editor_edit_at: Option<Instant>,
     /// The pixel probe's request, the probe under way, and what it probed.
     probes: probe::ProbeState,
+    /// The light whose gizmo is being dragged.
+    dragging_light: Option<usize>,
     /// Your model's file, watched (`view --model`), and its path (the
     /// lost-device restart opens it again).
     #[cfg(not(target_arch = "wasm32"))]
@@ -279,6 +282,7 @@ impl PhongApp {
             model_save: None,
             editor_edit_at: None,
             probes: probe::ProbeState::default(),
+            dragging_light: None,
             #[cfg(not(target_arch = "wasm32"))]
             model_watch: None,
             #[cfg(not(target_arch = "wasm32"))]
@@ -552,6 +556,7 @@ impl PhongApp {
             egui::Rect::from_min_size(rect.min, egui::vec2(width as f32, height as f32) / ppp);
         self.paint(ui.painter(), image_rect);
         self.paint_probe(ui.painter(), image_rect);
+        self.paint_gizmos(ui.painter(), image_rect);
         // Where the picture is, for the tests and the browser's hook (as the panel's widgets).
         ui.ctx().data_mut(|d| {
             d.insert_temp(
@@ -576,7 +581,7 @@ impl PhongApp {
         {
             self.view.split_at =
                 (self.view.split_at + d.drag_delta().x / rect.width()).clamp(0.0, 1.0);
-        } else {
+        } else if !self.gizmo_drag(response, rect) {
             self.handle_orbit(ui, response);
         }
     }

@@ -442,3 +442,54 @@ fn a_link_carries_the_probed_pixel_and_the_view() {
     let bad = phong_lab::scene::link::decode("v1&pr=1.5,2").unwrap_err();
     assert!(bad.to_string().contains("whole numbers"), "{bad}");
 }
+
+/// Drags light 0's gizmo by (60, −30) points in the viewer.
+fn drag_gizmo(scene: Scene) -> (Scene, Scene) {
+    let mut h = common::viewer_on(scene);
+    h.run_steps(2);
+    let before = h.state().scene().clone();
+    let rect = phong_lab::app::panel::widget_rect(&h.ctx, "viewport").expect("the viewport");
+    let from = phong_lab::app::gizmo::gizmo_at(&before, rect, 0).expect("the gizmo is in view");
+    let button = |pos, pressed| egui::Event::PointerButton {
+        pos,
+        button: egui::PointerButton::Primary,
+        pressed,
+        modifiers: egui::Modifiers::default(),
+    };
+    h.event(egui::Event::PointerMoved(from));
+    h.event(button(from, true));
+    h.run_steps(1);
+    let mut at = from;
+    for _ in 0..6 {
+        at += egui::vec2(10.0, -5.0);
+        h.event(egui::Event::PointerMoved(at));
+        h.run_steps(1);
+    }
+    h.event(button(at, false));
+    h.run_steps(2);
+    (before, h.state().scene().clone())
+}
+
+/// A drag that starts on a light's gizmo moves the light, not the camera:
+/// a point light about the target at its distance, a directional light's
+/// direction on its sphere; the link follows.
+#[test]
+fn dragging_a_gizmo_moves_its_light_and_not_the_camera() {
+    let mut seed = Scene::seed();
+    seed.lights[0].vector = glam::Vec3::new(6.0, 4.0, 8.0);
+    let (before, after) = drag_gizmo(seed);
+    let (a, b) = (before.lights[0].vector, after.lights[0].vector);
+    assert!((a - b).length() > 1.0, "the point light moved: {a} -> {b}");
+    let t = before.camera.target;
+    assert!(
+        ((a - t).length() - (b - t).length()).abs() < 1e-4,
+        "its distance from the target"
+    );
+    assert_eq!(before.camera, after.camera, "the camera did not orbit");
+
+    let (before, after) = drag_gizmo(hard_cases::plane_scene());
+    let (a, b) = (before.lights[0].vector, after.lights[0].vector);
+    assert!(a.angle_between(b) > 0.1, "the direction turned: {a} -> {b}");
+    assert!((a.length() - b.length()).abs() < 1e-5);
+    assert_eq!(before.camera, after.camera);
+}

@@ -74,7 +74,10 @@ pub(super) fn lobe_plot(ui: &mut Ui, p: &mut PanelCtx<'_>) {
     p.view.lobe_shown.resize(curve_count(), false);
     ui.label(format!("The specular lobe, {what}"));
     for (i, c) in curves().into_iter().enumerate() {
-        ui.checkbox(&mut p.view.lobe_shown[i], c.label());
+        let r = ui.checkbox(&mut p.view.lobe_shown[i], c.label());
+        if c.times_n != 1.0 {
+            r.on_hover_text("Blinn-Phong's N·H is about half Phong's R·V angle: about 4n gives Phong's width at n");
+        }
     }
     ui.checkbox(&mut p.view.lobe_log, "log scale (against the angle)");
     let thetas = angles(361);
@@ -92,7 +95,7 @@ pub(super) fn lobe_plot(ui: &mut Ui, p: &mut PanelCtx<'_>) {
     Plot::new("lobe polar")
         .height(160.0)
         .data_aspect(1.0)
-        .legend(egui_plot::Legend::default())
+        .legend(egui_plot::Legend::default().position(egui_plot::Corner::LeftBottom))
         .allow_drag(false)
         .allow_scroll(false)
         .show(ui, |plot| {

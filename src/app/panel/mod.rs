@@ -126,6 +126,8 @@ pub struct ViewOptions {
     pub lobe_shown: Vec<bool>,
     /// The lobe plot against the angle on a log scale.
     pub lobe_log: bool,
+    /// The lights' gizmos drawn in the viewport, and dragged there.
+    pub light_gizmos: bool,
 }
 
 impl Default for ViewOptions {
@@ -163,6 +165,7 @@ impl Default for ViewOptions {
                 .map(|i| i < 2 || i == lobe::curve_count() - 1)
                 .collect(),
             lobe_log: false,
+            light_gizmos: true,
         }
     }
 }
