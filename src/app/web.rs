@@ -298,6 +298,10 @@ pub fn publish(app: &PhongApp, ctx: &egui::Context, viewport: Option<egui::Rect>
     if let Some(v) = viewport {
         set("viewport", rect(v));
     }
+    // The probe's report, as `phong-lab probe --json` writes it.
+    if let Some(p) = app.probe_report() {
+        set("probe", serde_json::to_string(p).unwrap_or_default().into());
+    }
     let widgets = js_sys::Object::new();
     for name in super::panel::TRACKED_WIDGETS {
         if let Some(r) = super::panel::widget_rect(ctx, name) {

@@ -471,12 +471,44 @@ for (const run of RUNS) {
     check(h.nanPixels === 0 || /EXT_color_buffer_float/.test(h.message ?? ''),
       `the NaN overlay arrives (${h.nanPixels} pixels flagged) or says why not: "${h.message ?? ''}"`);
 
+    // The pixel probe: Alt+click on the torus's left arm (its tube's centre
+    // line sits 0.52 of the half-height left of the centre); the panel's
+    // numbers come back through the hook, as `phong-lab probe --json` writes them.
+    {
+      const [vx, vy, vw, vh] = h.viewport;
+      const [px, py] = [vx + vw / 2 - 0.26 * vh, vy + vh / 2];
+      let probe = null;
+      for (let attempt = 1; attempt <= 4 && !probe; attempt++) {
+        await page.mouse.move(px, py);
+        await page.keyboard.down('Alt');
+        await page.mouse.click(px, py);
+        await page.keyboard.up('Alt');
+        const now = await settle(page, (s) => !!s.probe).catch(() => null);
+        probe = now?.probe ? JSON.parse(now.probe) : null;
+        if (probe && attempt > 1) console.log(`note: the probe took ${attempt} clicks`);
+      }
+      check(!!probe?.gpu && !!probe?.reference,
+        `a probed pixel reports the GPU's steps beside the f64 model's: ${probe ? probe.pixel : 'no report'}`);
+      if (probe?.gpu && probe?.reference) {
+        const d = Math.max(...probe.gpu.levels.map((v, k) => Math.abs(v - probe.reference.levels[k])));
+        check(d <= 1, `the probe's 8-bit value is within 1 level of the f64 model's: GPU ${probe.gpu.levels}, f64 ${probe.reference.levels}`);
+        if (probe.shading === 'gouraud') {
+          check(probe.vertices?.length === 3, `under Gouraud the probe reports the triangle's vertices: ${probe.vertices?.length}`);
+        } else {
+          const nl = probe.gpu.lights[0].n_dot_l[0], nl64 = probe.reference.steps.lights[0].n_dot_l[0];
+          check(Math.abs(nl - nl64) < 1e-4, `the GPU's N·L is the f64 model's within f32 error: ${nl} vs ${nl64}`);
+        }
+      }
+    }
+
     // Your own model, typed into the panel's editor: a broken line says
     // where and keeps what is drawn; the fixed model compiles and is drawn.
     h = await clickUntil('Your model', (s) => !!s.widgets?.['model editor']);
     const typeModel = async (text) => {
       const at = await stableRect(page, 'model editor');
-      const [x, y] = await center(page, at, 'model editor');
+      // Near its top: the editor is taller than what is left of the window.
+      const [x] = await center(page, at, 'model editor');
+      const y = at.widgets['model editor'][1] + 30;
       await page.mouse.click(x, y);
       await page.keyboard.press('Control+A');
       await page.keyboard.type(text);
