@@ -38,9 +38,11 @@ impl PhongApp {
         }
         let d = response.drag_delta();
         let h = rect.height().max(1.0);
+        // A light on the eye's side of the target follows the pointer: right
+        // turns it about up towards +x, down about right towards −y.
         let (yaw, pitch) = (
-            -d.x / h * std::f32::consts::PI,
-            -d.y / h * std::f32::consts::PI,
+            d.x / h * std::f32::consts::PI,
+            d.y / h * std::f32::consts::PI,
         );
         turn_light(&mut self.scene, i, yaw, pitch);
         true

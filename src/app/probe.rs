@@ -8,7 +8,8 @@
 
 use super::panel::probe::Vector;
 use super::*;
-use crate::bench::probe::{GpuSteps, Probe};
+use crate::bench::probe::Probe;
+use crate::model::probe::Steps;
 use crate::render::probe::PendingProbe;
 
 /// What the probe holds between frames.
@@ -18,8 +19,9 @@ pub struct ProbeState {
     asked: Option<Asked>,
     /// The probe under way.
     pending: Option<Pending>,
-    /// The link and camera of the scene last probed (an edit re-probes).
-    probed: Option<(String, crate::scene::Camera)>,
+    /// The link of the scene last probed, its camera left out: an edit
+    /// other than the camera probes again.
+    probed: Option<String>,
 }
 
 /// A probe under way: the scene, size and pixel it was started for.
@@ -56,11 +58,26 @@ impl PhongApp {
         let d = (pos - rect.min) * ppp;
         let half =
             usize::from(self.view.split && pos.x > rect.min.x + self.view.split_at * rect.width());
-        self.probes.asked = Some(Asked {
-            pixel: (d.x.max(0.0) as u32, d.y.max(0.0) as u32),
-            half,
-        });
+        let pixel = (d.x.max(0.0) as u32, d.y.max(0.0) as u32);
+        if self.view.highlight_tool {
+            self.highlight_at(pixel, half, rect, ppp);
+        }
+        self.probes.asked = Some(Asked { pixel, half });
         self.probes.probed = None;
+    }
+
+    /// "Highlight here": the chosen light moved so that the highlight sits at `pixel`.
+    fn highlight_at(&mut self, pixel: (u32, u32), half: usize, rect: egui::Rect, ppp: f32) {
+        let size = ((rect.width() * ppp) as u32, (rect.height() * ppp) as u32);
+        let scene = self.probe_scene(half);
+        let light = self.view.highlight_light;
+        match crate::reference::highlight::highlight_here(&scene, size, pixel, light) {
+            Ok(moved) => {
+                self.scene.lights[light] = moved.lights[light];
+                self.readout.error = None;
+            }
+            Err(e) => self.readout.error = Some(format!("highlight here: {e}")),
+        }
     }
 
     /// The pixel the probe was last asked for.
@@ -109,17 +126,29 @@ impl PhongApp {
         let Some(asked) = self.probes.asked else {
             return;
         };
-        // The scene's own link (without the probe's pixel), to tell an edit.
-        let now = crate::scene::link::encode(&crate::scene::state::State::of(&self.scene));
-        let edited = self
-            .probes
-            .probed
-            .as_ref()
-            .is_some_and(|(link, camera)| *link != now && *camera == self.scene.camera);
+        // The scene's own link without its camera (or the probe's pixel), to tell an edit.
+        let mut state = crate::scene::state::State::of(&self.scene);
+        (state.eye, state.target, state.fov, state.clip) = (None, None, None, None);
+        let now = crate::scene::link::encode(&state);
+        let edited = self.probes.probed.as_ref().is_some_and(|link| *link != now);
         if self.probes.pending.is_some() || (self.probes.probed.is_some() && !edited) {
             return;
         }
-        let pixel = (asked.pixel.0.min(size.0 - 1), asked.pixel.1.min(size.1 - 1));
+        // Again after an edit: where the probed point is now, if it is in view.
+        let rect =
+            egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(size.0 as f32, size.1 as f32));
+        let moved = self
+            .readout
+            .probe
+            .as_ref()
+            .filter(|_| edited)
+            .and_then(|p| p.reference.as_ref())
+            .and_then(|r| project(&self.scene, rect, r.steps.point))
+            .filter(|at| rect.contains(*at))
+            .map(|at| (at.x as u32, at.y as u32));
+        let pixel = moved.unwrap_or(asked.pixel);
+        let pixel = (pixel.0.min(size.0 - 1), pixel.1.min(size.1 - 1));
+        self.probes.asked = Some(Asked { pixel, ..asked });
         let scene = self.probe_scene(asked.half);
         match self
             .renderer
@@ -132,7 +161,7 @@ impl PhongApp {
                     size,
                     pixel,
                 });
-                self.probes.probed = Some((now, self.scene.camera));
+                self.probes.probed = Some(now);
                 ctx.request_repaint();
             }
             Err(e) => {
@@ -147,12 +176,12 @@ impl PhongApp {
         let (Some(report), true) = (&self.readout.probe, self.view.probe_arrows) else {
             return;
         };
-        let Some(g) = &report.gpu else { return };
-        for (from, to, v) in arrows(&self.scene, g, image_rect) {
+        let Some(r) = &report.reference else { return };
+        for (from, to, v) in arrows(&self.scene, &r.steps, image_rect) {
             let stroke = egui::Stroke::new(2.0, v.color());
             painter.arrow(from, to - from, stroke);
         }
-        if let Some(at) = project(&self.scene, image_rect, glam::DVec3::from_array(g.point)) {
+        if let Some(at) = project(&self.scene, image_rect, r.steps.point) {
             painter.circle_stroke(at, 4.0, egui::Stroke::new(1.5, egui::Color32::WHITE));
         }
     }
@@ -174,29 +203,25 @@ pub fn project(scene: &Scene, rect: egui::Rect, p: glam::DVec3) -> Option<egui::
 }
 
 /// Each arrow, (from, to, vector) in `rect`: N and V once, L and R (or H)
-/// per light. Unit vectors are drawn a fifth of the view's height long at
-/// the point's distance, whatever the zoom.
-pub fn arrows(
-    scene: &Scene,
-    g: &GpuSteps,
-    rect: egui::Rect,
-) -> Vec<(egui::Pos2, egui::Pos2, Vector)> {
-    let p = glam::DVec3::from_array(g.point);
+/// per light, from the f64 model's steps at the point (in every scheme:
+/// under Gouraud the GPU's fragment has no vectors). Unit vectors are drawn
+/// 0.4 of the view's half-height long at the point's distance, whatever the zoom.
+pub fn arrows(scene: &Scene, s: &Steps, rect: egui::Rect) -> Vec<(egui::Pos2, egui::Pos2, Vector)> {
+    let p = s.point;
     let distance = (scene.camera.eye.as_dvec3() - p).length();
     let half_height = (f64::from(scene.camera.fov_y_deg).to_radians() / 2.0).tan() * distance;
     let unit = 0.4 * half_height;
     let Some(from) = project(scene, rect, p) else {
         return Vec::new();
     };
-    let mut vectors = vec![(g.normal, Vector::N), (g.v, Vector::V)];
-    for l in &g.lights {
+    let mut vectors = vec![(s.normal, Vector::N), (s.v, Vector::V)];
+    for l in &s.lights {
         vectors.push((l.l, Vector::L));
         vectors.push((l.lobe_vector, Vector::Lobe));
     }
     vectors
         .into_iter()
         .filter_map(|(d, v)| {
-            let d = glam::DVec3::from_array(d);
             (d.length() > 1e-9)
                 .then(|| project(scene, rect, p + d.normalize() * unit))
                 .flatten()

@@ -352,11 +352,23 @@ pub struct Row {
 }
 
 /// The rows of one report, built in order.
-struct Rows(Vec<Row>);
+struct Rows {
+    rows: Vec<Row>,
+    /// The GPU has these steps (not under Gouraud, whose fragment has only its colour).
+    gpu: bool,
+}
+
+/// What the GPU column says where the GPU's fragment has no such step.
+const PER_VERTEX: &str = "per vertex (below)";
 
 impl Rows {
     fn push(&mut self, name: &str, gpu: String, reference: String, diff: String) {
-        self.0.push(Row {
+        let (gpu, diff) = if self.gpu || gpu.is_empty() {
+            (gpu, diff)
+        } else {
+            (PER_VERTEX.to_string(), String::new())
+        };
+        self.rows.push(Row {
             name: name.to_string(),
             gpu,
             reference,
@@ -367,43 +379,37 @@ impl Rows {
         self.push(name, v3(a), v3(b.to_array()), format!("{:.2e}", diff(a, b)));
     }
     fn colour(&mut self, name: &str, a: [f64; 3], b: DVec3) {
-        self.push(
-            name,
-            v3(a),
-            v3(b.to_array()),
-            format!("{:.3} levels", diff(a, b) * 255.0),
-        );
+        let d = format!("{:.3} levels", diff(a, b) * 255.0);
+        self.push(name, v3(a), v3(b.to_array()), d);
     }
     fn scalar(&mut self, name: &str, a: f64, b: f64) {
-        self.push(
-            name,
-            format!("{a:.6e}"),
-            format!("{b:.6e}"),
-            format!("{:.2e}", (a - b).abs()),
-        );
+        let d = format!("{:.2e}", (a - b).abs());
+        self.push(name, format!("{a:.6e}"), format!("{b:.6e}"), d);
     }
     fn clamped(&mut self, name: &str, a: [f64; 2], b: [f64; 2]) {
         let pair = |a: [f64; 2]| format!("{:+.6} -> {:.6}", a[0], a[1]);
-        self.push(
-            name,
-            pair(a),
-            pair(b),
-            format!("{:.2e}", (a[0] - b[0]).abs()),
-        );
+        let d = format!("{:.2e}", (a[0] - b[0]).abs());
+        self.push(name, pair(a), pair(b), d);
     }
 }
 
 impl Probe {
     /// The steps, GPU beside f64, in the model's order; empty where the
-    /// pixel shows a surface to one side only (see [`Probe::text`]).
+    /// pixel shows a surface to one side only (see [`Probe::text`]). Under
+    /// Gouraud the f64 steps at the point are listed for reading, and the
+    /// GPU's column says they were taken per vertex.
     pub fn rows(&self) -> Vec<Row> {
-        let mut rows = Rows(Vec::new());
         let (Some(g), Some(r)) = (&self.gpu, &self.reference) else {
-            return rows.0;
+            return Vec::new();
+        };
+        let mut rows = Rows {
+            rows: Vec::new(),
+            gpu: true,
         };
         let s = &r.steps;
         rows.vector("surface point", g.point, s.point);
-        if self.shading != Shading::Gouraud {
+        rows.gpu = self.shading != Shading::Gouraud;
+        {
             rows.vector("normal as it arrived", g.normal_in, s.normal_in);
             rows.scalar("  its length", g.normal_length, s.normal_in.length());
             rows.vector("N (renormalized)", g.normal, s.normal);
@@ -431,6 +437,7 @@ impl Probe {
                 rows.colour("  specular", gl.specular, sl.specular);
             }
         }
+        rows.gpu = true;
         rows.colour("sum", g.sum, DVec3::from_array(r.sum));
         rows.colour("clamped", g.display, DVec3::from_array(r.display));
         let lv = |l: [u8; 3]| format!("({}, {}, {})", l[0], l[1], l[2]);
@@ -440,7 +447,7 @@ impl Probe {
             lv(r.levels),
             format!("{} levels", self.level_diff()),
         );
-        rows.0
+        rows.rows
     }
 
     /// The largest difference of the 8-bit values, GPU against f64 (0 where either is missing).

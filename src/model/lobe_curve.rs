@@ -84,7 +84,8 @@ mod tests {
         let n = 16.0;
         let thetas = angles(91);
         let pow = |c: f64| c.max(0.0).powf(n);
-        let cases: [(Lobe, Box<dyn Fn(f64) -> f64>); 4] = [
+        type Form<'a> = Box<dyn Fn(f64) -> f64 + 'a>;
+        let cases: [(Lobe, Form); 4] = [
             (Lobe::Phong, Box::new(|th: f64| pow((th + theta_l).cos()))),
             (
                 Lobe::Blinn,

@@ -26,7 +26,8 @@ pub struct LightSteps {
     pub n_dot_l: f64,
     /// R·V or N·H, before clamping.
     pub cosine: f64,
-    /// The cosine raised to n (`specular_power`: clamped to [0, 1] first).
+    /// The cosine raised to n (`specular_power`: clamped to [0, 1] first);
+    /// 0 without a specular term.
     pub power: f64,
     /// The lobe's factor (0 where N·L ≤ 0, which gates the specular term).
     pub lobe: f64,
@@ -157,7 +158,12 @@ fn light_steps(
         lobe_vector: r,
         n_dot_l,
         cosine: c,
-        power: specular_power(c, m.shininess),
+        // As the GPU records it: only where a specular term is compiled.
+        power: if l.terms.specular {
+            specular_power(c, m.shininess)
+        } else {
+            0.0
+        },
         lobe,
         diffuse,
         specular: radiance * (m.ks * lobe),

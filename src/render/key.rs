@@ -51,8 +51,9 @@ pub fn feature_key(scene: &Scene, program: Program) -> FeatureKey {
         ambient: terms.ambient,
         diffuse: terms.diffuse && lab,
         specular: terms.specular && lab,
-        // Without a specular term no lobe is compiled: one key for all.
-        lobe: if terms.specular && lab {
+        // Without a specular term no lobe is compiled: one key for all
+        // (but the quantity views show the lobe's own cosine).
+        lobe: if (terms.specular && lab) || quantity {
             scene.material.specular
         } else {
             Lobe::default()
@@ -71,8 +72,9 @@ pub fn feature_key(scene: &Scene, program: Program) -> FeatureKey {
 /// The key under which a pipeline is cached: features a variant ignores
 /// are normalized away, so that, e.g., every lighting setup shares the one uber pipeline.
 pub fn cache_key(mut k: FeatureKey, mode: Specialization) -> FeatureKey {
-    if !k.specular {
-        // No specular term, no lobe: one key for every lobe, as feature_key makes it.
+    if !k.specular && !k.probe {
+        // No specular term, no lobe: one key for every lobe, as feature_key
+        // makes it (the probe variant records the lobe's cosine either way).
         k.lobe = Lobe::default();
     }
     if k.program == Program::Floor {

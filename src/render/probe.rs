@@ -168,8 +168,11 @@ impl Renderer {
         let target = OffscreenTarget::new(device, width, height, PROBE_FORMAT)?;
         let view = RenderTarget::from(&target);
         let mut scene = scene.clone();
-        // The probe shows the model's steps, whatever the image shows.
-        scene.view = crate::model::views::TermView::Model;
+        // The probe shows the model's steps: in a term view (the term
+        // switches) those of the term shown, in a quantity view all of them.
+        if scene.view.quantity() {
+            scene.view = crate::model::views::TermView::Model;
+        }
         let scene = &scene;
         let variant = Variant {
             program: Program::Shaded(scene.shading),

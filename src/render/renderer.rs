@@ -483,7 +483,11 @@ impl Renderer {
         let mesh = self.mesh_index(device, queue, scene.mesh(), scene.shading == Shading::Flat)?;
         let mut key = self.pipeline_key(scene, variant.program, variant.format);
         key.features.unclamped = variant.raw;
-        key.features.probe |= variant.probe;
+        if variant.probe {
+            // The probe records the scene's lobe's cosine, specular term or not.
+            key.features.probe = true;
+            key.features.lobe = scene.material.specular;
+        }
         // The file's double-sided materials are the mesh's last triangles,
         // drawn with culling off, unless the scene makes every face double-sided.
         let split = (!scene.double_sided)

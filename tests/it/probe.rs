@@ -245,7 +245,8 @@ fn a_click_with_the_probe_tool_probes_the_pixel_and_draws_the_vectors() {
 
     h.run_steps(2);
     let image = h.render().expect("the harness renders");
-    let arrows = phong_lab::app::probe::arrows(h.state().scene(), g, rect);
+    let steps = &report.reference.as_ref().expect("f64 steps").steps;
+    let arrows = phong_lab::app::probe::arrows(h.state().scene(), steps, rect);
     assert_eq!(arrows.len(), 4, "N, V, L and R");
     let mut checked = 0;
     for (from, to, v) in arrows {
@@ -443,11 +444,13 @@ fn a_link_carries_the_probed_pixel_and_the_view() {
     assert!(bad.to_string().contains("whole numbers"), "{bad}");
 }
 
-/// Drags light 0's gizmo by (60, −30) points in the viewer.
-fn drag_gizmo(scene: Scene) -> (Scene, Scene) {
+/// Drags light 0's gizmo by (60, −30) points in the viewer: the scene
+/// before and after, where the gizmo was drawn, and the links.
+fn drag_gizmo(scene: Scene) -> (Scene, Scene, egui::Pos2, egui::Pos2, String, String) {
     let mut h = common::viewer_on(scene);
     h.run_steps(2);
     let before = h.state().scene().clone();
+    let link_before = h.state().link().to_string();
     let rect = phong_lab::app::panel::widget_rect(&h.ctx, "viewport").expect("the viewport");
     let from = phong_lab::app::gizmo::gizmo_at(&before, rect, 0).expect("the gizmo is in view");
     let button = |pos, pressed| egui::Event::PointerButton {
@@ -467,7 +470,16 @@ fn drag_gizmo(scene: Scene) -> (Scene, Scene) {
     }
     h.event(button(at, false));
     h.run_steps(2);
-    (before, h.state().scene().clone())
+    let after = h.state().scene().clone();
+    let to = phong_lab::app::gizmo::gizmo_at(&after, rect, 0).expect("still in view");
+    (
+        before,
+        after,
+        from,
+        to,
+        link_before,
+        h.state().link().to_string(),
+    )
 }
 
 /// A drag that starts on a light's gizmo moves the light, not the camera:
@@ -477,9 +489,15 @@ fn drag_gizmo(scene: Scene) -> (Scene, Scene) {
 fn dragging_a_gizmo_moves_its_light_and_not_the_camera() {
     let mut seed = Scene::seed();
     seed.lights[0].vector = glam::Vec3::new(6.0, 4.0, 8.0);
-    let (before, after) = drag_gizmo(seed);
+    let (before, after, from, to, link0, link1) = drag_gizmo(seed);
     let (a, b) = (before.lights[0].vector, after.lights[0].vector);
     assert!((a - b).length() > 1.0, "the point light moved: {a} -> {b}");
+    // It followed the pointer, right and up, and the link with it.
+    assert!(
+        to.x > from.x + 10.0 && to.y < from.y - 5.0,
+        "{from:?} -> {to:?}"
+    );
+    assert_ne!(link0, link1);
     let t = before.camera.target;
     assert!(
         ((a - t).length() - (b - t).length()).abs() < 1e-4,
@@ -487,9 +505,99 @@ fn dragging_a_gizmo_moves_its_light_and_not_the_camera() {
     );
     assert_eq!(before.camera, after.camera, "the camera did not orbit");
 
-    let (before, after) = drag_gizmo(hard_cases::plane_scene());
+    // The plane's light is straight above, its gizmo at the top edge: it
+    // follows the pointer to the right (up is off the view there).
+    let (before, after, from, to, _, _) = drag_gizmo(hard_cases::plane_scene());
+    assert!(to.x > from.x + 10.0, "{from:?} -> {to:?}");
     let (a, b) = (before.lights[0].vector, after.lights[0].vector);
     assert!(a.angle_between(b) > 0.1, "the direction turned: {a} -> {b}");
     assert!((a.length() - b.length()).abs() < 1e-5);
     assert_eq!(before.camera, after.camera);
+}
+
+/// In a term view the probe reads the steps of the term shown, so its
+/// 8-bit value is the pixel on screen; with the specular term off the
+/// probe still records the scene's own lobe's vector (H for Blinn-Phong).
+#[test]
+fn the_probe_follows_the_term_view_and_the_scene_s_lobe() {
+    use phong_lab::model::views::TermView;
+    let ctx = common::gpu();
+    let mut scene = Scene::seed();
+    scene.view = TermView::Diffuse;
+    let image = common::render_rgba8(ctx, &scene, SIZE.0, SIZE.1);
+    let mut blinn = Scene::seed();
+    blinn.material.specular = phong_lab::model::Lobe::Blinn;
+    blinn.material.ks = glam::Vec3::ZERO;
+    for (x, y) in seed_pixels() {
+        let p = probe_of(&scene, (x, y));
+        let px = image.get_pixel(x, y).0;
+        assert_eq!(
+            p.gpu.as_ref().unwrap().levels,
+            [px[0], px[1], px[2]],
+            "{x},{y}"
+        );
+        let b = probe_of(&blinn, (x, y));
+        let (g, r) = (
+            &b.gpu.unwrap().lights[0],
+            &b.reference.unwrap().steps.lights[0],
+        );
+        let d = (glam::DVec3::from_array(g.lobe_vector) - r.lobe_vector)
+            .abs()
+            .max_element();
+        assert!(
+            d < 1e-5,
+            "{x},{y}: H {:?} vs {}",
+            g.lobe_vector,
+            r.lobe_vector
+        );
+        assert_eq!(
+            (g.power, r.power),
+            (0.0, 0.0),
+            "no specular term, no cosine^n"
+        );
+    }
+}
+
+/// "Highlight here" in the viewer: with the panel's switch on, a click
+/// moves the chosen light as `highlight_here` places it.
+#[test]
+fn highlight_here_in_the_viewer_moves_the_light() {
+    use egui_kittest::kittest::Queryable as _;
+    let sphere = Scene::with_model(phong_lab::scene::ModelChoice::Sphere { segments: 64 }).unwrap();
+    let mut h = common::viewer_on(sphere.clone());
+    h.run_steps(2);
+    h.get_by_label("Probe").click();
+    h.run_steps(1);
+    h.get_by_label("highlight here: a click moves").click();
+    h.run_steps(2);
+    let rect = phong_lab::app::panel::widget_rect(&h.ctx, "viewport").expect("the viewport");
+    let pos = rect.center() + egui::vec2(rect.height() * 0.1, -rect.height() * 0.1);
+    let button = |pressed| egui::Event::PointerButton {
+        pos,
+        button: egui::PointerButton::Primary,
+        pressed,
+        modifiers: egui::Modifiers::default(),
+    };
+    h.event(egui::Event::PointerMoved(pos));
+    h.event(button(true));
+    h.event(button(false));
+    h.run_steps(2);
+    let ppp = h.ctx.pixels_per_point();
+    let size = ((rect.width() * ppp) as u32, (rect.height() * ppp) as u32);
+    let pixel = (
+        ((pos.x - rect.min.x) * ppp) as u32,
+        ((pos.y - rect.min.y) * ppp) as u32,
+    );
+    let want = phong_lab::reference::highlight::highlight_here(&sphere, size, pixel, 0).unwrap();
+    let got = h.state().scene().lights[0].vector;
+    let why = (
+        h.state().error().map(str::to_string),
+        h.state().probe_report().is_some(),
+    );
+    assert!(
+        (got - want.lights[0].vector).length() < 1e-4,
+        "{got} vs {} ({why:?})",
+        want.lights[0].vector
+    );
+    assert_ne!(got, sphere.lights[0].vector);
 }

@@ -178,6 +178,12 @@ fn only_the_probe_variant_holds_the_probe_s_code() {
             assert!(src.contains("return probe_pixel("), "{shading:?}");
             let glsl = fragment_glsl(&key);
             assert!(!glsl.contains("probe_"), "{shading:?}: GLSL");
+            let v = shader::validate(&shader::compose(&key, Specialization::Specialized).unwrap())
+                .unwrap();
+            let vertex = v
+                .to_glsl_es300(key.program.entry_points().0, naga::ShaderStage::Vertex)
+                .unwrap();
+            assert!(!vertex.contains("probe_"), "{shading:?}: vertex GLSL");
             assert!(
                 fragment_glsl(&probe).contains("probe_record"),
                 "{shading:?}"

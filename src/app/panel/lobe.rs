@@ -19,11 +19,7 @@ impl Curve {
         if self.times_n == 1.0 {
             self.lobe.title().to_string()
         } else {
-            format!(
-                "{} at {}n (about Phong's width)",
-                self.lobe.title(),
-                self.times_n
-            )
+            format!("{} at {}n", self.lobe.title(), self.times_n)
         }
     }
 }

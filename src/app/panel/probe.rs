@@ -69,6 +69,24 @@ fn body(ui: &mut Ui, p: &mut PanelCtx<'_>) {
         &mut p.view.probe_arrows,
         "draw N, L, V and R/H at the point",
     );
+    let g = ui.checkbox(
+        &mut p.view.light_gizmos,
+        "light gizmos: drag a light in the viewport",
+    );
+    track(ui, "light gizmos", g.rect);
+    ui.horizontal(|ui| {
+        let h = ui.checkbox(&mut p.view.highlight_tool, "highlight here: a click moves");
+        track(ui, "highlight here", h.rect);
+        let lights = p.scene.lights.len().max(1);
+        p.view.highlight_light = p.view.highlight_light.min(lights - 1);
+        egui::ComboBox::new("highlight light", "light")
+            .selected_text(format!("{}", p.view.highlight_light + 1))
+            .show_ui(ui, |ui| {
+                for i in 0..lights {
+                    ui.selectable_value(&mut p.view.highlight_light, i, format!("{}", i + 1));
+                }
+            });
+    });
     if p.readout.probing {
         ui.small("probing…");
     }
