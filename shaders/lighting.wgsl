@@ -122,6 +122,41 @@ fn attenuation(d: vec3<f32>) -> f32 {
 }
 #endif
 
+#if PHYSICAL_FALLOFF
+// three.js's point-light falloff: 1 / max(d^2, 0.01), windowed by
+// saturate(1 - (d / cutoff)^4)^2 where the cutoff (frame.params.w) is > 0.
+fn physical_falloff(d: vec3<f32>) -> f32 {
+    let m = max(max(abs(d.x), abs(d.y)), abs(d.z));
+    // Guard (case: the light on the surface): the floor of 0.01 holds.
+    if !(m > 1e-30) {
+        return 100.0;
+    }
+    let dist = m * length(d / m);
+    // Guard (case: a light 1e20 away): d^2 overflows f32; the limit is 0.
+    if dist > 1e18 {
+        return 0.0;
+    }
+    var f = 1.0 / max(dist * dist, 0.01);
+    let cutoff = frame.params.w;
+    if cutoff > 0.0 {
+        let r = dist / cutoff;
+        let w = clamp(1.0 - r * r * r * r, 0.0, 1.0);
+        f *= w * w;
+    }
+    return f;
+}
+#endif
+
+#if FRESNEL
+// Schlick's Fresnel with F90 = 1 on V.H, in three.js's fit:
+// F0 + (1 - F0) * 2^((-5.55473 x - 6.98316) x), F0 = k_s.
+fn fresnel_schlick(f0: vec3<f32>, v: vec3<f32>, l: vec3<f32>) -> vec3<f32> {
+    let x = clamp(dot(v, safe_normalize(l + v)), 0.0, 1.0);
+    let f = exp2((-5.55473 * x - 6.98316) * x);
+    return f0 * (1.0 - f) + vec3<f32>(f);
+}
+#endif
+
 // The model's value in two parts: what the tint (vertex colour, texel)
 // multiplies, the k_a and k_d terms, and the specular term, which it does
 // not. Gouraud interpolates them apart when a texture is sampled per fragment.
@@ -145,7 +180,12 @@ fn light_term(n: vec3<f32>, v: vec3<f32>, l: vec3<f32>, radiance: vec3<f32>, tin
         s.tinted = radiance * (frame.kd.rgb * tint * n_dot_l);
 #endif
 #when SPECULAR
-        s.specular = radiance * (frame.ks.rgb * specular_lobe(n, v, l, n_dot_l, frame.params.x));
+#if FRESNEL
+        let ks = fresnel_schlick(frame.ks.rgb, v, l);
+#else
+        let ks = frame.ks.rgb;
+#endif
+        s.specular = radiance * (ks * specular_lobe(n, v, l, n_dot_l, frame.params.x));
 #endif
     }
     return s;
@@ -156,7 +196,12 @@ fn light_term(n: vec3<f32>, v: vec3<f32>, l: vec3<f32>, radiance: vec3<f32>, tin
 // above). tint is the vertex colour (1 without vertex colours; the texel
 // too, where it is known), multiplying k_a and k_d.
 fn phong_parts(p: vec3<f32>, n_in: vec3<f32>, tint: vec3<f32>) -> Shade {
+#if NO_RENORMALIZE
+    // The teaching mistake: the interpolated normal used as it arrives.
+    let n = n_in;
+#else
     let n = safe_normalize(n_in);
+#endif
     let v = safe_normalize(-p);
     var s = Shade(vec3<f32>(0.0), vec3<f32>(0.0));
 #when AMBIENT
@@ -171,6 +216,9 @@ fn phong_parts(p: vec3<f32>, n_in: vec3<f32>, tint: vec3<f32>) -> Shade {
         var radiance = frame.lights[i].color.rgb;
 #when ATTENUATION
         radiance *= attenuation(d);
+#endif
+#if PHYSICAL_FALLOFF
+        radiance *= physical_falloff(d);
 #endif
         let t = light_term(n, v, safe_normalize(d), radiance, tint);
 #if PROBE
@@ -208,6 +256,19 @@ fn display(c: vec3<f32>) -> vec4<f32> {
 #if UNCLAMPED
     return vec4<f32>(c, 1.0);
 #else
+#if SRGB_OUTPUT
+    return vec4<f32>(srgb_encode(clamp(c, vec3<f32>(0.0), vec3<f32>(1.0))), 1.0);
+#else
     return vec4<f32>(clamp(c, vec3<f32>(0.0), vec3<f32>(1.0)), 1.0);
 #endif
+#endif
 }
+
+#if SRGB_OUTPUT
+// The sRGB transfer function of linear values in [0, 1]. Guard: pow of 0
+// is never evaluated (the linear segment covers c <= 0.0031308).
+fn srgb_encode(c: vec3<f32>) -> vec3<f32> {
+    let curve = 1.055 * pow(max(c, vec3<f32>(0.0031308)), vec3<f32>(1.0 / 2.4)) - 0.055;
+    return select(curve, 12.92 * c, c <= vec3<f32>(0.0031308));
+}
+#endif

@@ -16,6 +16,16 @@ struct VertexIn {
 #endif
 }
 
+// A vertex normal in view space: by the normal matrix (the inverse
+// transpose), or, as the teaching mistake, by the model-view matrix itself.
+fn view_normal(n: vec3<f32>) -> vec3<f32> {
+#if MODEL_MATRIX_NORMALS
+    return (frame.view_from_local * vec4<f32>(n, 0.0)).xyz;
+#else
+    return frame.normal_from_local * n;
+#endif
+}
+
 fn vertex_tint(v: VertexIn) -> vec3<f32> {
 #if VERTEX_COLORS
     return v.color;
@@ -65,7 +75,7 @@ struct GouraudOut {
 @vertex
 fn vs_gouraud(v: VertexIn) -> GouraudOut {
     let p = (frame.view_from_local * vec4<f32>(v.position, 1.0)).xyz;
-    let n = frame.normal_from_local * v.normal;
+    let n = view_normal(v.normal);
     var out: GouraudOut;
     out.clip = frame.clip_from_local * vec4<f32>(v.position, 1.0);
 #if PROBE
@@ -146,7 +156,7 @@ fn vs_phong(v: VertexIn) -> PhongOut {
     // lengths differ from vertex to vertex, and interpolating them unequal
     // would weight the fragment's normal towards the longer ones. Guarded:
     // zero-length and cancelling normals are hard cases.
-    out.view_normal = safe_normalize(frame.normal_from_local * v.normal);
+    out.view_normal = safe_normalize(view_normal(v.normal));
     out.tint = vertex_tint(v);
 #if TEXTURED
     out.uv = v.uv;

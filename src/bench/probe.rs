@@ -224,7 +224,7 @@ fn reference(scene: &Scene, s: &SurfacePoint) -> ReferenceSteps {
         }),
         Shading::Flat | Shading::Phong => steps.sum,
     };
-    let display = crate::model::display(sum);
+    let display = scene.reference_lighting().display(sum);
     ReferenceSteps {
         steps,
         sum: sum.to_array(),

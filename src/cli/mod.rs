@@ -407,6 +407,23 @@ pub struct SceneArgs {
     /// colour (the normal in view space; N·L or R·V/N·H of the first light as grey).
     #[arg(long, value_enum)]
     pub view: Option<crate::model::views::TermView>,
+    /// Encode the output to sRGB (three.js's default); the seed writes the
+    /// model's values as they are.
+    #[arg(long)]
+    pub srgb: bool,
+    /// Schlick's Fresnel on k_s (F0 = k_s, on V·H, three.js's fit).
+    #[arg(long)]
+    pub fresnel: bool,
+    /// Physical point-light falloff 1/max(d², 0.01), windowed by CUTOFF (0: none),
+    /// in place of --attenuation (three.js's rule).
+    #[arg(long, value_name = "CUTOFF")]
+    pub physical_falloff: Option<f32>,
+    /// The teaching mistake: the interpolated normal not renormalized.
+    #[arg(long)]
+    pub mistake_no_renormalize: bool,
+    /// The teaching mistake: normals by the model matrix, not its inverse transpose.
+    #[arg(long)]
+    pub mistake_model_matrix_normals: bool,
     /// Ambient reflectance k_a, as r,g,b (each 0 to 1000) [seed: 0.25,0.25,0.85].
     #[arg(long, value_name = "R,G,B", value_parser = parse_coefficient, allow_hyphen_values = true)]
     pub ka: Option<Vec3>,
@@ -576,6 +593,15 @@ impl SceneArgs {
         state.shading = Some(self.shading);
         state.specular = self.specular.or(state.specular);
         state.view = self.view.or(state.view);
+        let on = |flag: bool, old: Option<bool>| if flag { Some(true) } else { old };
+        state.srgb = on(self.srgb, state.srgb);
+        state.fresnel = on(self.fresnel, state.fresnel);
+        state.physical_falloff = self.physical_falloff.or(state.physical_falloff);
+        state.no_renormalize = on(self.mistake_no_renormalize, state.no_renormalize);
+        state.model_matrix_normals = on(
+            self.mistake_model_matrix_normals,
+            state.model_matrix_normals,
+        );
         let v3 = |v: Option<Vec3>, old: Option<[f32; 3]>| v.map(|v| v.to_array()).or(old);
         state.ka = v3(self.ka, state.ka);
         state.kd = v3(self.kd, state.kd);

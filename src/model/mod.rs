@@ -10,6 +10,7 @@
 
 use glam::DVec3;
 
+pub mod conventions;
 pub mod lobe_curve;
 pub mod lobes;
 pub mod names;
@@ -122,6 +123,25 @@ pub struct Lighting {
     pub attenuation: Option<[f64; 2]>,
     /// The terms evaluated.
     pub terms: Terms,
+    /// The engine conventions switched on (Fresnel, physical falloff, the
+    /// output's encoding; the mistakes are not the reference's).
+    pub conventions: conventions::Conventions,
+}
+
+impl Lighting {
+    /// The display value of an intensity: clamped, and encoded as the output is.
+    pub fn display(&self, c: DVec3) -> DVec3 {
+        conventions::display(c, &self.conventions)
+    }
+
+    /// A point light's falloff for the vector `d` from the surface to it.
+    pub fn falloff(&self, d: DVec3) -> f64 {
+        match (self.conventions.physical_falloff, self.attenuation) {
+            (Some(cutoff), _) => conventions::physical_falloff(d.length(), f64::from(cutoff)),
+            (None, Some(k)) => attenuation(d, k),
+            (None, None) => 1.0,
+        }
+    }
 }
 
 /// Normalizes `v`, returning zero for a zero-length `v` (see `safe_normalize` in the WGSL).
@@ -199,30 +219,38 @@ pub fn phong_tinted(
         let (dir, radiance) = match *light {
             RefLight::Point { position, color } => {
                 let d = position - p;
-                let a = l.attenuation.map_or(1.0, |k| attenuation(d, k));
-                (safe_normalize(d), color * a)
+                (safe_normalize(d), color * l.falloff(d))
             }
             RefLight::Directional { direction, color } => (direction, color),
         };
-        c += radiance * light_term(n, v, dir, tint, m, l.terms);
+        c += radiance * light_term(n, v, dir, tint, m, l);
     }
     c
 }
 
 /// One light's diffuse and specular factor (see `light_term` in the WGSL).
 // The positive comparison is deliberate: a NaN N·L contributes nothing, as in the WGSL.
-fn light_term(n: DVec3, v: DVec3, dir: DVec3, tint: DVec3, m: &Material, terms: Terms) -> DVec3 {
+fn light_term(n: DVec3, v: DVec3, dir: DVec3, tint: DVec3, m: &Material, l: &Lighting) -> DVec3 {
     let n_dot_l = n.dot(dir);
     let mut c = DVec3::ZERO;
     if n_dot_l > 0.0 {
-        if terms.diffuse {
+        if l.terms.diffuse {
             c += m.kd * tint * n_dot_l;
         }
-        if terms.specular {
-            c += m.ks * m.specular.eval(n, v, dir, n_dot_l, m.shininess);
+        if l.terms.specular {
+            c += specular_color(m, l, v, dir) * m.specular.eval(n, v, dir, n_dot_l, m.shininess);
         }
     }
     c
+}
+
+/// What multiplies the lobe: k_s, or Schlick's Fresnel on it (F0 = k_s, on V·H).
+pub fn specular_color(m: &Material, l: &Lighting, v: DVec3, dir: DVec3) -> DVec3 {
+    if l.conventions.fresnel {
+        conventions::schlick(m.ks, v.dot(safe_normalize(dir + v)))
+    } else {
+        m.ks
+    }
 }
 
 /// The model with no vertex colour.
@@ -257,6 +285,7 @@ mod tests {
                 eye: DVec3::new(0.0, 0.0, 10.0),
                 attenuation: None,
                 terms: Terms::ALL,
+                conventions: conventions::Conventions::default(),
             },
         )
     }

@@ -7,8 +7,7 @@
 use glam::DVec3;
 
 use super::{
-    Lighting, Material, NormalHandling, RefLight, attenuation, display, safe_normalize,
-    specular_power,
+    Lighting, Material, NormalHandling, RefLight, safe_normalize, specular_color, specular_power,
 };
 
 /// One light's steps.
@@ -113,7 +112,7 @@ pub fn steps(
         ambient,
         lights,
         sum,
-        display: display(sum),
+        display: l.display(sum),
     }
 }
 
@@ -129,8 +128,7 @@ fn light_steps(
     let (dir, color, a) = match light {
         RefLight::Point { position, color } => {
             let d = position - p;
-            let a = l.attenuation.map_or(1.0, |k| attenuation(d, k));
-            (safe_normalize(d), color, a)
+            (safe_normalize(d), color, l.falloff(d))
         }
         RefLight::Directional { direction, color } => (direction, color, 1.0),
     };
@@ -166,7 +164,7 @@ fn light_steps(
         },
         lobe,
         diffuse,
-        specular: radiance * (m.ks * lobe),
+        specular: radiance * (specular_color(m, l, v, dir) * lobe),
     }
 }
 
@@ -214,6 +212,7 @@ mod tests {
                     eye: v3() * 20.0,
                     attenuation: Some([0.01, 0.001]),
                     terms: Terms::ALL,
+                    conventions: Default::default(),
                 };
                 let (p, n, tint) = (v3(), v3(), v3().abs());
                 let s = steps(p, n, tint, &m, &l, NormalHandling::Renormalize);
@@ -245,6 +244,7 @@ mod tests {
             eye: DVec3::Z * 5.0,
             attenuation: None,
             terms: Terms::ALL,
+            conventions: Default::default(),
         };
         let s = steps(
             DVec3::ZERO,

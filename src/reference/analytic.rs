@@ -106,9 +106,7 @@ impl AnalyticHits {
             .map(|h| {
                 h.map(|(p, n)| match scene.view.quantity() {
                     true => quantity(p, n).unwrap_or_default(),
-                    false => {
-                        model::display(model::phong(p, n, &m, &l, NormalHandling::Renormalize))
-                    }
+                    false => l.display(model::phong(p, n, &m, &l, NormalHandling::Renormalize)),
                 })
             })
             .collect()

@@ -8,7 +8,7 @@
 use glam::{DMat3, DMat4, DVec3, DVec4};
 
 use super::footprint::footprint;
-use crate::model::{Lighting, Material, NormalHandling, display, phong_tinted};
+use crate::model::{Lighting, Material, NormalHandling, phong_tinted};
 use crate::scene::{Scene, Shading};
 
 /// Where a pixel's centre ray first meets a front-facing triangle.
@@ -351,7 +351,7 @@ impl HitBuffer {
     ) -> Vec<Option<DVec3>> {
         self.intensities(shading, material, lighting, normals)
             .into_iter()
-            .map(|c| c.map(display))
+            .map(|c| c.map(|c| lighting.display(c)))
             .collect()
     }
 }

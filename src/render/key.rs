@@ -2,7 +2,7 @@
 //! scene alone. Scene → feature key is the first step of the one path to a
 //! frame (key → pipeline → pass).
 
-use super::shader::{FeatureKey, MAX_LIGHTS, Program, Specialization, UserKey};
+use super::shader::{ConventionKey, FeatureKey, MAX_LIGHTS, Program, Specialization, UserKey};
 use crate::model::Lobe;
 use crate::scene::{LightKind, Scene};
 
@@ -58,7 +58,10 @@ pub fn feature_key(scene: &Scene, program: Program) -> FeatureKey {
         } else {
             Lobe::default()
         },
-        attenuation: scene.attenuation.coefficients().is_some() && point_lights > 0,
+        // Physical falloff replaces the classic attenuation.
+        attenuation: scene.attenuation.coefficients().is_some()
+            && point_lights > 0
+            && scene.conventions.physical_falloff.is_none(),
         vertex_colors: scene.uses_vertex_colors(),
         textured: scene.uses_texture(),
         double_sided: scene.double_sided,
@@ -66,6 +69,16 @@ pub fn feature_key(scene: &Scene, program: Program) -> FeatureKey {
         unclamped: false,
         user,
         probe: quantity,
+        conventions: {
+            let c = scene.conventions;
+            ConventionKey {
+                srgb_output: c.srgb_output,
+                fresnel: c.fresnel && terms.specular && lab,
+                physical_falloff: c.physical_falloff.is_some() && point_lights > 0,
+                no_renormalize: c.no_renormalize,
+                model_matrix_normals: c.model_matrix_normals,
+            }
+        },
     }
 }
 

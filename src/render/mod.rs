@@ -16,6 +16,7 @@ pub mod target;
 pub mod texture;
 pub mod timer;
 pub mod uniforms;
+pub mod validate;
 
 pub use context::GpuContext;
 pub use key::{PipelineKey, feature_key};

@@ -17,6 +17,7 @@ pub const PROBE_SLOTS: u32 = 8 + 6 * MAX_LIGHTS as u32;
 pub const PROBE_WGSL: &str = include_str!("../../shaders/probe.wgsl");
 
 /// The most lights one scene can have (the size of `Frame.lights`).
+pub use super::validate::{ShaderError, Validated, validate};
 pub use crate::scene::MAX_LIGHTS;
 
 /// Everything a frame needs compiled: one pipeline per distinct key.
@@ -58,6 +59,23 @@ pub struct FeatureKey {
     /// The probe variant: the fragment returns one of its intermediates
     /// (`shaders/probe.wgsl`, `render::probe`), not its colour.
     pub probe: bool,
+    /// The engine conventions and teaching mistakes (`model::conventions`).
+    pub conventions: ConventionKey,
+}
+
+/// Which conventions a variant compiles in, one feature each.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub struct ConventionKey {
+    /// Linear values encoded to sRGB on output.
+    pub srgb_output: bool,
+    /// Schlick's Fresnel on k_s.
+    pub fresnel: bool,
+    /// Physical point-light falloff in place of the classic attenuation.
+    pub physical_falloff: bool,
+    /// The mistake: the interpolated normal not renormalized.
+    pub no_renormalize: bool,
+    /// The mistake: normals by the model matrix, not its inverse transpose.
+    pub model_matrix_normals: bool,
 }
 
 /// What a pipeline needs of a user's model: its spliced text (interned,
@@ -182,6 +200,36 @@ pub const FEATURES: &[Feature] = &[
         mark: " probe",
         on: |k| k.probe,
     },
+    Feature {
+        define: "SRGB_OUTPUT",
+        runtime: Runtime::Static,
+        mark: " srgb",
+        on: |k| k.conventions.srgb_output,
+    },
+    Feature {
+        define: "FRESNEL",
+        runtime: Runtime::Static,
+        mark: " fresnel",
+        on: |k| k.conventions.fresnel && k.specular,
+    },
+    Feature {
+        define: "PHYSICAL_FALLOFF",
+        runtime: Runtime::Static,
+        mark: " 1/d²",
+        on: |k| k.conventions.physical_falloff && k.point_lights > 0,
+    },
+    Feature {
+        define: "NO_RENORMALIZE",
+        runtime: Runtime::Static,
+        mark: " mistake:no-renormalize",
+        on: |k| k.conventions.no_renormalize,
+    },
+    Feature {
+        define: "MODEL_MATRIX_NORMALS",
+        runtime: Runtime::Static,
+        mark: " mistake:model-matrix-normals",
+        on: |k| k.conventions.model_matrix_normals,
+    },
 ];
 
 /// The lobe's index in [`Lobe::ALL`] sits in `Frame.counts.z` from this
@@ -224,6 +272,7 @@ impl FeatureKey {
             unclamped: false,
             user: None,
             probe: false,
+            conventions: ConventionKey::default(),
         }
     }
 
@@ -561,138 +610,6 @@ impl Program {
             Program::Shaded(Shading::Gouraud) => ("vs_gouraud", "fs_gouraud"),
             Program::Floor => ("vs_floor", "fs_floor"),
         }
-    }
-}
-
-/// A parse or validation failure, with naga's own message.
-#[derive(Debug, thiserror::Error)]
-pub enum ShaderError {
-    /// The WGSL does not parse.
-    #[error("WGSL parse error:\n{0}")]
-    Parse(String),
-    /// The module does not validate.
-    #[error("WGSL validation error:\n{0}")]
-    Validate(String),
-    /// A backend could not translate it.
-    #[error("{backend} translation of {entry} failed: {message}")]
-    Translate {
-        /// The backend (spirv, glsl, ...).
-        backend: &'static str,
-        /// The entry point.
-        entry: String,
-        /// naga's message.
-        message: String,
-    },
-}
-
-/// A parsed and validated module.
-pub struct Validated {
-    /// The naga IR.
-    pub module: naga::Module,
-    /// Its validation info.
-    pub info: naga::valid::ModuleInfo,
-}
-
-/// Parses and validates WGSL with every capability a backend might need.
-pub fn validate(src: &str) -> Result<Validated, ShaderError> {
-    let module =
-        naga::front::wgsl::parse_str(src).map_err(|e| ShaderError::Parse(e.emit_to_string(src)))?;
-    let info = naga::valid::Validator::new(
-        naga::valid::ValidationFlags::all(),
-        naga::valid::Capabilities::empty(),
-    )
-    .validate(&module)
-    .map_err(|e| ShaderError::Validate(e.emit_to_string(src)))?;
-    Ok(Validated { module, info })
-}
-
-impl Validated {
-    /// SPIR-V words for the whole module.
-    pub fn to_spirv(&self) -> Result<Vec<u32>, ShaderError> {
-        naga::back::spv::write_vec(
-            &self.module,
-            &self.info,
-            &naga::back::spv::Options::default(),
-            None,
-        )
-        .map_err(|e| ShaderError::Translate {
-            backend: "spirv",
-            entry: "*".into(),
-            message: e.to_string(),
-        })
-    }
-
-    /// Metal Shading Language for the whole module.
-    pub fn to_msl(&self) -> Result<String, ShaderError> {
-        let options = naga::back::msl::Options {
-            lang_version: (2, 0),
-            ..Default::default()
-        };
-        naga::back::msl::write_string(
-            &self.module,
-            &self.info,
-            &options,
-            &naga::back::msl::PipelineOptions::default(),
-        )
-        .map(|(s, _)| s)
-        .map_err(|e| ShaderError::Translate {
-            backend: "msl",
-            entry: "*".into(),
-            message: e.to_string(),
-        })
-    }
-
-    /// HLSL (shader model 5.1) for the whole module.
-    pub fn to_hlsl(&self) -> Result<String, ShaderError> {
-        let options = naga::back::hlsl::Options::default();
-        let mut out = String::new();
-        let pipeline_options = naga::back::hlsl::PipelineOptions::default();
-        let mut writer = naga::back::hlsl::Writer::new(&mut out, &options, &pipeline_options);
-        writer
-            .write(&self.module, &self.info, None)
-            .map_err(|e| ShaderError::Translate {
-                backend: "hlsl",
-                entry: "*".into(),
-                message: e.to_string(),
-            })?;
-        Ok(out)
-    }
-
-    /// GLSL ES 3.00 (the WebGL2 dialect) for one entry point.
-    pub fn to_glsl_es300(
-        &self,
-        entry: &str,
-        stage: naga::ShaderStage,
-    ) -> Result<String, ShaderError> {
-        let err = |message: String| ShaderError::Translate {
-            backend: "glsl",
-            entry: entry.to_string(),
-            message,
-        };
-        let options = naga::back::glsl::Options {
-            version: naga::back::glsl::Version::Embedded {
-                version: 300,
-                is_webgl: true,
-            },
-            ..Default::default()
-        };
-        let pipeline_options = naga::back::glsl::PipelineOptions {
-            shader_stage: stage,
-            entry_point: entry.to_string(),
-            multiview: None,
-        };
-        let mut out = String::new();
-        let mut writer = naga::back::glsl::Writer::new(
-            &mut out,
-            &self.module,
-            &self.info,
-            &options,
-            &pipeline_options,
-            naga::proc::BoundsCheckPolicies::default(),
-        )
-        .map_err(|e| err(e.to_string()))?;
-        writer.write().map_err(|e| err(e.to_string()))?;
-        Ok(out)
     }
 }
 

@@ -39,7 +39,8 @@ pub struct FrameUniforms {
     pub kd: [f32; 4],
     /// rgb: k_s; w: padding.
     pub ks: [f32; 4],
-    /// x: shininess n; y, z: linear and quadratic attenuation; w: padding.
+    /// x: shininess n; y, z: linear and quadratic attenuation; w: the
+    /// physical falloff's cutoff distance.
     pub params: [f32; 4],
     /// x: point lights; y: directional lights; z: term flags
     /// (1 ambient, 2 diffuse, 4 specular, 8 attenuation, 16 Blinn-Phong); w: padding.
@@ -107,7 +108,9 @@ impl FrameUniforms {
             ks: m.ks.extend(0.0).to_array(),
             params: {
                 let [kl, kq] = attenuation.unwrap_or([0.0, 0.0]);
-                [m.shininess, kl, kq, 0.0]
+                // w: the physical falloff's cutoff distance (0: none).
+                let cutoff = scene.conventions.physical_falloff.unwrap_or(0.0);
+                [m.shininess, kl, kq, cutoff]
             },
             counts: [count[0], count[1], flags, 0],
             lights,

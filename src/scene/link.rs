@@ -10,7 +10,9 @@
 //! `tgt`, `fov`, `clip` (near,far), `xf` the object transform (16 floats,
 //! column-major), `um` your model (`NAME:BYTES:HASH[:p1,p2,…]`, its
 //! parameters' values last), `tv` the term view, `pr` the viewer's probed
-//! pixel (x,y).
+//! pixel (x,y), the conventions `srgb`, `fr` (Fresnel), `pf` (physical
+//! falloff's cutoff), and the mistakes `nrn` (no renormalization) and `mmn`
+//! (model-matrix normals), each 0/1.
 
 use std::fmt::Write as _;
 
@@ -87,6 +89,12 @@ pub fn encode(state: &State) -> String {
     put("um", state.user.as_ref().map(user));
     put("tv", state.view.map(|v| v.name().into()));
     put("pr", state.probe.map(|p| format!("{},{}", p[0], p[1])));
+    let flag = |b: Option<bool>| b.map(|b| u8::from(b).to_string());
+    put("srgb", flag(state.srgb));
+    put("fr", flag(state.fresnel));
+    put("pf", state.physical_falloff.map(|c| c.to_string()));
+    put("nrn", flag(state.no_renormalize));
+    put("mmn", flag(state.model_matrix_normals));
     parts.join("&")
 }
 
@@ -303,6 +311,11 @@ fn set(state: &mut State, v: &Value) -> Result<(), StateError> {
         "xf" => state.transform = Some(v.floats(v.text, "16 numbers, column-major")?),
         "um" => state.user = Some(v.user()?),
         "tv" => state.view = Some(v.named()?),
+        "srgb" => state.srgb = Some(v.bool()?),
+        "fr" => state.fresnel = Some(v.bool()?),
+        "pf" => state.physical_falloff = Some(num(v)?),
+        "nrn" => state.no_renormalize = Some(v.bool()?),
+        "mmn" => state.model_matrix_normals = Some(v.bool()?),
         "pr" => {
             let [x, y] = v.floats::<2>(v.text, "a pixel x,y")?;
             let whole = |f: f32| (f >= 0.0 && f.fract() == 0.0 && f < 65536.0).then_some(f as u32);

@@ -345,6 +345,8 @@ pub struct Scene {
     pub user: Option<user_model::UserChoice>,
     /// What the image shows: the model, a term alone, or a quantity as colour.
     pub view: model::views::TermView,
+    /// Engine conventions and teaching mistakes, each a switch.
+    pub conventions: model::conventions::Conventions,
 }
 
 impl Scene {
@@ -374,6 +376,7 @@ impl Scene {
             shading: Shading::Phong,
             user: None,
             view: model::views::TermView::Model,
+            conventions: model::conventions::Conventions::default(),
         }
     }
 
@@ -563,6 +566,12 @@ impl Scene {
             eye: self.camera.eye.as_dvec3(),
             attenuation: self.attenuation.coefficients().map(|k| k.map(f64::from)),
             terms: self.active_terms(),
+            // The mistakes are measured against the correct model.
+            conventions: model::conventions::Conventions {
+                no_renormalize: false,
+                model_matrix_normals: false,
+                ..self.conventions
+            },
         }
     }
 }

@@ -265,6 +265,21 @@ pub struct State {
     /// again on opening; the scene itself ignores it.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub probe: Option<[u32; 2]>,
+    /// Output encoded to sRGB.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub srgb: Option<bool>,
+    /// Schlick's Fresnel on k_s.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fresnel: Option<bool>,
+    /// Physical point-light falloff, with this cutoff distance (0: none).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub physical_falloff: Option<f32>,
+    /// The mistake: the interpolated normal not renormalized.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub no_renormalize: Option<bool>,
+    /// The mistake: normals by the model matrix.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub model_matrix_normals: Option<bool>,
 }
 
 /// Your model as a state names it: the file can't travel, so its name, its
@@ -464,6 +479,11 @@ impl State {
             user: scene.user.as_ref().map(UserRef::of),
             view: differs(scene.view, crate::model::views::TermView::Model),
             probe: None,
+            srgb: scene.conventions.srgb_output.then_some(true),
+            fresnel: scene.conventions.fresnel.then_some(true),
+            physical_falloff: scene.conventions.physical_falloff,
+            no_renormalize: scene.conventions.no_renormalize.then_some(true),
+            model_matrix_normals: scene.conventions.model_matrix_normals.then_some(true),
         }
     }
 
@@ -499,6 +519,23 @@ impl State {
         scene.double_sided = self.double_sided.unwrap_or(seed.double_sided);
         scene.vertex_colors = self.vertex_colors.unwrap_or(seed.vertex_colors);
         scene.view = self.view.unwrap_or_default();
+        scene.conventions = crate::model::conventions::Conventions {
+            srgb_output: self.srgb.unwrap_or(false),
+            fresnel: self.fresnel.unwrap_or(false),
+            physical_falloff: self.physical_falloff,
+            no_renormalize: self.no_renormalize.unwrap_or(false),
+            model_matrix_normals: self.model_matrix_normals.unwrap_or(false),
+        };
+        if let Some(c) = self
+            .physical_falloff
+            .filter(|c| !(c.is_finite() && *c >= 0.0))
+        {
+            return Err(self.bad(
+                ("pf", "physical_falloff"),
+                &c.to_string(),
+                "a cutoff distance of 0 or more",
+            ));
+        }
         scene.camera = self.camera(seed.camera)?;
         scene.world_from_local = self
             .transform

@@ -9,6 +9,7 @@ mod bench;
 mod bounds;
 mod builders;
 mod cli;
+mod conventions;
 mod expectations;
 mod gltf;
 mod gltf_transforms;

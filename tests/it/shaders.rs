@@ -52,6 +52,14 @@ fn reachable_keys() -> Vec<FeatureKey> {
                     user: (bits % 11 == 0).then(user_key),
                     // The probe variant on one key in thirteen, likewise.
                     probe: bits % 13 == 0,
+                    // One convention at a time, each on one key in seven.
+                    conventions: phong_lab::render::shader::ConventionKey {
+                        srgb_output: bits % 7 == 1,
+                        fresnel: bits % 7 == 2,
+                        physical_falloff: bits % 7 == 3,
+                        no_renormalize: bits % 7 == 4,
+                        model_matrix_normals: bits % 7 == 5,
+                    },
                 });
             }
         }

@@ -68,6 +68,8 @@ lobes! {
     PhongNormalized = ("phong-normalized", "Phong, normalized", phong_normalized),
     /// Normalized Blinn-Phong: `(n+8)/8·max(N·H, 0)^n·N·L`.
     BlinnNormalized = ("blinn-normalized", "Blinn-Phong, normalized", blinn_normalized),
+    /// three.js `MeshPhongMaterial`'s: `(n+2)/8·max(N·H, 0)^n·N·L` (its own normalization).
+    BlinnThreejs = ("blinn-threejs", "Blinn-Phong, three.js", blinn_threejs),
 }
 
 /// The cosine a lobe raises to n, and the vector it is taken with: what
