@@ -150,6 +150,12 @@ impl PhongApp {
 
     /// Acts on "Copy link", "Save preset" and "Open preset".
     pub(super) fn share_actions(&mut self, ctx: &egui::Context, actions: &PanelActions) {
+        if let Some(p) = actions
+            .shipped_preset
+            .and_then(|i| crate::scene::presets::PRESETS.get(i))
+        {
+            self.open_preset_text(p.json, p.name);
+        }
         if actions.copy_link {
             let link = self.readout.link.clone();
             #[cfg(target_arch = "wasm32")]

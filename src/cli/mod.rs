@@ -488,7 +488,8 @@ pub struct SceneArgs {
     #[arg(long, value_name = "FRAGMENT", conflicts_with_all = STATE_CONFLICTS, allow_hyphen_values = true)]
     pub link: Option<String>,
     /// The whole scene from a preset file (JSON, saved by the panel or
-    /// `phong-lab link --json`). Takes no other scene flag but --scene FILE.
+    /// `phong-lab link --json`), or a shipped one by name: seed, threejs
+    /// (assets/presets/). Takes no other scene flag but --scene FILE.
     #[arg(long, value_name = "FILE", conflicts_with_all = STATE_CONFLICTS, conflicts_with = "link")]
     pub preset: Option<PathBuf>,
 }
@@ -496,7 +497,13 @@ pub struct SceneArgs {
 /// The scene flags a link or preset replaces (all but --scene, which
 /// supplies the file a link names, and --gltf-scene/--smooth-normals, which
 /// the link holds too: they come from it).
-const STATE_CONFLICTS: [&str; 24] = [
+const STATE_CONFLICTS: [&str; 30] = [
+    "view",
+    "srgb",
+    "fresnel",
+    "physical_falloff",
+    "mistake_no_renormalize",
+    "mistake_model_matrix_normals",
     "gltf_scene",
     "smooth_normals",
     "segments",

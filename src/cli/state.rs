@@ -47,11 +47,19 @@ impl SceneArgs {
             return Ok(None);
         };
         let shown = import::printable(&path.display().to_string());
-        let text =
-            crate::import::read::read_regular(path, 1 << 20).map_err(|e| CliError::PresetFile {
-                path: shown.clone(),
-                reason: e.to_string(),
-            })?;
+        // A shipped preset by name (`--preset threejs`), where no such file is.
+        let shipped = (!path.exists())
+            .then(|| path.to_str().and_then(crate::scene::presets::named))
+            .flatten();
+        let text = match shipped {
+            Some(p) => p.json.as_bytes().to_vec(),
+            None => crate::import::read::read_regular(path, 1 << 20).map_err(|e| {
+                CliError::PresetFile {
+                    path: shown.clone(),
+                    reason: e.to_string(),
+                }
+            })?,
+        };
         let state = State::from_json(&String::from_utf8_lossy(&text)).map_err(|source| {
             CliError::State {
                 flag: "--preset",

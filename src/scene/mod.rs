@@ -10,6 +10,7 @@ pub mod hard_cases;
 pub mod limits;
 pub mod link;
 pub mod mesh;
+pub mod presets;
 pub mod quote;
 pub mod seed;
 pub mod state;

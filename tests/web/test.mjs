@@ -15,6 +15,7 @@ import { execFileSync } from 'node:child_process';
 import { mkdtempSync, readFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
+import { threeJsAgrees } from './threejs.mjs';
 
 const url = process.argv[2];
 const nativeBin = process.argv[3];
@@ -528,6 +529,12 @@ for (const run of RUNS) {
     if (!skipped) await linkPages(browser);
   } catch (e) {
     check(false, `${run.name} link pages: ${e.message}`);
+  }
+  // three.js itself against the threejs preset: once, on WebGL2 (three.js's renderer).
+  try {
+    if (!skipped && run.name === 'WebGL2') await threeJsAgrees(browser, nativeBin, work, check);
+  } catch (e) {
+    check(false, `three.js comparison: ${e.message}`);
   }
   try {
     if (!skipped) await benchPages(browser, run);

@@ -6,6 +6,7 @@
 //! the viewport so it can be tested headless on its own.
 
 mod accuracy;
+mod conventions;
 pub mod editor;
 mod lobe;
 mod model;
@@ -208,6 +209,8 @@ pub struct PanelActions {
     pub open_model_file: bool,
     /// The editor's "Save…": its text to a file (a download in the browser).
     pub save_model_file: bool,
+    /// A shipped engine preset was picked (its index in `scene::presets::PRESETS`).
+    pub shipped_preset: Option<usize>,
 }
 
 /// One measured configuration, for the plot.
@@ -438,6 +441,7 @@ pub const SECTIONS: &[&dyn Section] = &[
     &model::Model,
     &model::Cases,
     &editor::Editor,
+    &conventions::ConventionsSection,
     &probe::ProbeSection,
     &accuracy::Accuracy,
     &share::Share,
