@@ -36,8 +36,8 @@ mutations=(
   'shaders/lighting.wgsl|s/clamp(c, vec3<f32>(0.0), vec3<f32>(1.0))/clamp(c, vec3<f32>(0.0), vec3<f32>(0.99))/|display clamped to 0.99'
   'shaders/lighting.wgsl|s/let n = safe_normalize(n_in);/let n = n_in;/|normal not renormalized'
   'shaders/lighting.wgsl|s/let d = frame.lights\[i\].vector.xyz - p;/let d = p - frame.lights[i].vector.xyz;/|point light direction flipped'
-  'shaders/lighting.wgsl|s/(frame.ks.rgb \* specular_lobe(/(frame.kd.rgb * specular_lobe(/|specular times k_d'
-  'shaders/shading.wgsl|s/out.view_normal = safe_normalize(frame.normal_from_local \* v.normal);/out.view_normal = frame.normal_from_local * v.normal;/|no unit normal per vertex'
+  'shaders/lighting.wgsl|s/let ks = frame.ks.rgb;/let ks = frame.kd.rgb;/|specular times k_d'
+  'shaders/shading.wgsl|s/out.view_normal = safe_normalize(view_normal(v.normal));/out.view_normal = view_normal(v.normal);/|no unit normal per vertex'
 )
 
 # The full run edits the shaders and puts them back; --check never touches
