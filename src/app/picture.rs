@@ -32,7 +32,32 @@ pub struct PictureRead {
     got_second: Option<RgbaImage>,
     heat: Option<egui::ColorImage>,
     overlay: Option<egui::ColorImage>,
+    /// The probe's arrows in the image's pixels, where asked for.
+    arrows: Vec<Arrow>,
     destination: Destination,
+}
+
+/// An arrow drawn into a picture: from, to (pixels) and its colour.
+pub type Arrow = ([f32; 2], [f32; 2], [u8; 3]);
+
+/// Draws each arrow's shaft, 2 px wide, over `out` (the head is the
+/// viewport's; the picture keeps the shaft, which ends where the vector points).
+pub fn draw_arrows(out: &mut RgbaImage, arrows: &[Arrow]) {
+    let (w, h) = out.dimensions();
+    for &(a, b, c) in arrows {
+        let steps =
+            ((b[0] - a[0]).abs().max((b[1] - a[1]).abs()).ceil() as usize).clamp(1, 1 << 14);
+        for i in 0..=steps {
+            let t = i as f32 / steps as f32;
+            let (x, y) = (a[0] + (b[0] - a[0]) * t, a[1] + (b[1] - a[1]) * t);
+            for (dx, dy) in [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0)] {
+                let (px, py) = ((x + dx - 0.5).floor(), (y + dy - 0.5).floor());
+                if px >= 0.0 && py >= 0.0 && (px as u32) < w && (py as u32) < h {
+                    out.put_pixel(px as u32, py as u32, image::Rgba([c[0], c[1], c[2], 255]));
+                }
+            }
+        }
+    }
 }
 
 /// One image from the viewport's layers, as `paint` draws them: `heat`
@@ -118,6 +143,7 @@ impl PhongApp {
                         .nan_overlay
                         .then(|| self.overlay_image.clone())
                         .flatten(),
+                    arrows: self.picture_arrows(),
                     destination,
                 });
                 self.readout.link_note = Some("reading the picture back…".into());
@@ -167,7 +193,8 @@ impl PhongApp {
             .got_second
             .as_ref()
             .zip(p.second.as_ref().map(|(_, s)| *s));
-        let image = compose(main, second, p.heat.as_ref(), p.overlay.as_ref());
+        let mut image = compose(main, second, p.heat.as_ref(), p.overlay.as_ref());
+        draw_arrows(&mut image, &p.arrows);
         let note = match png(&image) {
             Ok(bytes) => self.write_picture(ctx, bytes, p.destination),
             Err(e) => format!("image not saved: {e}"),
@@ -243,6 +270,17 @@ mod tests {
 
     fn solid(w: u32, h: u32, v: u8) -> RgbaImage {
         RgbaImage::from_pixel(w, h, image::Rgba([v, v, v, 255]))
+    }
+
+    #[test]
+    fn an_arrow_is_drawn_from_its_start_to_where_it_points_and_nowhere_else() {
+        let mut out = solid(20, 10, 0);
+        draw_arrows(&mut out, &[([2.5, 5.5], [17.5, 5.5], [255, 210, 60])]);
+        let lit = |x: u32, y: u32| out.get_pixel(x, y).0 == [255, 210, 60, 255];
+        assert!((2..=17).all(|x| lit(x, 5)), "the shaft along row 5");
+        assert!(!lit(1, 5) && !lit(19, 5) && !lit(10, 2), "nothing off it");
+        // Off the image: clipped, no panic.
+        draw_arrows(&mut out, &[([-50.0, -50.0], [500.0, 500.0], [1, 2, 3])]);
     }
 
     #[test]

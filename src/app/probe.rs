@@ -230,6 +230,36 @@ pub fn arrows(scene: &Scene, s: &Steps, rect: egui::Rect) -> Vec<(egui::Pos2, eg
         .collect()
 }
 
+impl PhongApp {
+    /// The probe's arrows in the main image's pixels, for a picture that
+    /// asks for them (`ViewOptions::picture_arrows`); none otherwise.
+    pub(super) fn picture_arrows(&self) -> Vec<super::picture::Arrow> {
+        let (Some(main), true) = (
+            &self.main,
+            self.view.picture_arrows && self.view.probe_arrows,
+        ) else {
+            return Vec::new();
+        };
+        let Some(r) = self
+            .readout
+            .probe
+            .as_ref()
+            .and_then(|p| p.reference.as_ref())
+        else {
+            return Vec::new();
+        };
+        let size = egui::vec2(main.target.width as f32, main.target.height as f32);
+        let rect = egui::Rect::from_min_size(egui::Pos2::ZERO, size);
+        arrows(&self.scene, &r.steps, rect)
+            .into_iter()
+            .map(|(a, b, v)| {
+                let c = v.color();
+                ([a.x, a.y], [b.x, b.y], [c.r(), c.g(), c.b()])
+            })
+            .collect()
+    }
+}
+
 /// The report on screen, for the tests.
 impl PhongApp {
     /// The last probe's report.

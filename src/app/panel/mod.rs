@@ -129,6 +129,8 @@ pub struct ViewOptions {
     pub lobe_log: bool,
     /// The lights' gizmos drawn in the viewport, and dragged there.
     pub light_gizmos: bool,
+    /// Saved images include the probe's arrows.
+    pub picture_arrows: bool,
 }
 
 impl Default for ViewOptions {
@@ -167,6 +169,7 @@ impl Default for ViewOptions {
                 .collect(),
             lobe_log: false,
             light_gizmos: true,
+            picture_arrows: false,
         }
     }
 }

@@ -69,6 +69,7 @@ fn body(ui: &mut Ui, p: &mut PanelCtx<'_>) {
         &mut p.view.probe_arrows,
         "draw N, L, V and R/H at the point",
     );
+    ui.checkbox(&mut p.view.picture_arrows, "...and in saved images");
     let g = ui.checkbox(
         &mut p.view.light_gizmos,
         "light gizmos: drag a light in the viewport",
