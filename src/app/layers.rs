@@ -51,27 +51,32 @@ impl Layers {
     }
 }
 
+/// Everything an image of `s` depends on: the uniforms (material, lights,
+/// camera, transform, terms), the mesh, your model, the scheme, switches,
+/// view and conventions, the size, and which layer (or pane) it is.
+pub(super) fn scene_key(s: &crate::scene::Scene, width: u32, height: u32, layer: u8) -> Vec<u8> {
+    let mut key = bytemuck::bytes_of(&FrameUniforms::new(s, width as f32 / height as f32)).to_vec();
+    key.extend_from_slice(&(std::sync::Arc::as_ptr(s.mesh()) as usize).to_le_bytes());
+    // Your model's identity: a reload with the same values is a new image.
+    let model = s.user.as_ref().map_or(0, |u| u.model.hash);
+    key.extend_from_slice(&model.to_le_bytes());
+    key.extend_from_slice(&[
+        s.shading as u8,
+        u8::from(s.double_sided),
+        u8::from(s.vertex_colors),
+        layer,
+    ]);
+    // The compiled-in switches the uniforms do not carry.
+    key.extend_from_slice(format!("{:?}{:?}", s.view, s.conventions).as_bytes());
+    key.extend_from_slice(&width.to_le_bytes());
+    key.extend_from_slice(&height.to_le_bytes());
+    key
+}
+
 impl PhongApp {
-    /// Everything a layer's picture depends on: the uniforms (material,
-    /// lights, camera, transform, terms), the mesh, the scheme and switches,
-    /// the size, and which layer.
+    /// Everything a layer's picture depends on ([`scene_key`]).
     fn layer_key(&self, width: u32, height: u32, layer: u8) -> Vec<u8> {
-        let s = &self.scene;
-        let mut key =
-            bytemuck::bytes_of(&FrameUniforms::new(s, width as f32 / height as f32)).to_vec();
-        key.extend_from_slice(&(std::sync::Arc::as_ptr(s.mesh()) as usize).to_le_bytes());
-        // Your model's identity: a reload with the same values is a new image.
-        let model = s.user.as_ref().map_or(0, |u| u.model.hash);
-        key.extend_from_slice(&model.to_le_bytes());
-        key.extend_from_slice(&[
-            s.shading as u8,
-            u8::from(s.double_sided),
-            u8::from(s.vertex_colors),
-            layer,
-        ]);
-        key.extend_from_slice(&width.to_le_bytes());
-        key.extend_from_slice(&height.to_le_bytes());
-        key
+        scene_key(&self.scene, width, height, layer)
     }
 
     /// The difference heat-map of the main image against Phong or the f64 reference.

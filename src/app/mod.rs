@@ -7,6 +7,7 @@
 pub mod accuracy;
 pub mod bench_page;
 pub mod gizmo;
+mod grid;
 mod layers;
 pub mod measure;
 mod models;
@@ -144,6 +145,8 @@ pub struct PhongApp {
     probes: probe::ProbeState,
     /// The light whose gizmo is being dragged.
     dragging_light: Option<usize>,
+    /// The grid's panes and their errors.
+    grid: grid::GridState,
     /// Your model's file, watched (`view --model`), and its path (the
     /// lost-device restart opens it again).
     #[cfg(not(target_arch = "wasm32"))]
@@ -283,6 +286,7 @@ impl PhongApp {
             editor_edit_at: None,
             probes: probe::ProbeState::default(),
             dragging_light: None,
+            grid: grid::GridState::default(),
             #[cfg(not(target_arch = "wasm32"))]
             model_watch: None,
             #[cfg(not(target_arch = "wasm32"))]
@@ -350,6 +354,10 @@ impl PhongApp {
         height: u32,
     ) -> Result<(), RenderError> {
         Viewport::ensure(&mut self.main, rs, width, height)?;
+        if self.view.grid > 0 {
+            // The grid replaces the single and split views (and their layers).
+            return self.draw_grid(ctx, rs, width, height);
+        }
         if self.view.split {
             Viewport::ensure(&mut self.second, rs, width, height)?;
             let [left, right] = self.view.halves.map(|h| h.apply(&self.scene));
@@ -554,7 +562,11 @@ impl PhongApp {
         self.poll_picture_note();
         let image_rect =
             egui::Rect::from_min_size(rect.min, egui::vec2(width as f32, height as f32) / ppp);
-        self.paint(ui.painter(), image_rect);
+        if self.view.grid > 0 {
+            self.paint_grid(ui.painter(), image_rect);
+        } else {
+            self.paint(ui.painter(), image_rect);
+        }
         self.paint_probe(ui.painter(), image_rect);
         self.paint_gizmos(ui.painter(), image_rect);
         // Where the picture is, for the tests and the browser's hook (as the panel's widgets).

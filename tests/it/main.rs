@@ -14,6 +14,7 @@ mod expectations;
 mod gltf;
 mod gltf_transforms;
 mod grade;
+mod grid;
 mod hard_cases;
 mod hostile;
 mod idle;

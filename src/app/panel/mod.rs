@@ -8,6 +8,7 @@
 mod accuracy;
 mod conventions;
 pub mod editor;
+pub mod grid;
 mod lobe;
 mod model;
 pub mod probe;
@@ -131,6 +132,10 @@ pub struct ViewOptions {
     pub light_gizmos: bool,
     /// Saved images include the probe's arrows.
     pub picture_arrows: bool,
+    /// The grid: 0 off, else 3, 4 or 6 panes (`grid::LAYOUTS`).
+    pub grid: usize,
+    /// Each pane's settings (`grid::MAX_PANES`; the first `grid` are shown).
+    pub panes: Vec<grid::Pane>,
 }
 
 impl Default for ViewOptions {
@@ -170,6 +175,8 @@ impl Default for ViewOptions {
             lobe_log: false,
             light_gizmos: true,
             picture_arrows: false,
+            grid: 0,
+            panes: grid::default_panes(),
         }
     }
 }

@@ -1,0 +1,91 @@
+//! The grid of panes (`app/grid.rs`): each pane is the renderer's image of
+//! its own settings at the pane's size, captioned with its error.
+
+use crate::common;
+use egui_kittest::kittest::Queryable as _;
+use phong_lab::scene::Scene;
+
+fn click(h: &egui_kittest::Harness<'_, phong_lab::app::PhongApp>, pos: egui::Pos2) {
+    let button = |pressed| egui::Event::PointerButton {
+        pos,
+        button: egui::PointerButton::Primary,
+        pressed,
+        modifiers: egui::Modifiers::default(),
+    };
+    h.event(egui::Event::PointerMoved(pos));
+    h.event(button(true));
+    h.event(button(false));
+}
+
+#[test]
+fn a_four_pane_grid_shows_each_pane_s_own_render_and_its_error() {
+    let mut h = common::viewer_on(Scene::seed());
+    h.run_steps(2);
+    h.get_by_label("Accuracy").click();
+    h.run_steps(2);
+    let four = phong_lab::app::panel::widget_rect(&h.ctx, "grid 4").expect("the grid's picker");
+    click(&h, four.center());
+    h.run_steps(2);
+    // Until every pane's error has been read back and measured.
+    let started = std::time::Instant::now();
+    while (0..4).any(|i| h.state().pane_error_levels(i).is_none())
+        && started.elapsed().as_secs() < 20
+    {
+        h.run_steps(1);
+    }
+    let errors: Vec<(f64, f64)> = (0..4)
+        .map(|i| {
+            h.state()
+                .pane_error_levels(i)
+                .expect("measured")
+                .expect("the torus has a reference")
+        })
+        .collect();
+    // Pane 1 is Phong, pane 4 Blinn-Phong: both near the reference; the
+    // default panes 2 and 3 are Gouraud and Flat, whose p99 is higher.
+    assert!(
+        errors[0].1 < errors[1].1 && errors[0].1 < errors[2].1,
+        "{errors:?}"
+    );
+    let image = h.render().expect("the harness renders");
+    let rect = phong_lab::app::panel::widget_rect(&h.ctx, "viewport").expect("the viewport");
+    let ppp = h.ctx.pixels_per_point();
+    let (w, hgt) = ((rect.width() * ppp) as u32, (rect.height() * ppp) as u32);
+    let (pw, ph) = (w / 2, hgt / 2);
+    let ctx = common::gpu();
+    for i in 0..4 {
+        let scene = h.state().pane_scene(i).expect("a pane");
+        let want = common::render_rgba8(ctx, &scene, pw, ph);
+        let (x0, y0) = (
+            (rect.min.x * ppp) as u32 + (i as u32 % 2) * pw,
+            (rect.min.y * ppp) as u32 + (i as u32 / 2) * ph,
+        );
+        // Below the caption (two lines of 12-point text) and inside the pane's border.
+        let mut differing = 0;
+        let mut compared = 0;
+        for y in 40..ph - 2 {
+            for x in 2..pw - 2 {
+                let (a, b) = (image.get_pixel(x0 + x, y0 + y).0, want.get_pixel(x, y).0);
+                compared += 1;
+                if (0..3).any(|k| a[k] != b[k]) {
+                    differing += 1;
+                }
+            }
+        }
+        assert_eq!(
+            differing,
+            0,
+            "pane {}: {differing} of {compared} pixels differ from its render",
+            i + 1
+        );
+    }
+    let crop = image::imageops::crop_imm(
+        &image,
+        (rect.min.x * ppp) as u32,
+        (rect.min.y * ppp) as u32,
+        w,
+        hgt,
+    )
+    .to_image();
+    common::assert_snapshot("grid_4", &crop);
+}
