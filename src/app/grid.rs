@@ -16,6 +16,10 @@ pub(super) struct GridState {
     reads: Vec<Option<(Vec<u8>, PendingRead)>>,
     /// The key of the image the error is of, and the error.
     errors: Vec<Option<(Vec<u8>, PaneError)>>,
+    /// "Measure this grid", running or done.
+    timing: Option<GridTiming>,
+    /// "Measure this grid" was clicked, to start on the next frame.
+    pub(super) timing_requested: bool,
 }
 
 /// A pane's error against the f64 reference, (mean, p99) in levels, or why there is none.
@@ -156,7 +160,7 @@ impl PhongApp {
             painter.text(
                 at + egui::vec2(6.0, 4.0),
                 egui::Align2::LEFT_TOP,
-                format!("{}. {label}\n{error}", i + 1),
+                format!("{}. {label}\n{error}{}", i + 1, self.pane_time_caption(i)),
                 egui::FontId::proportional(12.0),
                 egui::Color32::WHITE,
             );
@@ -176,4 +180,147 @@ fn error_of(scene: &Scene, w: u32, h: u32, bytes: Vec<u8>) -> PaneError {
         crate::reference::analytic::reference_image(scene, w, h).map_err(|e| e.to_string())?;
     let e = crate::metric::compare(&crate::metric::from_rgba8(&image), &reference).shading;
     Ok((e.mean, e.p99))
+}
+
+/// "Measure this grid": every pane timed against the others in the bench's
+/// interleaved rounds on a worker thread with its own renderer on the
+/// viewer's device (desktop only: the browser page has one thread).
+pub(super) struct GridTiming {
+    rx: Option<std::sync::mpsc::Receiver<Result<Vec<f64>, String>>>,
+    /// Each pane's median GPU time (ms), once measured, or why not.
+    pub result: Option<Result<Vec<f64>, String>>,
+}
+
+/// The rounds a grid is timed in: short, as "Measure this scene"'s.
+#[cfg(not(target_arch = "wasm32"))]
+const GRID_SCHEDULE: crate::bench::timing::Schedule = crate::bench::timing::Schedule {
+    passes: 4,
+    rounds: 5,
+    warmup_ms: 100.0,
+    max_warmup_rounds: 10,
+    max_warmup_ms: 2000.0,
+};
+
+impl PhongApp {
+    /// Starts "Measure this grid".
+    fn measure_grid(&mut self, ctx: &egui::Context, frame: &eframe::Frame) {
+        let Some(rs) = frame.wgpu_render_state() else {
+            return;
+        };
+        let (w, h) = self.viewport_size();
+        let Some((pw, ph)) = self.pane_size(w, h) else {
+            return;
+        };
+        let scenes: Vec<Scene> = (0..self.view.grid)
+            .filter_map(|i| self.pane_scene(i))
+            .collect();
+        let gpu = crate::render::GpuContext {
+            adapter: rs.adapter.clone(),
+            device: rs.device.clone(),
+            queue: rs.queue.clone(),
+        };
+        self.grid.timing = Some(start_timing(gpu, scenes, (pw, ph), ctx.clone()));
+    }
+
+    /// Starts a requested timing, and takes in one that has arrived.
+    pub(super) fn update_grid_timing(&mut self, ctx: &egui::Context, frame: &eframe::Frame) {
+        if std::mem::take(&mut self.grid.timing_requested) {
+            self.measure_grid(ctx, frame);
+        }
+        self.poll_grid_timing();
+    }
+
+    /// Takes the grid's timing in once it has arrived.
+    fn poll_grid_timing(&mut self) {
+        let Some(t) = &mut self.grid.timing else {
+            return;
+        };
+        let Some(rx) = &t.rx else { return };
+        let got = match rx.try_recv() {
+            Ok(r) => r,
+            Err(std::sync::mpsc::TryRecvError::Empty) => return,
+            Err(std::sync::mpsc::TryRecvError::Disconnected) => {
+                Err("the measurement thread did not start or stopped".into())
+            }
+        };
+        t.result = Some(got);
+        t.rx = None;
+    }
+
+    /// The caption's timing line for pane `i`, once the grid is measured.
+    fn pane_time_caption(&self, i: usize) -> String {
+        match self.pane_times() {
+            Some(Ok(t)) if t.len() > i && t[0] > 0.0 => {
+                format!("\nGPU {:.2}× pane 1 ({:.3} ms)", t[i] / t[0], t[i])
+            }
+            Some(Err(why)) if i == 0 => format!("\nnot timed: {why}"),
+            _ => String::new(),
+        }
+    }
+
+    /// Each pane's GPU time relative to the first, once measured.
+    pub fn pane_times(&self) -> Option<Result<Vec<f64>, String>> {
+        self.grid.timing.as_ref()?.result.clone()
+    }
+}
+
+/// Times `scenes` at `size` on a worker thread; `wake` is asked to repaint when done.
+#[cfg(not(target_arch = "wasm32"))]
+fn start_timing(
+    gpu: crate::render::GpuContext,
+    scenes: Vec<Scene>,
+    (pw, ph): (u32, u32),
+    wake: egui::Context,
+) -> GridTiming {
+    let (tx, rx) = std::sync::mpsc::channel();
+    let run = move || {
+        let measured = (|| {
+            let mut renderer = Renderer::new(&gpu.device);
+            let target = OffscreenTarget::new(&gpu.device, pw, ph, DISPLAY_FORMAT)?;
+            let configs: Vec<_> = scenes
+                .iter()
+                .map(|scene| crate::bench::timing::Config {
+                    scene,
+                    floor: false,
+                })
+                .collect();
+            crate::bench::timing::time_interleaved(
+                &gpu,
+                &mut renderer,
+                &target,
+                &configs,
+                GRID_SCHEDULE,
+            )
+        })();
+        let _ = tx.send(
+            measured
+                .map(|m| m.timings.iter().map(|t| t.median_ms).collect())
+                .map_err(|e| e.to_string()),
+        );
+        wake.request_repaint();
+    };
+    // A thread that does not start drops the sender: the poll says so.
+    let _ = std::thread::Builder::new()
+        .name("measure grid".into())
+        .spawn(run);
+    GridTiming {
+        rx: Some(rx),
+        result: None,
+    }
+}
+
+/// The browser page has one thread, and the timing's reads block.
+#[cfg(target_arch = "wasm32")]
+fn start_timing(
+    _gpu: crate::render::GpuContext,
+    _scenes: Vec<Scene>,
+    _size: (u32, u32),
+    _wake: egui::Context,
+) -> GridTiming {
+    GridTiming {
+        rx: None,
+        result: Some(Err(
+            "not in the browser: the page has one thread (the bench page times a link)".into(),
+        )),
+    }
 }

@@ -518,6 +518,7 @@ impl PhongApp {
             self.open_dialog(ctx);
         }
         self.share_actions(ctx, &actions);
+        self.grid.timing_requested |= actions.measure_grid;
         self.model_file_actions(ctx, &actions);
     }
 
@@ -702,6 +703,7 @@ impl eframe::App for PhongApp {
         self.handle_files(ui.ctx());
         self.poll_your_model();
         self.update_measurement(&ui.ctx().clone(), frame);
+        self.update_grid_timing(&ui.ctx().clone(), frame);
         egui::Panel::left("parameters")
             .resizable(false)
             .show(ui, |ui| {

@@ -79,6 +79,23 @@ fn a_four_pane_grid_shows_each_pane_s_own_render_and_its_error() {
             i + 1
         );
     }
+    // "Measure this grid": every pane timed against the first.
+    let measure =
+        phong_lab::app::panel::widget_rect(&h.ctx, "Measure this grid").expect("the button");
+    click(&h, measure.center());
+    let started = std::time::Instant::now();
+    while h.state().pane_times().is_none() && started.elapsed().as_secs() < 60 {
+        h.run_steps(1);
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    let times = h
+        .state()
+        .pane_times()
+        .expect("timed within a minute")
+        .expect("timed");
+    assert_eq!(times.len(), 4);
+    assert!(times.iter().all(|t| *t > 0.0), "{times:?}");
+    h.run_steps(1);
     let crop = image::imageops::crop_imm(
         &image,
         (rect.min.x * ppp) as u32,

@@ -75,7 +75,7 @@ pub(super) fn accuracy_body(
             }
         }
     }
-    super::grid::grid_ui(ui, view);
+    super::grid::grid_ui(ui, view, actions);
     ui.horizontal(|ui| {
         ui.label("heat-map");
         ui.selectable_value(&mut view.heatmap, HeatmapMode::Off, "off");

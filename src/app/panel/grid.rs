@@ -97,7 +97,7 @@ pub fn default_panes() -> Vec<Pane> {
 }
 
 /// The grid's picker, under the split's.
-pub(super) fn grid_ui(ui: &mut Ui, view: &mut ViewOptions) {
+pub(super) fn grid_ui(ui: &mut Ui, view: &mut ViewOptions, actions: &mut PanelActions) {
     ui.horizontal(|ui| {
         ui.label("grid");
         ui.selectable_value(&mut view.grid, 0, "off");
@@ -111,6 +111,11 @@ pub(super) fn grid_ui(ui: &mut Ui, view: &mut ViewOptions) {
     if view.grid == 0 {
         return;
     }
+    let r = ui.button("Measure this grid").on_hover_text(
+        "each pane's GPU time against the first's, in the bench's interleaved rounds",
+    );
+    track(ui, "Measure this grid", r.rect);
+    actions.measure_grid |= r.clicked();
     view.panes.resize(MAX_PANES, default_panes()[0]);
     for (i, pane) in view.panes.iter_mut().take(view.grid).enumerate() {
         ui.horizontal(|ui| {

@@ -221,6 +221,8 @@ pub struct PanelActions {
     pub save_model_file: bool,
     /// A shipped engine preset was picked (its index in `scene::presets::PRESETS`).
     pub shipped_preset: Option<usize>,
+    /// "Measure this grid" was clicked.
+    pub measure_grid: bool,
 }
 
 /// One measured configuration, for the plot.
