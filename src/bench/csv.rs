@@ -75,6 +75,10 @@ pub const COLUMNS: &[Column] = &[
         .as_deref()
         .unwrap_or_default()
         .replace(|c: char| c == ',' || c.is_control(), "_")),
+    column!("conventions", true, Optional, |r| r
+        .conventions
+        .map_or("", |c| c.name())
+        .to_string()),
     column!("width", true, Needed, |r| r.width.to_string()),
     column!("height", true, Needed, |r| r.height.to_string()),
     column!("gpu_ms_median", false, Needed, |r| format!(
@@ -326,6 +330,9 @@ impl Cells<'_> {
             user_model: Some(self.text("user_model"))
                 .filter(|t| !t.is_empty())
                 .map(str::to_string),
+            conventions: crate::model::conventions::ConventionSet::from_name(
+                self.text("conventions"),
+            ),
             width: self.num("width")? as u32,
             height: self.num("height")? as u32,
             timing: self.timing()?,

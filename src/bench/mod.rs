@@ -41,6 +41,8 @@ pub struct BenchOptions {
     pub shininess: Option<f32>,
     /// Sweep this one specular model instead of the sweep's list.
     pub specular: Option<crate::model::Lobe>,
+    /// Sweep these conventions (each named set) instead of the scene's own.
+    pub conventions: Vec<crate::model::conventions::ConventionSet>,
     /// Run a sweep past [`work::MAX_SECONDS`] of nominal work.
     pub no_limit: bool,
 }
@@ -175,6 +177,9 @@ fn sweep_config(args: &BenchOptions) -> Result<sweep::SweepConfig, BenchError> {
     }
     if let Some(n) = args.shininess {
         config.shininess = vec![n];
+    }
+    if !args.conventions.is_empty() {
+        config.conventions = args.conventions.iter().map(|&c| Some(c)).collect();
     }
     if let Some(m) = args.specular {
         config.specular = vec![m];

@@ -10,6 +10,7 @@ use crate::scene::{ModelChoice, Scene, Shading};
 
 use super::BenchError;
 use super::timing::{self, Config, Invocations, Schedule, Timing, UNSTABLE_SPREAD};
+use crate::model::conventions::ConventionSet;
 use crate::model::{Lobe, NormalHandling};
 use crate::reference::{analytic, raycast};
 use crate::scene::SceneError;
@@ -33,6 +34,8 @@ pub struct SweepConfig {
     /// the scene has one) and the built-in lobe in its place (`false`).
     /// Without your model, `false` is the same as `true`.
     pub yours: Vec<bool>,
+    /// The conventions each point is drawn with (`None`: the scene's own).
+    pub conventions: Vec<Option<ConventionSet>>,
     /// Resolutions.
     pub resolutions: Vec<(u32, u32)>,
     /// How the configurations of one geometry are timed against each other.
@@ -126,6 +129,7 @@ impl SweepConfig {
             shininess: vec![4.0, 16.0, 128.0, 1024.0],
             specular: Lobe::ALL.to_vec(),
             yours: vec![true],
+            conventions: vec![None],
             resolutions: vec![(1280, 720), (1920, 1080)],
             schedule: Schedule {
                 passes: 4,
@@ -148,6 +152,7 @@ impl SweepConfig {
             shininess: vec![16.0, 128.0],
             specular: vec![Lobe::Phong],
             yours: vec![true],
+            conventions: vec![None],
             resolutions: vec![(640, 360)],
             schedule: Schedule {
                 passes: 2,
@@ -181,14 +186,17 @@ impl SweepConfig {
     /// each scheme is measured at, and what the references are shaded at.
     pub fn materials(&self) -> Vec<MaterialPoint> {
         let mut points = Vec::new();
-        for &yours in &self.yours {
-            for &specular in &self.specular {
-                for &shininess in &self.shininess {
-                    points.push(MaterialPoint {
-                        specular,
-                        shininess,
-                        yours,
-                    });
+        for &conventions in &self.conventions {
+            for &yours in &self.yours {
+                for &specular in &self.specular {
+                    for &shininess in &self.shininess {
+                        points.push(MaterialPoint {
+                            specular,
+                            shininess,
+                            yours,
+                            conventions,
+                        });
+                    }
                 }
             }
         }
@@ -227,6 +235,9 @@ pub struct Row {
     /// Your model's file name where the row drew yours (its error is
     /// against `specular`'s f64 model).
     pub user_model: Option<String>,
+    /// The named conventions the row drew with (none: the seed's, or a
+    /// combination no set names).
+    pub conventions: Option<ConventionSet>,
     /// Target width.
     pub width: u32,
     /// Target height.
@@ -328,6 +339,8 @@ pub struct MaterialPoint {
     pub shininess: f32,
     /// The scene's own model (yours, where it has one), or the built-in lobe.
     pub yours: bool,
+    /// The conventions (`None`: the scene's own).
+    pub conventions: Option<ConventionSet>,
 }
 
 impl MaterialPoint {
@@ -338,6 +351,9 @@ impl MaterialPoint {
         if !self.yours {
             scene.user = None;
         }
+        if let Some(c) = self.conventions {
+            scene.conventions = c.conventions();
+        }
     }
 
     /// The point `scene` is at.
@@ -346,19 +362,27 @@ impl MaterialPoint {
             specular: scene.material.specular,
             shininess: scene.material.shininess,
             yours: scene.user.is_some(),
+            conventions: ConventionSet::of(scene.conventions),
         }
-    }
-
-    /// A hashable key (the shininess by its bits). Your model is compared
-    /// with the f64 model of the lobe picked under it, so its reference is
-    /// the built-in's: `yours` is not part of the key.
-    fn key(self) -> MaterialKey {
-        (self.specular, self.shininess.to_bits())
     }
 }
 
-/// A reference image's key: [`MaterialPoint::key`].
-type MaterialKey = (Lobe, u32);
+/// A reference image's key: the lobe, the shininess by its bits, and the
+/// conventions that change the model (not the mistakes, which are measured
+/// against the correct model). Your model is compared with the f64 model
+/// of the lobe picked under it, so its reference is the built-in's.
+fn key_of(scene: &Scene) -> MaterialKey {
+    let c = scene.conventions;
+    let cutoff = c.physical_falloff.map(f32::to_bits);
+    (
+        scene.material.specular,
+        scene.material.shininess.to_bits(),
+        (c.srgb_output, c.fresnel, cutoff),
+    )
+}
+
+/// A reference image's key ([`key_of`]).
+type MaterialKey = (Lobe, u32, (bool, bool, Option<u32>));
 
 /// The references of one scene at one size, one image per material point.
 struct References {
@@ -382,7 +406,7 @@ impl References {
             .map(|m| {
                 let mut s = scene.clone();
                 m.apply(&mut s);
-                (m.key(), s)
+                (key_of(&s), s)
             })
             .collect();
         let mut seen = std::collections::HashSet::new();
@@ -522,6 +546,7 @@ impl Bench<'_> {
             shininess: f32::NAN,
             specular: s.material.specular,
             user_model: None,
+            conventions: None,
             width: self.target.width,
             height: self.target.height,
             timing,
@@ -542,9 +567,10 @@ impl Bench<'_> {
         if let Scheme::Shaded(_) = case.scheme {
             let point = MaterialPoint::of(s);
             let image = self.image(s)?;
-            let reference = &references.images[&point.key()];
+            let reference = &references.images[&key_of(s)];
             r.shininess = point.shininess;
             r.user_model = s.user.as_ref().map(|u| u.model.name.clone());
+            r.conventions = point.conventions;
             r.error = Some(metric::compare(&image, reference));
             r.highlight_peak_error = (peak(&image) - peak(reference)).abs();
         }

@@ -203,6 +203,10 @@ pub struct BenchArgs {
     /// limit is refused even so.
     #[arg(long)]
     pub no_limit: bool,
+    /// Sweep these named conventions (comma-separated: seed, srgb, fresnel,
+    /// physical, no-renormalize, model-matrix-normals, threejs) as one more axis.
+    #[arg(long, value_enum, value_delimiter = ',')]
+    pub conventions: Vec<crate::model::conventions::ConventionSet>,
     /// The scene to sweep and its parameters (as for `render`). Without
     /// --scene the bench sweeps the sphere and the torus with the seed's
     /// material and lights, and the other scene flags are not used; --shading
@@ -228,6 +232,7 @@ impl BenchArgs {
             },
             shininess: self.scene.n,
             specular: self.scene.specular,
+            conventions: self.conventions.clone(),
             no_limit: self.no_limit,
         })
     }

@@ -108,3 +108,65 @@ mod tests {
         assert!((srgb_encode(0.002) - 0.02584).abs() < 1e-12);
     }
 }
+
+crate::named_enum! {
+    /// A named set of conventions: what `bench --conventions` sweeps and
+    /// the CSV's `conventions` column names.
+    pub enum ConventionSet: "conventions" {
+        /// None: the seed's.
+        Seed = ("seed", "the seed's (none)"),
+        /// sRGB output alone.
+        Srgb = ("srgb", "sRGB output"),
+        /// Schlick's Fresnel alone.
+        Fresnel = ("fresnel", "Fresnel"),
+        /// Physical 1/d² falloff alone (no cutoff).
+        Physical = ("physical", "physical 1/d² falloff"),
+        /// The mistake: no renormalization.
+        NoRenormalize = ("no-renormalize", "mistake: not renormalized"),
+        /// The mistake: model-matrix normals.
+        ModelMatrixNormals = ("model-matrix-normals", "mistake: model-matrix normals"),
+        /// three.js's: sRGB, Fresnel and physical falloff together.
+        Threejs = ("threejs", "three.js's (sRGB, Fresnel, 1/d²)"),
+    }
+}
+
+impl ConventionSet {
+    /// The switches this set turns on.
+    pub fn conventions(self) -> Conventions {
+        let none = Conventions::default();
+        match self {
+            ConventionSet::Seed => none,
+            ConventionSet::Srgb => Conventions {
+                srgb_output: true,
+                ..none
+            },
+            ConventionSet::Fresnel => Conventions {
+                fresnel: true,
+                ..none
+            },
+            ConventionSet::Physical => Conventions {
+                physical_falloff: Some(0.0),
+                ..none
+            },
+            ConventionSet::NoRenormalize => Conventions {
+                no_renormalize: true,
+                ..none
+            },
+            ConventionSet::ModelMatrixNormals => Conventions {
+                model_matrix_normals: true,
+                ..none
+            },
+            ConventionSet::Threejs => Conventions {
+                srgb_output: true,
+                fresnel: true,
+                physical_falloff: Some(0.0),
+                ..none
+            },
+        }
+    }
+
+    /// The set that is exactly `c`, if one is.
+    pub fn of(c: Conventions) -> Option<Self> {
+        Self::ALL.iter().copied().find(|s| s.conventions() == c)
+    }
+}
