@@ -688,8 +688,8 @@ pub fn verdict(rows: &[Row]) -> String {
 /// The markdown table; an unstable row's time is marked with "!".
 pub fn markdown(rows: &[Row]) -> String {
     let mut out = String::from(
-        "| model | res | segs | tris | scheme | specular | n | GPU ms (p10–p90) | × floor | shade mean | p99 | max | geom px | highlight |\n\
-         |---|---|---:|---:|---|---|---:|---:|---:|---:|---:|---:|---:|---|\n",
+        "| model | res | segs | tris | scheme | specular | conventions | n | GPU ms (p10–p90) | × floor | shade mean | p99 | max | geom px | highlight |\n\
+         |---|---|---:|---:|---|---|---|---:|---:|---:|---:|---:|---:|---:|---|\n",
     );
     for r in rows {
         let (mean, p99, max, geom, hl, n, spec) = match r.error {
@@ -711,13 +711,14 @@ pub fn markdown(rows: &[Row]) -> String {
         let mark = if r.timing.unstable() { "!" } else { "" };
         let _ = writeln!(
             out,
-            "| {} | {}×{} | {} | {} | {} | {spec} | {} | {:.4}{mark} ({:.4}–{:.4}) | {:.2} | {mean} | {p99} | {max} | {geom} | {hl} |",
+            "| {} | {}×{} | {} | {} | {} | {spec} | {} | {} | {:.4}{mark} ({:.4}–{:.4}) | {:.2} | {mean} | {p99} | {max} | {geom} | {hl} |",
             r.model.name(),
             r.width,
             r.height,
             r.segments,
             r.triangles,
             r.scheme.name(),
+            r.conventions.map_or("", |c| c.name()),
             n,
             r.timing.median_ms,
             r.timing.p10_ms,

@@ -404,3 +404,52 @@ fn a_measurement_of_your_model_has_the_built_in_beside_it() {
     without.user = None;
     assert!(!m.holds_for(&without, (64, 48)), "without your model");
 }
+
+/// The conventions are one more axis of the sweep: each row names its set,
+/// each is measured against the f64 model of its own conventions (sRGB
+/// within the seed's bound), and the mistakes against the correct model
+/// (no renormalization's p99 above the seed's).
+#[test]
+fn the_conventions_are_an_axis_of_the_sweep() {
+    use phong_lab::model::conventions::ConventionSet;
+    let mut config = SweepConfig::quick(2.0).unwrap();
+    config = config.of_scene(Scene::with_model(ModelChoice::Sphere { segments: 16 }).unwrap());
+    config.segments = vec![16];
+    config.shininess = vec![16.0];
+    config.resolutions = vec![(96, 72)];
+    config.conventions = [
+        ConventionSet::Seed,
+        ConventionSet::Srgb,
+        ConventionSet::NoRenormalize,
+    ]
+    .map(Some)
+    .to_vec();
+    let rows = phong_lab::bench::work::run(common::gpu(), &config, |_, _| {}).unwrap();
+    // 3 floors, then 3 schemes × 3 sets.
+    assert_eq!(rows.len(), 3 + 9);
+    let p99 = |set: ConventionSet, shading: Shading| {
+        let r = rows
+            .iter()
+            .find(|r| {
+                r.error.is_some() && r.conventions == Some(set) && r.scheme.shading() == shading
+            })
+            .unwrap_or_else(|| panic!("no {set:?} {shading:?} row"));
+        r.error.unwrap().shading.p99
+    };
+    // The 16-segment sphere against the analytic sphere: Phong's tessellation
+    // error, the same with sRGB output (its reference encodes too) within the
+    // curve's stretch near black, and far more without renormalization.
+    let (seed, srgb, wrong) = (
+        p99(ConventionSet::Seed, Shading::Phong),
+        p99(ConventionSet::Srgb, Shading::Phong),
+        p99(ConventionSet::NoRenormalize, Shading::Phong),
+    );
+    assert!(srgb < 3.0 * seed.max(1.0), "sRGB {srgb} vs seed {seed}");
+    assert!(
+        wrong > seed + 2.0,
+        "no renormalization {wrong} vs seed {seed}"
+    );
+    let csv = phong_lab::bench::csv::write(&rows);
+    assert!(csv.lines().next().unwrap().contains("conventions"));
+    assert!(csv.contains(",no-renormalize,"), "{csv}");
+}
