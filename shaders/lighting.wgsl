@@ -139,7 +139,8 @@ fn physical_falloff(d: vec3<f32>) -> f32 {
     var f = 1.0 / max(dist * dist, 0.01);
     let cutoff = frame.params.w;
     if cutoff > 0.0 {
-        let r = dist / cutoff;
+        // Guard: r^4 would overflow far past the cutoff, where the window is 0 anyway.
+        let r = min(dist / cutoff, 2.0);
         let w = clamp(1.0 - r * r * r * r, 0.0, 1.0);
         f *= w * w;
     }

@@ -12,7 +12,8 @@
 //   3  V
 //   4  the ambient term
 //   5  the sum, unclamped
-//   6  the sum clamped to [0, 1]: what an 8-bit target stores, rounded
+//   6  the sum clamped to [0, 1] (and sRGB-encoded where the output is):
+//      what an 8-bit target stores, rounded
 //   7  the tint (vertex colour, texel) that multiplies k_a and k_d
 //   8 + 6i + 0  light i: L, w = 1
 //            1  R or H (the lobe's vector), w = R.V or N.H before clamping
@@ -65,7 +66,11 @@ fn probe_light(i: u32, n: vec3<f32>, v: vec3<f32>, l: vec3<f32>, radiance: vec3<
 fn probe_pixel(p: vec3<f32>, c: vec3<f32>) -> vec4<f32> {
     probe_record[0] = vec4<f32>(p, 1.0);
     probe_record[5] = vec4<f32>(c, 0.0);
+#if SRGB_OUTPUT
+    probe_record[6] = vec4<f32>(srgb_encode(clamp(c, vec3<f32>(0.0), vec3<f32>(1.0))), 0.0);
+#else
     probe_record[6] = vec4<f32>(clamp(c, vec3<f32>(0.0), vec3<f32>(1.0)), 0.0);
+#endif
     let r = probe_record[min(frame.probe.x, PROBE_SLOTS - 1u)];
     // frame.probe.y: 0 the slot as it is (the probe's passes), 1 a vector
     // as colour, 2 one lane (frame.probe.z) as grey (the term views).

@@ -19,6 +19,9 @@ fn phong_parts(p: vec3<f32>, n_in: vec3<f32>, tint: vec3<f32>) -> Shade {
 #when ATTENUATION
         radiance *= attenuation(frame.lights[i].vector.xyz - p);
 #endif
+#if PHYSICAL_FALLOFF
+        radiance *= physical_falloff(frame.lights[i].vector.xyz - p);
+#endif
         let light = user_Light(frame.lights[i].vector.xyz, false, radiance);
         let c = user_shade(p, n_in, vec3<f32>(0.0), light, m);
 #if PROBE

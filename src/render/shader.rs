@@ -210,13 +210,16 @@ pub const FEATURES: &[Feature] = &[
         define: "FRESNEL",
         runtime: Runtime::Static,
         mark: " fresnel",
-        on: |k| k.conventions.fresnel && k.specular,
+        // The key has it only with a specular term (feature_key); the uber
+        // variant, whose key clears the terms, keeps it.
+        on: |k| k.conventions.fresnel,
     },
     Feature {
         define: "PHYSICAL_FALLOFF",
         runtime: Runtime::Static,
         mark: " 1/d²",
-        on: |k| k.conventions.physical_falloff && k.point_lights > 0,
+        // Only with point lights (feature_key); kept by the uber variant.
+        on: |k| k.conventions.physical_falloff,
     },
     Feature {
         define: "NO_RENORMALIZE",

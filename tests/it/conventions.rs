@@ -216,3 +216,51 @@ fn the_presets_load_and_round_trip() {
         let _ = std::fs::remove_file(out);
     }
 }
+
+/// Fresnel on the GPU, where it matters: k_s = 0.2 (F0 below 1, so F is not
+/// 1 everywhere) and the light behind and above the torus, so that L and V
+/// are far apart and V·H small at the rims. On, it matches its f64 mirror
+/// within the seed's bound; and it changes the image there (by more than 3
+/// levels somewhere), so the match is not of two images that ignore it.
+#[test]
+fn fresnel_matches_its_mirror_where_it_shows() {
+    let ctx = common::gpu();
+    let mut s = Scene::seed();
+    s.material.ks = glam::Vec3::splat(0.2);
+    s.lights[0].vector = glam::Vec3::new(0.0, 30.0, -20.0);
+    let without = common::render_coverage(ctx, &s, SIZE.0, SIZE.1);
+    s.conventions.fresnel = true;
+    let e = against_f64(&s);
+    assert!(
+        e.p99 <= 1.0 && e.mean <= 0.5,
+        "Fresnel: mean {} p99 {}",
+        e.mean,
+        e.p99
+    );
+    let with = common::render_coverage(ctx, &s, SIZE.0, SIZE.1);
+    let changed = metric::compare(&with, &without).shading;
+    assert!(
+        changed.max > 3.0,
+        "Fresnel changes the image by at most {} levels",
+        changed.max
+    );
+}
+
+/// Under sRGB output the probe's 8-bit value is still the pixel written
+/// (slot 6 is encoded as the target is).
+#[test]
+fn the_probe_reads_the_encoded_value_under_srgb_output() {
+    let ctx = common::gpu();
+    let mut s = Scene::seed();
+    s.conventions.srgb_output = true;
+    let image = common::render_rgba8(ctx, &s, 640, 480);
+    let mut r = phong_lab::render::Renderer::new(&ctx.device);
+    let p = phong_lab::bench::probe::probe(ctx, &mut r, &s, (640, 480), (250, 150)).unwrap();
+    let px = image.get_pixel(250, 150).0;
+    assert_eq!(p.gpu.unwrap().levels, [px[0], px[1], px[2]]);
+    let f = p.reference.unwrap().levels;
+    assert!(
+        (0..3).all(|k| (f[k] as i32 - px[k] as i32).abs() <= 1),
+        "{f:?} vs {px:?}"
+    );
+}

@@ -10,7 +10,8 @@
 // mapping. three.js's diffuse is k_d/π times the irradiance, so its
 // intensities are π times phong-lab's (docs/conventions.md). k_s is 0.2 on
 // both sides (the preset's own is the seed's 1, where F0 = 1 makes Fresnel
-// 1 everywhere): so Fresnel shows, and a preset without it fails here.
+// 1 everywhere). On this scene Fresnel still changes the image by under a
+// level (V·H is near 1): its form is tested in tests/it/conventions.rs.
 import { readFileSync } from 'node:fs';
 import { join, dirname } from 'node:path';
 import { fileURLToPath } from 'node:url';

@@ -46,9 +46,11 @@ impl Pane {
             PaneConventions::Scene => {}
             PaneConventions::Seed => *c = Conventions::default(),
             PaneConventions::Threejs => {
+                // The panel's falloff stays: its lights are the panel's.
                 *c = Conventions {
                     srgb_output: true,
                     fresnel: true,
+                    physical_falloff: c.physical_falloff,
                     ..Conventions::default()
                 };
                 s.material.specular = Lobe::BlinnThreejs;
