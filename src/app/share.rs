@@ -57,6 +57,7 @@ impl PhongApp {
         if let Some([x, y]) = state.probe {
             self.probe_pixel((x, y));
         }
+        let grid = state.grid.as_deref().map(super::panel::grid::decode);
         match resolve(&state, file, yours.as_ref()) {
             Ok(resolved) => {
                 self.show_resolved(model, resolved.scene);
@@ -69,6 +70,11 @@ impl PhongApp {
                         m.source.len(),
                         m.hash
                     ));
+                }
+                match grid {
+                    Some(Ok(panes)) => self.show_grid(panes),
+                    Some(Err(e)) => note.push_str(&format!("; {e}, the grid left as it was")),
+                    None => {}
                 }
                 self.readout.link_note = Some(note);
             }
@@ -83,6 +89,14 @@ impl PhongApp {
                 self.readout.link_note = Some(format!("{what} can't be shown ({e}); {shown}"));
             }
         }
+    }
+
+    /// The grid a link gives.
+    fn show_grid(&mut self, mut panes: Vec<super::panel::grid::Pane>) {
+        use super::panel::grid::{MAX_PANES, default_panes};
+        self.view.grid = panes.len();
+        panes.resize(MAX_PANES, default_panes()[0]);
+        self.view.panes = panes;
     }
 
     /// Shows a resolved scene, with the model picker and smoothing switch
@@ -246,6 +260,11 @@ impl PhongApp {
     pub(super) fn update_link(&mut self, _ctx: &egui::Context) {
         let mut state = State::of(&self.scene);
         state.probe = self.probed_pixel().map(|(x, y)| [x, y]);
+        state.grid = (self.view.grid > 0).then(|| {
+            super::panel::grid::encode(
+                &self.view.panes[..self.view.grid.min(self.view.panes.len())],
+            )
+        });
         self.readout.link = link::encode(&state);
         #[cfg(target_arch = "wasm32")]
         super::web::keep_address(&mut self.web.address, &self.readout.link, _ctx);

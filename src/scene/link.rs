@@ -95,6 +95,7 @@ pub fn encode(state: &State) -> String {
     put("pf", state.physical_falloff.map(|c| c.to_string()));
     put("nrn", flag(state.no_renormalize));
     put("mmn", flag(state.model_matrix_normals));
+    put("gr", state.grid.clone());
     parts.join("&")
 }
 
@@ -316,6 +317,17 @@ fn set(state: &mut State, v: &Value) -> Result<(), StateError> {
         "pf" => state.physical_falloff = Some(num(v)?),
         "nrn" => state.no_renormalize = Some(v.bool()?),
         "mmn" => state.model_matrix_normals = Some(v.bool()?),
+        "gr" => {
+            // Names only: the viewer reads each pane's (`app/panel/grid.rs`).
+            let ok = v.text.len() <= 400
+                && v.text
+                    .chars()
+                    .all(|c| c.is_ascii_alphanumeric() || ":;-".contains(c));
+            if !ok {
+                return Err(v.bad("grid panes scheme:lobe:conventions separated by ;"));
+            }
+            state.grid = Some(v.text.to_string());
+        }
         "pr" => {
             let [x, y] = v.floats::<2>(v.text, "a pixel x,y")?;
             let whole = |f: f32| (f >= 0.0 && f.fract() == 0.0 && f < 65536.0).then_some(f as u32);

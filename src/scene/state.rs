@@ -280,6 +280,10 @@ pub struct State {
     /// The mistake: normals by the model matrix.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub model_matrix_normals: Option<bool>,
+    /// The viewer's grid: each pane `scheme:lobe:conventions`, `;` between
+    /// panes (the viewer reads it; the scene ignores it).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub grid: Option<String>,
 }
 
 /// Your model as a state names it: the file can't travel, so its name, its
@@ -484,6 +488,7 @@ impl State {
             physical_falloff: scene.conventions.physical_falloff,
             no_renormalize: scene.conventions.no_renormalize.then_some(true),
             model_matrix_normals: scene.conventions.model_matrix_normals.then_some(true),
+            grid: None,
         }
     }
 

@@ -106,3 +106,38 @@ fn a_four_pane_grid_shows_each_pane_s_own_render_and_its_error() {
     .to_image();
     common::assert_snapshot("grid_4", &crop);
 }
+
+/// A link's `gr` opens the grid with its panes, and the viewer's link
+/// carries the grid it shows; a bad pane is refused by name.
+#[test]
+fn a_link_carries_the_grid_s_panes() {
+    use phong_lab::app::panel::grid::PaneConventions;
+    let mut h = common::viewer_on(Scene::seed());
+    h.run_steps(2);
+    let panes = "phong:phong:scene;gouraud:blinn:seed;flat:phong:no-renormalize";
+    h.state_mut().open_link(&format!("v1&gr={panes}"));
+    h.run_steps(2);
+    let pane = |i| h.state().pane_scene(i);
+    let (b, c) = (pane(1).expect("pane 2"), pane(2).expect("pane 3"));
+    assert!(pane(3).is_none(), "three panes");
+    assert_eq!(b.material.specular, phong_lab::model::Lobe::Blinn);
+    assert_eq!(b.shading, phong_lab::scene::Shading::Gouraud);
+    assert!(c.conventions.no_renormalize);
+    let link = h.state().link().to_string();
+    assert!(link.contains(&format!("gr={panes}")), "{link}");
+    let _ = PaneConventions::Scene;
+    h.state_mut()
+        .open_link("v1&gr=phong:phong:scene;nope:phong:scene;flat:phong:scene");
+    h.run_steps(1);
+    let note = h.state().link_note().unwrap_or_default().to_string();
+    assert!(
+        note.contains("no scheme 'nope'") && note.contains("grid left as it was"),
+        "{note}"
+    );
+    assert!(
+        h.state()
+            .pane_scene(2)
+            .is_some_and(|s| s.conventions.no_renormalize),
+        "kept"
+    );
+}

@@ -75,6 +75,46 @@ impl Pane {
     }
 }
 
+/// The panes as a link's `gr` writes them: `scheme:lobe:conventions;…`.
+pub fn encode(panes: &[Pane]) -> String {
+    panes
+        .iter()
+        .map(|p| {
+            format!(
+                "{}:{}:{}",
+                p.shading.name(),
+                p.specular.name(),
+                p.conventions.name()
+            )
+        })
+        .collect::<Vec<_>>()
+        .join(";")
+}
+
+/// A link's `gr`: 3, 4 or 6 panes, each by its names.
+pub fn decode(text: &str) -> Result<Vec<Pane>, String> {
+    let panes = text
+        .split(';')
+        .map(|p| {
+            let parts: Vec<&str> = p.split(':').collect();
+            let [s, l, c] = parts.as_slice() else {
+                return Err(format!("grid pane '{p}' is not scheme:lobe:conventions"));
+            };
+            Ok(Pane {
+                shading: Shading::from_name(s)
+                    .ok_or(format!("grid pane '{p}': no scheme '{s}'"))?,
+                specular: Lobe::from_name(l).ok_or(format!("grid pane '{p}': no lobe '{l}'"))?,
+                conventions: PaneConventions::from_name(c)
+                    .ok_or(format!("grid pane '{p}': no conventions '{c}'"))?,
+            })
+        })
+        .collect::<Result<Vec<_>, String>>()?;
+    if !LAYOUTS.iter().any(|(n, _)| *n == panes.len()) {
+        return Err(format!("a grid of {} panes: it has 3, 4 or 6", panes.len()));
+    }
+    Ok(panes)
+}
+
 /// The most panes.
 pub const MAX_PANES: usize = 6;
 
