@@ -12,7 +12,8 @@
 //! parameters' values last), `tv` the term view, `pr` the viewer's probed
 //! pixel (x,y), the conventions `srgb`, `fr` (Fresnel), `pf` (physical
 //! falloff's cutoff), and the mistakes `nrn` (no renormalization) and `mmn`
-//! (model-matrix normals), each 0/1.
+//! (model-matrix normals), each 0/1, and `gr` the viewer's grid
+//! (`scheme:lobe:conventions` per pane, `;` between).
 
 use std::fmt::Write as _;
 
