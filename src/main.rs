@@ -31,7 +31,7 @@ fn main() -> ExitCode {
             .any(|id| m.value_source(id) == Some(clap::parser::ValueSource::CommandLine))
     });
     let result = match cli.command {
-        None => phong_lab::app::run_native(phong_lab::scene::Scene::seed(), None),
+        None => phong_lab::app::run_native(phong_lab::scene::Scene::seed(), None, None),
         Some(Command::View(args)) => view(&args),
         Some(Command::Render(args)) => render(&args),
         Some(Command::Bench(args)) => bench(&args, bench_scene),
@@ -82,8 +82,15 @@ fn report(e: &anyhow::Error) -> String {
 fn view(args: &phong_lab::cli::ViewArgs) -> anyhow::Result<()> {
     let scene_args = args.scene_args()?;
     let scene = scene_args.build()?;
-    // Your model's file is watched and reloaded on save.
-    phong_lab::app::run_native(scene, scene_args.model.clone())
+    // Your model's file is watched and reloaded on save; a file given is
+    // named in the model picker by its file name.
+    let file_name = match &scene_args.scene {
+        phong_lab::cli::SceneName::File(p) => {
+            p.file_name().map(|n| n.to_string_lossy().into_owned())
+        }
+        phong_lab::cli::SceneName::Model(_) => None,
+    };
+    phong_lab::app::run_native(scene, scene_args.model.clone(), file_name)
 }
 
 /// `phong-lab bench`, with the drivers' on-disk shader caches off so that

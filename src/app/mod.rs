@@ -762,7 +762,11 @@ pub fn configure_wgpu(setup: &mut egui_wgpu::WgpuSetup) {
 
 /// Opens the desktop viewer on `scene`.
 #[cfg(not(target_arch = "wasm32"))]
-pub fn run_native(scene: Scene, model: Option<std::path::PathBuf>) -> anyhow::Result<()> {
+pub fn run_native(
+    scene: Scene,
+    model: Option<std::path::PathBuf>,
+    file_name: Option<String>,
+) -> anyhow::Result<()> {
     let mut options = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default()
             .with_inner_size([1280.0, 800.0])
@@ -777,7 +781,9 @@ pub fn run_native(scene: Scene, model: Option<std::path::PathBuf>) -> anyhow::Re
         "phong-lab",
         options,
         Box::new(move |cc| {
-            let app = PhongApp::new(cc, scene)?.watching_model(model, &cc.egui_ctx);
+            let app = PhongApp::new(cc, scene)?
+                .watching_model(model, &cc.egui_ctx)
+                .with_model_name(file_name);
             Ok(Box::new(app.recovering_from_lost_devices()))
         }),
     )

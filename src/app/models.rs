@@ -74,6 +74,15 @@ impl PhongApp {
         }
     }
 
+    /// The name the model picker shows for a file given on the command line
+    /// (`view FILE`), which is in no list.
+    pub fn with_model_name(mut self, name: Option<String>) -> Self {
+        if let Some(n) = name {
+            self.readout.model_name = n;
+        }
+        self
+    }
+
     /// Loads a file from disk (a drop, the dialog or the path field) on a
     /// worker thread, so the UI never waits on it; the worker wakes the UI
     /// once when it is done, and the file joins the list then.

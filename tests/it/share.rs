@@ -198,3 +198,31 @@ fn a_link_of_the_file_on_screen_applies_without_asking_for_it() {
     assert_eq!(h.state().scene().material.shininess, 64.0, "{note}");
     assert!(h.state().scene().file().is_some_and(|f| f.same_file(id)));
 }
+
+/// `view FILE` names the file in the model picker, not "Imported mesh".
+#[test]
+fn a_file_given_on_the_command_line_is_named_in_the_picker() {
+    use egui_kittest::kittest::Queryable as _;
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/gltf_real/spot.quantize.glb"
+    );
+    let scene = Scene::from_import(import::load_file(std::path::Path::new(path), None).unwrap());
+    let mut setup = egui_kittest::wgpu::default_wgpu_setup();
+    phong_lab::app::configure_wgpu(&mut setup);
+    let mut h = egui_kittest::Harness::builder()
+        .with_size(egui::vec2(1000.0, 900.0))
+        .wgpu_setup(setup)
+        .build_eframe(move |cc| {
+            phong_lab::app::PhongApp::new(cc, scene)
+                .expect("the app starts")
+                .with_model_name(Some("spot.quantize.glb".into()))
+        });
+    h.run_steps(2);
+    // The picker's shown value (its accessible value; its label is "model").
+    assert!(
+        h.query_by_value("spot.quantize.glb").is_some(),
+        "the picker names the file"
+    );
+    assert!(h.query_by_value("Imported mesh").is_none());
+}
