@@ -136,15 +136,15 @@ fn physical_falloff(d: vec3<f32>) -> f32 {
     if dist > 1e18 {
         return 0.0;
     }
-    var f = 1.0 / max(dist * dist, 0.01);
+    let f = 1.0 / max(dist * dist, 0.01);
+    // The cutoff's window, without a branch: a branch here made lavapipe's
+    // vertex stage (Gouraud) about 40 ms a draw, whatever the mesh
+    // (docs/accuracy.md). Guard: r is held at 2, past which the window is 0
+    // anyway, so r^4 cannot overflow; a cutoff of 0 (none) selects 1.
     let cutoff = frame.params.w;
-    if cutoff > 0.0 {
-        // Guard: r^4 would overflow far past the cutoff, where the window is 0 anyway.
-        let r = min(dist / cutoff, 2.0);
-        let w = clamp(1.0 - r * r * r * r, 0.0, 1.0);
-        f *= w * w;
-    }
-    return f;
+    let r = min(dist / max(cutoff, 1e-30), 2.0);
+    let w = clamp(1.0 - r * r * r * r, 0.0, 1.0);
+    return f * select(1.0, w * w, cutoff > 0.0);
 }
 #endif
 

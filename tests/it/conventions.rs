@@ -127,6 +127,18 @@ fn each_convention_matches_its_f64_mirror() {
             e.p99
         );
     }
+    // The cutoff's window too: at 30 units the torus (about 24 from the
+    // light) is lit at (1 − 0.8⁴)² ≈ 0.35 of the falloff.
+    let mut s = Scene::seed();
+    s.conventions.physical_falloff = Some(30.0);
+    s.lights[0].intensity = 1500.0;
+    let e = against_f64(&s);
+    assert!(
+        e.p99 <= 1.0 && e.mean <= 0.5,
+        "windowed: mean {} p99 {}",
+        e.mean,
+        e.p99
+    );
 }
 
 /// The mistakes are measured against the correct model, and show: the
