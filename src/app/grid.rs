@@ -23,7 +23,35 @@ pub(super) struct GridState {
 }
 
 /// A pane's error against the f64 reference, (mean, p99) in levels, or why there is none.
-pub type PaneError = Result<(f64, f64), String>;
+pub type PaneError = Result<(f64, f64), NoPaneError>;
+
+/// Why a pane has no error against the f64 reference.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum NoPaneError {
+    /// The scene has no analytic surface (a file, a plane, an edited mesh).
+    #[error(transparent)]
+    NoReference(#[from] crate::reference::analytic::Unavailable),
+    /// The pane's pixels did not come back.
+    #[error("its pixels did not come back: {0}")]
+    Readback(String),
+}
+
+/// Why "Measure this grid" gave no times.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum GridTimingError {
+    /// The browser page has one thread, and the timing's reads block.
+    #[error("not in the browser: the page has one thread (the bench page times a link)")]
+    NoThreads,
+    /// The worker thread did not start, or stopped without a result.
+    #[error("the measurement thread did not start or stopped")]
+    Stopped,
+    /// The timing itself failed on the GPU (a frame refused, a lost device).
+    #[error("{0}")]
+    Render(String),
+}
+
+/// Each pane's median GPU time (ms), or why not.
+pub type GridTimes = Result<Vec<f64>, GridTimingError>;
 
 /// Columns and rows of `n` panes.
 fn layout(n: usize) -> Option<(usize, usize)> {
@@ -111,7 +139,7 @@ impl PhongApp {
             None => ctx.request_repaint(),
             Some(bytes) => {
                 let error = bytes
-                    .map_err(|e| e.to_string())
+                    .map_err(|e| NoPaneError::Readback(e.to_string()))
                     .and_then(|b| error_of(scene, w, h, b));
                 g.errors[i] = Some((k.clone(), error));
                 g.reads[i] = None;
@@ -175,9 +203,9 @@ impl PhongApp {
 
 /// The error of a pane's read-back pixels against the analytic f64 reference.
 fn error_of(scene: &Scene, w: u32, h: u32, bytes: Vec<u8>) -> PaneError {
-    let image = image::RgbaImage::from_raw(w, h, bytes).ok_or("a read of the wrong size")?;
-    let reference =
-        crate::reference::analytic::reference_image(scene, w, h).map_err(|e| e.to_string())?;
+    let image = image::RgbaImage::from_raw(w, h, bytes)
+        .ok_or_else(|| NoPaneError::Readback("a read of the wrong size".into()))?;
+    let reference = crate::reference::analytic::reference_image(scene, w, h)?;
     let e = crate::metric::compare(&crate::metric::from_rgba8(&image), &reference).shading;
     Ok((e.mean, e.p99))
 }
@@ -186,9 +214,9 @@ fn error_of(scene: &Scene, w: u32, h: u32, bytes: Vec<u8>) -> PaneError {
 /// interleaved rounds on a worker thread with its own renderer on the
 /// viewer's device (desktop only: the browser page has one thread).
 pub(super) struct GridTiming {
-    rx: Option<std::sync::mpsc::Receiver<Result<Vec<f64>, String>>>,
+    rx: Option<std::sync::mpsc::Receiver<GridTimes>>,
     /// Each pane's median GPU time (ms), once measured, or why not.
-    pub result: Option<Result<Vec<f64>, String>>,
+    pub result: Option<GridTimes>,
 }
 
 /// The rounds a grid is timed in: short, as "Measure this scene"'s.
@@ -239,9 +267,7 @@ impl PhongApp {
         let got = match rx.try_recv() {
             Ok(r) => r,
             Err(std::sync::mpsc::TryRecvError::Empty) => return,
-            Err(std::sync::mpsc::TryRecvError::Disconnected) => {
-                Err("the measurement thread did not start or stopped".into())
-            }
+            Err(std::sync::mpsc::TryRecvError::Disconnected) => Err(GridTimingError::Stopped),
         };
         t.result = Some(got);
         t.rx = None;
@@ -259,7 +285,7 @@ impl PhongApp {
     }
 
     /// Each pane's GPU time relative to the first, once measured.
-    pub fn pane_times(&self) -> Option<Result<Vec<f64>, String>> {
+    pub fn pane_times(&self) -> Option<GridTimes> {
         self.grid.timing.as_ref()?.result.clone()
     }
 }
@@ -295,7 +321,7 @@ fn start_timing(
         let _ = tx.send(
             measured
                 .map(|m| m.timings.iter().map(|t| t.median_ms).collect())
-                .map_err(|e| e.to_string()),
+                .map_err(|e| GridTimingError::Render(e.to_string())),
         );
         wake.request_repaint();
     };
@@ -319,8 +345,6 @@ fn start_timing(
 ) -> GridTiming {
     GridTiming {
         rx: None,
-        result: Some(Err(
-            "not in the browser: the page has one thread (the bench page times a link)".into(),
-        )),
+        result: Some(Err(GridTimingError::NoThreads)),
     }
 }

@@ -258,7 +258,7 @@ fn parse_params(source: &str) -> Result<Vec<Param>, (u32, String)> {
             continue;
         };
         let line_no = i as u32 + 1;
-        let p = parse_param(rest).map_err(|e| (line_no, e))?;
+        let p = parse_param(rest).map_err(|e| (line_no, e.to_string()))?;
         if out.iter().any(|o| o.name == p.name) {
             return Err((line_no, format!("@param {} is declared twice", p.name)));
         }
@@ -270,30 +270,41 @@ fn parse_params(source: &str) -> Result<Vec<Param>, (u32, String)> {
     Ok(out)
 }
 
-fn parse_param(rest: &str) -> Result<Param, String> {
-    let usage = "expected // @param NAME MIN MAX DEFAULT, e.g. // @param roughness 0.01 1 0.5";
+/// What is wrong with one `// @param` line.
+#[derive(Debug, thiserror::Error)]
+enum ParamError {
+    /// Not four words after `@param`.
+    #[error("expected // @param NAME MIN MAX DEFAULT, e.g. // @param roughness 0.01 1 0.5")]
+    Shape,
+    /// A name WGSL can't read.
+    #[error("@param name '{0}' is not an identifier")]
+    Name(String),
+    /// A bound or the default that is no finite number.
+    #[error(
+        "expected // @param NAME MIN MAX DEFAULT, e.g. // @param roughness 0.01 1 0.5: MIN, MAX and DEFAULT must be finite numbers"
+    )]
+    Number,
+    /// Bounds out of order, or a default outside them.
+    #[error("@param {0}: needs MIN < MAX and MIN ≤ DEFAULT ≤ MAX")]
+    Range(String),
+}
+
+fn parse_param(rest: &str) -> Result<Param, ParamError> {
     let words: Vec<&str> = rest.split_whitespace().collect();
     let [name, min, max, default] = words[..] else {
-        return Err(usage.into());
+        return Err(ParamError::Shape);
     };
     let ident = name.starts_with(|c: char| c.is_ascii_alphabetic() || c == '_')
         && name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
     if !ident {
-        return Err(format!(
-            "@param name '{}' is not an identifier",
-            crate::scene::quote::quote(name)
-        ));
+        return Err(ParamError::Name(crate::scene::quote::quote(name)));
     }
     let num = |t: &str| t.parse::<f32>().ok().filter(|v| v.is_finite());
     let (Some(min), Some(max), Some(default)) = (num(min), num(max), num(default)) else {
-        return Err(format!(
-            "{usage}: MIN, MAX and DEFAULT must be finite numbers"
-        ));
+        return Err(ParamError::Number);
     };
     if !(min < max && (min..=max).contains(&default)) {
-        return Err(format!(
-            "@param {name}: needs MIN < MAX and MIN ≤ DEFAULT ≤ MAX"
-        ));
+        return Err(ParamError::Range(name.to_string()));
     }
     Ok(Param {
         name: name.to_string(),

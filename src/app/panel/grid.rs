@@ -91,26 +91,50 @@ pub fn encode(panes: &[Pane]) -> String {
         .join(";")
 }
 
+/// Why a link's `gr` names no grid.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum GridLinkError {
+    /// A pane that is not three names.
+    #[error("grid pane '{0}' is not scheme:lobe:conventions")]
+    Shape(String),
+    /// A name that names no value of its kind.
+    #[error("grid pane '{pane}': no {what} '{name}'")]
+    Name {
+        /// The pane as written.
+        pane: String,
+        /// Which of its three names.
+        what: &'static str,
+        /// The name.
+        name: String,
+    },
+    /// Not 3, 4 or 6 panes.
+    #[error("a grid of {0} panes: it has 3, 4 or 6")]
+    Count(usize),
+}
+
 /// A link's `gr`: 3, 4 or 6 panes, each by its names.
-pub fn decode(text: &str) -> Result<Vec<Pane>, String> {
+pub fn decode(text: &str) -> Result<Vec<Pane>, GridLinkError> {
     let panes = text
         .split(';')
         .map(|p| {
             let parts: Vec<&str> = p.split(':').collect();
             let [s, l, c] = parts.as_slice() else {
-                return Err(format!("grid pane '{p}' is not scheme:lobe:conventions"));
+                return Err(GridLinkError::Shape(p.to_string()));
+            };
+            let bad = |what, name: &str| GridLinkError::Name {
+                pane: p.to_string(),
+                what,
+                name: name.to_string(),
             };
             Ok(Pane {
-                shading: Shading::from_name(s)
-                    .ok_or(format!("grid pane '{p}': no scheme '{s}'"))?,
-                specular: Lobe::from_name(l).ok_or(format!("grid pane '{p}': no lobe '{l}'"))?,
-                conventions: PaneConventions::from_name(c)
-                    .ok_or(format!("grid pane '{p}': no conventions '{c}'"))?,
+                shading: Shading::from_name(s).ok_or_else(|| bad("scheme", s))?,
+                specular: Lobe::from_name(l).ok_or_else(|| bad("lobe", l))?,
+                conventions: PaneConventions::from_name(c).ok_or_else(|| bad("conventions", c))?,
             })
         })
-        .collect::<Result<Vec<_>, String>>()?;
+        .collect::<Result<Vec<_>, GridLinkError>>()?;
     if !LAYOUTS.iter().any(|(n, _)| *n == panes.len()) {
-        return Err(format!("a grid of {} panes: it has 3, 4 or 6", panes.len()));
+        return Err(GridLinkError::Count(panes.len()));
     }
     Ok(panes)
 }
