@@ -213,9 +213,15 @@ impl PhongApp {
         }
     }
 
-    /// The file dialog: the system's on the desktop (on its own thread, so
-    /// the viewer keeps drawing), the browser's on the web.
+    /// The file dialog for glTF files.
     pub(super) fn open_dialog(&mut self, ctx: &egui::Context) {
+        self.open_dialog_for(ctx, "glTF 2.0", &["glb", "gltf"]);
+    }
+
+    /// A file dialog for files ending in `extensions` (named `what`): the
+    /// system's on the desktop (on its own thread, so the viewer keeps
+    /// drawing; the path arrives in `dialog`), the browser's on the web.
+    pub(super) fn open_dialog_for(&mut self, ctx: &egui::Context, what: &str, extensions: &[&str]) {
         #[cfg(not(target_arch = "wasm32"))]
         {
             if self.dialog.is_some() {
@@ -223,9 +229,13 @@ impl PhongApp {
             }
             let (tx, rx) = std::sync::mpsc::channel();
             let ctx = ctx.clone();
+            let (what, extensions): (String, Vec<String>) = (
+                what.into(),
+                extensions.iter().map(|e| e.to_string()).collect(),
+            );
             std::thread::spawn(move || {
                 let picked = rfd::FileDialog::new()
-                    .add_filter("glTF 2.0", &["glb", "gltf"])
+                    .add_filter(what, &extensions)
                     .pick_file();
                 if let Some(path) = picked {
                     let _ = tx.send(path);
@@ -236,7 +246,9 @@ impl PhongApp {
         }
         #[cfg(target_arch = "wasm32")]
         {
-            web::open_file_dialog(&self.web.picked, ctx, ".glb,.gltf");
+            let _ = what;
+            let accept: Vec<String> = extensions.iter().map(|e| format!(".{e}")).collect();
+            web::open_file_dialog(&self.web.picked, ctx, &accept.join(","));
         }
     }
 }

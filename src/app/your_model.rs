@@ -288,26 +288,7 @@ impl PhongApp {
     }
 
     fn open_model_dialog(&mut self, ctx: &egui::Context) {
-        #[cfg(not(target_arch = "wasm32"))]
-        {
-            if self.dialog.is_some() {
-                return;
-            }
-            let (tx, rx) = std::sync::mpsc::channel();
-            let ctx = ctx.clone();
-            std::thread::spawn(move || {
-                let picked = rfd::FileDialog::new()
-                    .add_filter("your model (WGSL)", &["wgsl"])
-                    .pick_file();
-                if let Some(path) = picked {
-                    let _ = tx.send(path);
-                }
-                ctx.request_repaint();
-            });
-            self.dialog = Some(rx);
-        }
-        #[cfg(target_arch = "wasm32")]
-        web::open_file_dialog(&self.web.picked, ctx, ".wgsl");
+        self.open_dialog_for(ctx, "your model (WGSL)", &["wgsl"]);
     }
 
     /// The editor's text saved: on the desktop to the watched file, or where

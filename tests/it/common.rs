@@ -31,6 +31,19 @@ pub fn scratch(area: &str, name: &str) -> PathBuf {
     dir
 }
 
+/// A primary click at `pos` (points), as a real one arrives: move, press, release.
+pub fn click(h: &egui_kittest::Harness<'_, phong_lab::app::PhongApp>, pos: egui::Pos2) {
+    let button = |pressed| egui::Event::PointerButton {
+        pos,
+        button: egui::PointerButton::Primary,
+        pressed,
+        modifiers: egui::Modifiers::default(),
+    };
+    h.event(egui::Event::PointerMoved(pos));
+    h.event(button(true));
+    h.event(button(false));
+}
+
 /// The viewer started on `scene`, as `phong-lab view` starts it.
 pub fn viewer_on(scene: Scene) -> egui_kittest::Harness<'static, phong_lab::app::PhongApp> {
     let mut setup = egui_kittest::wgpu::default_wgpu_setup();

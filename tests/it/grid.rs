@@ -5,18 +5,6 @@ use crate::common;
 use egui_kittest::kittest::Queryable as _;
 use phong_lab::scene::Scene;
 
-fn click(h: &egui_kittest::Harness<'_, phong_lab::app::PhongApp>, pos: egui::Pos2) {
-    let button = |pressed| egui::Event::PointerButton {
-        pos,
-        button: egui::PointerButton::Primary,
-        pressed,
-        modifiers: egui::Modifiers::default(),
-    };
-    h.event(egui::Event::PointerMoved(pos));
-    h.event(button(true));
-    h.event(button(false));
-}
-
 #[test]
 fn a_four_pane_grid_shows_each_pane_s_own_render_and_its_error() {
     let mut h = common::viewer_on(Scene::seed());
@@ -24,7 +12,7 @@ fn a_four_pane_grid_shows_each_pane_s_own_render_and_its_error() {
     h.get_by_label("Accuracy").click();
     h.run_steps(2);
     let four = phong_lab::app::panel::widget_rect(&h.ctx, "grid 4").expect("the grid's picker");
-    click(&h, four.center());
+    common::click(&h, four.center());
     h.run_steps(2);
     // Until every pane's error has been read back and measured.
     let started = std::time::Instant::now();
@@ -82,7 +70,7 @@ fn a_four_pane_grid_shows_each_pane_s_own_render_and_its_error() {
     // "Measure this grid": every pane timed against the first.
     let measure =
         phong_lab::app::panel::widget_rect(&h.ctx, "Measure this grid").expect("the button");
-    click(&h, measure.center());
+    common::click(&h, measure.center());
     let started = std::time::Instant::now();
     while h.state().pane_times().is_none() && started.elapsed().as_secs() < 60 {
         h.run_steps(1);

@@ -207,15 +207,7 @@ fn a_click_with_the_probe_tool_probes_the_pixel_and_draws_the_vectors() {
     let rect = phong_lab::app::panel::widget_rect(&h.ctx, "viewport").expect("the viewport");
     // On the torus's left arm, left of the hole.
     let pos = rect.center() - egui::vec2(rect.width() * 0.27, 0.0);
-    let button = |pressed| egui::Event::PointerButton {
-        pos,
-        button: egui::PointerButton::Primary,
-        pressed,
-        modifiers: egui::Modifiers::default(),
-    };
-    h.event(egui::Event::PointerMoved(pos));
-    h.event(button(true));
-    h.event(button(false));
+    common::click(&h, pos);
     let started = std::time::Instant::now();
     while h.state().probe_report().is_none() && started.elapsed().as_secs() < 10 {
         h.run_steps(1);
@@ -572,15 +564,7 @@ fn highlight_here_in_the_viewer_moves_the_light() {
     h.run_steps(2);
     let rect = phong_lab::app::panel::widget_rect(&h.ctx, "viewport").expect("the viewport");
     let pos = rect.center() + egui::vec2(rect.height() * 0.1, -rect.height() * 0.1);
-    let button = |pressed| egui::Event::PointerButton {
-        pos,
-        button: egui::PointerButton::Primary,
-        pressed,
-        modifiers: egui::Modifiers::default(),
-    };
-    h.event(egui::Event::PointerMoved(pos));
-    h.event(button(true));
-    h.event(button(false));
+    common::click(&h, pos);
     h.run_steps(2);
     let ppp = h.ctx.pixels_per_point();
     let size = ((rect.width() * ppp) as u32, (rect.height() * ppp) as u32);
