@@ -493,7 +493,7 @@ pub struct SceneArgs {
     #[arg(long, value_name = "FRAGMENT", conflicts_with_all = STATE_CONFLICTS, allow_hyphen_values = true)]
     pub link: Option<String>,
     /// The whole scene from a preset file (JSON, saved by the panel or
-    /// `phong-lab link --json`), or a shipped one by name: seed, threejs
+    /// `phong-lab link --json`), or a shipped one by name: seed, threejs, babylon
     /// (assets/presets/). Takes no other scene flag but --scene FILE.
     #[arg(long, value_name = "FILE", conflicts_with_all = STATE_CONFLICTS, conflicts_with = "link")]
     pub preset: Option<PathBuf>,

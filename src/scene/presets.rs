@@ -25,6 +25,11 @@ pub const PRESETS: &[Preset] = &[
         title: "three.js MeshPhongMaterial (r187)",
         json: include_str!("../../assets/presets/threejs.json"),
     },
+    Preset {
+        name: "babylon",
+        title: "Babylon.js StandardMaterial (8.x)",
+        json: include_str!("../../assets/presets/babylon.json"),
+    },
 ];
 
 /// The shipped preset named `name`.

@@ -204,7 +204,7 @@ fn srgb_output_encodes_a_known_linear_value() {
 /// conventions through a link and back.
 #[test]
 fn the_presets_load_and_round_trip() {
-    for name in ["seed", "threejs"] {
+    for name in phong_lab::scene::presets::PRESETS.iter().map(|p| p.name) {
         let path = format!("{}/assets/presets/{name}.json", env!("CARGO_MANIFEST_DIR"));
         let out = std::env::temp_dir().join(format!(
             "phong-lab-preset-{name}-{}.png",
@@ -221,6 +221,14 @@ fn the_presets_load_and_round_trip() {
         if name == "threejs" {
             for k in ["sp=blinn-threejs", "srgb=1", "fr=1", "pf=0"] {
                 assert!(link.contains(k), "{link}");
+            }
+        }
+        if name == "babylon" {
+            // Babylon's StandardMaterial is the seed's conventions with the
+            // unnormalized Blinn-Phong lobe (docs/conventions.md).
+            assert!(link.contains("sp=blinn") && !link.contains("sp=blinn-"), "{link}");
+            for k in ["srgb=", "fr=", "pf="] {
+                assert!(!link.contains(k), "{link}");
             }
         }
         let again = common::phong_lab(&["link", "--link", &link]);
