@@ -8,6 +8,7 @@ pub mod accuracy;
 pub mod bench_page;
 pub mod gizmo;
 mod grid;
+pub mod input;
 mod layers;
 pub mod measure;
 mod models;
@@ -225,6 +226,10 @@ impl PhongApp {
             .as_ref()
             .ok_or_else(|| anyhow::anyhow!("eframe started without its wgpu renderer"))?;
         context::install_error_handler(&rs.device);
+        // One look everywhere: dark, whatever the system says (the desktop
+        // came up dark and the headless browser light; a black viewport
+        // reads best beside a dark panel).
+        cc.egui_ctx.set_theme(egui::Theme::Dark);
         let models = assets::BUILTIN
             .iter()
             .map(|(name, bytes)| (name.to_string(), ModelSource::Builtin(bytes)))
@@ -378,29 +383,6 @@ impl PhongApp {
         self.heatmap(ctx, rs, width, height)?;
         self.nan_overlay(ctx, rs, width, height)?;
         Ok(())
-    }
-
-    fn handle_orbit(&mut self, ui: &egui::Ui, response: &egui::Response) {
-        let h = response.rect.height();
-        let delta = response.drag_delta();
-        if response.dragged_by(egui::PointerButton::Primary) {
-            self.orbit.rotate(delta.x, delta.y, h);
-        } else if response.dragged_by(egui::PointerButton::Secondary)
-            || response.dragged_by(egui::PointerButton::Middle)
-        {
-            self.orbit.pan(delta.x, delta.y, h);
-        }
-        if response.hovered() {
-            let scroll = ui.input(|i| i.smooth_scroll_delta.y);
-            if scroll != 0.0 {
-                // One wheel notch is about 50 points of scroll.
-                self.orbit.dolly(scroll / 50.0);
-            }
-        }
-        if response.double_clicked() {
-            self.orbit.camera = self.home;
-        }
-        self.scene.camera = self.orbit.camera;
     }
 
     /// "auto": the cheapest scheme (and tessellation) within the budget,
@@ -704,6 +686,9 @@ impl eframe::App for PhongApp {
         self.poll_your_model();
         self.update_measurement(&ui.ctx().clone(), frame);
         self.update_grid_timing(&ui.ctx().clone(), frame);
+        let mut keys = panel::PanelActions::default();
+        self.shortcuts(ui.ctx(), &mut keys);
+        self.share_actions(ui.ctx(), &keys);
         egui::Panel::left("parameters")
             .resizable(false)
             .show(ui, |ui| {
@@ -718,6 +703,7 @@ impl eframe::App for PhongApp {
             .frame(egui::Frame::NONE.fill(egui::Color32::BLACK))
             .show(ui, |ui| self.viewport(ui, frame))
             .inner;
+        self.shortcuts_window(ui.ctx());
         self.update_link(ui.ctx());
         self.after_frame(frame);
         self.readout.frame_ms = started.elapsed().as_secs_f32() * 1000.0;

@@ -19,6 +19,7 @@ fn plot_error<E: std::fmt::Display>(path: &Path) -> impl Fn(E) -> BenchError + '
     }
 }
 
+/// Writes the accuracy-versus-time plot of `rows` to `path`, as SVG.
 pub fn plot(rows: &[Row], path: &Path) -> Result<(), BenchError> {
     use plotters::prelude::*;
     let largest = rows.iter().map(|r| r.width * r.height).max().unwrap_or(0);

@@ -119,6 +119,8 @@ macro_rules! named_enum {
             }
         }
 
+        // The command line's parser, where there is one.
+        #[cfg(feature = "cli")]
         impl ::clap::ValueEnum for $ty {
             fn value_variants<'a>() -> &'a [Self] {
                 <Self as $crate::model::names::Named>::ALL
@@ -152,8 +154,8 @@ mod tests {
             let json = serde_json::to_string(&f).unwrap();
             assert_eq!(json, format!("\"{}\"", f.name()));
             assert_eq!(serde_json::from_str::<Fruit>(&json).unwrap(), f);
-            let v = clap::ValueEnum::from_str(f.name(), false).unwrap();
-            assert_eq!(f, v);
+            #[cfg(feature = "cli")]
+            assert_eq!(clap::ValueEnum::from_str(f.name(), false), Ok(f));
         }
         assert_eq!(Fruit::from_name("fig"), None);
         assert!(serde_json::from_str::<Fruit>("\"fig\"").is_err());

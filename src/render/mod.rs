@@ -5,6 +5,7 @@
 pub mod cache;
 pub mod context;
 pub mod cost;
+pub mod host;
 pub mod key;
 pub mod pass;
 pub mod prefetch;
@@ -19,6 +20,7 @@ pub mod uniforms;
 pub mod validate;
 
 pub use context::GpuContext;
+pub use host::{HostPass, HostPassError, PreparedFrame};
 pub use key::{PipelineKey, feature_key};
 pub use renderer::Renderer;
 pub use target::OffscreenTarget;
@@ -104,6 +106,9 @@ pub enum RenderError {
         /// Its height.
         height: u32,
     },
+    /// A host's pass that phong-lab's pipelines do not fit.
+    #[error("{0}")]
+    HostPass(#[from] host::HostPassError),
     /// A wait for the GPU ran past its bound.
     #[error("the GPU did not finish within {0:?}")]
     Timeout(std::time::Duration),

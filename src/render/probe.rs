@@ -193,7 +193,13 @@ impl Renderer {
         for chunk in all.chunks(UNIFORM_SLOTS as usize) {
             let mut encoder = device.create_command_encoder(&Default::default());
             for (j, &k) in chunk.iter().enumerate() {
-                let offset = self.write_uniforms(queue, scene, &view, j as u32, Some(k))?;
+                let offset = self.write_uniforms(
+                    queue,
+                    scene,
+                    (view.width, view.height),
+                    j as u32,
+                    Some(k),
+                )?;
                 {
                     let mut p = pass::begin(&mut encoder, view.color, view.depth, None);
                     p.set_scissor_rect(x, y, 1, 1);

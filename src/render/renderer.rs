@@ -415,7 +415,8 @@ impl Renderer {
     ) -> Result<(), RenderError> {
         super::target::check_size(device, target.width, target.height)?;
         self.check_work(scene, target.width, target.height)?;
-        let offset = self.write_uniforms(queue, scene, target, options.slot, None)?;
+        let size = (target.width, target.height);
+        let offset = self.write_uniforms(queue, scene, size, options.slot, None)?;
         let program = if options.floor {
             Program::Floor
         } else {
@@ -451,7 +452,7 @@ impl Renderer {
         &self,
         queue: &wgpu::Queue,
         scene: &Scene,
-        target: &RenderTarget,
+        (width, height): (u32, u32),
         slot: u32,
         probe: Option<u32>,
     ) -> Result<u32, RenderError> {
@@ -461,7 +462,7 @@ impl Renderer {
                 slots: UNIFORM_SLOTS,
             });
         }
-        let mut uniforms = FrameUniforms::new(scene, target.width as f32 / target.height as f32);
+        let mut uniforms = FrameUniforms::new(scene, width as f32 / height as f32);
         if let Some(k) = probe {
             uniforms.probe = [k, 0, 0, 0];
         }

@@ -226,7 +226,10 @@ fn the_presets_load_and_round_trip() {
         if name == "babylon" {
             // Babylon's StandardMaterial is the seed's conventions with the
             // unnormalized Blinn-Phong lobe (docs/conventions.md).
-            assert!(link.contains("sp=blinn") && !link.contains("sp=blinn-"), "{link}");
+            assert!(
+                link.contains("sp=blinn") && !link.contains("sp=blinn-"),
+                "{link}"
+            );
             for k in ["srgb=", "fr=", "pf="] {
                 assert!(!link.contains(k), "{link}");
             }

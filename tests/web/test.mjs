@@ -545,5 +545,26 @@ for (const run of RUNS) {
   }
 }
 
+// The site around the viewer (scripts/site.sh), served under a sub-path:
+// every link of its index and of the docs index resolves, relative to the
+// page it is on, to a file the host serves.
+async function siteLinks() {
+  const hrefs = async (page) => {
+    const html = await (await fetch(page)).text();
+    return [...html.matchAll(/href="([^"#]+)[^"]*"/g)].map((m) => new URL(m[1].replace(/&amp;/g, '&'), page).href);
+  };
+  const index = new URL('../index.html', `${url}/`).href;
+  const links = [...await hrefs(index), ...await hrefs(new URL('docs/index.html', index).href)];
+  check(links.every((l) => l.startsWith(new URL('.', index).href)), 'every site link stays under the site\'s own sub-path');
+  const broken = [];
+  for (const l of new Set(links)) if (!(await fetch(l)).ok) broken.push(l);
+  check(links.length > 10 && broken.length === 0, `the site's ${links.length} links resolve${broken.length ? '; broken: ' + broken.join(' ') : ''}`);
+}
+try {
+  await siteLinks();
+} catch (e) {
+  check(false, `site links: ${e.message}`);
+}
+
 console.log(failures ? `\n${failures} check(s) failed` : '\nall browser checks passed');
 process.exit(failures ? 1 : 0);

@@ -136,6 +136,8 @@ pub struct ViewOptions {
     pub grid: usize,
     /// Each pane's settings (`grid::MAX_PANES`; the first `grid` are shown).
     pub panes: Vec<grid::Pane>,
+    /// The keyboard shortcuts' list is shown (`?`).
+    pub shortcuts_shown: bool,
 }
 
 impl Default for ViewOptions {
@@ -173,6 +175,7 @@ impl Default for ViewOptions {
                 .map(|i| i < 2 || i == lobe::curve_count() - 1)
                 .collect(),
             lobe_log: false,
+            shortcuts_shown: false,
             light_gizmos: true,
             picture_arrows: false,
             grid: 0,
@@ -412,6 +415,7 @@ pub fn panel_ui(
     let previous = scene.clone();
     let mut actions = PanelActions::default();
     ui.heading("phong-lab");
+    help_row(ui, view);
     let mut p = PanelCtx {
         scene,
         view,
@@ -423,6 +427,38 @@ pub fn panel_ui(
     }
     keep_valid(scene, previous);
     actions
+}
+
+/// Under the title: the shortcuts' list (for touch screens too), and in the
+/// browser the site's docs and egui's speech of what has focus (the web has
+/// no AccessKit: docs/viewer.md, "Accessibility").
+fn help_row(ui: &mut Ui, view: &mut ViewOptions) {
+    ui.horizontal(|ui| {
+        if ui
+            .button("Keyboard shortcuts (?)")
+            .on_hover_text("every key the viewer answers to")
+            .clicked()
+        {
+            view.shortcuts_shown = !view.shortcuts_shown;
+        }
+        #[cfg(target_arch = "wasm32")]
+        {
+            // The site's docs, relative to the page (scripts/site.sh puts the
+            // viewer in app/ beside docs/).
+            ui.add(
+                egui::Hyperlink::from_label_and_url("Docs", "../docs/index.html")
+                    .open_in_new_tab(true),
+            );
+            let mut speak = ui.ctx().options(|o| o.screen_reader);
+            if ui
+                .checkbox(&mut speak, "Speak")
+                .on_hover_text("read out each widget as it gets focus or is clicked")
+                .changed()
+            {
+                ui.ctx().options_mut(|o| o.screen_reader = speak);
+            }
+        }
+    });
 }
 
 /// What a panel section reads and edits: the scene in place, the view

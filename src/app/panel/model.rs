@@ -61,11 +61,14 @@ pub(super) fn open_row(ui: &mut Ui, view: &mut ViewOptions, actions: &mut PanelA
     });
     #[cfg(not(target_arch = "wasm32"))]
     ui.horizontal(|ui| {
-        let field = ui.add(
-            egui::TextEdit::singleline(&mut view.open_path)
-                .hint_text("or a path to .gltf / .glb")
-                .desired_width(150.0),
-        );
+        let label = ui.label("or a path");
+        let field = ui
+            .add(
+                egui::TextEdit::singleline(&mut view.open_path)
+                    .hint_text(".gltf / .glb")
+                    .desired_width(120.0),
+            )
+            .labelled_by(label.id);
         let enter = field.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
         actions.open_path |= ui.button("Open").clicked() || enter;
     });
