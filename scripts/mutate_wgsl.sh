@@ -30,7 +30,7 @@ mutations=(
   'shaders/lobes/blinn.wgsl|s/dot(n, safe_normalize(l + v))/dot(n, l + v)/|Blinn-Phong half vector not normalized'
   'shaders/lobes/blinn.wgsl|s/dot(n, safe_normalize(l + v))/dot(reflect(-l, n), v)/|Blinn-Phong computing Phong'"'"'s R.V'
   'shaders/lighting.wgsl|s/let v = safe_normalize(-p);/let v = safe_normalize(p);/|view vector flipped'
-  'shaders/lighting.wgsl|s/if n_dot_l > 0.0 {/if n_dot_l > -1.0 {/|the N.L gate removed'
+  'shaders/lighting.wgsl|s/if n_dot_l > terminator {/if n_dot_l > -1.0 {/|the N.L gate removed'
   'shaders/lighting.wgsl|s/(frame.kd.rgb \* tint \* n_dot_l)/(frame.kd.rgb * tint)/|diffuse without N.L'
   'shaders/lighting.wgsl|s/let rv = min(r_dot_v, 1.0);/let rv = r_dot_v;/|R.V not clamped to 1'
   'shaders/lighting.wgsl|s/clamp(c, vec3<f32>(0.0), vec3<f32>(1.0))/clamp(c, vec3<f32>(0.0), vec3<f32>(0.99))/|display clamped to 0.99'

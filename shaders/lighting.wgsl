@@ -166,6 +166,14 @@ struct Shade {
     specular: vec3<f32>,
 }
 
+// Where the lit side begins: N·L above this. 0, except under Flat, whose
+// normal comes from the position's derivatives and is known only to the
+// rounding of positions over a pixel's step (fs_flat sets it, per fragment; your
+// own model's light_term may read it too):
+// a light that close to the face's horizon is taken as below it, so that
+// the model's cut at N·L = 0 does not flicker with that rounding.
+var<private> terminator: f32 = 0.0;
+
 #if USER_MODEL
 // light_term and phong_parts are the user's model's (src/render/shader.rs,
 // USER_PARTS_WGSL): the lab's per-light model is not compiled beside it.
@@ -176,7 +184,7 @@ fn light_term(n: vec3<f32>, v: vec3<f32>, l: vec3<f32>, radiance: vec3<f32>, tin
     var s = Shade(vec3<f32>(0.0), vec3<f32>(0.0));
     let n_dot_l = dot(n, l);
     // No diffuse and no specular on the side facing away from the light.
-    if n_dot_l > 0.0 {
+    if n_dot_l > terminator {
 #when DIFFUSE
         s.tinted = radiance * (frame.kd.rgb * tint * n_dot_l);
 #endif

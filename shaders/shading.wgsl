@@ -132,10 +132,97 @@ fn gouraud_color(in: GouraudOut, front: bool) -> vec3<f32> {
 #endif
 }
 
+// Flat: one normal per triangle, its geometric normal, on the same indexed
+// mesh Gouraud and Phong draw (no flattened copy). Within a triangle the
+// interpolated view-space position lies in the triangle's plane, so the
+// cross product of its screen-space derivatives is the plane's normal, in
+// the helper invocations of the 2x2 quad too (they evaluate the same
+// triangle), as three.js's normal_fragment_begin does for flatShading.
+// WebGPU's framebuffer y points down, so cross(dpdy, dpdx) faces the eye
+// for any triangle seen; wgpu's GL backend draws upside down into a flipped
+// framebuffer, so its dFdy has the same sense. The winding's normal is that
+// on a front face and its opposite on a back face (front_facing).
+struct FlatOut {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) view_pos: vec3<f32>,
+    @location(2) tint: vec3<f32>,
+#if TEXTURED
+    @location(3) uv: vec3<f32>,
+#endif
+#if MODEL_MATRIX_NORMALS
+    // The mistake needs the face's normal in the mesh's own space.
+    @location(4) local_pos: vec3<f32>,
+#endif
+}
+
+@vertex
+fn vs_flat(v: VertexIn) -> FlatOut {
+    var out: FlatOut;
+    out.clip = frame.clip_from_local * vec4<f32>(v.position, 1.0);
+    out.view_pos = (frame.view_from_local * vec4<f32>(v.position, 1.0)).xyz;
+    out.tint = vertex_tint(v);
+#if TEXTURED
+    out.uv = v.uv;
+#endif
+#if MODEL_MATRIX_NORMALS
+    out.local_pos = v.position;
+#endif
+    return out;
+}
+
+// How far the face normal's direction can be off: each derivative is the
+// difference of two interpolated positions, each within about 2 ulps
+// (2^-23 relative each) of |p|, so the angle is off by at most that over
+// each step's length, summed. At the seed's 640x480 this is about 3e-4;
+// measured errors are 10 to 30 times smaller (docs/accuracy.md, "Flat from
+// derivatives").
+fn face_normal_rounding(p: vec3<f32>, dx: vec3<f32>, dy: vec3<f32>) -> f32 {
+    let e = 4.0 * 1.2e-7 * length(p);
+    return min(e / max(length(dx), 1e-30) + e / max(length(dy), 1e-30), 1.0);
+}
+
+// The face's unit normal towards the eye (before any branch: derivatives
+// need uniform control flow); sets the terminator to its rounding.
+fn face_normal(in: FlatOut) -> vec3<f32> {
+    let dx = dpdx(in.view_pos);
+    let dy = dpdy(in.view_pos);
+    terminator = face_normal_rounding(in.view_pos, dx, dy);
+    let toward_eye = safe_normalize(cross(dy, dx));
+#if MODEL_MATRIX_NORMALS
+    // The mistake: the face's normal in the mesh's space taken to view space
+    // by the model-view matrix instead of its inverse transpose, kept on the
+    // eye's side as the correct one is.
+    let local = cross(dpdy(in.local_pos), dpdx(in.local_pos));
+    let wrong = safe_normalize((frame.view_from_local * vec4<f32>(local, 0.0)).xyz);
+    return select(-wrong, wrong, dot(wrong, toward_eye) >= 0.0);
+#else
+    return toward_eye;
+#endif
+}
+
+@fragment
+fn fs_flat(in: FlatOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
+    let toward_eye = face_normal(in);
+    var tint = in.tint;
+#if TEXTURED
+    tint *= texel(in.uv);
+#endif
+    // The winding's normal; a double-sided back face is lit with it negated.
+    var n = select(-toward_eye, toward_eye, front);
+#if DOUBLE_SIDED
+    if !front {
+        n = -n;
+    }
+#endif
+#if PROBE
+    return probe_pixel(in.view_pos, phong_model(in.view_pos, n, tint));
+#else
+    return display(phong_model(in.view_pos, n, tint));
+#endif
+}
+
 // Phong: position and normal are interpolated (perspective-correct), and the
 // model runs per fragment on the renormalized normal (inside phong_model).
-// Flat uses the same stages on a mesh whose vertices carry their face's
-// normal, so the normal is constant over each triangle.
 struct PhongOut {
     @builtin(position) clip: vec4<f32>,
     @location(0) view_pos: vec3<f32>,

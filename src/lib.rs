@@ -34,14 +34,14 @@
 //! To draw inside a pass you began, after your own drawing, use
 //! [`Renderer::prepare_frame`] and [`Renderer::draw_frame`] with a
 //! [`HostPass`] (`examples/embed_pass.rs`); the f64 side is
-//! [`reference`] and [`model`] (`examples/reference.rs`, no GPU).
+//! [`reference`](mod@reference) and [`model`] (`examples/reference.rs`, no GPU).
 //! [`wgpu`] and [`glam`] are re-exported, so that you use the versions
 //! phong-lab was built with.
 //!
 //! # Features
 //!
 //! - none (`default-features = false`): [`scene`], [`import`] (glTF),
-//!   [`model`] and [`reference`] (f64), [`metric`], [`render`].
+//!   [`model`] and [`reference`](mod@reference) (f64), [`metric`], [`render`].
 //! - `bench`: the accuracy-versus-time sweep (`bench`).
 //! - `viewer`: the egui viewer, desktop and web (`app`); brings `bench`.
 //! - `cli` (the default): the command line and the `phong-lab` binary
@@ -59,7 +59,7 @@
 //!    link and a preset.
 //! 3. [`import`]: the glTF importer (what reads files), and the resolver
 //!    that turns a state into a scene.
-//! 4. [`reference`]: the f64 reference images (mesh ray-cast, analytic surfaces).
+//! 4. [`reference`](mod@reference): the f64 reference images (mesh ray-cast, analytic surfaces).
 //! 5. [`render`]: feature key → shader variant → pipeline → pass.
 //! 6. `bench`: the accuracy-versus-time sweep and the variant comparison.
 //! 7. `app`: the egui viewer, desktop and web.

@@ -247,6 +247,18 @@ pub fn publish(app: &PhongApp, ctx: &egui::Context, viewport: Option<egui::Rect>
         JsValue::from_f64(f64::from(ctx.pixels_per_point())),
     );
     set("shading", app.scene.shading.name().into());
+    set("specular", app.scene.material.specular.name().into());
+    set("split", JsValue::from_bool(app.view.split));
+    set(
+        "shortcutsShown",
+        JsValue::from_bool(app.view.shortcuts_shown),
+    );
+    let camera = js_sys::Array::new();
+    let c = &app.scene.camera;
+    for v in c.eye.to_array().into_iter().chain(c.target.to_array()) {
+        camera.push(&JsValue::from_f64(f64::from(v)));
+    }
+    set("camera", camera.into());
     set("key", app.readout.key.clone().into());
     set("link", app.readout.link.clone().into());
     if let Some((mean, max)) = app.readout.heat {

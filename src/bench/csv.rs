@@ -181,7 +181,7 @@ pub fn write(rows: &[Row]) -> String {
     out
 }
 
-/// A CSV written by [`write`] that can't be read back.
+/// A CSV written by [`write()`] that can't be read back.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum CsvError {
     /// No header line.
@@ -347,7 +347,7 @@ impl Cells<'_> {
     }
 }
 
-/// Reads a CSV written by [`write`] back into rows (the tests read the
+/// Reads a CSV written by [`write()`] back into rows (the tests read the
 /// bench's output this way). Every column [`COLUMNS`] marks as read must be
 /// in the header, but one marked optional (absent from older CSVs).
 pub fn parse(text: &str) -> Result<Vec<Row>, CsvError> {

@@ -49,8 +49,8 @@ pub struct SweepConfig {
 /// What a row measured: a scheme, or a scheme's floor.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Scheme {
-    /// The floor of a scheme: its own vertex and index buffers (Flat's
-    /// flattened ones for Flat) and depth state, through the position-only
+    /// The floor of a scheme: its vertex and index buffers (the same
+    /// indexed ones for every scheme) and depth state, through the position-only
     /// vertex stage and the constant fragment stage.
     Floor(Shading),
     /// One of the interpolation schemes.
@@ -329,7 +329,7 @@ fn peak(image: &metric::CoverageImage) -> f64 {
 
 /// One point of the sweep's material axes. A new material axis is a field
 /// here, its values in [`SweepConfig`], a line in [`SweepConfig::materials`],
-/// [`MaterialPoint::apply`] and [`MaterialPoint::of`], and its CSV column
+/// `MaterialPoint::apply` and `MaterialPoint::of`, and its CSV column
 /// (`bench/csv.rs`); the cases, the references and the rows follow.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct MaterialPoint {

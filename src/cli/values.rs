@@ -46,7 +46,7 @@ pub fn parse_segments(s: &str) -> Result<u32, ValueError> {
     limits::segments(n).map_err(ValueError::from)
 }
 
-/// x,y,z[@r,g,b]: a light's position or direction and its colour (default 0.7 grey).
+/// `x,y,z[@r,g,b]`: a light's position or direction and its colour (default 0.7 grey).
 pub fn parse_light(s: &str) -> Result<(Vec3, Vec3), ValueError> {
     let (v, c) = match s.split_once('@') {
         Some((v, c)) => (v, Some(c)),

@@ -16,7 +16,7 @@ use super::key::PipelineKey;
 use super::pass;
 use super::shader::{FeatureKey, Program, Specialization};
 use super::uniforms::{FrameUniforms, Vertex};
-use crate::scene::{Mesh, Scene, Shading};
+use crate::scene::{Mesh, Scene};
 
 /// Where one frame draws.
 pub struct RenderTarget<'a> {
@@ -65,7 +65,6 @@ pub struct PassOptions<'a> {
 struct GpuMesh {
     /// The CPU mesh this was uploaded from, for identity.
     source: Arc<Mesh>,
-    flat: bool,
     vertices: wgpu::Buffer,
     colors: Option<wgpu::Buffer>,
     /// Texture coordinates and the texture's bind group, for a textured mesh.
@@ -298,28 +297,22 @@ impl Renderer {
         Ok(self.cache.ensure(device, key)?.1)
     }
 
-    /// Uploads `mesh` (flattened for flat shading) unless it is already on the GPU.
+    /// Uploads `mesh` unless it is already on the GPU: one copy for every
+    /// scheme (Flat takes its face normals from the position's derivatives).
     fn mesh_index(
         &mut self,
         device: &wgpu::Device,
         queue: &wgpu::Queue,
         mesh: &Arc<Mesh>,
-        flat: bool,
     ) -> Result<usize, RenderError> {
         if let Some(i) = self
             .meshes
             .iter()
-            .position(|m| m.flat == flat && Arc::ptr_eq(&m.source, mesh))
+            .position(|m| Arc::ptr_eq(&m.source, mesh))
         {
             return Ok(i);
         }
-        let flattened;
-        let m: &Mesh = if flat {
-            flattened = mesh.flattened();
-            &flattened
-        } else {
-            mesh
-        };
+        let m: &Mesh = mesh;
         let vertices: Vec<Vertex> = m
             .positions
             .iter()
@@ -340,7 +333,6 @@ impl Renderer {
         }
         let gpu = GpuMesh {
             source: mesh.clone(),
-            flat,
             vertices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
                 label: Some("GpuMesh::vertices"),
                 contents: bytemuck::cast_slice(&vertices),
@@ -362,7 +354,7 @@ impl Renderer {
             }),
             index_count: m.indices.len() as u32,
         };
-        // Keep the smooth and flat versions of the current model; drop older ones.
+        // Keep the current model alone; drop older ones.
         self.meshes.retain(|g| Arc::ptr_eq(&g.source, mesh));
         self.meshes.push(gpu);
         Ok(self.meshes.len() - 1)
@@ -385,7 +377,7 @@ impl Renderer {
             contents: bytemuck::cast_slice(&uvs),
             usage: wgpu::BufferUsages::VERTEX,
         });
-        // The smooth and the flattened mesh share one texture: upload it once.
+        // Another version of the model (its smooth normals) shares the texture: upload it once.
         let shared = self.meshes.iter().find_map(|g| {
             let same = g
                 .source
@@ -481,7 +473,7 @@ impl Renderer {
         scene: &Scene,
         variant: Variant,
     ) -> Result<Prepared, RenderError> {
-        let mesh = self.mesh_index(device, queue, scene.mesh(), scene.shading == Shading::Flat)?;
+        let mesh = self.mesh_index(device, queue, scene.mesh())?;
         let mut key = self.pipeline_key(scene, variant.program, variant.format);
         key.features.unclamped = variant.raw;
         if variant.probe {

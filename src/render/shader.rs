@@ -308,7 +308,7 @@ impl FeatureKey {
     }
 
     /// A one-line description, e.g. for the variant inspector:
-    /// "phong 1p+0d [ADS] blinn atten".
+    /// `"phong 1p+0d [ADS] blinn atten"`.
     pub fn describe(&self) -> String {
         let scheme = match self.program {
             Program::Shaded(s) => s.name(),
@@ -605,11 +605,9 @@ impl Program {
     /// (vertex, fragment) entry point names.
     pub fn entry_points(self) -> (&'static str, &'static str) {
         match self {
-            // Flat shading runs the per-fragment model on a mesh whose
-            // vertices carry their face's normal.
-            Program::Shaded(Shading::Flat) | Program::Shaded(Shading::Phong) => {
-                ("vs_phong", "fs_phong")
-            }
+            // Flat: the face's normal from the position's derivatives.
+            Program::Shaded(Shading::Flat) => ("vs_flat", "fs_flat"),
+            Program::Shaded(Shading::Phong) => ("vs_phong", "fs_phong"),
             Program::Shaded(Shading::Gouraud) => ("vs_gouraud", "fs_gouraud"),
             Program::Floor => ("vs_floor", "fs_floor"),
         }

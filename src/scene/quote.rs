@@ -31,7 +31,7 @@ fn needs_escape(c: char) -> bool {
         )
 }
 
-/// `s` with each character [`needs_escape`] names written as `\u{…}`, cut
+/// `s` with each character `needs_escape` names written as `\u{…}`, cut
 /// before the first character that would take it past `max_chars`
 /// characters (an escape is never split); a cut text ends in
 /// "… (N bytes in all)".

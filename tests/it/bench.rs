@@ -166,14 +166,16 @@ fn the_full_sweep_crosses_every_lobe_and_the_quick_one_does_not() {
 }
 
 /// The floor draws what its scheme draws: the same vertex and fragment
-/// invocations (pipeline-statistics queries), Flat's floor on Flat's
-/// flattened buffers.
+/// invocations (pipeline-statistics queries); and Flat draws the indexed
+/// buffers Gouraud and Phong draw (no flattened copy), so its floor is
+/// theirs, invocation for invocation.
 #[test]
 fn each_floor_runs_as_many_invocations_as_its_scheme() {
     let ctx = common::gpu();
     let mut renderer = Renderer::new(&ctx.device);
     let target = OffscreenTarget::new(&ctx.device, 320, 240, DISPLAY_FORMAT).unwrap();
     let mut scene = Scene::with_model(ModelChoice::Torus { segments: 24 }).unwrap();
+    let mut floors = Vec::new();
     for &shading in Shading::ALL {
         scene.shading = shading;
         let mut count = |floor| {
@@ -187,14 +189,12 @@ fn each_floor_runs_as_many_invocations_as_its_scheme() {
             drawn.fragment > 1000,
             "the torus covers the target: {drawn:?}"
         );
-        if shading == Shading::Flat {
-            let flattened = 3 * scene.mesh().triangle_count() as u64;
-            assert_eq!(
-                floor.vertex, flattened,
-                "Flat's floor draws the flattened mesh"
-            );
-        }
+        floors.push(floor);
     }
+    assert!(
+        floors.iter().all(|f| *f == floors[0]),
+        "the three schemes' floors differ: {floors:?}"
+    );
 }
 
 /// Two passes with different scenes in one submission, each in its own

@@ -207,6 +207,7 @@ pub fn assert_snapshot(name: &str, image: &image::RgbaImage) {
     );
     let mut diff = image::RgbImage::new(rgb.width(), rgb.height());
     let mut differing = 0usize;
+    let mut changed = 0usize;
     let mut worst = 0u8;
     // Covered: drawn in the new image (alpha), or not background in the reference.
     let covered = image
@@ -217,6 +218,7 @@ pub fn assert_snapshot(name: &str, image: &image::RgbaImage) {
     for ((a, b), d) in rgb.pixels().zip(reference.pixels()).zip(diff.pixels_mut()) {
         let e = (0..3).map(|i| a[i].abs_diff(b[i])).max().unwrap();
         worst = worst.max(e);
+        changed += usize::from(e > 0);
         if e > 3 {
             differing += 1;
             *d = image::Rgb([255, 0, 255]);
@@ -227,6 +229,10 @@ pub fn assert_snapshot(name: &str, image: &image::RgbaImage) {
     assert!(
         covered > 0,
         "{name}: nothing covered in the image or the reference"
+    );
+    // What moved at all, for the log (`--nocapture`): the rule below allows 1%.
+    eprintln!(
+        "{name}: {changed} of {covered} covered pixels differ at all, {differing} by more than 3 levels (worst {worst})"
     );
     if differing * 100 > covered {
         rgb.save(snapshot_dir().join(format!("{name}.new.png")))

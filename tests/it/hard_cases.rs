@@ -466,10 +466,6 @@ fn mirrored_scale_draws_and_lights_front_faces() {
 #[test]
 fn singular_scale_lights_the_disc_with_its_normal() {
     each_scheme("singular scale", |shading, scene, img| {
-        if shading == Shading::Flat {
-            // Every face of the flattened sphere has zero area: no normal, ambient only.
-            return;
-        }
         assert!(
             p99_error(img, &reference(scene)) <= RAW_TOLERANCE,
             "{}",

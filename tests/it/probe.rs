@@ -32,13 +32,18 @@ fn n_dot_l_on_a_plane_at_a_known_angle_is_its_cosine() {
             "{shading:?}: f64 {r:?}"
         );
         let g = p.gpu.as_ref().expect("the GPU drew the centre");
+        // Flat's normal comes from the position's derivatives: within the
+        // rounding bound its shader states (`face_normal_rounding`: 4 ulps
+        // of |p| over each pixel step, about 3e-4 at 640x480 and fov 75°),
+        // measured here at 9e-6.
+        let tolerance = if shading == Shading::Flat { 3e-4 } else { 1e-6 };
         // Under Gouraud the fragment interpolates colours: its N·L is the vertices'.
         if shading != Shading::Gouraud {
             assert!(
-                (g.lights[0].n_dot_l[0] - want).abs() < 1e-6,
+                (g.lights[0].n_dot_l[0] - want).abs() < tolerance,
                 "{shading:?}: GPU {g:?}"
             );
-            assert!((g.lights[0].n_dot_l[1] - want).abs() < 1e-6);
+            assert!((g.lights[0].n_dot_l[1] - want).abs() < tolerance);
         }
     }
 }

@@ -212,6 +212,102 @@ async function benchPages(browser, run) {
 
 // Links: a page opened with a fragment shows that scene, an edit rewrites
 // the address's fragment (no history entry), a bad fragment says why.
+// Flat's normal in the browser comes from dFdx/dFdy (WebGL2) or dpdx/dpdy
+// (WebGPU) of the view-space position: its angle to the f64 face normal at
+// a probed pixel of the seed's left arm, against the rounding bound the
+// shader states (face_normal_rounding: about 3e-4 at this size).
+async function flatNormal(browser, run) {
+  const page = await browser.newPage({ viewport: { width: 1000, height: 640 }, deviceScaleFactor: 1 });
+  try {
+    await page.goto(`${url}/#v1&sh=flat`);
+    let h = await settle(page, (s) => s.viewport && s.shading === 'flat');
+    const [vx, vy, vw, vh] = h.viewport;
+    const [px, py] = [vx + vw / 2 - 0.26 * vh, vy + vh / 2];
+    let probe = null;
+    for (let attempt = 1; attempt <= 4 && !probe; attempt++) {
+      await page.mouse.move(px, py);
+      await page.keyboard.down('Alt');
+      await page.mouse.click(px, py);
+      await page.keyboard.up('Alt');
+      const now = await settle(page, (s) => !!s.probe).catch(() => null);
+      probe = now?.probe ? JSON.parse(now.probe) : null;
+    }
+    const [g, r] = [probe?.gpu?.normal, probe?.reference?.steps?.normal];
+    check(!!g && !!r, `a Flat pixel probes on ${run.name}`);
+    if (g && r) {
+      const dot = g[0] * r[0] + g[1] * r[1] + g[2] * r[2];
+      const angle = Math.acos(Math.min(1, dot / Math.hypot(...g) / Math.hypot(...r)));
+      console.log(`note: ${run.name} Flat normal from derivatives at pixel ${probe.pixel}: ${angle.toExponential(2)} rad from the f64 face normal`);
+      check(angle < 3e-4, `${run.name}: Flat's derivative normal is within its rounding bound of the f64 face normal: ${angle.toExponential(2)} rad`);
+    }
+  } finally {
+    await page.close();
+  }
+}
+
+// Keys and touch, as a user's browser sends them: Playwright's keyboard,
+// and for pinch and pan `TouchEvent`s dispatched from the page (Playwright's
+// touchscreen only taps). The viewport's middle is right of the panel.
+async function handsAndKeys(browser) {
+  const page = await browser.newPage({ viewport: { width: 1000, height: 640 }, deviceScaleFactor: 1, hasTouch: true });
+  try {
+    await page.goto(`${url}/`);
+    let h = await settle(page, (s) => s.viewport);
+    const [vx, vy, vw, vh] = h.viewport;
+    const [mx, my] = [vx + vw / 2, vy + vh / 2];
+    const press = async (key, pred) => {
+      const before = (await hook(page)).frames;
+      await page.keyboard.press(key);
+      return settle(page, (s) => s.frames > before && pred(s));
+    };
+    h = await press('1', (s) => s.shading === 'flat');
+    check(h.shading === 'flat', `key 1 picks Flat: ${h.shading}`);
+    h = await press('3', (s) => s.shading === 'phong');
+    check(h.shading === 'phong', `key 3 picks Phong: ${h.shading}`);
+    h = await press('b', (s) => s.specular !== 'phong');
+    check(h.specular === 'blinn', `key B switches the specular model: ${h.specular}`);
+    h = await press('s', (s) => s.split);
+    check(h.split, 'key S shows the split view');
+    h = await press('?', (s) => s.shortcutsShown);
+    check(h.shortcutsShown, 'key ? lists the shortcuts');
+    // Ctrl+L is the browser's: the viewer leaves it alone; a bare L copies the link.
+    await page.keyboard.press('Control+l');
+    h = await settle(page);
+    check(!h.linkNote, `Ctrl+L is left to the browser: ${h.linkNote}`);
+    h = await press('l', (s) => !!s.linkNote);
+    check(/copied/.test(h.linkNote ?? ''), `key L copies the link: "${h.linkNote}"`);
+
+    const touch = async (type, pts) => {
+      const before = (await hook(page)).frames;
+      await page.evaluate(([type, pts]) => {
+        const c = document.getElementById('phong_lab_canvas');
+        const ts = pts.map(([x, y], i) => new Touch({ identifier: i, target: c, clientX: x, clientY: y, pageX: x, pageY: y }));
+        const down = type === 'touchend' ? [] : ts;
+        c.dispatchEvent(new TouchEvent(type, { bubbles: true, cancelable: true, touches: down, targetTouches: down, changedTouches: ts }));
+      }, [type, pts]);
+      return settle(page, (s) => s.frames > before, 1);
+    };
+    const dist = (c) => Math.hypot(c[0] - c[3], c[1] - c[4], c[2] - c[5]);
+    const start = h.camera;
+    await touch('touchstart', [[mx - 50, my], [mx + 50, my]]);
+    for (let k = 1; k <= 5; k++) await touch('touchmove', [[mx - 50 - 20 * k, my], [mx + 50 + 20 * k, my]]);
+    h = await touch('touchmove', [[mx - 150, my], [mx + 150, my]]);
+    const pinched = h.camera;
+    check(dist(pinched) < 0.8 * dist(start), `two fingers spreading zoom in: distance ${dist(start).toFixed(2)} → ${dist(pinched).toFixed(2)}`);
+    for (let k = 1; k <= 4; k++) await touch('touchmove', [[mx - 150, my + 20 * k], [mx + 150, my + 20 * k]]);
+    h = await touch('touchend', [[mx - 150, my + 80], [mx + 150, my + 80]]);
+    const moved = Math.hypot(...[3, 4, 5].map((i) => h.camera[i] - pinched[i]));
+    check(moved > 0.1, `two fingers dragged together pan: the target moved ${moved.toFixed(3)}`);
+    // A double tap (Playwright's own taps) resets the camera.
+    await page.touchscreen.tap(mx, my);
+    await page.touchscreen.tap(mx, my);
+    h = await settle(page);
+    check(h.camera.every((v, i) => Math.abs(v - start[i]) < 1e-4), `a double tap resets the camera: ${h.camera.map((v) => v.toFixed(2))}`);
+  } finally {
+    await page.close();
+  }
+}
+
 async function linkPages(browser) {
   const page = await browser.newPage({ viewport: { width: 1000, height: 640 }, deviceScaleFactor: 1 });
   try {
@@ -529,6 +625,16 @@ for (const run of RUNS) {
     if (!skipped) await linkPages(browser);
   } catch (e) {
     check(false, `${run.name} link pages: ${e.message}`);
+  }
+  try {
+    if (!skipped) await flatNormal(browser, run);
+  } catch (e) {
+    check(false, `${run.name} Flat normal: ${e.message}`);
+  }
+  try {
+    if (!skipped) await handsAndKeys(browser);
+  } catch (e) {
+    check(false, `${run.name} keys and touch: ${e.message}`);
   }
   // three.js itself against the threejs preset: once, on WebGL2 (three.js's renderer).
   try {

@@ -414,7 +414,6 @@ pub fn panel_ui(
 ) -> PanelActions {
     let previous = scene.clone();
     let mut actions = PanelActions::default();
-    ui.heading("phong-lab");
     help_row(ui, view);
     let mut p = PanelCtx {
         scene,
@@ -429,19 +428,22 @@ pub fn panel_ui(
     actions
 }
 
-/// Under the title: the shortcuts' list (for touch screens too), and in the
+/// The title, and beside it the shortcuts' list (for touch screens too), and in the
 /// browser the site's docs and egui's speech of what has focus (the web has
 /// no AccessKit: docs/viewer.md, "Accessibility").
 fn help_row(ui: &mut Ui, view: &mut ViewOptions) {
     ui.horizontal(|ui| {
+        ui.heading("phong-lab");
         if ui
-            .button("Keyboard shortcuts (?)")
+            .small_button("Keyboard shortcuts (?)")
             .on_hover_text("every key the viewer answers to")
             .clicked()
         {
             view.shortcuts_shown = !view.shortcuts_shown;
         }
-        #[cfg(target_arch = "wasm32")]
+    });
+    #[cfg(target_arch = "wasm32")]
+    ui.horizontal(|ui| {
         {
             // The site's docs, relative to the page (scripts/site.sh puts the
             // viewer in app/ beside docs/).

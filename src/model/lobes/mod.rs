@@ -1,6 +1,6 @@
 //! The specular lobes: the registry. Each lobe is one WGSL file under
 //! `shaders/lobes/` and its f64 mirror beside this file; one line of
-//! [`lobes!`] below adds it to the feature key, the uber shader's runtime
+//! `lobes!` below adds it to the feature key, the uber shader's runtime
 //! switch, the panel, the command line (`--specular`), links and presets,
 //! the bench's sweep and CSV, and the hard cases, all under the name given
 //! here.
