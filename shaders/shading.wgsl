@@ -145,7 +145,11 @@ fn gouraud_color(in: GouraudOut, front: bool) -> vec3<f32> {
 struct FlatOut {
     @builtin(position) clip: vec4<f32>,
     @location(0) view_pos: vec3<f32>,
+#if VERTEX_COLORS
+    // Only with vertex colours: a constant 1 is no varying (each one costs
+    // the rasterizer per triangle; see docs/accuracy.md, "Where the time goes").
     @location(2) tint: vec3<f32>,
+#endif
 #if TEXTURED
     @location(3) uv: vec3<f32>,
 #endif
@@ -160,7 +164,9 @@ fn vs_flat(v: VertexIn) -> FlatOut {
     var out: FlatOut;
     out.clip = frame.clip_from_local * vec4<f32>(v.position, 1.0);
     out.view_pos = (frame.view_from_local * vec4<f32>(v.position, 1.0)).xyz;
-    out.tint = vertex_tint(v);
+#if VERTEX_COLORS
+    out.tint = v.color;
+#endif
 #if TEXTURED
     out.uv = v.uv;
 #endif
@@ -177,17 +183,25 @@ fn vs_flat(v: VertexIn) -> FlatOut {
 // measured errors are 10 to 30 times smaller (docs/accuracy.md, "Flat from
 // derivatives").
 fn face_normal_rounding(p: vec3<f32>, dx: vec3<f32>, dy: vec3<f32>) -> f32 {
-    let e = 4.0 * 1.2e-7 * length(p);
-    return min(e / max(length(dx), 1e-30) + e / max(length(dy), 1e-30), 1.0);
+    let e = 4.0 * 1.2e-7 * sqrt(dot(p, p));
+    let steps = inverseSqrt(max(dot(dx, dx), 1e-30)) + inverseSqrt(max(dot(dy, dy), 1e-30));
+    return min(e * steps, 1.0);
 }
 
-// The face's unit normal towards the eye (before any branch: derivatives
-// need uniform control flow); sets the terminator to its rounding.
+// The face's normal towards the eye (before any branch: derivatives need
+// uniform control flow); sets the terminator to its rounding. Not unit
+// length: phong_model normalizes it, as it does Phong's interpolated one
+// (under the no-renormalization mistake it does not, so it is normalized
+// here: a face normal is unit length in any case).
 fn face_normal(in: FlatOut) -> vec3<f32> {
     let dx = dpdx(in.view_pos);
     let dy = dpdy(in.view_pos);
     terminator = face_normal_rounding(in.view_pos, dx, dy);
+#if NO_RENORMALIZE
     let toward_eye = safe_normalize(cross(dy, dx));
+#else
+    let toward_eye = cross(dy, dx);
+#endif
 #if MODEL_MATRIX_NORMALS
     // The mistake: the face's normal in the mesh's space taken to view space
     // by the model-view matrix instead of its inverse transpose, kept on the
@@ -203,7 +217,11 @@ fn face_normal(in: FlatOut) -> vec3<f32> {
 @fragment
 fn fs_flat(in: FlatOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
     let toward_eye = face_normal(in);
+#if VERTEX_COLORS
     var tint = in.tint;
+#else
+    var tint = vec3<f32>(1.0);
+#endif
 #if TEXTURED
     tint *= texel(in.uv);
 #endif
@@ -227,7 +245,9 @@ struct PhongOut {
     @builtin(position) clip: vec4<f32>,
     @location(0) view_pos: vec3<f32>,
     @location(1) view_normal: vec3<f32>,
+#if VERTEX_COLORS
     @location(2) tint: vec3<f32>,
+#endif
 #if TEXTURED
     @location(3) uv: vec3<f32>,
 #endif
@@ -244,7 +264,9 @@ fn vs_phong(v: VertexIn) -> PhongOut {
     // would weight the fragment's normal towards the longer ones. Guarded:
     // zero-length and cancelling normals are hard cases.
     out.view_normal = safe_normalize(view_normal(v.normal));
-    out.tint = vertex_tint(v);
+#if VERTEX_COLORS
+    out.tint = v.color;
+#endif
 #if TEXTURED
     out.uv = v.uv;
 #endif
@@ -253,7 +275,11 @@ fn vs_phong(v: VertexIn) -> PhongOut {
 
 @fragment
 fn fs_phong(in: PhongOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
+#if VERTEX_COLORS
     var tint = in.tint;
+#else
+    var tint = vec3<f32>(1.0);
+#endif
 #if TEXTURED
     tint *= texel(in.uv);
 #endif

@@ -224,6 +224,8 @@ pub(super) struct GridTiming {
 const GRID_SCHEDULE: crate::bench::timing::Schedule = crate::bench::timing::Schedule {
     passes: 4,
     rounds: 5,
+    max_rounds: 5,
+    budget_ms: f64::INFINITY,
     warmup_ms: 100.0,
     max_warmup_rounds: 10,
     max_warmup_ms: 2000.0,

@@ -123,6 +123,15 @@ pub const COLUMNS: &[Column] = &[
     column!("ratio_unstable", false, No, |r| r
         .ratio_unstable()
         .to_string()),
+    column!("ratio_ci_low", false, No, |r| r
+        .ratio_interval
+        .map_or(String::new(), |(lo, _)| format!("{lo:.4}"))),
+    column!("ratio_ci_high", false, No, |r| r
+        .ratio_interval
+        .map_or(String::new(), |(_, hi)| format!("{hi:.4}"))),
+    column!("ratio_converged", false, No, |r| r
+        .ratio_converged()
+        .to_string()),
     column!("below_floor", false, No, |r| r.below_floor().to_string()),
     column!("reference", false, Needed, |r| r.reference.name().into()),
     column!("reference_pixels", false, Needed, |r| r
@@ -338,6 +347,7 @@ impl Cells<'_> {
             timing: self.timing()?,
             floor: self.floor()?,
             ratio_spread: self.num("ratio_spread")?,
+            ratio_interval: None,
             invocations: None,
             reference: self.reference()?,
             error,

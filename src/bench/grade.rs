@@ -326,6 +326,8 @@ impl<'a> Grader<'a> {
         let schedule = Schedule {
             passes: 4,
             rounds: 5,
+            max_rounds: 5,
+            budget_ms: f64::INFINITY,
             warmup_ms: 100.0,
             max_warmup_rounds: 5,
             max_warmup_ms: 1000.0,

@@ -4,6 +4,7 @@
 //! time comes from timestamp queries; error comes from comparing the 8-bit
 //! image with the f64 reference of the analytic surface.
 
+pub mod converge;
 pub mod csv;
 pub mod grade;
 pub mod picks;

@@ -8,8 +8,8 @@ use crate::render::target::DISPLAY_FORMAT;
 use crate::render::{GpuContext, OffscreenTarget, Renderer};
 use crate::scene::{ModelChoice, Scene, Shading};
 
-use super::BenchError;
 use super::timing::{self, Config, Invocations, Schedule, Timing, UNSTABLE_SPREAD};
+use super::{BenchError, converge};
 use crate::model::conventions::ConventionSet;
 use crate::model::{Lobe, NormalHandling};
 use crate::reference::{analytic, raycast};
@@ -131,9 +131,14 @@ impl SweepConfig {
             yours: vec![true],
             conventions: vec![None],
             resolutions: vec![(1280, 720), (1920, 1080)],
+            // 9 rounds at least (the H100's converge there: its ratios
+            // move by 0.01%), more where a ratio is not yet known within
+            // 5%, up to 30 rounds or 20 s of timed rounds a geometry.
             schedule: Schedule {
                 passes: 4,
                 rounds: 9,
+                max_rounds: 30,
+                budget_ms: 20_000.0,
                 warmup_ms: 300.0,
                 max_warmup_rounds: 50,
                 max_warmup_ms: 3000.0,
@@ -154,9 +159,14 @@ impl SweepConfig {
             yours: vec![true],
             conventions: vec![None],
             resolutions: vec![(640, 360)],
+            // 6 rounds at least (the fewest with a 95% interval for a
+            // median), more until every ratio is known within 5%, up to 400
+            // rounds or 10 s of timed rounds a geometry (converge.rs).
             schedule: Schedule {
                 passes: 2,
-                rounds: 3,
+                rounds: 6,
+                max_rounds: 400,
+                budget_ms: 10_000.0,
                 warmup_ms: 0.0,
                 max_warmup_rounds: 3,
                 max_warmup_ms: 1000.0,
@@ -249,6 +259,9 @@ pub struct Row {
     pub floor: Timing,
     /// p90/p10 of this row's per-round ratio to its floor (1 for a floor).
     pub ratio_spread: f64,
+    /// The 95% interval of the median of its per-round ratios to its floor
+    /// (`converge.rs`); `None` for a floor, or with too few rounds.
+    pub ratio_interval: Option<(f64, f64)>,
     /// Shader invocations, where supported.
     pub invocations: Option<Invocations>,
     /// What the error is measured against.
@@ -281,6 +294,19 @@ impl Row {
     /// Time as a ratio to the row's floor.
     pub fn ratio(&self) -> f64 {
         self.timing.median_ms / self.floor.median_ms
+    }
+
+    /// Whether the row's ratio interval lies within ±[`converge::TARGET`]
+    /// of its ratio (floors always have converged: their ratio is 1).
+    pub fn ratio_converged(&self) -> bool {
+        match (self.scheme, self.ratio_interval) {
+            (Scheme::Floor(_), _) => true,
+            (_, None) => false,
+            (_, Some((lo, hi))) => {
+                let r = self.ratio();
+                hi / r - 1.0 <= converge::TARGET && 1.0 - lo / r <= converge::TARGET
+            }
+        }
     }
 
     /// Whether the row's ratio to its floor moves by more than
@@ -516,11 +542,14 @@ impl Bench<'_> {
         (0..cases.len())
             .map(|i| {
                 let f = floor_of(cases[i].scheme.shading()).unwrap_or(i);
-                let spread =
-                    timing::ratio_spread(&measured.round_medians[i], &measured.round_medians[f]);
+                let (medians, floors) = (&measured.round_medians[i], &measured.round_medians[f]);
+                let spread = timing::ratio_spread(medians, floors);
                 let (timing, floor) = (measured.timings[i], measured.timings[f]);
                 let mut row = self.row(scene, &cases[i], timing, floor, references)?;
                 row.ratio_spread = spread;
+                row.ratio_interval = (i != f)
+                    .then(|| converge::median_interval(&converge::ratios(medians, floors)))
+                    .flatten();
                 Ok(row)
             })
             .collect()
@@ -552,6 +581,7 @@ impl Bench<'_> {
             timing,
             floor,
             ratio_spread: f64::NAN,
+            ratio_interval: None,
             invocations: timing::invocations(
                 self.ctx,
                 &mut self.renderer,
@@ -651,10 +681,14 @@ pub fn verdict(rows: &[Row]) -> String {
     let unstable = rows.iter().filter(|r| r.timing.unstable()).count();
     let share = unstable as f64 / rows.len().max(1) as f64;
     let ratios = rows.iter().filter(|r| r.ratio_unstable()).count();
+    let open = rows.iter().filter(|r| !r.ratio_converged()).count();
     let mut out = format!(
         "{unstable} of {} rows unstable (round medians' p90/p10 > {UNSTABLE_SPREAD}); \
-         {ratios} with a ratio to the floor that moves that much from round to round.\n",
-        rows.len()
+         {ratios} with a ratio to the floor that moves that much from round to round; \
+         {open} whose ratio's 95% interval did not come within ±{:.0}% before the rounds' \
+         budget ran out (CSV: ratio_ci_low, ratio_ci_high, ratio_converged).\n",
+        rows.len(),
+        converge::TARGET * 100.0
     );
     if share > MAX_UNSTABLE_SHARE {
         let _ = writeln!(

@@ -119,8 +119,16 @@ fn percentile(sorted: &[f64], q: f64) -> f64 {
 pub struct Schedule {
     /// Passes of each configuration in one round.
     pub passes: usize,
-    /// Timed rounds.
+    /// Timed rounds, at least.
     pub rounds: usize,
+    /// Timed rounds at most: past `rounds`, rounds go on until every row's
+    /// ratio to its floor is known within [`super::converge::TARGET`]
+    /// (`converge.rs`), this many rounds, or `budget_ms`. Equal to `rounds`,
+    /// the count is fixed.
+    pub max_rounds: usize,
+    /// Wall time the timed rounds may take before the rounds stop short of
+    /// converging (each geometry's own budget in a sweep).
+    pub budget_ms: f64,
     /// Warm-up: at least this much wall time of untimed rounds...
     pub warmup_ms: f64,
     /// ...and until two rounds in a row agree within [`SETTLED`], but at
@@ -247,17 +255,76 @@ pub fn time_interleaved(
         });
     }
     let timers = [0, 1].map(|_| GpuTimer::new(&ctx.device, &ctx.queue, passes as u32));
+    let mut stop = Stop::new(configs, schedule);
     let (rounds, source) = match timers {
         [Some(a), Some(b)] => (
-            gpu_rounds(ctx, renderer, target, configs, schedule, [a, b])?,
+            gpu_rounds(ctx, renderer, target, configs, schedule, [a, b], &mut stop)?,
             TimeSource::GpuTimestamps,
         ),
         _ => (
-            cpu_rounds(ctx, renderer, target, configs, schedule)?,
+            cpu_rounds(ctx, renderer, target, configs, schedule, &mut stop)?,
             TimeSource::CpuWall,
         ),
     };
-    Ok(summarize(configs.len(), &rounds, source))
+    let mut m = summarize(configs.len(), &rounds, source);
+    m.converged = stop.converged;
+    Ok(m)
+}
+
+/// When the timed rounds stop: after `rounds` of them, once every row's
+/// ratio to its floor (each floor is the one of the row's scheme) has
+/// converged, or `max_rounds`, or the budget.
+struct Stop {
+    pairs: Vec<(usize, usize)>,
+    schedule: Schedule,
+    started: Option<Instant>,
+    converged: bool,
+    done: bool,
+}
+
+impl Stop {
+    fn new(configs: &[Config], schedule: Schedule) -> Self {
+        let floor_of = |c: &Config| {
+            configs
+                .iter()
+                .position(|f| f.floor && f.scene.shading == c.scene.shading)
+        };
+        let pairs = configs
+            .iter()
+            .enumerate()
+            .filter(|(_, c)| !c.floor)
+            .filter_map(|(i, c)| floor_of(c).map(|f| (i, f)))
+            .collect();
+        Stop {
+            pairs,
+            schedule,
+            started: None,
+            converged: false,
+            done: false,
+        }
+    }
+
+    /// After a round is timed: whether to stop.
+    fn after(&mut self, timed: &[RoundTimes]) -> bool {
+        let started = *self.started.get_or_insert_with(Instant::now);
+        let n = timed.len();
+        if n >= self.schedule.rounds {
+            let medians: Vec<Vec<f64>> = (0..timed[0].len())
+                .map(|c| {
+                    timed
+                        .iter()
+                        .map(|r| percentile(&sorted(&r[c]), 0.5))
+                        .collect()
+                })
+                .collect();
+            self.converged = super::converge::converged(&medians, &self.pairs);
+            let spent = started.elapsed().as_secs_f64() * 1e3;
+            self.done = self.converged
+                || n >= self.schedule.max_rounds.max(self.schedule.rounds)
+                || spent >= self.schedule.budget_ms;
+        }
+        self.done
+    }
 }
 
 /// Most passes one round may hold: a timestamp pair each, and a query set
@@ -283,6 +350,7 @@ fn summarize(configs: usize, rounds: &[RoundTimes], source: TimeSource) -> Measu
     Measured {
         timings,
         round_medians,
+        converged: false,
     }
 }
 
@@ -294,6 +362,9 @@ pub struct Measured {
     pub timings: Vec<Timing>,
     /// Per configuration, its median in each round.
     pub round_medians: Vec<Vec<f64>>,
+    /// Whether every row's ratio to its floor converged within
+    /// [`super::converge::TARGET`] before the rounds stopped.
+    pub converged: bool,
 }
 
 /// p90/p10 of a row's per-round ratio to its floor (each round's median over
@@ -351,13 +422,15 @@ fn gpu_rounds(
     configs: &[Config],
     schedule: Schedule,
     mut timers: [GpuTimer; 2],
+    stop: &mut Stop,
 ) -> Result<Vec<RoundTimes>, RenderError> {
     let mut warm = WarmUp::new(schedule);
     let mut timed = Vec::with_capacity(schedule.rounds);
     let mut pending = std::collections::VecDeque::new();
     let mut round = 0;
+    let most = schedule.max_rounds.max(schedule.rounds);
     loop {
-        let wanted = !warm.done || timed.len() + pending.len() < schedule.rounds;
+        let wanted = !warm.done || (!stop.done && timed.len() + pending.len() < most);
         if wanted && pending.len() < 2 {
             let order = round_order(configs.len(), schedule.passes, round);
             let slot = round % 2;
@@ -372,8 +445,9 @@ fn gpu_rounds(
         };
         let ms = timers[slot].read_blocking(&ctx.device, Some(index))?;
         if warm.done {
-            if timed.len() < schedule.rounds {
+            if !stop.done {
                 timed.push(by_config(configs.len(), &order, &ms));
+                stop.after(&timed);
             }
         } else {
             warm.update(ms.iter().sum(), schedule);
@@ -391,11 +465,12 @@ fn cpu_rounds(
     target: &OffscreenTarget,
     configs: &[Config],
     schedule: Schedule,
+    stop: &mut Stop,
 ) -> Result<Vec<RoundTimes>, RenderError> {
     let mut warm = WarmUp::new(schedule);
     let mut timed = Vec::with_capacity(schedule.rounds);
     let mut round = 0;
-    while timed.len() < schedule.rounds {
+    while !stop.done {
         let mut times = vec![Vec::new(); configs.len()];
         for c in round_order(configs.len(), 1, round) {
             let order = vec![c; schedule.passes];
@@ -406,6 +481,7 @@ fn cpu_rounds(
         }
         if warm.done {
             timed.push(times);
+            stop.after(&timed);
         } else {
             warm.update(times.iter().flatten().sum(), schedule);
         }
@@ -432,6 +508,8 @@ pub fn time_frames(
     let schedule = Schedule {
         passes: 1,
         rounds: frames,
+        max_rounds: frames,
+        budget_ms: f64::INFINITY,
         warmup_ms: 0.0,
         max_warmup_rounds: warmup,
         max_warmup_ms: f64::INFINITY,
@@ -597,6 +675,8 @@ mod tests {
         let schedule = Schedule {
             passes: 1,
             rounds: 1,
+            max_rounds: 1,
+            budget_ms: f64::INFINITY,
             warmup_ms: 0.0,
             max_warmup_rounds: 100,
             max_warmup_ms: f64::INFINITY,

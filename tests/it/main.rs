@@ -11,6 +11,7 @@ mod builders;
 mod cli;
 mod conventions;
 mod embed;
+mod exact;
 mod expectations;
 mod gltf;
 mod gltf_transforms;
