@@ -298,10 +298,21 @@ async function handsAndKeys(browser) {
     h = await touch('touchend', [[mx - 150, my + 80], [mx + 150, my + 80]]);
     const moved = Math.hypot(...[3, 4, 5].map((i) => h.camera[i] - pinched[i]));
     check(moved > 0.1, `two fingers dragged together pan: the target moved ${moved.toFixed(3)}`);
-    // A double tap (Playwright's own taps) resets the camera.
-    await page.touchscreen.tap(mx, my);
-    await page.touchscreen.tap(mx, my);
-    h = await settle(page);
+    // A double tap resets the camera: two taps dispatched at once, as a
+    // quick finger sends them (Playwright's own taps come slower than the
+    // 0.3 s a double tap has on this software-rendered page).
+    {
+      const before = (await hook(page)).frames;
+      await page.evaluate(([x, y]) => {
+        const c = document.getElementById('phong_lab_canvas');
+        const t = new Touch({ identifier: 7, target: c, clientX: x, clientY: y, pageX: x, pageY: y });
+        for (const type of ['touchstart', 'touchend', 'touchstart', 'touchend']) {
+          const down = type === 'touchstart' ? [t] : [];
+          c.dispatchEvent(new TouchEvent(type, { bubbles: true, cancelable: true, touches: down, targetTouches: down, changedTouches: [t] }));
+        }
+      }, [mx, my]);
+      h = await settle(page, (s) => s.frames > before);
+    }
     check(h.camera.every((v, i) => Math.abs(v - start[i]) < 1e-4), `a double tap resets the camera: ${h.camera.map((v) => v.toFixed(2))}`);
   } finally {
     await page.close();
