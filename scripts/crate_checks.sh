@@ -12,14 +12,14 @@ cargo build --lib --no-default-features
 # egui_kittest, a dev-dependency, brings eframe into any `cargo test`, so
 # the proof is the library's own normal dependency tree.
 tree=$(cargo tree -e normal --no-default-features --prefix none --format '{p}')
-for crate in eframe egui egui_plot clap rfd notify plotters indicatif anyhow; do
+for crate in eframe egui egui_plot clap rfd notify plotters indicatif anyhow rspirv env_logger; do
   if grep -qE "^$crate v" <<<"$tree"; then
     echo "the library without default features depends on $crate:" >&2
     cargo tree -e normal --no-default-features -i "$crate" >&2
     exit 1
   fi
 done
-echo "no eframe, egui, clap, rfd, notify, plotters, indicatif or anyhow in its tree"
+echo "no eframe, egui, egui_plot, clap, rfd, notify, plotters, indicatif, anyhow, rspirv or env_logger in its tree"
 
 for feature in bench viewer cli; do
   say "feature $feature alone: cargo check --lib --no-default-features --features $feature"

@@ -15,8 +15,14 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${1:-dist}
 
+# OUT is emptied first, so it must be new, empty, or an earlier site (its
+# marker file): never a folder of someone's own.
+if [ -d "$out" ] && [ -n "$(ls -A "$out")" ] && [ ! -e "$out/.phong-lab-site" ]; then
+  echo "scripts/site.sh: $out exists, is not empty and is not an earlier site; give another folder" >&2
+  exit 1
+fi
 cargo build --profile web --target wasm32-unknown-unknown --bin phong-lab
-rm -rf "$out" && mkdir -p "$out/app" "$out/docs"
+rm -rf "$out" && mkdir -p "$out/app" "$out/docs" && touch "$out/.phong-lab-site"
 wasm-bindgen --target web --no-typescript --out-dir "$out/app" --out-name phong-lab \
   target/wasm32-unknown-unknown/web/phong-lab.wasm
 

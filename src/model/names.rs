@@ -46,6 +46,10 @@ pub trait Named: Copy + Eq + 'static {
 ///     }
 /// }
 /// ```
+// Exported for the crate's own modules only (`crate::named_enum!`): its
+// clap impl is gated on this crate's `cli` feature, which a macro expanded
+// in another crate could not see.
+#[doc(hidden)]
 #[macro_export]
 macro_rules! named_enum {
     (

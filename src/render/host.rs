@@ -61,6 +61,12 @@ pub enum HostPassError {
     /// A multisampled pass.
     #[error("the host's pass has {0} samples per pixel: phong-lab's pipelines take 1")]
     Samples(u32),
+    /// A frame prepared for a mesh the renderer has dropped since.
+    #[error(
+        "this frame was prepared for a mesh the renderer has since let go (it keeps one mesh \
+         at a time): prepare it again after preparing or rendering another scene"
+    )]
+    Stale,
 }
 
 impl HostPass {
@@ -77,7 +83,13 @@ impl HostPass {
             .format
             .guaranteed_format_features(wgpu::Features::empty())
             .allowed_usages;
+        // The fragment stages write vec4<f32>: a float (or normalized) format.
+        let float = matches!(
+            self.format.sample_type(None, None),
+            Some(wgpu::TextureSampleType::Float { .. })
+        );
         if self.format.is_depth_stencil_format()
+            || !float
             || !usages.contains(wgpu::TextureUsages::RENDER_ATTACHMENT)
         {
             return Err(HostPassError::Format(self.format));
@@ -94,6 +106,7 @@ impl HostPass {
 pub struct PreparedFrame {
     prepared: Prepared,
     offset: u32,
+    mesh: std::sync::Arc<crate::scene::Mesh>,
 }
 
 impl Renderer {
@@ -122,16 +135,25 @@ impl Renderer {
             probe: false,
         };
         let prepared = self.prepare(device, queue, scene, variant)?;
-        Ok(PreparedFrame { prepared, offset })
+        Ok(PreparedFrame {
+            prepared,
+            offset,
+            mesh: scene.mesh().clone(),
+        })
     }
 
     /// Draws a prepared frame into the host's pass, over whatever the host
-    /// drew before it (phong-lab neither clears nor ends the pass).
+    /// drew before it (phong-lab neither clears nor ends the pass). The
+    /// renderer keeps one mesh at a time: a frame prepared before another
+    /// scene's is refused ([`HostPassError::Stale`]), not drawn wrong.
     pub fn draw_frame(
         &self,
         pass: &mut wgpu::RenderPass<'_>,
         frame: &PreparedFrame,
     ) -> Result<(), RenderError> {
+        if !self.holds(&frame.prepared, &frame.mesh) {
+            return Err(HostPassError::Stale.into());
+        }
         self.draw(pass, &frame.prepared, frame.offset)
     }
 }
@@ -184,6 +206,11 @@ mod tests {
         assert_eq!(
             pass(F::Depth32Float).check(),
             Err(HostPassError::Format(F::Depth32Float))
+        );
+        // The shaders write floats: an integer target is refused too.
+        assert_eq!(
+            pass(F::Rgba8Uint).check(),
+            Err(HostPassError::Format(F::Rgba8Uint))
         );
     }
 }

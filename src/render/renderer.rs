@@ -504,6 +504,13 @@ impl Renderer {
         Ok(Prepared { key, both, mesh })
     }
 
+    /// Whether `p`'s mesh is still `mesh` (the renderer keeps one at a time).
+    pub(super) fn holds(&self, p: &Prepared, mesh: &Arc<Mesh>) -> bool {
+        self.meshes
+            .get(p.mesh)
+            .is_some_and(|g| Arc::ptr_eq(&g.source, mesh))
+    }
+
     /// Draws what [`Renderer::prepare`] made ready into `pass`, with the
     /// uniforms at `offset`.
     pub(super) fn draw(

@@ -289,3 +289,18 @@ fn every_widget_of_the_panel_has_a_label_a_screen_reader_reads() {
         unlabelled.join("; ")
     );
 }
+
+/// docs/viewer.md's table of keys holds every shortcut, by its key.
+#[test]
+fn the_viewer_docs_list_every_shortcut() {
+    let doc =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/viewer.md")).unwrap();
+    let keys = &doc[doc.find("## Keys").expect("a Keys section")..];
+    for s in SHORTCUTS {
+        let label = phong_lab::app::input::key_label(s.key);
+        assert!(
+            keys.contains(&format!("`{label}`")),
+            "docs/viewer.md's Keys lack `{label}`"
+        );
+    }
+}

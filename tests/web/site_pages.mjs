@@ -3,7 +3,7 @@
 // folder works under any sub-path of any static host.
 //
 // usage: node tests/web/site_pages.mjs DOCS OUT
-import { readFileSync, writeFileSync, readdirSync, copyFileSync, mkdirSync } from 'node:fs';
+import { readFileSync, writeFileSync, readdirSync, copyFileSync, mkdirSync, cpSync } from 'node:fs';
 import { join, basename } from 'node:path';
 import { marked } from 'marked';
 
@@ -19,12 +19,16 @@ ${body}</body></html>
 `;
 
 // A link to another doc (`probe.md#x`) becomes its page (`probe.html#x`);
-// one out of docs/ (`../src/…`, the README) stays text, as it is not shipped.
+// files beside the docs (images, the bench's CSVs and logs, copied below)
+// stay links; one out of docs/ (`../src/…`, the README) or to a folder
+// (a static host lists none) stays text, as it is not shipped.
 const renderer = {
-  link({ href, text }) {
+  link({ href, tokens }) {
+    const text = this.parser.parseInline(tokens);
     const m = /^([a-z0-9_-]+)\.md(#.*)?$/i.exec(href);
     if (m) return `<a href="${m[1]}.html${m[2] ?? ''}">${text}</a>`;
-    if (/^(https?:|#)/.test(href) || /\.(png|svg|csv|log|txt|json)$/.test(href)) return `<a href="${href}">${text}</a>`;
+    const shipped = !href.startsWith('../') && /\.(png|svg|csv|log|txt|json)$/.test(href);
+    if (/^(https?:|#)/.test(href) || shipped) return `<a href="${href}">${text}</a>`;
     return text;
   },
 };
@@ -38,6 +42,8 @@ for (const f of names) {
   writeFileSync(join(out, 'docs', f.replace(/\.md$/, '.html')), page(title, body));
 }
 for (const f of readdirSync(docs).filter((f) => /\.(png|svg)$/.test(f))) copyFileSync(join(docs, f), join(out, 'docs', f));
+// The committed bench runs the accuracy page links to and shows.
+cpSync(join(docs, 'bench'), join(out, 'docs', 'bench'), { recursive: true });
 
 const list = names.map((f) => {
   const title = (/^# (.*)$/m.exec(readFileSync(join(docs, f), 'utf8')) ?? [, f])[1];

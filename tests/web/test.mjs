@@ -663,15 +663,20 @@ for (const run of RUNS) {
 }
 
 // The site around the viewer (scripts/site.sh), served under a sub-path:
-// every link of its index and of the docs index resolves, relative to the
-// page it is on, to a file the host serves.
+// every link and image of its index and of every docs page resolves,
+// relative to the page it is on, to a file the host serves.
 async function siteLinks() {
   const hrefs = async (page) => {
     const html = await (await fetch(page)).text();
-    return [...html.matchAll(/href="([^"#]+)[^"]*"/g)].map((m) => new URL(m[1].replace(/&amp;/g, '&'), page).href);
+    return [...html.matchAll(/(?:href|src)="([^"#]+)[^"]*"/g)]
+      .filter((m) => !/^https?:/.test(m[1]))
+      .map((m) => new URL(m[1].replace(/&amp;/g, '&'), page).href);
   };
   const index = new URL('../index.html', `${url}/`).href;
-  const links = [...await hrefs(index), ...await hrefs(new URL('docs/index.html', index).href)];
+  const docsIndex = new URL('docs/index.html', index).href;
+  const pages = (await hrefs(docsIndex)).filter((l) => /\/docs\/[^/]+\.html$/.test(l));
+  const links = [...await hrefs(index), ...await hrefs(docsIndex)];
+  for (const p of new Set(pages)) links.push(...await hrefs(p));
   check(links.every((l) => l.startsWith(new URL('.', index).href)), 'every site link stays under the site\'s own sub-path');
   const broken = [];
   for (const l of new Set(links)) if (!(await fetch(l)).ok) broken.push(l);
