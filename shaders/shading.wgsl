@@ -197,10 +197,15 @@ fn face_normal(in: FlatOut) -> vec3<f32> {
     let dx = dpdx(in.view_pos);
     let dy = dpdy(in.view_pos);
     terminator = face_normal_rounding(in.view_pos, dx, dy);
+#if USER_MODEL
+    // Your model is handed a unit face normal, as it was before derivatives.
+    let toward_eye = safe_normalize(cross(dy, dx));
+#else
 #if NO_RENORMALIZE
     let toward_eye = safe_normalize(cross(dy, dx));
 #else
     let toward_eye = cross(dy, dx);
+#endif
 #endif
 #if MODEL_MATRIX_NORMALS
     // The mistake: the face's normal in the mesh's space taken to view space
