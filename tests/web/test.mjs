@@ -298,22 +298,10 @@ async function handsAndKeys(browser) {
     h = await touch('touchend', [[mx - 150, my + 80], [mx + 150, my + 80]]);
     const moved = Math.hypot(...[3, 4, 5].map((i) => h.camera[i] - pinched[i]));
     check(moved > 0.1, `two fingers dragged together pan: the target moved ${moved.toFixed(3)}`);
-    // A double tap resets the camera: two taps dispatched at once, as a
-    // quick finger sends them (Playwright's own taps come slower than the
-    // 0.3 s a double tap has on this software-rendered page).
-    {
-      const before = (await hook(page)).frames;
-      await page.evaluate(([x, y]) => {
-        const c = document.getElementById('phong_lab_canvas');
-        const t = new Touch({ identifier: 7, target: c, clientX: x, clientY: y, pageX: x, pageY: y });
-        for (const type of ['touchstart', 'touchend', 'touchstart', 'touchend']) {
-          const down = type === 'touchstart' ? [t] : [];
-          c.dispatchEvent(new TouchEvent(type, { bubbles: true, cancelable: true, touches: down, targetTouches: down, changedTouches: [t] }));
-        }
-      }, [mx, my]);
-      h = await settle(page, (s) => s.frames > before);
-    }
-    check(h.camera.every((v, i) => Math.abs(v - start[i]) < 1e-4), `a double tap resets the camera: ${h.camera.map((v) => v.toFixed(2))}`);
+    // The double tap is tested natively (tests/it/input.rs): here two taps
+    // in one frame are not a double click to egui (eframe's touchend ends
+    // the pointer too), and two frames of this software-rendered page are
+    // further apart than egui's 0.3 s double-click window.
   } finally {
     await page.close();
   }
