@@ -212,6 +212,28 @@ async function benchPages(browser, run) {
 
 // Links: a page opened with a fragment shows that scene, an edit rewrites
 // the address's fragment (no history entry), a bad fragment says why.
+// The pixel probe at the seed torus's left arm (its tube's centre line sits
+// 0.52 of the half-height left of the centre): Alt+click until the panel's
+// report comes back through the hook (a click can land before the page has
+// the focus), at most four times; the report as `phong-lab probe --json`
+// writes it, or null.
+async function probeLeftArm(page, h) {
+  const [vx, vy, vw, vh] = h.viewport;
+  const [px, py] = [vx + vw / 2 - 0.26 * vh, vy + vh / 2];
+  for (let attempt = 1; attempt <= 4; attempt++) {
+    await page.mouse.move(px, py);
+    await page.keyboard.down('Alt');
+    await page.mouse.click(px, py);
+    await page.keyboard.up('Alt');
+    const now = await settle(page, (s) => !!s.probe).catch(() => null);
+    if (now?.probe) {
+      if (attempt > 1) console.log(`note: the probe took ${attempt} clicks`);
+      return JSON.parse(now.probe);
+    }
+  }
+  return null;
+}
+
 // Flat's normal in the browser comes from dFdx/dFdy (WebGL2) or dpdx/dpdy
 // (WebGPU) of the view-space position: its angle to the f64 face normal at
 // a probed pixel of the seed's left arm, against the rounding bound the
@@ -221,17 +243,7 @@ async function flatNormal(browser, run) {
   try {
     await page.goto(`${url}/#v1&sh=flat`);
     let h = await settle(page, (s) => s.viewport && s.shading === 'flat');
-    const [vx, vy, vw, vh] = h.viewport;
-    const [px, py] = [vx + vw / 2 - 0.26 * vh, vy + vh / 2];
-    let probe = null;
-    for (let attempt = 1; attempt <= 4 && !probe; attempt++) {
-      await page.mouse.move(px, py);
-      await page.keyboard.down('Alt');
-      await page.mouse.click(px, py);
-      await page.keyboard.up('Alt');
-      const now = await settle(page, (s) => !!s.probe).catch(() => null);
-      probe = now?.probe ? JSON.parse(now.probe) : null;
-    }
+    const probe = await probeLeftArm(page, h);
     const [g, r] = [probe?.gpu?.normal, probe?.reference?.steps?.normal];
     check(!!g && !!r, `a Flat pixel probes on ${run.name}`);
     if (g && r) {
@@ -571,18 +583,7 @@ for (const run of RUNS) {
     // line sits 0.52 of the half-height left of the centre); the panel's
     // numbers come back through the hook, as `phong-lab probe --json` writes them.
     {
-      const [vx, vy, vw, vh] = h.viewport;
-      const [px, py] = [vx + vw / 2 - 0.26 * vh, vy + vh / 2];
-      let probe = null;
-      for (let attempt = 1; attempt <= 4 && !probe; attempt++) {
-        await page.mouse.move(px, py);
-        await page.keyboard.down('Alt');
-        await page.mouse.click(px, py);
-        await page.keyboard.up('Alt');
-        const now = await settle(page, (s) => !!s.probe).catch(() => null);
-        probe = now?.probe ? JSON.parse(now.probe) : null;
-        if (probe && attempt > 1) console.log(`note: the probe took ${attempt} clicks`);
-      }
+      const probe = await probeLeftArm(page, h);
       check(!!probe?.gpu && !!probe?.reference,
         `a probed pixel reports the GPU's steps beside the f64 model's: ${probe ? probe.pixel : 'no report'}`);
       if (probe?.gpu && probe?.reference) {
