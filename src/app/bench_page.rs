@@ -6,14 +6,23 @@
 //! sets `ERROR message`. The older `?bench=seed&shading=phong&segments=N`
 //! is a shorthand, turned into the same state.
 //!
-//! Each frame finishes before the next starts: a one-pixel read-back is
-//! awaited after each, as a WebGL page would call `readPixels`. A map
-//! resolves only after control returns to the event loop, so the loop is
-//! asynchronous and yields with a `MessageChannel` post (not `setTimeout`,
-//! which clamps to 4 ms). What it measures is frame latency including that
-//! read-back, as a peer's synchronous `readPixels` loop does.
+//! By default (`readback=frame`) each frame finishes before the next
+//! starts: a one-pixel read-back is awaited after each, as a WebGL page
+//! would call `readPixels`. A map resolves only after control returns to
+//! the event loop, so the loop is asynchronous and yields with a
+//! `MessageChannel` post (not `setTimeout`, which clamps to 4 ms). That
+//! measures frame latency including the read-back. `readback=end` measures
+//! throughput: every frame submitted back to back, then one awaited
+//! read-back, the wall time over the frames. `pass=floor` draws the
+//! scheme's floor (positions only) and `pass=empty` a pass that only
+//! clears, to see the per-fragment work and the per-frame overhead apart.
 //!
-//! The query parser is plain Rust, tested natively; the loop is the browser's.
+//! A link with a grid (`gr=`) times each pane against the others: rounds
+//! in turn, pane by pane, and each pane's median frame time and ratio to
+//! pane 1 (the viewer's "Measure this grid" in the browser runs the same).
+//!
+//! The query parser is plain Rust, tested natively; the loop is the browser's
+//! (`bench_page/web.rs`).
 
 use crate::scene::quote::Quoted;
 use crate::scene::state::{ModelRef, State, StateError, VERSION};
@@ -30,6 +39,36 @@ pub struct BenchRequest {
     pub height: u32,
     /// Timed frames.
     pub frames: u32,
+    /// How frames are waited for.
+    pub readback: Readback,
+    /// What each frame draws.
+    pub pass: PagePass,
+}
+
+crate::named_enum! {
+    /// How the bench page waits for its frames (`readback=`).
+    #[derive(Default)]
+    pub enum Readback: "read-back" {
+        /// Each frame's 1-pixel read-back awaited before the next: latency.
+        #[default]
+        Frame = ("frame", "frame latency: render pass plus an awaited 1-pixel read-back per frame, like a WebGL page's readPixels loop"),
+        /// Every frame submitted back to back, then one awaited read-back: throughput.
+        End = ("end", "throughput: every frame submitted back to back, then one awaited 1-pixel read-back; wall time over the frames"),
+    }
+}
+
+crate::named_enum! {
+    /// What each of the bench page's frames draws (`pass=`).
+    #[derive(Default)]
+    pub enum PagePass: "pass" {
+        /// The scene.
+        #[default]
+        Scene = ("scene", "the scene"),
+        /// The scheme's floor: the same mesh, positions only, a constant colour.
+        Floor = ("floor", "the scheme's floor"),
+        /// A pass that only clears its target: the per-frame overhead.
+        Empty = ("empty", "an empty pass"),
+    }
 }
 
 /// The largest side the bench page renders: what WebGL2 guarantees at least
@@ -45,7 +84,7 @@ pub const MAX_FRAMES: u32 = 100_000;
 pub enum QueryError {
     /// A key the page does not know.
     #[error(
-        "unknown query key '{0}' (the bench page takes bench, shading, w, h, frames, segments)"
+        "unknown query key '{0}' (the bench page takes bench, shading, w, h, frames, segments, readback, pass)"
     )]
     UnknownKey(Quoted),
     /// The link fragment does not read.
@@ -135,6 +174,7 @@ impl Shorthand {
 
 fn request(pairs: &[(&str, &str)], fragment: &str) -> Result<BenchRequest, QueryError> {
     let (mut width, mut height, mut frames) = (640, 480, 200);
+    let (mut readback, mut pass) = (Readback::Frame, PagePass::Scene);
     let mut short = Shorthand {
         model: None,
         shading: None,
@@ -169,6 +209,20 @@ fn request(pairs: &[(&str, &str)], fragment: &str) -> Result<BenchRequest, Query
             "w" => width = number("w", value, MAX_SIDE)?,
             "h" => height = number("h", value, MAX_SIDE)?,
             "frames" => frames = number("frames", value, MAX_FRAMES)?,
+            "readback" => {
+                readback = Readback::from_name(value).ok_or_else(|| {
+                    bad(
+                        "readback",
+                        value,
+                        format!("expected {}", Readback::expected()),
+                    )
+                })?;
+            }
+            "pass" => {
+                pass = PagePass::from_name(value).ok_or_else(|| {
+                    bad("pass", value, format!("expected {}", PagePass::expected()))
+                })?;
+            }
             "segments" => {
                 let n = number("segments", value, limits::MAX_SEGMENTS)?;
                 limits::segments(n).map_err(|e| bad("segments", value, e.to_string()))?;
@@ -194,6 +248,8 @@ fn request(pairs: &[(&str, &str)], fragment: &str) -> Result<BenchRequest, Query
         width,
         height,
         frames,
+        readback,
+        pass,
     })
 }
 
@@ -216,8 +272,14 @@ pub struct BenchResult {
     pub width: u32,
     /// Target height.
     pub height: u32,
-    /// What the wall time is.
+    /// What the wall time is (the read-back mode's title).
     pub method: &'static str,
+    /// The read-back mode's name.
+    pub readback: &'static str,
+    /// What each frame drew.
+    pub pass: &'static str,
+    /// With a grid, each pane's times (pane 1 first); else empty.
+    pub panes: Vec<PaneTime>,
     /// Median GPU time of the render pass from timestamp queries, where the
     /// browser gives them (WebGPU's `timestamp-query`), else null.
     pub gpu_ms_median: Option<f64>,
@@ -244,252 +306,59 @@ impl BenchResult {
             "gpu_ms_median": self.gpu_ms_median,
             "gpu_samples": self.gpu_samples,
             "timestamp_note": self.timestamp_note,
+            "readback": self.readback,
+            "pass": self.pass,
+            "panes": self.panes.iter().map(PaneTime::to_json).collect::<Vec<_>>(),
         })
         .to_string()
     }
 }
 
-/// Said in every result.
-pub const METHOD: &str = "frame latency: render pass plus an awaited 1-pixel read-back per frame, \
-                          like a WebGL page's readPixels loop";
+/// One grid pane's time on the bench page.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PaneTime {
+    /// The pane's settings, as its caption's first line.
+    pub label: String,
+    /// Its median frame time over the rounds, in ms.
+    pub median_ms: f64,
+    /// The median over the rounds of its frame time over pane 1's in the same round.
+    pub ratio: f64,
+}
+
+impl PaneTime {
+    fn to_json(&self) -> serde_json::Value {
+        serde_json::json!({"label": self.label, "median_ms": self.median_ms, "ratio": self.ratio})
+    }
+}
+
+/// Each pane's median and median ratio to pane 1 from per-round times
+/// (`rounds[r][p]`: round r, pane p): the bench's interleaved rule, where
+/// a ratio is taken within a round, so a drift between rounds cancels.
+pub fn pane_medians(rounds: &[Vec<f64>]) -> Vec<(f64, f64)> {
+    let panes = rounds.first().map_or(0, Vec::len);
+    (0..panes)
+        .map(|p| {
+            let mut times: Vec<f64> = rounds.iter().map(|r| r[p]).collect();
+            let mut ratios: Vec<f64> = rounds.iter().map(|r| r[p] / r[0]).collect();
+            (median(&mut times), median(&mut ratios))
+        })
+        .collect()
+}
+
+/// The median (the upper of the two middle values), NaN for none.
+pub fn median(v: &mut [f64]) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v.get(v.len() / 2).copied().unwrap_or(f64::NAN)
+}
 
 /// Said with the GPU times.
 pub const TIMESTAMP_NOTE: &str =
     "Chromium quantizes WebGPU timestamps (to 100 us without developer flags)";
 
 #[cfg(target_arch = "wasm32")]
-pub use web::{now_ms, start};
-
+mod web;
 #[cfg(target_arch = "wasm32")]
-mod web {
-    use wasm_bindgen::JsCast as _;
-    use wasm_bindgen::prelude::*;
-
-    use super::{BenchRequest, BenchResult, METHOD, TIMESTAMP_NOTE};
-    use crate::import::resolve::{ResolveError, resolve};
-    use crate::render::RenderError;
-    use crate::render::readback::AsyncRead;
-    use crate::render::renderer::{PassOptions, RenderTarget};
-    use crate::render::target::DISPLAY_FORMAT;
-    use crate::render::timer::GpuTimer;
-    use crate::render::{OffscreenTarget, Renderer};
-    use crate::scene::Scene;
-
-    /// Why the bench page gave no result (its title says `ERROR` and this).
-    #[derive(Debug, thiserror::Error)]
-    enum PageError {
-        /// The query or its link.
-        #[error(transparent)]
-        Query(#[from] super::QueryError),
-        /// The link's scene can't be made.
-        #[error("the page's scene: {0}")]
-        Resolve(#[from] ResolveError),
-        /// The GPU side failed.
-        #[error(transparent)]
-        Render(#[from] RenderError),
-        /// The browser refused a call, with its own value.
-        #[error("the browser: {0}")]
-        Browser(String),
-    }
-
-    /// Milliseconds since navigation start.
-    pub fn now_ms() -> f64 {
-        web_sys::window()
-            .and_then(|w| w.performance())
-            .map_or(0.0, |p| p.now())
-    }
-
-    /// Untimed frames first: pipeline creation and the driver's first-use costs.
-    const WARMUP: u32 = 10;
-
-    /// Reads the page's query; in bench mode, starts the loop on eframe's
-    /// device and reports into `document.title`.
-    pub fn start(cc: &eframe::CreationContext<'_>) {
-        let Some(window) = web_sys::window() else {
-            return;
-        };
-        let query = window.location().search().unwrap_or_default();
-        let fragment = window.location().hash().unwrap_or_default();
-        let Some(request) = super::parse(&query, &fragment) else {
-            return;
-        };
-        let Some(rs) = cc.wgpu_render_state.as_ref() else {
-            return title("ERROR eframe started without its wgpu renderer");
-        };
-        let (device, queue) = (rs.device.clone(), rs.queue.clone());
-        let backend = crate::render::context::adapter_label(&rs.adapter.get_info());
-        wasm_bindgen_futures::spawn_local(async move {
-            let outcome = match request {
-                Ok(r) => run(&device, &queue, backend, r).await,
-                Err(e) => Err(e.into()),
-            };
-            match outcome {
-                Ok(result) => title(&format!("DONE {}", result.to_json())),
-                Err(e) => {
-                    log::error!("bench page: {e}");
-                    title(&format!("ERROR {e}"));
-                }
-            }
-        });
-    }
-
-    fn title(text: &str) {
-        if let Some(d) = web_sys::window().and_then(|w| w.document()) {
-            d.set_title(text);
-        }
-    }
-
-    /// Returns to the event loop once, through a `MessageChannel` post.
-    async fn yield_now(channel: &web_sys::MessageChannel) {
-        let promise = js_sys::Promise::new(&mut |resolve, _reject| {
-            let on_message = Closure::once_into_js(move || {
-                let _ = resolve.call0(&JsValue::NULL);
-            });
-            channel
-                .port1()
-                .set_onmessage(Some(on_message.unchecked_ref()));
-            let _ = channel.port2().post_message(&JsValue::NULL);
-        });
-        let _ = wasm_bindgen_futures::JsFuture::from(promise).await;
-    }
-
-    fn median(v: &mut [f64]) -> Option<f64> {
-        v.sort_by(f64::total_cmp);
-        v.get(v.len() / 2).copied()
-    }
-
-    /// What one frame needs: the scene, its renderer and target, the
-    /// one-pixel read-back, the timer, and the channel to yield through.
-    struct Frame {
-        scene: Scene,
-        renderer: Renderer,
-        target: OffscreenTarget,
-        pixel: AsyncRead,
-        timer: Option<GpuTimer>,
-        channel: web_sys::MessageChannel,
-    }
-
-    impl Frame {
-        fn new(
-            device: &wgpu::Device,
-            queue: &wgpu::Queue,
-            r: &BenchRequest,
-        ) -> Result<Self, PageError> {
-            let scene = resolve(&r.state, None, None)?.scene;
-            Ok(Frame {
-                scene,
-                renderer: Renderer::new(device),
-                target: OffscreenTarget::new(device, r.width, r.height, DISPLAY_FORMAT)?,
-                pixel: AsyncRead::new(device.create_buffer(&wgpu::BufferDescriptor {
-                    label: Some("bench page pixel"),
-                    size: u64::from(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT),
-                    usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-                    mapped_at_creation: false,
-                })),
-                timer: GpuTimer::new(device, queue, 1),
-                channel: web_sys::MessageChannel::new()
-                    .map_err(|e| PageError::Browser(format!("{e:?}")))?,
-            })
-        }
-
-        /// Records the pass (timed where the timer is free) and the copy of
-        /// one pixel, and submits them.
-        fn submit(
-            &mut self,
-            device: &wgpu::Device,
-            queue: &wgpu::Queue,
-        ) -> Result<(), RenderError> {
-            let mut encoder = device.create_command_encoder(&Default::default());
-            let options = PassOptions {
-                timestamp_writes: self.timer.as_ref().and_then(|t| t.writes(0)),
-                ..Default::default()
-            };
-            let timed = options.timestamp_writes.is_some();
-            let target = RenderTarget::from(&self.target);
-            self.renderer
-                .encode(device, queue, &mut encoder, &self.scene, &target, options)?;
-            if timed && let Some(t) = &mut self.timer {
-                t.resolve(&mut encoder, 1);
-            }
-            let one = wgpu::Extent3d {
-                width: 1,
-                height: 1,
-                depth_or_array_layers: 1,
-            };
-            let layout = wgpu::TexelCopyBufferLayout {
-                offset: 0,
-                bytes_per_row: None,
-                rows_per_image: None,
-            };
-            let dst = wgpu::TexelCopyBufferInfo {
-                buffer: self.pixel.buffer(),
-                layout,
-            };
-            encoder.copy_texture_to_buffer(self.target.color.as_image_copy(), dst, one);
-            queue.submit([encoder.finish()]);
-            if timed && let Some(t) = &self.timer {
-                t.start_read();
-            }
-            self.pixel.start();
-            Ok(())
-        }
-
-        /// One frame, waited for: its wall time, and its GPU time where read.
-        async fn run(
-            &mut self,
-            device: &wgpu::Device,
-            queue: &wgpu::Queue,
-        ) -> Result<(f64, Option<f64>), RenderError> {
-            let started = now_ms();
-            self.submit(device, queue)?;
-            loop {
-                if let Some(r) = self.pixel.collect(device) {
-                    r?;
-                    break;
-                }
-                yield_now(&self.channel).await;
-            }
-            let ms = now_ms() - started;
-            // The timestamps were mapped beside the pixel: taken if there.
-            let gpu = self.timer.as_ref().and_then(|t| t.collect(device));
-            Ok((ms, gpu.and_then(|v| v.first().copied())))
-        }
-    }
-
-    async fn run(
-        device: &wgpu::Device,
-        queue: &wgpu::Queue,
-        backend: String,
-        r: BenchRequest,
-    ) -> Result<BenchResult, PageError> {
-        let mut frame = Frame::new(device, queue, &r)?;
-        for _ in 0..WARMUP {
-            frame.run(device, queue).await?;
-        }
-        let (mut wall, mut gpu) = (Vec::new(), Vec::new());
-        let started = now_ms();
-        for _ in 0..r.frames {
-            let (ms, pass) = frame.run(device, queue).await?;
-            wall.push(ms);
-            gpu.extend(pass);
-        }
-        let total = now_ms() - started;
-        Ok(BenchResult {
-            ms_per_frame: total / f64::from(r.frames),
-            median_ms: median(&mut wall).unwrap_or(f64::NAN),
-            frames: r.frames,
-            backend,
-            scene: frame.scene.model().name(),
-            shading: frame.scene.shading.name(),
-            width: r.width,
-            height: r.height,
-            method: METHOD,
-            gpu_samples: gpu.len(),
-            gpu_ms_median: median(&mut gpu),
-            timestamp_note: TIMESTAMP_NOTE,
-        })
-    }
-}
+pub use web::{now_ms, start, time_panes};
 
 #[cfg(test)]
 mod tests {
@@ -546,7 +415,14 @@ mod tests {
             shading: "phong",
             width: 640,
             height: 480,
-            method: METHOD,
+            method: Readback::Frame.title(),
+            readback: "frame",
+            pass: "scene",
+            panes: vec![PaneTime {
+                label: "Phong".into(),
+                median_ms: 1.0,
+                ratio: 1.0,
+            }],
             gpu_ms_median: None,
             gpu_samples: 0,
             timestamp_note: TIMESTAMP_NOTE,
@@ -555,6 +431,33 @@ mod tests {
         assert_eq!(v["ms_per_frame"], 1.5);
         assert_eq!(v["backend"], "SwiftShader (Gl)");
         assert!(v["gpu_ms_median"].is_null());
+        assert_eq!(v["panes"][0]["ratio"], 1.0);
+        assert_eq!(v["readback"], "frame");
+    }
+
+    #[test]
+    fn the_modes_are_read_by_name() {
+        let r = parse("bench=seed&readback=end&pass=floor", "")
+            .unwrap()
+            .unwrap();
+        assert_eq!((r.readback, r.pass), (Readback::End, PagePass::Floor));
+        let r = parse("bench=seed", "").unwrap().unwrap();
+        assert_eq!((r.readback, r.pass), (Readback::Frame, PagePass::Scene));
+        for (query, key) in [
+            ("bench=1&readback=later", "readback"),
+            ("bench=1&pass=none", "pass"),
+        ] {
+            let e = parse(query, "").unwrap().unwrap_err();
+            assert!(e.to_string().starts_with(&format!("?{key}=")), "{e}");
+        }
+    }
+
+    #[test]
+    fn a_pane_s_ratio_is_taken_within_each_round() {
+        // Pane 2 is twice pane 1 in every round, while both drift by 10×
+        // from round to round: its ratio is exactly 2, its median time the middle round's.
+        let rounds = vec![vec![1.0, 2.0], vec![10.0, 20.0], vec![100.0, 200.0]];
+        assert_eq!(pane_medians(&rounds), vec![(10.0, 1.0), (20.0, 2.0)]);
     }
 
     #[test]

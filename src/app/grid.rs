@@ -39,9 +39,6 @@ pub enum NoPaneError {
 /// Why "Measure this grid" gave no times.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum GridTimingError {
-    /// The browser page has one thread, and the timing's reads block.
-    #[error("not in the browser: the page has one thread (the bench page times a link)")]
-    NoThreads,
     /// The worker thread did not start, or stopped without a result.
     #[error("the measurement thread did not start or stopped")]
     Stopped,
@@ -195,6 +192,41 @@ impl PhongApp {
         }
     }
 
+    /// Starts reading back pane `only`'s texture, or every pane's, each
+    /// with its corner in a picture of the panes as painted; `None` before
+    /// the grid has drawn.
+    pub(super) fn start_pane_reads(
+        &self,
+        rs: &egui_wgpu::RenderState,
+        only: Option<usize>,
+    ) -> Result<Option<picture::TilesRead>, RenderError> {
+        let Some((cols, rows)) = layout(self.view.grid) else {
+            return Ok(None);
+        };
+        let shown: Vec<usize> = match only {
+            Some(i) => vec![i],
+            None => (0..self.view.grid).collect(),
+        };
+        let mut tiles = Vec::new();
+        let mut size = (0, 0);
+        for (k, &i) in shown.iter().enumerate() {
+            let Some(Some(v)) = self.grid.views.get(i) else {
+                return Ok(None);
+            };
+            let (pw, ph) = (v.target.width, v.target.height);
+            let at = match only {
+                Some(_) => (0, 0),
+                None => ((k % cols) as u32 * pw, (k / cols) as u32 * ph),
+            };
+            size = match only {
+                Some(_) => (pw, ph),
+                None => (cols as u32 * pw, rows as u32 * ph),
+            };
+            tiles.push((v.target.start_read(&rs.device, &rs.queue)?, at));
+        }
+        Ok(Some(picture::TilesRead::new(tiles, size)))
+    }
+
     /// Pane `i`'s error against the f64 reference, once measured.
     pub fn pane_error_levels(&self, i: usize) -> Option<PaneError> {
         self.grid.errors.get(i)?.as_ref().map(|(_, e)| e.clone())
@@ -210,9 +242,11 @@ fn error_of(scene: &Scene, w: u32, h: u32, bytes: Vec<u8>) -> PaneError {
     Ok((e.mean, e.p99))
 }
 
-/// "Measure this grid": every pane timed against the others in the bench's
-/// interleaved rounds on a worker thread with its own renderer on the
-/// viewer's device (desktop only: the browser page has one thread).
+/// "Measure this grid": every pane timed against the others in rounds. On
+/// the desktop, GPU time in the bench's interleaved rounds on a worker
+/// thread with its own renderer on the viewer's device; in the browser,
+/// whose page has one thread, the bench page's frame latency (wall time
+/// with an awaited read-back, `bench_page::time_panes`) on the event loop.
 pub(super) struct GridTiming {
     rx: Option<std::sync::mpsc::Receiver<GridTimes>>,
     /// Each pane's median GPU time (ms), once measured, or why not.
@@ -279,7 +313,7 @@ impl PhongApp {
     fn pane_time_caption(&self, i: usize) -> String {
         match self.pane_times() {
             Some(Ok(t)) if t.len() > i && t[0] > 0.0 => {
-                format!("\nGPU {:.2}× pane 1 ({:.3} ms)", t[i] / t[0], t[i])
+                format!("\n{TIMED} {:.2}× pane 1 ({:.3} ms)", t[i] / t[0], t[i])
             }
             Some(Err(why)) if i == 0 => format!("\nnot timed: {why}"),
             _ => String::new(),
@@ -337,16 +371,41 @@ fn start_timing(
     }
 }
 
-/// The browser page has one thread, and the timing's reads block.
+/// What a pane's time is, in its caption.
+#[cfg(not(target_arch = "wasm32"))]
+const TIMED: &str = "GPU";
+/// What a pane's time is, in its caption.
+#[cfg(target_arch = "wasm32")]
+const TIMED: &str = "frame (wall, with read-back)";
+
+/// Frames per pane the browser times, after its warm-up: 10 rounds of 5.
+#[cfg(target_arch = "wasm32")]
+const BROWSER_FRAMES: u32 = 50;
+
+/// Times `scenes` at `size` on the page's event loop, as the bench page does.
 #[cfg(target_arch = "wasm32")]
 fn start_timing(
-    _gpu: crate::render::GpuContext,
-    _scenes: Vec<Scene>,
-    _size: (u32, u32),
-    _wake: egui::Context,
+    gpu: crate::render::GpuContext,
+    scenes: Vec<Scene>,
+    size: (u32, u32),
+    wake: egui::Context,
 ) -> GridTiming {
+    let (tx, rx) = std::sync::mpsc::channel();
+    wasm_bindgen_futures::spawn_local(async move {
+        let got = crate::app::bench_page::time_panes(
+            &gpu.device,
+            &gpu.queue,
+            &scenes,
+            size,
+            BROWSER_FRAMES,
+        )
+        .await
+        .map_err(|e| GridTimingError::Render(e.to_string()));
+        let _ = tx.send(got);
+        wake.request_repaint();
+    });
     GridTiming {
-        rx: None,
-        result: Some(Err(GridTimingError::NoThreads)),
+        rx: Some(rx),
+        result: None,
     }
 }

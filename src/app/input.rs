@@ -139,6 +139,11 @@ impl PhongApp {
         &self.view
     }
 
+    /// The view's options to change, as the panel does (for tests and hosts).
+    pub fn view_mut(&mut self) -> &mut super::panel::ViewOptions {
+        &mut self.view
+    }
+
     /// Applies this frame's shortcuts: the ones a panel button also has go
     /// through the same actions.
     pub(super) fn shortcuts(&mut self, ctx: &egui::Context, actions: &mut PanelActions) {

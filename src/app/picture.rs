@@ -2,7 +2,8 @@
 //! targets are read back asynchronously (the browser resolves a read only
 //! after the frame returns), composed on the CPU as the viewport paints
 //! them (the heat-map; else the main image with the split's right half; the
-//! NaN overlay over either), then written: through the file dialog or to
+//! NaN overlay over either; with the grid on, its panes side by side as
+//! painted, or the one pane the Share section names), then written: through the file dialog or to
 //! the path field on the desktop, as a download in the browser.
 
 use image::RgbaImage;
@@ -23,9 +24,23 @@ pub enum Destination {
     Download,
 }
 
-/// A picture on its way: the reads under way, what has arrived, and the
-/// CPU-side layers captured when it was asked for.
+/// A picture on its way, and where it goes.
 pub struct PictureRead {
+    what: Reading,
+    destination: Destination,
+    /// The file's name in the dialog or the download.
+    name: String,
+}
+
+/// What is being read: the single or split view with its layers, or grid panes.
+enum Reading {
+    View(Box<ViewRead>),
+    Tiles(TilesRead),
+}
+
+/// The view's reads under way, what has arrived, and the CPU-side layers
+/// captured when it was asked for.
+struct ViewRead {
     main: PendingRead,
     second: Option<(PendingRead, f32)>,
     got_main: Option<RgbaImage>,
@@ -34,7 +49,112 @@ pub struct PictureRead {
     overlay: Option<egui::ColorImage>,
     /// The probe's arrows in the image's pixels, where asked for.
     arrows: Vec<Arrow>,
-    destination: Destination,
+}
+
+/// Grid panes on their way back: each pane's read, where its top-left
+/// corner goes, and its pixels once arrived; the picture's size.
+pub struct TilesRead {
+    /// Each pane's read and its corner in the picture.
+    pub tiles: Vec<(PendingRead, (u32, u32))>,
+    got: Vec<Option<RgbaImage>>,
+    /// The picture's width and height.
+    pub size: (u32, u32),
+}
+
+impl TilesRead {
+    /// The reads of `tiles` into a picture of `size`.
+    pub fn new(tiles: Vec<(PendingRead, (u32, u32))>, size: (u32, u32)) -> Self {
+        let got = tiles.iter().map(|_| None).collect();
+        TilesRead { tiles, got, size }
+    }
+}
+
+/// A read's state: waiting, failed with why, or the picture.
+enum Progress {
+    Waiting,
+    Failed(String),
+    Done(RgbaImage),
+}
+
+/// `read`'s pixels as an image once arrived: `Err` names a failed read.
+fn collect_image(read: &PendingRead, device: &wgpu::Device) -> Option<Result<RgbaImage, String>> {
+    read.collect(device).map(|r| {
+        r.map_err(|e| e.to_string()).and_then(|bytes| {
+            RgbaImage::from_raw(read.width, read.height, bytes)
+                .ok_or_else(|| "a read of the wrong size".to_string())
+        })
+    })
+}
+
+impl ViewRead {
+    /// Collects what has arrived; once both have, the composed picture.
+    fn poll(&mut self, device: &wgpu::Device) -> Progress {
+        if self.got_main.is_none() {
+            match collect_image(&self.main, device) {
+                Some(Ok(image)) => self.got_main = Some(image),
+                Some(Err(e)) => return Progress::Failed(e),
+                None => {}
+            }
+        }
+        if let (Some((read, _)), None) = (&self.second, &self.got_second) {
+            match collect_image(read, device) {
+                Some(Ok(image)) => self.got_second = Some(image),
+                Some(Err(e)) => return Progress::Failed(e),
+                None => {}
+            }
+        }
+        let Some(main) = &self.got_main else {
+            return Progress::Waiting;
+        };
+        if self.second.is_some() && self.got_second.is_none() {
+            return Progress::Waiting;
+        }
+        let second = self
+            .got_second
+            .as_ref()
+            .zip(self.second.as_ref().map(|(_, s)| *s));
+        let mut image = compose(main, second, self.heat.as_ref(), self.overlay.as_ref());
+        draw_arrows(&mut image, &self.arrows);
+        Progress::Done(image)
+    }
+}
+
+impl TilesRead {
+    /// Collects what has arrived; once every pane has, the tiled picture.
+    fn poll(&mut self, device: &wgpu::Device) -> Progress {
+        for ((read, _), got) in self.tiles.iter().zip(&mut self.got) {
+            if got.is_none() {
+                match collect_image(read, device) {
+                    Some(Ok(image)) => *got = Some(image),
+                    Some(Err(e)) => return Progress::Failed(e),
+                    None => {}
+                }
+            }
+        }
+        let got: Option<Vec<&RgbaImage>> = self.got.iter().map(Option::as_ref).collect();
+        let Some(got) = got else {
+            return Progress::Waiting;
+        };
+        let placed: Vec<(&RgbaImage, (u32, u32))> = got
+            .into_iter()
+            .zip(self.tiles.iter().map(|(_, at)| *at))
+            .collect();
+        Progress::Done(tile(self.size, &placed))
+    }
+}
+
+/// One picture of `size` with each image's top-left corner at its place
+/// (black where none lands; what would fall outside is cut).
+pub fn tile((w, h): (u32, u32), images: &[(&RgbaImage, (u32, u32))]) -> RgbaImage {
+    let mut out = RgbaImage::from_pixel(w, h, image::Rgba([0, 0, 0, 255]));
+    for (image, (x0, y0)) in images {
+        for (x, y, p) in image.enumerate_pixels() {
+            if x0 + x < w && y0 + y < h {
+                out.put_pixel(x0 + x, y0 + y, *p);
+            }
+        }
+    }
+    out
 }
 
 /// An arrow drawn into a picture: from, to (pixels) and its colour.
@@ -113,6 +233,9 @@ impl PhongApp {
         rs: &eframe::egui_wgpu::RenderState,
         destination: Destination,
     ) {
+        if self.view.grid > 0 {
+            return self.start_grid_picture(rs, destination);
+        }
         let Some(main) = &self.main else {
             self.readout.link_note = Some("no image yet: the viewport has not drawn".into());
             return;
@@ -130,7 +253,7 @@ impl PhongApp {
         });
         match started {
             Ok((main, second)) => {
-                self.picture = Some(PictureRead {
+                let view = ViewRead {
                     main,
                     second,
                     got_main: None,
@@ -144,9 +267,41 @@ impl PhongApp {
                         .then(|| self.overlay_image.clone())
                         .flatten(),
                     arrows: self.picture_arrows(),
+                };
+                self.picture = Some(PictureRead {
+                    what: Reading::View(Box::new(view)),
                     destination,
+                    name: "phong-lab.png".into(),
                 });
                 self.readout.link_note = Some("reading the picture back…".into());
+            }
+            Err(e) => self.readout.link_note = Some(format!("image not saved: {e}")),
+        }
+    }
+
+    /// Starts reading the grid's panes back: the whole grid, or the pane
+    /// the Share section names.
+    fn start_grid_picture(
+        &mut self,
+        rs: &eframe::egui_wgpu::RenderState,
+        destination: Destination,
+    ) {
+        let pane = self.view.share_pane.filter(|&i| i < self.view.grid);
+        match self.start_pane_reads(rs, pane) {
+            Ok(Some(tiles)) => {
+                let name = match pane {
+                    Some(i) => format!("phong-lab-pane-{}.png", i + 1),
+                    None => "phong-lab-grid.png".into(),
+                };
+                self.picture = Some(PictureRead {
+                    what: Reading::Tiles(tiles),
+                    destination,
+                    name,
+                });
+                self.readout.link_note = Some("reading the picture back…".into());
+            }
+            Ok(None) => {
+                self.readout.link_note = Some("no image yet: the grid has not drawn".into());
             }
             Err(e) => self.readout.link_note = Some(format!("image not saved: {e}")),
         }
@@ -159,44 +314,23 @@ impl PhongApp {
         rs: &eframe::egui_wgpu::RenderState,
     ) {
         let Some(p) = &mut self.picture else { return };
-        let as_image =
-            |r: &PendingRead, bytes: Vec<u8>| RgbaImage::from_raw(r.width, r.height, bytes);
-        let mut failed = None;
-        if p.got_main.is_none() {
-            match p.main.collect(&rs.device) {
-                Some(Ok(bytes)) => p.got_main = as_image(&p.main, bytes),
-                Some(Err(e)) => failed = Some(e.to_string()),
-                None => {}
-            }
-        }
-        if let (Some((read, _)), None) = (&p.second, &p.got_second) {
-            match read.collect(&rs.device) {
-                Some(Ok(bytes)) => p.got_second = as_image(read, bytes),
-                Some(Err(e)) => failed = Some(e.to_string()),
-                None => {}
-            }
-        }
-        if let Some(e) = failed {
-            self.picture = None;
-            self.readout.link_note = Some(format!("image not saved: {e}"));
-            return;
-        }
-        let ready = p.got_main.is_some() && (p.second.is_none() || p.got_second.is_some());
-        if !ready {
+        let progress = match &mut p.what {
+            Reading::View(v) => v.poll(&rs.device),
+            Reading::Tiles(t) => t.poll(&rs.device),
+        };
+        let image = match progress {
             // The map resolves on a later poll: come back next frame.
-            ctx.request_repaint();
-            return;
-        }
+            Progress::Waiting => return ctx.request_repaint(),
+            Progress::Failed(e) => {
+                self.picture = None;
+                self.readout.link_note = Some(format!("image not saved: {e}"));
+                return;
+            }
+            Progress::Done(image) => image,
+        };
         let Some(p) = self.picture.take() else { return };
-        let Some(main) = &p.got_main else { return };
-        let second = p
-            .got_second
-            .as_ref()
-            .zip(p.second.as_ref().map(|(_, s)| *s));
-        let mut image = compose(main, second, p.heat.as_ref(), p.overlay.as_ref());
-        draw_arrows(&mut image, &p.arrows);
         let note = match png(&image) {
-            Ok(bytes) => self.write_picture(ctx, bytes, p.destination),
+            Ok(bytes) => self.write_picture(ctx, bytes, p.destination, &p.name),
             Err(e) => format!("image not saved: {e}"),
         };
         self.readout.link_note = Some(note);
@@ -208,6 +342,7 @@ impl PhongApp {
         ctx: &egui::Context,
         bytes: Vec<u8>,
         destination: Destination,
+        name: &str,
     ) -> String {
         match destination {
             Destination::Path(path) => match std::fs::write(&path, &bytes) {
@@ -217,11 +352,12 @@ impl PhongApp {
             Destination::Dialog | Destination::Download => {
                 let (tx, rx) = std::sync::mpsc::channel();
                 let ctx = ctx.clone();
+                let name = name.to_string();
                 // The dialog blocks its own thread, never the UI's.
                 std::thread::spawn(move || {
                     let chosen = rfd::FileDialog::new()
                         .add_filter("PNG", &["png"])
-                        .set_file_name("phong-lab.png")
+                        .set_file_name(name)
                         .save_file();
                     let note = match chosen {
                         Some(path) => match std::fs::write(&path, &bytes) {
@@ -245,9 +381,10 @@ impl PhongApp {
         _ctx: &egui::Context,
         bytes: Vec<u8>,
         _destination: Destination,
+        name: &str,
     ) -> String {
-        match super::web::download("phong-lab.png", "image/png", &bytes) {
-            Ok(()) => "image downloaded as phong-lab.png".into(),
+        match super::web::download(name, "image/png", &bytes) {
+            Ok(()) => format!("image downloaded as {name}"),
             Err(e) => format!("image not saved: {e}"),
         }
     }

@@ -171,7 +171,7 @@ impl PhongApp {
             self.open_preset_text(p.json, p.name);
         }
         if actions.copy_link {
-            let link = self.readout.link.clone();
+            let link = self.share_link();
             #[cfg(target_arch = "wasm32")]
             let text = super::web::page_address(&link);
             #[cfg(not(target_arch = "wasm32"))]
@@ -201,6 +201,16 @@ impl PhongApp {
             self.picture_requested =
                 Some(Destination::Path(self.view.image_path.trim().to_string()));
             ctx.request_repaint();
+        }
+    }
+
+    /// What "Copy link" copies: the whole state, or with the grid on and
+    /// one pane named in Share, that pane's scene alone (no grid).
+    pub fn share_link(&self) -> String {
+        let pane = self.view.share_pane.filter(|&i| i < self.view.grid);
+        match pane.and_then(|i| self.pane_scene(i)) {
+            Some(scene) => link::encode(&State::of(&scene)),
+            None => self.readout.link.clone(),
         }
     }
 

@@ -220,7 +220,8 @@ pub fn place_file_input(
 
 /// What the browser test reads each frame from `window.phongLab`: the
 /// backend, the viewport's rectangle in CSS pixels, the frame count, the
-/// time of the first drawn frame since navigation start, and the rectangles
+/// time of the first drawn frame since navigation start, the grid's pane
+/// times once measured, and the rectangles
 /// of the widgets it clicks and drags.
 pub fn publish(app: &PhongApp, ctx: &egui::Context, viewport: Option<egui::Rect>) {
     let Some(window) = web_sys::window() else {
@@ -309,6 +310,18 @@ pub fn publish(app: &PhongApp, ctx: &egui::Context, viewport: Option<egui::Rect>
     );
     if let Some(v) = viewport {
         set("viewport", rect(v));
+    }
+    // "Measure this grid": each pane's time (ms), or why not.
+    match app.pane_times() {
+        Some(Ok(times)) => {
+            let a = js_sys::Array::new();
+            for t in times {
+                a.push(&JsValue::from_f64(t));
+            }
+            set("paneTimes", a.into());
+        }
+        Some(Err(e)) => set("paneTimesError", e.to_string().into()),
+        None => {}
     }
     // The probe's report, as `phong-lab probe --json` writes it.
     if let Some(p) = app.probe_report() {

@@ -129,3 +129,77 @@ fn a_link_carries_the_grid_s_panes() {
         "kept"
     );
 }
+
+/// Share with the grid on: the whole grid's image is its panes as painted,
+/// each its own render; one pane's image is that pane alone, and its link
+/// opens that pane's scene, with no grid, which renders to the same image.
+#[test]
+fn the_grid_and_each_pane_save_as_an_image_and_a_link() {
+    let dir = common::scratch("grid", "share");
+    let (whole, one) = (dir.join("grid.png"), dir.join("pane.png"));
+    let mut h = common::viewer_on(Scene::seed());
+    h.run_steps(2);
+    let panes =
+        "phong:phong:scene;gouraud:blinn:seed;flat:phong:no-renormalize;phong:phong:threejs";
+    h.state_mut().open_link(&format!("v1&gr={panes}"));
+    h.run_steps(3);
+    h.get_by_label("Share").click();
+    h.run_steps(2);
+    let save = |h: &mut egui_kittest::Harness<'_, phong_lab::app::PhongApp>,
+                path: &std::path::Path| {
+        h.state_mut().view_mut().image_path = path.to_str().unwrap().to_string();
+        h.run_steps(1);
+        h.get_by_label("Save to path").click();
+        for _ in 0..200 {
+            h.run_steps(1);
+            if path.exists() {
+                break;
+            }
+            std::thread::sleep(std::time::Duration::from_millis(20));
+        }
+        image::open(path)
+            .unwrap_or_else(|e| panic!("{}: {e}; {:?}", path.display(), h.state().link_note()))
+            .to_rgba8()
+    };
+    let grid = save(&mut h, &whole);
+    let (w, hgt) = grid.dimensions();
+    let (pw, ph) = (w / 2, hgt / 2);
+    assert!(
+        pw > 100 && ph > 100 && w == 2 * pw && hgt == 2 * ph,
+        "{w}x{hgt}"
+    );
+    let ctx = common::gpu();
+    for i in 0..4u32 {
+        let scene = h.state().pane_scene(i as usize).expect("a pane");
+        let want = common::render_rgba8(ctx, &scene, pw, ph);
+        let tile = image::imageops::crop_imm(&grid, (i % 2) * pw, (i / 2) * ph, pw, ph).to_image();
+        assert!(
+            tile == want,
+            "pane {}'s tile differs from its render",
+            i + 1
+        );
+    }
+    // Pane 3 alone: its image, and its link.
+    h.state_mut().view_mut().share_pane = Some(2);
+    h.run_steps(1);
+    let pane = save(&mut h, &one);
+    let scene = h.state().pane_scene(2).expect("pane 3");
+    assert!(
+        pane == common::render_rgba8(ctx, &scene, pw, ph),
+        "pane 3's image"
+    );
+    h.get_by_label("Copy link").click();
+    h.run_steps(1);
+    let link = h.state().share_link();
+    let note = h.state().link_note().unwrap_or_default().to_string();
+    assert!(note.contains(&link) && !link.contains("gr="), "{note}");
+    let state = phong_lab::scene::link::decode(&link).expect("a link");
+    let opened = phong_lab::import::resolve::resolve(&state, None, None)
+        .expect("it resolves")
+        .scene;
+    assert!(opened.conventions.no_renormalize && opened.shading == phong_lab::scene::Shading::Flat);
+    assert!(
+        pane == common::render_rgba8(ctx, &opened, pw, ph),
+        "the pane's link renders to the pane's image"
+    );
+}

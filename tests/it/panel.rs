@@ -74,6 +74,29 @@ fn clicking_blinn_phong_switches_the_specular_model_and_shows_the_note() {
     assert!(harness.query_by_label_contains("about 4n").is_some());
 }
 
+/// The normalization switch turns a lobe into its other form and back, and
+/// is greyed out on three.js's lobe, which has no plain form.
+#[test]
+fn the_normalization_switch_picks_the_lobe_s_other_form() {
+    let mut harness = harness(Scene::seed());
+    harness.run();
+    harness.get_by_label("energy-normalized").click();
+    harness.run();
+    assert_eq!(harness.state().material.specular, Lobe::PhongNormalized);
+    harness.get_by_label("energy-normalized").click();
+    harness.run();
+    assert_eq!(harness.state().material.specular, Lobe::Phong);
+    harness.state_mut().material.specular = Lobe::BlinnThreejs;
+    harness.run();
+    harness.get_by_label("energy-normalized").click();
+    harness.run();
+    assert_eq!(
+        harness.state().material.specular,
+        Lobe::BlinnThreejs,
+        "disabled"
+    );
+}
+
 /// Regression: `view --ka 50,0,0` showed k_a = 10 on the first frame, because
 /// the panel's own copy capped coefficients at 10 and wrote them back.
 #[test]

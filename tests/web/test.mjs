@@ -208,6 +208,51 @@ async function benchPages(browser, run) {
     `bench page from a link: ${linked.slice(0, 200)}`);
   const bad = await benchTitle(browser, 'bench=seed&w=0');
   check(/^ERROR \?w=0: /.test(bad), `a bad bench query names its key: "${bad}"`);
+  // Throughput, the floor and the empty pass: each answers under its own name.
+  for (const [query, readback, pass] of [
+    ['readback=end', 'end', 'scene'], ['pass=floor', 'frame', 'floor'], ['pass=empty&readback=end', 'end', 'empty'],
+  ]) {
+    const t = await benchTitle(browser, `bench=seed&shading=phong&w=320&h=240&frames=30&${query}`);
+    const r = t.startsWith('DONE ') ? JSON.parse(t.slice(5)) : {};
+    check(r.readback === readback && r.pass === pass && r.ms_per_frame > 0 && Number.isFinite(r.ms_per_frame),
+      `bench page, ${query}: ${t.slice(0, 200)}`);
+  }
+  // A grid link: every pane timed in rounds against pane 1, whose ratio to itself is 1.
+  const grid = await benchTitle(browser,
+    'bench=1&w=160&h=120&frames=20#v1&gr=phong:phong:scene;gouraud:phong:scene;flat:phong:threejs');
+  const g = grid.startsWith('DONE ') ? JSON.parse(grid.slice(5)) : {};
+  check(g.panes?.length === 3 && g.panes[0].ratio === 1 && g.panes.every((p) => p.median_ms > 0 && p.ratio > 0)
+    && /three\.js/.test(g.panes[2].label), `bench page, a grid: ${grid.slice(0, 300)}`);
+}
+
+// "Measure this grid" in the browser: the page has one thread, so the panes
+// are timed on its event loop as the bench page times them.
+async function gridTimes(browser) {
+  const page = await browser.newPage({ viewport: { width: 1000, height: 640 }, deviceScaleFactor: 1 });
+  try {
+    await page.goto(`${url}/#v1&gr=phong:phong:scene;gouraud:phong:scene;flat:phong:scene`);
+    await settle(page, (s) => s.viewport && s.widgets?.Accuracy);
+    for (let i = 0; i < 4; i++) {
+      const h = await stableRect(page, 'Accuracy');
+      if (h.widgets['Measure this grid']) break;
+      const [x, y] = await center(page, h, 'Accuracy');
+      await page.mouse.click(x, y);
+      await settle(page);
+    }
+    let h = await stableRect(page, 'Measure this grid');
+    for (let i = 0; i < 4 && !h.paneTimes && !h.paneTimesError; i++) {
+      const [x, y] = await center(page, h, 'Measure this grid');
+      await page.mouse.click(x, y);
+      for (let k = 0; k < 600 && !h.paneTimes && !h.paneTimesError; k++) {
+        await page.waitForTimeout(200);
+        h = await hook(page);
+      }
+    }
+    check(h.paneTimes?.length === 3 && h.paneTimes.every((t) => t > 0 && Number.isFinite(t)),
+      `"Measure this grid" times each pane in the browser: ${JSON.stringify(h.paneTimes ?? h.paneTimesError ?? null)}`);
+  } finally {
+    await page.close();
+  }
 }
 
 // Links: a page opened with a fragment shows that scene, an edit rewrites
@@ -630,6 +675,11 @@ for (const run of RUNS) {
     if (!skipped) await flatNormal(browser, run);
   } catch (e) {
     check(false, `${run.name} Flat normal: ${e.message}`);
+  }
+  try {
+    if (!skipped) await gridTimes(browser);
+  } catch (e) {
+    check(false, `${run.name} grid times: ${e.message}`);
   }
   try {
     if (!skipped) await handsAndKeys(browser);

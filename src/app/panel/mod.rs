@@ -136,6 +136,9 @@ pub struct ViewOptions {
     pub grid: usize,
     /// Each pane's settings (`grid::MAX_PANES`; the first `grid` are shown).
     pub panes: Vec<grid::Pane>,
+    /// With the grid on, what Share's link and image are of: `None` the
+    /// whole grid, else that pane alone.
+    pub share_pane: Option<usize>,
     /// The keyboard shortcuts' list is shown (`?`).
     pub shortcuts_shown: bool,
 }
@@ -180,6 +183,7 @@ impl Default for ViewOptions {
             picture_arrows: false,
             grid: 0,
             panes: grid::default_panes(),
+            share_pane: None,
         }
     }
 }
@@ -344,6 +348,8 @@ pub const TRACKED_WIDGETS: &[&str] = &[
     "NaN overlay",
     "Your model",
     "model editor",
+    "grid 4",
+    "Measure this grid",
 ];
 
 fn track(ui: &Ui, name: &str, rect: egui::Rect) {

@@ -107,10 +107,32 @@ fn model_picker(ui: &mut Ui, scene: &mut Scene, yours: Option<&UserChoice>) {
                     }
                 });
         }
-        None if !scene.material.specular.note().is_empty() => {
-            ui.small(scene.material.specular.note());
+        None => {
+            normalization_switch(ui, &mut scene.material.specular);
+            if !scene.material.specular.note().is_empty() {
+                ui.small(scene.material.specular.note());
+            }
         }
-        None => {}
+    }
+}
+
+/// The normalization switch: the lobe's other form (`Lobe::normalized`),
+/// greyed out where it has none.
+fn normalization_switch(ui: &mut Ui, lobe: &mut Lobe) {
+    let mut on = lobe.is_normalized();
+    let other = lobe.normalized(!on);
+    let r = ui
+        .add_enabled(
+            other.is_some(),
+            egui::Checkbox::new(&mut on, "energy-normalized"),
+        )
+        .on_hover_text("the same lobe with its normalization constant and N·L, or without")
+        .on_disabled_hover_text("this lobe has no other form");
+    track(ui, "energy-normalized", r.rect);
+    if r.changed()
+        && let Some(l) = other
+    {
+        *lobe = l;
     }
 }
 

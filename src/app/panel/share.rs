@@ -10,6 +10,9 @@ pub(super) fn share_section(
     actions: &mut PanelActions,
 ) {
     egui::CollapsingHeader::new("Share").show(ui, |ui| {
+        if view.grid > 0 {
+            share_pane_ui(ui, view);
+        }
         ui.horizontal(|ui| {
             actions.copy_link |= ui
                 .button("Copy link")
@@ -47,6 +50,27 @@ pub(super) fn share_section(
         if view.split || view.heatmap != HeatmapMode::Off || view.nan_overlay {
             ui.small("the image is the composite on screen (split halves, heat-map, overlay), without the labels");
         }
+    });
+}
+
+/// With the grid on: whether the link and the image are of the whole grid or of one pane.
+fn share_pane_ui(ui: &mut Ui, view: &mut ViewOptions) {
+    view.share_pane = view.share_pane.filter(|&i| i < view.grid);
+    let title = |p: Option<usize>| match p {
+        None => "the whole grid".to_string(),
+        Some(i) => format!("pane {} alone", i + 1),
+    };
+    ui.horizontal(|ui| {
+        ui.label("link and image of");
+        let r = egui::ComboBox::new("share pane", "")
+            .selected_text(title(view.share_pane))
+            .show_ui(ui, |ui| {
+                ui.selectable_value(&mut view.share_pane, None, title(None));
+                for i in 0..view.grid {
+                    ui.selectable_value(&mut view.share_pane, Some(i), title(Some(i)));
+                }
+            });
+        track(ui, "share pane", r.response.rect);
     });
 }
 

@@ -11,6 +11,9 @@ use crate::model::{safe_normalize, specular_power};
 /// The panel's line under the picker.
 pub const NOTE: &str = "same n, no conversion: about 4n gives a highlight like Phong's at n";
 
+/// Where the normalization switch takes it.
+pub const NORMALIZATION: super::Normalization = super::Normalization::Off(Some(super::Lobe::BlinnNormalized));
+
 /// The cosine it raises to n (what the probe shows).
 pub const COSINE: super::Cosine = super::Cosine::NormalHalf;
 

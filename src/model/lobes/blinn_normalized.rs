@@ -13,6 +13,9 @@ use crate::model::{safe_normalize, specular_power};
 /// The panel's line under the picker.
 pub const NOTE: &str = "normalized: (n+8)/8π, times N·L (an approximation: albedo near 1)";
 
+/// Where the normalization switch takes it.
+pub const NORMALIZATION: super::Normalization = super::Normalization::On(Some(super::Lobe::Blinn));
+
 /// The cosine it raises to n (what the probe shows).
 pub const COSINE: super::Cosine = super::Cosine::NormalHalf;
 

@@ -15,6 +15,9 @@ use crate::model::{safe_normalize, specular_power};
 /// The panel's line under the picker.
 pub const NOTE: &str = "three.js's MeshPhongMaterial: (n+2)/8π·(N·H)^n times N·L; pair it with Fresnel";
 
+/// Normalized, its own way (three.js has no unnormalized form of it).
+pub const NORMALIZATION: super::Normalization = super::Normalization::On(None);
+
 /// The cosine it raises to n (what the probe shows).
 pub const COSINE: super::Cosine = super::Cosine::NormalHalf;
 

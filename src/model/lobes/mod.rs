@@ -50,6 +50,11 @@ macro_rules! lobes {
                 match self { $(Lobe::$variant => $module::COSINE,)+ }
             }
 
+            /// Whether it is energy-normalized, and its other form.
+            pub fn normalization(self) -> Normalization {
+                match self { $(Lobe::$variant => $module::NORMALIZATION,)+ }
+            }
+
             /// The name of the WGSL function its file defines.
             pub fn wgsl_fn(self) -> &'static str {
                 match self { $(Lobe::$variant => concat!("lobe_", stringify!($module)),)+ }
@@ -70,6 +75,34 @@ lobes! {
     BlinnNormalized = ("blinn-normalized", "Blinn-Phong, normalized", blinn_normalized),
     /// three.js `MeshPhongMaterial`'s: `(n+2)/8·max(N·H, 0)^n·N·L` (its own normalization).
     BlinnThreejs = ("blinn-threejs", "Blinn-Phong, three.js", blinn_threejs),
+}
+
+/// A lobe on the normalization switch: on or off, and the lobe with the
+/// same cosine and exponent that the switch turns it into, where there is
+/// one. Each lobe file declares its own (`NORMALIZATION`): the switch is a
+/// choice of lobe file, so a variant holds only the form it draws.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Normalization {
+    /// Not energy-normalized; its normalized form, if any.
+    Off(Option<Lobe>),
+    /// Energy-normalized; its unnormalized form, if any.
+    On(Option<Lobe>),
+}
+
+impl Lobe {
+    /// Whether the lobe is energy-normalized.
+    pub fn is_normalized(self) -> bool {
+        matches!(self.normalization(), Normalization::On(_))
+    }
+
+    /// This lobe with normalization `on`: itself where it already is, its
+    /// other form where it has one, else `None` (the switch is off limits).
+    pub fn normalized(self, on: bool) -> Option<Lobe> {
+        match (self.normalization(), on) {
+            (Normalization::On(_), true) | (Normalization::Off(_), false) => Some(self),
+            (Normalization::On(other), false) | (Normalization::Off(other), true) => other,
+        }
+    }
 }
 
 /// The cosine a lobe raises to n, and the vector it is taken with: what
@@ -178,6 +211,28 @@ pub(crate) fn at_the_mirror_60(lobe: Lobe, shininess: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_normalization_switch_pairs_lobes_both_ways_with_the_same_cosine() {
+        for &lobe in Lobe::ALL {
+            for on in [false, true] {
+                let Some(other) = lobe.normalized(on) else {
+                    continue;
+                };
+                assert_eq!(other.is_normalized(), on, "{lobe:?} → {other:?}");
+                assert_eq!(other.cosine(), lobe.cosine(), "{lobe:?} → {other:?}");
+                assert_eq!(
+                    other.normalized(lobe.is_normalized()),
+                    Some(lobe),
+                    "{lobe:?} → {other:?} → back"
+                );
+            }
+        }
+        // The two classic lobes each have a normalized form; three.js's has no plain one.
+        assert_eq!(Lobe::Phong.normalized(true), Some(Lobe::PhongNormalized));
+        assert_eq!(Lobe::Blinn.normalized(true), Some(Lobe::BlinnNormalized));
+        assert_eq!(Lobe::BlinnThreejs.normalized(false), None);
+    }
 
     #[test]
     fn the_albedo_rule_is_exact_on_a_closed_form() {

@@ -9,6 +9,9 @@ use crate::model::{reflect, specular_power};
 /// The panel's line under the picker.
 pub const NOTE: &str = "";
 
+/// Where the normalization switch takes it.
+pub const NORMALIZATION: super::Normalization = super::Normalization::Off(Some(super::Lobe::PhongNormalized));
+
 /// The cosine it raises to n (what the probe shows).
 pub const COSINE: super::Cosine = super::Cosine::ReflectView;
 

@@ -11,6 +11,9 @@ use crate::model::{reflect, specular_power};
 /// The panel's line under the picker.
 pub const NOTE: &str = "energy-normalized: (n+2)/2π, times N·L; albedo 1 at normal incidence";
 
+/// Where the normalization switch takes it.
+pub const NORMALIZATION: super::Normalization = super::Normalization::On(Some(super::Lobe::Phong));
+
 /// The cosine it raises to n (what the probe shows).
 pub const COSINE: super::Cosine = super::Cosine::ReflectView;
 
