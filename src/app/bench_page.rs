@@ -12,8 +12,9 @@
 //! the event loop, so the loop is asynchronous and yields with a
 //! `MessageChannel` post (not `setTimeout`, which clamps to 4 ms). That
 //! measures frame latency including the read-back. `readback=end` measures
-//! throughput: every frame submitted back to back, then one awaited
-//! read-back, the wall time over the frames. `pass=floor` draws the
+//! throughput: every frame submitted, the event loop run between frames
+//! (a yield, no wait for the GPU), then one awaited read-back, the wall
+//! time over the frames. `pass=floor` draws the
 //! scheme's floor (positions only) and `pass=empty` a pass that only
 //! clears, to see the per-fragment work and the per-frame overhead apart.
 //!
@@ -53,7 +54,7 @@ crate::named_enum! {
         #[default]
         Frame = ("frame", "frame latency: render pass plus an awaited 1-pixel read-back per frame, like a WebGL page's readPixels loop"),
         /// Every frame submitted back to back, then one awaited read-back: throughput.
-        End = ("end", "throughput: every frame submitted back to back, then one awaited 1-pixel read-back; wall time over the frames"),
+        End = ("end", "throughput: every frame submitted, the page's event loop run between frames without waiting for the GPU, then one awaited 1-pixel read-back; wall time over the frames"),
     }
 }
 

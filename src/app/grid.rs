@@ -378,9 +378,10 @@ const TIMED: &str = "GPU";
 #[cfg(target_arch = "wasm32")]
 const TIMED: &str = "frame (wall, with read-back)";
 
-/// Frames per pane the browser times, after its warm-up: 10 rounds of 5.
+/// Frames per pane the browser times, after its warm-up: 10 rounds of 3
+/// (software WebGPU takes about 0.4 s a frame with its read-back).
 #[cfg(target_arch = "wasm32")]
-const BROWSER_FRAMES: u32 = 50;
+const BROWSER_FRAMES: u32 = 30;
 
 /// Times `scenes` at `size` on the page's event loop, as the bench page does.
 #[cfg(target_arch = "wasm32")]

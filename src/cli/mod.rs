@@ -274,6 +274,9 @@ pub struct ShaderArgs {
     /// Print the uber-shader (runtime branches) instead of the specialized one.
     #[arg(long)]
     pub uber: bool,
+    /// The target's size, for `--emit uniforms` (the projection's aspect).
+    #[arg(long, value_name = "WxH", default_value = "640x480", value_parser = parse_size)]
+    pub size: (u32, u32),
 }
 
 /// Output languages of `phong-lab shader`.
@@ -285,6 +288,10 @@ pub enum Emit {
     Glsl,
     /// SPIR-V, disassembled.
     SpirvAsm,
+    /// The frame's uniform block (`Frame`, std140 as the shader reads it)
+    /// for a target of `--size`, as hex: what a plain WebGL2 page needs to
+    /// run the GLSL (tests/web/frame_compare.mjs).
+    Uniforms,
 }
 
 /// Shader stages, as a flag value.
@@ -333,6 +340,14 @@ pub fn shader_text(args: &ShaderArgs) -> Result<String, CliError> {
                 out.push_str(&format!("// ---- {entry} ({stage:?}) ----\n"));
                 out.push_str(&v.to_glsl_es300(entry, stage)?);
             }
+        }
+        Emit::Uniforms => {
+            let (w, h) = args.size;
+            let u = crate::render::uniforms::FrameUniforms::new(&scene, w as f32 / h as f32);
+            for b in bytemuck::bytes_of(&u) {
+                out.push_str(&format!("{b:02x}"));
+            }
+            out.push('\n');
         }
         Emit::SpirvAsm => {
             let words = v.to_spirv()?;

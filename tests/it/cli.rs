@@ -263,6 +263,32 @@ fn shader_command_prints_the_specialized_variant() {
     }
 }
 
+/// `shader --emit uniforms`: the uniform block the shader reads, as hex, for
+/// the target's aspect; what tests/web/frame_compare.mjs uploads.
+#[test]
+fn shader_emits_the_uniform_block_for_the_target_s_aspect() {
+    use phong_lab::render::uniforms::FrameUniforms;
+    let block = |size: &str| {
+        let o = phong_lab(&["shader", "--emit", "uniforms", "--size", size]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let text = String::from_utf8(o.stdout).unwrap();
+        let hex: String = text.lines().filter(|l| !l.starts_with("//")).collect();
+        (0..hex.len() / 2)
+            .map(|i| u8::from_str_radix(&hex[2 * i..2 * i + 2], 16).unwrap())
+            .collect::<Vec<u8>>()
+    };
+    let scene = phong_lab::scene::Scene::seed();
+    for (size, aspect) in [("640x480", 640.0 / 480.0), ("800x400", 2.0)] {
+        let want = FrameUniforms::new(&scene, aspect);
+        assert_eq!(block(size), bytemuck::bytes_of(&want), "{size}");
+    }
+    assert_ne!(
+        block("640x480"),
+        block("800x400"),
+        "the aspect is in the projection"
+    );
+}
+
 #[test]
 fn bench_refuses_a_textured_scene_by_name() {
     // The f64 references do not sample textures: the bench says so and

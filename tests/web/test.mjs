@@ -228,18 +228,22 @@ async function benchPages(browser, run) {
 // "Measure this grid" in the browser: the page has one thread, so the panes
 // are timed on its event loop as the bench page times them.
 async function gridTimes(browser) {
-  const page = await browser.newPage({ viewport: { width: 1000, height: 640 }, deviceScaleFactor: 1 });
+  // Tall enough for the Accuracy section's grid rows below the panel's others.
+  const page = await browser.newPage({ viewport: { width: 1000, height: 1200 }, deviceScaleFactor: 1 });
   try {
     await page.goto(`${url}/#v1&gr=phong:phong:scene;gouraud:phong:scene;flat:phong:scene`);
-    await settle(page, (s) => s.viewport && s.widgets?.Accuracy);
-    for (let i = 0; i < 4; i++) {
-      const h = await stableRect(page, 'Accuracy');
-      if (h.widgets['Measure this grid']) break;
+    let h = await settle(page, (s) => s.viewport && s.widgets?.Accuracy);
+    // A click that does not take is clicked again, once the last had time to open the section.
+    for (let i = 0; i < 4 && !h.widgets['Measure this grid']; i++) {
+      h = await stableRect(page, 'Accuracy');
       const [x, y] = await center(page, h, 'Accuracy');
       await page.mouse.click(x, y);
-      await settle(page);
+      for (let k = 0; k < 30 && !h.widgets['Measure this grid']; k++) {
+        await page.waitForTimeout(100);
+        h = await hook(page);
+      }
     }
-    let h = await stableRect(page, 'Measure this grid');
+    h = await stableRect(page, 'Measure this grid');
     for (let i = 0; i < 4 && !h.paneTimes && !h.paneTimesError; i++) {
       const [x, y] = await center(page, h, 'Measure this grid');
       await page.mouse.click(x, y);
@@ -589,7 +593,7 @@ for (const run of RUNS) {
 
     // The heat-map and the NaN overlay read back asynchronously in the
     // browser too: Gouraud against Phong (the section needs a taller page).
-    await page.setViewportSize({ width: 1000, height: 900 });
+    await page.setViewportSize({ width: 1000, height: 1000 });
     h = await settle(page);
     [cx, cy] = await center(page, h, 'Gouraud');
     await page.mouse.click(cx, cy);

@@ -232,8 +232,12 @@ impl Bench {
         Ok((ms, gpu.and_then(|v| v.first().copied())))
     }
 
-    /// `n` frames submitted back to back, the last with the read-back,
-    /// waited for once: the wall time over `n`.
+    /// `n` frames submitted one after the other, the last with the
+    /// read-back, waited for once: the wall time over `n`. Between frames
+    /// the loop returns to the event loop without waiting for the GPU, as a
+    /// page's frame loop does: WebGL updates a sync object's status only
+    /// between tasks, so without it every submission's fence would stay
+    /// pending and wgpu would query each one again at every submission.
     async fn throughput(
         &mut self,
         device: &wgpu::Device,
@@ -245,6 +249,9 @@ impl Bench {
         let started = now_ms();
         for i in 0..n {
             self.submit(device, queue, scene, pass, i + 1 == n)?;
+            if i + 1 < n {
+                yield_now(&self.channel).await;
+            }
         }
         self.wait(device).await?;
         let _ = self.timer.as_ref().and_then(|t| t.collect(device));
