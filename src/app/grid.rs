@@ -253,6 +253,16 @@ pub(super) struct GridTiming {
     pub result: Option<GridTimes>,
 }
 
+impl PhongApp {
+    /// Whether "Measure this grid" is under way.
+    pub fn grid_timing_running(&self) -> bool {
+        self.grid
+            .timing
+            .as_ref()
+            .is_some_and(|t| t.result.is_none())
+    }
+}
+
 /// The rounds a grid is timed in: short, as "Measure this scene"'s.
 #[cfg(not(target_arch = "wasm32"))]
 const GRID_SCHEDULE: crate::bench::timing::Schedule = crate::bench::timing::Schedule {
@@ -378,10 +388,11 @@ const TIMED: &str = "GPU";
 #[cfg(target_arch = "wasm32")]
 const TIMED: &str = "frame (wall, with read-back)";
 
-/// Frames per pane the browser times, after its warm-up: 10 rounds of 3
-/// (software WebGPU takes about 0.4 s a frame with its read-back).
+/// Untimed frames per pane (the pipeline is built on the first), then
+/// timed frames per pane: 10 rounds of 2. Software WebGPU takes 0.4 to 1 s
+/// a frame with its read-back, so this is about a minute there for 3 panes.
 #[cfg(target_arch = "wasm32")]
-const BROWSER_FRAMES: u32 = 30;
+const BROWSER_FRAMES: (u32, u32) = (3, 20);
 
 /// Times `scenes` at `size` on the page's event loop, as the bench page does.
 #[cfg(target_arch = "wasm32")]

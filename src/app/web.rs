@@ -321,7 +321,10 @@ pub fn publish(app: &PhongApp, ctx: &egui::Context, viewport: Option<egui::Rect>
             set("paneTimes", a.into());
         }
         Some(Err(e)) => set("paneTimesError", e.to_string().into()),
-        None => {}
+        None => set(
+            "paneTimesRunning",
+            JsValue::from_bool(app.grid_timing_running()),
+        ),
     }
     // The probe's report, as `phong-lab probe --json` writes it.
     if let Some(p) = app.probe_report() {

@@ -31,6 +31,26 @@ pub fn scratch(area: &str, name: &str) -> PathBuf {
     dir
 }
 
+/// Clicks Share's "Save to path" (the section open, the path in its field)
+/// and returns the picture once written, within 4 s.
+pub fn save_to_path(
+    h: &mut egui_kittest::Harness<'_, phong_lab::app::PhongApp>,
+    path: &std::path::Path,
+) -> image::RgbaImage {
+    use egui_kittest::kittest::Queryable as _;
+    h.get_by_label("Save to path").click();
+    for _ in 0..200 {
+        h.run_steps(1);
+        if path.exists() {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    image::open(path)
+        .unwrap_or_else(|e| panic!("{}: {e}; {:?}", path.display(), h.state().link_note()))
+        .to_rgba8()
+}
+
 /// A primary click at `pos` (points), as a real one arrives: move, press, release.
 pub fn click(h: &egui_kittest::Harness<'_, phong_lab::app::PhongApp>, pos: egui::Pos2) {
     let button = |pressed| egui::Event::PointerButton {

@@ -149,17 +149,7 @@ fn the_grid_and_each_pane_save_as_an_image_and_a_link() {
                 path: &std::path::Path| {
         h.state_mut().view_mut().image_path = path.to_str().unwrap().to_string();
         h.run_steps(1);
-        h.get_by_label("Save to path").click();
-        for _ in 0..200 {
-            h.run_steps(1);
-            if path.exists() {
-                break;
-            }
-            std::thread::sleep(std::time::Duration::from_millis(20));
-        }
-        image::open(path)
-            .unwrap_or_else(|e| panic!("{}: {e}; {:?}", path.display(), h.state().link_note()))
-            .to_rgba8()
+        common::save_to_path(h, path)
     };
     let grid = save(&mut h, &whole);
     let (w, hgt) = grid.dimensions();

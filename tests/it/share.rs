@@ -155,17 +155,7 @@ fn save_image_writes_what_the_viewport_shows_at_its_own_pixels() {
         .unwrap()
         .type_text(path.to_str().unwrap());
     h.run_steps(2);
-    h.get_by_label("Save to path").click();
-    for _ in 0..100 {
-        h.run_steps(1);
-        if path.exists() {
-            break;
-        }
-        std::thread::sleep(std::time::Duration::from_millis(20));
-    }
-    let saved = image::open(&path)
-        .expect("the picture was written")
-        .to_rgba8();
+    let saved = common::save_to_path(&mut h, &path);
     // The viewport's own pixels: the same as rendering the scene at that size.
     let (w, hgt) = saved.dimensions();
     assert!(w > 300 && hgt > 300, "{w}x{hgt}");

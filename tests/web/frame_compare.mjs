@@ -60,7 +60,8 @@ const BACKENDS = [
 ];
 
 // The seed's textbook Phong in GLSL ES 3.00, as three.js's ShaderMaterial
-// runs it (three.js maps gl_FragColor to its output under GLSL3): I = Ia·ka + Ip·(kd·max(N·L, 0) + ks·max(R·V, 0)^n),
+// runs it (three.js turns varying and gl_FragColor into GLSL ES 3.00's in, out
+// and its output on WebGL2): I = Ia·ka + Ip·(kd·max(N·L, 0) + ks·max(R·V, 0)^n),
 // the specular term only where N·L > 0, clamped, written unencoded.
 const MODEL = `
 vec3 shade(vec3 p, vec3 N) {
@@ -77,18 +78,18 @@ vec3 shade(vec3 p, vec3 N) {
 const THREE_UNIFORMS = 'uniform vec3 uLight; uniform vec3 uIa; uniform vec3 uIp; uniform vec3 uKa; uniform vec3 uKd; uniform vec3 uKs; uniform float uN;';
 const THREE_SHADERS = {
   phong: {
-    vertex: 'out vec3 vPos; out vec3 vNormal; void main() { vec4 p = modelViewMatrix * vec4(position, 1.0); vPos = p.xyz; vNormal = normalMatrix * normal; gl_Position = projectionMatrix * p; }',
-    fragment: `${THREE_UNIFORMS} in vec3 vPos; in vec3 vNormal; ${MODEL}
+    vertex: 'varying vec3 vPos; varying vec3 vNormal; void main() { vec4 p = modelViewMatrix * vec4(position, 1.0); vPos = p.xyz; vNormal = normalMatrix * normal; gl_Position = projectionMatrix * p; }',
+    fragment: `${THREE_UNIFORMS} varying vec3 vPos; varying vec3 vNormal; ${MODEL}
       void main() { gl_FragColor = vec4(shade(vPos, normalize(vNormal)), 1.0); }`,
   },
   gouraud: {
-    vertex: `${THREE_UNIFORMS} out vec3 vColor; ${MODEL}
+    vertex: `${THREE_UNIFORMS} varying vec3 vColor; ${MODEL}
       void main() { vec4 p = modelViewMatrix * vec4(position, 1.0); vColor = shade(p.xyz, normalize(normalMatrix * normal)); gl_Position = projectionMatrix * p; }`,
-    fragment: 'in vec3 vColor; void main() { gl_FragColor = vec4(vColor, 1.0); }',
+    fragment: 'varying vec3 vColor; void main() { gl_FragColor = vec4(vColor, 1.0); }',
   },
   flat: {
-    vertex: 'out vec3 vPos; void main() { vec4 p = modelViewMatrix * vec4(position, 1.0); vPos = p.xyz; gl_Position = projectionMatrix * p; }',
-    fragment: `${THREE_UNIFORMS} in vec3 vPos; ${MODEL}
+    vertex: 'varying vec3 vPos; void main() { vec4 p = modelViewMatrix * vec4(position, 1.0); vPos = p.xyz; gl_Position = projectionMatrix * p; }',
+    fragment: `${THREE_UNIFORMS} varying vec3 vPos; ${MODEL}
       void main() { gl_FragColor = vec4(shade(vPos, normalize(cross(dFdx(vPos), dFdy(vPos)))), 1.0); }`,
   },
 };
@@ -120,6 +121,7 @@ async function measure(draw, read, mode, frames, warmup) {
 
 function threePage(scheme, mode) {
   return `<!doctype html><html><body style="margin:0"><canvas id="c" width="${W}" height="${H}"></canvas>
+<script>window.shaderErrors = []; const e = console.error; console.error = (...a) => { window.shaderErrors.push(String(a[0]).slice(0, 300)); e(...a); };</script>
 <script type="module">
 import * as THREE from './three.module.js';
 ${LOOP}
@@ -137,7 +139,7 @@ if (scheme !== 'empty') {
   const v3 = (x, y, z) => new THREE.Vector3(x, y, z);
   const light = v3(-20, 10, 10).applyMatrix4(camera.matrixWorldInverse);
   const material = new THREE.ShaderMaterial({
-    glslVersion: THREE.GLSL3, vertexShader: s.vertex, fragmentShader: s.fragment,
+    vertexShader: s.vertex, fragmentShader: s.fragment,
     uniforms: {
       uLight: { value: light }, uIa: { value: v3(0.3, 0.3, 0.3) }, uIp: { value: v3(0.7, 0.7, 0.7) },
       uKa: { value: v3(0.25, 0.25, 0.85) }, uKd: { value: v3(0.25, 0.25, 0.85) }, uKs: { value: v3(1, 1, 1) }, uN: { value: 16 },
@@ -149,6 +151,12 @@ const gl = renderer.getContext();
 const px = new Uint8Array(4);
 const r = await measure(() => renderer.render(scene, camera), () => gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, px),
   ${JSON.stringify(mode)}, ${FRAMES}, ${WARMUP});
+// A pixel on the torus's left arm, to show the frame was drawn (GL's rows run bottom up).
+const centre = new Uint8Array(4);
+renderer.render(scene, camera);
+gl.readPixels(${W / 2 - 120}, ${H / 2}, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, centre);
+r.pixel = Array.from(centre);
+r.errors = window.shaderErrors;
 document.title = 'DONE ' + JSON.stringify(r);
 </script></body></html>`;
 }
@@ -184,6 +192,7 @@ void main() { vPos = (view_from_local * vec4(position, 1.0)).xyz; vNormal = norm
   gl_Position = clip_from_local * vec4(position, 1.0); ${Z_REMAP} }`,
     fragment: `#version 300 es
 precision highp float;
+precision highp int;
 ${BLOCK}
 in vec3 vPos; in vec3 vNormal; out vec4 color; ${HAND_MODEL}
 void main() { color = vec4(shade(vPos, normalize(vNormal)), 1.0); }`,
@@ -198,6 +207,7 @@ void main() { vec3 p = (view_from_local * vec4(position, 1.0)).xyz;
   gl_Position = clip_from_local * vec4(position, 1.0); ${Z_REMAP} }`,
     fragment: `#version 300 es
 precision highp float;
+precision highp int;
 in vec3 vColor; out vec4 color; void main() { color = vec4(vColor, 1.0); }`,
   },
 };
@@ -331,6 +341,7 @@ async function htmlRow(browser, html, what) {
 }
 
 const rows = [];
+let failed = 0;
 function record(row) {
   rows.push(row);
   console.log(`${row.backend.padEnd(7)} ${row.page.padEnd(18)} ${row.what.padEnd(8)} ${row.mode.padEnd(6)} round ${row.round}: ${row.ms.toFixed(3)} ms${row.note ? ' ' + row.note : ''}`);
@@ -345,7 +356,8 @@ for (const scheme of ['phong', 'gouraud']) {
   plain[`hand ${scheme}`] = { ...HAND[scheme], flipsY: false };
 }
 
-for (const backend of BACKENDS) {
+// BACKENDS=WebGL2 (or WebGPU) runs one of them.
+for (const backend of BACKENDS.filter((b) => !process.env.BACKENDS || process.env.BACKENDS.split(',').includes(b.name))) {
   const browser = await chromium.launch({
     executablePath: process.env.CHROMIUM || '/usr/bin/chromium', headless: true, args: [...BASE_FLAGS, ...backend.flags],
   });
@@ -359,7 +371,8 @@ for (const backend of BACKENDS) {
         if (backend.name !== 'WebGL2') continue;
         for (const scheme of [...SCHEMES, 'empty']) {
           const r = await htmlRow(browser, threePage(scheme, mode), `three.js ${scheme} ${mode}`);
-          record({ backend: backend.name, page: 'three.js', what: scheme, mode, round, ms: r.ms });
+          const note = `pixel ${r.pixel}${r.errors?.length ? '; errors: ' + r.errors.join(' | ') : ''}`;
+          record({ backend: backend.name, page: 'three.js', what: scheme, mode, round, ms: r.ms, note });
         }
         for (const [name, program] of Object.entries(plain)) {
           const r = await htmlRow(browser, plainPage(program, mode, torus, uniforms), `plain ${name} ${mode}`);
@@ -370,6 +383,7 @@ for (const backend of BACKENDS) {
     }
   } catch (e) {
     console.log(`${backend.name}: ${e.message}`);
+    failed += 1;
   } finally {
     await browser.close();
   }
@@ -407,3 +421,4 @@ for (const s of summary) {
   console.log(`| ${s.backend} | ${s.page} | ${s.what} | ${cell('frame')} | ${cell('end')} |`);
 }
 console.log(`\nwritten ${outFile}`);
+process.exit(failed ? 1 : 0);

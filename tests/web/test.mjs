@@ -244,13 +244,19 @@ async function gridTimes(browser) {
       }
     }
     h = await stableRect(page, 'Measure this grid');
-    for (let i = 0; i < 4 && !h.paneTimes && !h.paneTimesError; i++) {
+    // Clicked until the measurement runs (a click again would restart it),
+    // then waited for: about a minute on software WebGPU.
+    for (let i = 0; i < 4 && !h.paneTimesRunning && !h.paneTimes && !h.paneTimesError; i++) {
       const [x, y] = await center(page, h, 'Measure this grid');
       await page.mouse.click(x, y);
-      for (let k = 0; k < 600 && !h.paneTimes && !h.paneTimesError; k++) {
-        await page.waitForTimeout(200);
+      for (let k = 0; k < 30 && !h.paneTimesRunning && !h.paneTimes && !h.paneTimesError; k++) {
+        await page.waitForTimeout(100);
         h = await hook(page);
       }
+    }
+    for (let k = 0; k < 1500 && !h.paneTimes && !h.paneTimesError; k++) {
+      await page.waitForTimeout(200);
+      h = await hook(page);
     }
     check(h.paneTimes?.length === 3 && h.paneTimes.every((t) => t > 0 && Number.isFinite(t)),
       `"Measure this grid" times each pane in the browser: ${JSON.stringify(h.paneTimes ?? h.paneTimesError ?? null)}`);

@@ -280,18 +280,19 @@ impl Bench {
     }
 }
 
-/// Each scene timed against the others: `frames` frames each, in rounds
-/// pane by pane; each pane's median frame time and median ratio to the first.
+/// Each scene timed against the others: `warmup` untimed frames each,
+/// then `frames` frames each in rounds pane by pane; each pane's median
+/// frame time and median ratio to the first.
 async fn rounds_of(
     bench: &mut Bench,
     device: &wgpu::Device,
     queue: &wgpu::Queue,
     scenes: &[Scene],
-    (frames, mode, pass): (u32, Readback, PagePass),
+    (warmup, frames, mode, pass): (u32, u32, Readback, PagePass),
 ) -> Result<Vec<(f64, f64)>, RenderError> {
     for scene in scenes {
         bench
-            .measure(device, queue, (scene, pass), mode, WARMUP)
+            .measure(device, queue, (scene, pass), mode, warmup)
             .await?;
     }
     let rounds = PANE_ROUNDS.min(frames).max(1);
@@ -313,23 +314,18 @@ async fn rounds_of(
 
 /// "Measure this grid" in the browser: `scenes` at `size`, each pane's
 /// median frame latency (wall time with the awaited read-back) in ms, timed
-/// in rounds against the others on the viewer's own device.
+/// in rounds against the others on the viewer's own device, after
+/// `warmup` untimed frames each.
 pub async fn time_panes(
     device: &wgpu::Device,
     queue: &wgpu::Queue,
     scenes: &[Scene],
     size: (u32, u32),
-    frames: u32,
+    (warmup, frames): (u32, u32),
 ) -> Result<Vec<f64>, PageError> {
     let mut bench = Bench::new(device, queue, size)?;
-    let got = rounds_of(
-        &mut bench,
-        device,
-        queue,
-        scenes,
-        (frames, Readback::Frame, PagePass::Scene),
-    )
-    .await?;
+    let how = (warmup, frames, Readback::Frame, PagePass::Scene);
+    let got = rounds_of(&mut bench, device, queue, scenes, how).await?;
     Ok(got.into_iter().map(|(ms, _)| ms).collect())
 }
 
@@ -373,7 +369,7 @@ async fn run(
     };
     if !panes.is_empty() {
         let scenes: Vec<Scene> = panes.iter().map(|(_, s)| s.clone()).collect();
-        let how = (r.frames, r.readback, r.pass);
+        let how = (WARMUP, r.frames, r.readback, r.pass);
         let got = rounds_of(&mut bench, device, queue, &scenes, how).await?;
         result.panes = panes
             .into_iter()
