@@ -444,17 +444,75 @@ pub fn compose(key: &FeatureKey, mode: Specialization) -> Result<String, ShaderE
     let raw = format!("{LIGHTING_WGSL}\n{model}\n{SHADING_WGSL}\n{probe}");
     let defines = key.defines();
     let text = preprocess(&raw, |name| defines.contains(&name), mode)?;
-    let (points, directionals) = match mode {
+    let (text, points, directionals) = match mode {
         Specialization::Specialized => (
+            unroll(
+                &unroll(&text, "POINT_LIGHT_COUNT", key.point_lights),
+                "DIRECTIONAL_LIGHT_COUNT",
+                key.directional_lights,
+            ),
             format!("{}u", key.point_lights),
             format!("{}u", key.directional_lights),
         ),
-        Specialization::Uber => ("frame.counts.x".to_string(), "frame.counts.y".to_string()),
+        Specialization::Uber => (
+            text,
+            "frame.counts.x".to_string(),
+            "frame.counts.y".to_string(),
+        ),
     };
     Ok(text
         .replace("POINT_LIGHT_COUNT", &points)
         .replace("DIRECTIONAL_LIGHT_COUNT", &directionals)
         .replace("PROBE_SLOTS", &format!("{}u", PROBE_SLOTS)))
+}
+
+/// Unrolls each light loop over `count_name`, whose count the specialized
+/// variant knows: the loop
+///
+/// ```text
+///     for (var i = 0u; i < POINT_LIGHT_COUNT; i++) {
+///         BODY
+///     }
+/// ```
+///
+/// becomes `count` blocks `{ let i = 0u; BODY }`, `{ let i = 1u; BODY }`, …:
+/// the same operations in the same order, with every light's index a
+/// constant. A loop whose header is not alone on its line, or whose closing
+/// brace is not at the header's indentation, is left as it is (unit tests
+/// hold every loop of the shipped shaders to that shape). Software
+/// rasterizers pay for a loop they cannot unroll: SwiftShader ran the
+/// seed's Phong fragment shader in about 1.4 times the unrolled time
+/// (docs/web.md).
+fn unroll(text: &str, count_name: &str, count: u8) -> String {
+    let header = format!("for (var i = 0u; i < {count_name}; i++) {{");
+    let lines: Vec<&str> = text.lines().collect();
+    let mut out = String::with_capacity(text.len());
+    let mut at = 0;
+    while at < lines.len() {
+        let line = lines[at];
+        let indent = &line[..line.len() - line.trim_start().len()];
+        let close = format!("{indent}}}");
+        let end = (line.trim() == header)
+            .then(|| (at + 1..lines.len()).find(|&j| lines[j] == close))
+            .flatten();
+        let Some(end) = end else {
+            out.push_str(line);
+            out.push('\n');
+            at += 1;
+            continue;
+        };
+        for k in 0..count {
+            out.push_str(&format!("{indent}{{\n{indent}    let i = {k}u;\n"));
+            for body in &lines[at + 1..end] {
+                out.push_str(body);
+                out.push('\n');
+            }
+            out.push_str(&close);
+            out.push('\n');
+        }
+        at = end + 1;
+    }
+    out
 }
 
 /// The seed scene's module, specialized: what most tests and tools validate.
@@ -657,6 +715,52 @@ mod tests {
             run(nested, &[], Specialization::Uber).unwrap(),
             "fn f() {\n}\n"
         );
+    }
+
+    #[test]
+    fn a_light_loop_unrolls_into_one_block_per_light_with_a_constant_index() {
+        let src = "fn f() {\n    for (var i = 0u; i < POINT_LIGHT_COUNT; i++) {\n        a(i);\n    }\n    b();\n}\n";
+        assert_eq!(
+            unroll(src, "POINT_LIGHT_COUNT", 2),
+            "fn f() {\n    {\n        let i = 0u;\n        a(i);\n    }\n    {\n        let i = 1u;\n        a(i);\n    }\n    b();\n}\n"
+        );
+        assert_eq!(
+            unroll(src, "POINT_LIGHT_COUNT", 0),
+            "fn f() {\n    b();\n}\n"
+        );
+        // Another count's loop, and a loop without its closing brace, stay.
+        assert_eq!(unroll(src, "DIRECTIONAL_LIGHT_COUNT", 2), src);
+        let open = "    for (var i = 0u; i < POINT_LIGHT_COUNT; i++) {\n  }\n";
+        assert_eq!(unroll(open, "POINT_LIGHT_COUNT", 3), open);
+    }
+
+    #[test]
+    fn every_shipped_light_loop_unrolls_and_the_variant_validates() {
+        let model = crate::scene::user_model::UserModel::new(
+            "phong.wgsl",
+            include_str!("../../examples/models/phong.wgsl"),
+        )
+        .expect("the shipped model reads");
+        let user = UserKey {
+            spliced: model.spliced,
+            ambient: model.has_ambient,
+            setter: model.setter,
+        };
+        for (points, directionals) in [(1, 0), (0, 2), (3, 2)] {
+            for program in [Shading::Flat, Shading::Gouraud, Shading::Phong].map(Program::Shaded) {
+                for yours in [false, true] {
+                    let mut key = FeatureKey::seed(program);
+                    key.point_lights = points;
+                    key.directional_lights = directionals;
+                    key.user = yours.then_some(user);
+                    let text = compose(&key, Specialization::Specialized).unwrap();
+                    assert!(!text.contains("for (var i"), "{key:?}: a loop left");
+                    let lets = text.matches("let i = ").count();
+                    assert_eq!(lets, usize::from(points + directionals), "{key:?}");
+                    validate(&text).unwrap_or_else(|e| panic!("{key:?}: {e}"));
+                }
+            }
+        }
     }
 
     #[test]

@@ -55,7 +55,7 @@ fn an_untouched_viewer_asks_for_no_repaint_and_the_open_plot_for_a_bounded_one()
         "nothing pending, yet a repaint in {idle:?}"
     );
 
-    harness.get_by_label("Accuracy").click();
+    harness.get_by_label("Accuracy").click_accesskit();
     let open = settle(&mut harness);
     // The plot needs frames only where the adapter has timestamps; lavapipe has them.
     // The interval itself, not a loop: the delay egui reports is what is
@@ -65,7 +65,7 @@ fn an_untouched_viewer_asks_for_no_repaint_and_the_open_plot_for_a_bounded_one()
         "with the plot shown, the next frame should come in about {PLOT_INTERVAL:?}, not {open:?}"
     );
 
-    harness.get_by_label("Accuracy").click();
+    harness.get_by_label("Accuracy").click_accesskit();
     let closed = settle(&mut harness);
     assert_eq!(
         closed,
@@ -81,7 +81,7 @@ fn an_untouched_viewer_asks_for_no_repaint_and_the_open_plot_for_a_bounded_one()
 fn measure_this_scene_runs_beside_the_ui_and_auto_picks_from_it() {
     let mut harness = viewer();
     settle(&mut harness);
-    harness.get_by_label("Accuracy").click();
+    harness.get_by_label("Accuracy").click_accesskit();
     settle(&mut harness);
     // Below the panel's fold: clicked through accesskit, as a screen reader would.
     harness.get_by_label("Measure this scene").click_accesskit();
@@ -129,7 +129,7 @@ fn the_heat_map_and_the_overlay_arrive_without_blocking_and_the_app_then_waits()
     let mut harness = viewer();
     settle(&mut harness);
     harness.get_by_label("Gouraud").click();
-    harness.get_by_label("Accuracy").click();
+    harness.get_by_label("Accuracy").click_accesskit();
     settle(&mut harness);
     harness
         .get_by_label("NaN / out-of-range overlay")

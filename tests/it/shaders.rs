@@ -277,12 +277,20 @@ fn unused_lights_and_features_are_absent() {
     assert!(
         !src.contains("attenuation(") && !src.contains("DIRECTIONAL") && !src.contains("front) {")
     );
-    assert!(src.contains("i < 1u"), "the light loop has a literal bound");
+    // The light loop is unrolled: one block per light, its index a constant.
+    assert!(
+        src.contains("let i = 0u;") && !src.contains("let i = 1u;") && !src.contains("for (var i"),
+        "one point light, unrolled"
+    );
     key.point_lights = 0;
     key.directional_lights = 3;
     key.attenuation = true;
     let src = code(&shader::compose(&key, Specialization::Specialized).unwrap());
-    assert!(src.contains("i < 3u") && !src.contains("frame.lights[i].vector.xyz - p"));
+    assert!(
+        src.contains("let i = 2u;")
+            && !src.contains("let i = 3u;")
+            && !src.contains("frame.lights[i].vector.xyz - p")
+    );
     // Attenuation needs a point light; with none it is not compiled.
     assert!(!src.contains("fn attenuation"));
 }

@@ -340,6 +340,8 @@ async function htmlRow(browser, html, what) {
   }
 }
 
+// PAGES=plain (or phong-lab, three.js, comma-separated) times only those.
+const pages = (name) => !process.env.PAGES || process.env.PAGES.split(',').includes(name);
 const rows = [];
 let failed = 0;
 function record(row) {
@@ -364,17 +366,17 @@ for (const backend of BACKENDS.filter((b) => !process.env.BACKENDS || process.en
   try {
     for (let round = 1; round <= ROUNDS; round++) {
       for (const mode of MODES) {
-        for (const [pass, scheme] of [...SCHEMES.map((s) => ['scene', s]), ['floor', 'phong'], ['empty', 'phong']]) {
+        for (const [pass, scheme] of pages('phong-lab') ? [...SCHEMES.map((s) => ['scene', s]), ['floor', 'phong'], ['empty', 'phong']] : []) {
           const r = await phongLabRow(browser, pass, scheme, mode, backend.frames);
           record({ backend: backend.name, page: 'phong-lab', what: pass === 'scene' ? scheme : pass, mode, round, ms: r.ms, note: r.backend });
         }
         if (backend.name !== 'WebGL2') continue;
-        for (const scheme of [...SCHEMES, 'empty']) {
+        for (const scheme of pages('three.js') ? [...SCHEMES, 'empty'] : []) {
           const r = await htmlRow(browser, threePage(scheme, mode), `three.js ${scheme} ${mode}`);
           const note = `pixel ${r.pixel}${r.errors?.length ? '; errors: ' + r.errors.join(' | ') : ''}`;
           record({ backend: backend.name, page: 'three.js', what: scheme, mode, round, ms: r.ms, note });
         }
-        for (const [name, program] of Object.entries(plain)) {
+        for (const [name, program] of pages('plain') ? Object.entries(plain) : []) {
           const r = await htmlRow(browser, plainPage(program, mode, torus, uniforms), `plain ${name} ${mode}`);
           const [page, scheme] = name.split(' ');
           record({ backend: backend.name, page: `plain WebGL2, ${page}`, what: scheme, mode, round, ms: r.ms, note: `pixel ${r.pixel}` });
@@ -404,7 +406,7 @@ const summary = [...groups].map(([k, v]) => {
 writeFileSync(outFile, JSON.stringify({
   date: new Date().toISOString(), size: [W, H], frames: Object.fromEntries(BACKENDS.map((b) => [b.name, b.frames])),
   warmup: WARMUP, rounds: ROUNDS,
-  chromium: execFileSync(process.env.CHROMIUM || '/usr/bin/chromium', ['--version']).toString().trim(),
+  chromium: execFileSync(process.env.CHROMIUM || '/usr/bin/chromium', ['--version'], { stdio: ['ignore', 'pipe', 'ignore'] }).toString().trim(),
   rows, summary,
 }, null, 1));
 console.log('\n| backend | page | what | latency (ms) | throughput (ms) |\n|---|---|---|---:|---:|');

@@ -21,11 +21,7 @@ cargo test --no-run --test it
 native=target/debug/phong-lab
 
 port=${PHONG_LAB_WEB_PORT:-8765}
-python3 -m http.server --bind 127.0.0.1 "$port" --directory "$root" >/dev/null 2>&1 &
-server=$!
-trap 'kill $server 2>/dev/null || true' EXIT
-for _ in $(seq 50); do
-  curl -fs "http://127.0.0.1:$port/" >/dev/null 2>&1 && break
-  sleep 0.1
-done
+# shellcheck source=tests/web/serve.sh
+. tests/web/serve.sh
+serve "$root" "$port"
 node tests/web/test.mjs "http://127.0.0.1:$port/class/phong-lab/app" "$native"
