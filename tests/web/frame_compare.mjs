@@ -17,7 +17,8 @@
 //   - phong-lab's bench page: each scheme, its floor (positions only, the
 //     same mesh) and an empty pass (a clear), on WebGL2 and on WebGPU;
 //   - three.js 0.187 (tests/web/package.json) with a ShaderMaterial holding
-//     textbook Phong in its own GLSL, per scheme, and an empty scene;
+//     textbook Phong in its own GLSL, per scheme, and an empty scene, drawn
+//     into an offscreen WebGLRenderTarget (RGBA8 and depth, as phong-lab's);
 //   - a plain WebGL2 page running, on the same buffers and the same uniform
 //     block, the GLSL naga writes for the seed's variant (`phong-lab shader
 //     --emit glsl`) and a hand-written equivalent: the shader's own cost.
@@ -147,14 +148,18 @@ if (scheme !== 'empty') {
   });
   scene.add(new THREE.Mesh(new THREE.TorusGeometry(10, 3, 16, 25), material));
 }
-const gl = renderer.getContext();
+// Offscreen, as phong-lab and the plain page draw: an RGBA8 target with a
+// depth buffer (a canvas would also be composited at every yield).
+const target = new THREE.WebGLRenderTarget(${W}, ${H}, { depthBuffer: true });
+renderer.setRenderTarget(target);
 const px = new Uint8Array(4);
-const r = await measure(() => renderer.render(scene, camera), () => gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, px),
+const read = (x, y, out) => renderer.readRenderTargetPixels(target, x, y, 1, 1, out);
+const r = await measure(() => renderer.render(scene, camera), () => read(0, 0, px),
   ${JSON.stringify(mode)}, ${FRAMES}, ${WARMUP});
 // A pixel on the torus's left arm, to show the frame was drawn (GL's rows run bottom up).
 const centre = new Uint8Array(4);
 renderer.render(scene, camera);
-gl.readPixels(${W / 2 - 120}, ${H / 2}, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, centre);
+read(${W / 2 - 120}, ${H / 2}, centre);
 r.pixel = Array.from(centre);
 r.errors = window.shaderErrors;
 document.title = 'DONE ' + JSON.stringify(r);
