@@ -261,7 +261,7 @@ pub struct BenchResult {
     pub ms_per_frame: f64,
     /// The median frame's wall time, in ms.
     pub median_ms: f64,
-    /// Frames timed.
+    /// Frames timed (with a grid, each pane's: whole rounds, [`pane_rounds`]).
     pub frames: u32,
     /// The adapter and backend.
     pub backend: String,
@@ -344,6 +344,18 @@ pub fn pane_medians(rounds: &[Vec<f64>]) -> Vec<(f64, f64)> {
             (median(&mut times), median(&mut ratios))
         })
         .collect()
+}
+
+/// A grid's rounds: each pane in turn this many times at most, so that a
+/// drift over the run cancels in the ratios.
+pub const PANE_ROUNDS: u32 = 10;
+
+/// How `frames` frames a pane are timed: (rounds, frames a round); each
+/// pane is timed rounds × frames a round, which is `frames` rounded down
+/// to whole rounds (and at least one frame).
+pub fn pane_rounds(frames: u32) -> (u32, u32) {
+    let rounds = PANE_ROUNDS.min(frames).max(1);
+    (rounds, (frames / rounds).max(1))
 }
 
 /// The median (the upper of the two middle values), NaN for none.
@@ -451,6 +463,14 @@ mod tests {
             let e = parse(query, "").unwrap().unwrap_err();
             assert!(e.to_string().starts_with(&format!("?{key}=")), "{e}");
         }
+    }
+
+    #[test]
+    fn a_grid_s_frames_are_whole_rounds() {
+        assert_eq!(pane_rounds(30), (10, 3));
+        assert_eq!(pane_rounds(15), (10, 1), "15 frames: 10 are timed");
+        assert_eq!(pane_rounds(4), (4, 1));
+        assert_eq!(pane_rounds(200), (10, 20));
     }
 
     #[test]

@@ -47,8 +47,19 @@ pub enum GridTimingError {
     Render(String),
 }
 
-/// Each pane's median GPU time (ms), or why not.
-pub type GridTimes = Result<Vec<f64>, GridTimingError>;
+/// One pane's time from "Measure this grid".
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PaneTiming {
+    /// Its median time, in ms: GPU time on the desktop, frame time with the
+    /// read-back in the browser.
+    pub ms: f64,
+    /// Its time over pane 1's: of the medians on the desktop (the bench's
+    /// interleaved rule), the median of each round's ratio in the browser.
+    pub ratio: f64,
+}
+
+/// Each pane's time, or why not.
+pub type GridTimes = Result<Vec<PaneTiming>, GridTimingError>;
 
 /// Columns and rows of `n` panes.
 fn layout(n: usize) -> Option<(usize, usize)> {
@@ -297,8 +308,10 @@ impl PhongApp {
     }
 
     /// Starts a requested timing, and takes in one that has arrived.
+    /// A click while one runs is ignored: a second loop would share the
+    /// device and the event loop with the first, and skew both.
     pub(super) fn update_grid_timing(&mut self, ctx: &egui::Context, frame: &eframe::Frame) {
-        if std::mem::take(&mut self.grid.timing_requested) {
+        if std::mem::take(&mut self.grid.timing_requested) && !self.grid_timing_running() {
             self.measure_grid(ctx, frame);
         }
         self.poll_grid_timing();
@@ -321,9 +334,14 @@ impl PhongApp {
 
     /// The caption's timing line for pane `i`, once the grid is measured.
     fn pane_time_caption(&self, i: usize) -> String {
+        let timed = if cfg!(target_arch = "wasm32") {
+            "frame (wall, with read-back)"
+        } else {
+            "GPU"
+        };
         match self.pane_times() {
-            Some(Ok(t)) if t.len() > i && t[0] > 0.0 => {
-                format!("\n{TIMED} {:.2}× pane 1 ({:.3} ms)", t[i] / t[0], t[i])
+            Some(Ok(t)) if t.len() > i => {
+                format!("\n{timed} {:.2}× pane 1 ({:.3} ms)", t[i].ratio, t[i].ms)
             }
             Some(Err(why)) if i == 0 => format!("\nnot timed: {why}"),
             _ => String::new(),
@@ -366,7 +384,16 @@ fn start_timing(
         })();
         let _ = tx.send(
             measured
-                .map(|m| m.timings.iter().map(|t| t.median_ms).collect())
+                .map(|m| {
+                    let first = m.timings.first().map_or(f64::NAN, |t| t.median_ms);
+                    m.timings
+                        .iter()
+                        .map(|t| PaneTiming {
+                            ms: t.median_ms,
+                            ratio: t.median_ms / first,
+                        })
+                        .collect()
+                })
                 .map_err(|e| GridTimingError::Render(e.to_string())),
         );
         wake.request_repaint();
@@ -381,18 +408,12 @@ fn start_timing(
     }
 }
 
-/// What a pane's time is, in its caption.
-#[cfg(not(target_arch = "wasm32"))]
-const TIMED: &str = "GPU";
-/// What a pane's time is, in its caption.
-#[cfg(target_arch = "wasm32")]
-const TIMED: &str = "frame (wall, with read-back)";
-
 /// Untimed frames per pane (the pipeline is built on the first), then
-/// timed frames per pane: 10 rounds of 2. Software WebGPU takes 0.4 to 1 s
-/// a frame with its read-back, so this is about a minute there for 3 panes.
+/// timed frames per pane: 10 rounds of 3 (odd, so that a round's median is
+/// a frame's). Software WebGPU takes 0.4 to 1 s a frame with its
+/// read-back, so this is about a minute there for 3 panes.
 #[cfg(target_arch = "wasm32")]
-const BROWSER_FRAMES: (u32, u32) = (3, 20);
+const BROWSER_FRAMES: (u32, u32) = (3, 30);
 
 /// Times `scenes` at `size` on the page's event loop, as the bench page does.
 #[cfg(target_arch = "wasm32")]
@@ -412,6 +433,12 @@ fn start_timing(
             BROWSER_FRAMES,
         )
         .await
+        .map(|panes| {
+            panes
+                .into_iter()
+                .map(|(ms, ratio)| PaneTiming { ms, ratio })
+                .collect()
+        })
         .map_err(|e| GridTimingError::Render(e.to_string()));
         let _ = tx.send(got);
         wake.request_repaint();

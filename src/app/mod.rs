@@ -501,6 +501,10 @@ impl PhongApp {
         }
         self.share_actions(ctx, &actions);
         self.grid.timing_requested |= actions.measure_grid;
+        if actions.measure_grid {
+            // Started on the next frame, which nothing else may ask for.
+            ctx.request_repaint();
+        }
         self.model_file_actions(ctx, &actions);
     }
 

@@ -86,22 +86,32 @@ fn collect_image(read: &PendingRead, device: &wgpu::Device) -> Option<Result<Rgb
     })
 }
 
+/// Fills `got` with `read`'s image once it has arrived; `Err` names a failed read.
+fn fill(
+    got: &mut Option<RgbaImage>,
+    read: &PendingRead,
+    device: &wgpu::Device,
+) -> Result<(), String> {
+    if got.is_none() {
+        match collect_image(read, device) {
+            Some(Ok(image)) => *got = Some(image),
+            Some(Err(e)) => return Err(e),
+            None => {}
+        }
+    }
+    Ok(())
+}
+
 impl ViewRead {
     /// Collects what has arrived; once both have, the composed picture.
     fn poll(&mut self, device: &wgpu::Device) -> Progress {
-        if self.got_main.is_none() {
-            match collect_image(&self.main, device) {
-                Some(Ok(image)) => self.got_main = Some(image),
-                Some(Err(e)) => return Progress::Failed(e),
-                None => {}
-            }
+        if let Err(e) = fill(&mut self.got_main, &self.main, device) {
+            return Progress::Failed(e);
         }
-        if let (Some((read, _)), None) = (&self.second, &self.got_second) {
-            match collect_image(read, device) {
-                Some(Ok(image)) => self.got_second = Some(image),
-                Some(Err(e)) => return Progress::Failed(e),
-                None => {}
-            }
+        if let Some((read, _)) = &self.second
+            && let Err(e) = fill(&mut self.got_second, read, device)
+        {
+            return Progress::Failed(e);
         }
         let Some(main) = &self.got_main else {
             return Progress::Waiting;
@@ -123,12 +133,8 @@ impl TilesRead {
     /// Collects what has arrived; once every pane has, the tiled picture.
     fn poll(&mut self, device: &wgpu::Device) -> Progress {
         for ((read, _), got) in self.tiles.iter().zip(&mut self.got) {
-            if got.is_none() {
-                match collect_image(read, device) {
-                    Some(Ok(image)) => *got = Some(image),
-                    Some(Err(e)) => return Progress::Failed(e),
-                    None => {}
-                }
+            if let Err(e) = fill(got, read, device) {
+                return Progress::Failed(e);
             }
         }
         let got: Option<Vec<&RgbaImage>> = self.got.iter().map(Option::as_ref).collect();
@@ -286,7 +292,7 @@ impl PhongApp {
         rs: &eframe::egui_wgpu::RenderState,
         destination: Destination,
     ) {
-        let pane = self.view.share_pane.filter(|&i| i < self.view.grid);
+        let pane = self.view.shared_pane();
         match self.start_pane_reads(rs, pane) {
             Ok(Some(tiles)) => {
                 let name = match pane {

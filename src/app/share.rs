@@ -207,7 +207,7 @@ impl PhongApp {
     /// What "Copy link" copies: the whole state, or with the grid on and
     /// one pane named in Share, that pane's scene alone (no grid).
     pub fn share_link(&self) -> String {
-        let pane = self.view.share_pane.filter(|&i| i < self.view.grid);
+        let pane = self.view.shared_pane();
         match pane.and_then(|i| self.pane_scene(i)) {
             Some(scene) => link::encode(&State::of(&scene)),
             None => self.readout.link.clone(),

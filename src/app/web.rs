@@ -316,7 +316,7 @@ pub fn publish(app: &PhongApp, ctx: &egui::Context, viewport: Option<egui::Rect>
         Some(Ok(times)) => {
             let a = js_sys::Array::new();
             for t in times {
-                a.push(&JsValue::from_f64(t));
+                a.push(&JsValue::from_f64(t.ms));
             }
             set("paneTimes", a.into());
         }

@@ -481,8 +481,8 @@ pub fn compose(key: &FeatureKey, mode: Specialization) -> Result<String, ShaderE
 /// brace is not at the header's indentation, is left as it is (unit tests
 /// hold every loop of the shipped shaders to that shape). Software
 /// rasterizers pay for a loop they cannot unroll: SwiftShader ran the
-/// seed's Phong fragment shader in about 1.4 times the unrolled time
-/// (docs/web.md).
+/// seed's Phong fragment shader in about 1.3 times the unrolled time
+/// (10.4 against 7.9 ms a frame, docs/web.md).
 fn unroll(text: &str, count_name: &str, count: u8) -> String {
     let header = format!("for (var i = 0u; i < {count_name}; i++) {{");
     let lines: Vec<&str> = text.lines().collect();

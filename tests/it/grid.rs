@@ -82,7 +82,10 @@ fn a_four_pane_grid_shows_each_pane_s_own_render_and_its_error() {
         .expect("timed within a minute")
         .expect("timed");
     assert_eq!(times.len(), 4);
-    assert!(times.iter().all(|t| *t > 0.0), "{times:?}");
+    assert!(
+        times.iter().all(|t| t.ms > 0.0 && t.ratio > 0.0) && times[0].ratio == 1.0,
+        "{times:?}"
+    );
     h.run_steps(1);
     let crop = image::imageops::crop_imm(
         &image,

@@ -2,7 +2,7 @@
 //! clicks. The panel edits the `Scene` itself: there is no second copy.
 
 use egui_kittest::Harness;
-use egui_kittest::kittest::Queryable;
+use egui_kittest::kittest::{NodeT as _, Queryable};
 use glam::Vec3;
 use phong_lab::app::panel::{Readout, ViewOptions, keep_valid, panel_ui};
 use phong_lab::model::Lobe;
@@ -86,15 +86,15 @@ fn the_normalization_switch_picks_the_lobe_s_other_form() {
     harness.get_by_label("energy-normalized").click();
     harness.run();
     assert_eq!(harness.state().material.specular, Lobe::Phong);
+    let disabled = |h: &Harness<'_, Scene>| {
+        h.get_by_label("energy-normalized")
+            .accesskit_node()
+            .is_disabled()
+    };
+    assert!(!disabled(&harness), "enabled on Phong");
     harness.state_mut().material.specular = Lobe::BlinnThreejs;
     harness.run();
-    harness.get_by_label("energy-normalized").click();
-    harness.run();
-    assert_eq!(
-        harness.state().material.specular,
-        Lobe::BlinnThreejs,
-        "disabled"
-    );
+    assert!(disabled(&harness), "three.js's lobe has no plain form");
 }
 
 /// Regression: `view --ka 50,0,0` showed k_a = 10 on the first frame, because

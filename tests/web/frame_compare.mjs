@@ -21,7 +21,9 @@
 //     into an offscreen WebGLRenderTarget (RGBA8 and depth, as phong-lab's);
 //   - a plain WebGL2 page running, on the same buffers and the same uniform
 //     block, the GLSL naga writes for the seed's variant (`phong-lab shader
-//     --emit glsl`) and a hand-written equivalent: the shader's own cost.
+//     --emit glsl`), the GLSL wgpu hands WebGL2 for it in the page (caught
+//     on its way into shaderSource), and a hand-written equivalent: the
+//     shader's own cost.
 // Each set runs ROUNDS times in turn (phong-lab, three.js, plain, again),
 // so a load that comes and goes shows as a spread between rounds.
 import { chromium } from 'playwright-core';
@@ -277,7 +279,7 @@ const draw = () => {
   gl.drawElements(gl.TRIANGLES, t.index.length, gl.UNSIGNED_INT, 0);
 };
 const r = await measure(draw, () => gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, px), ${JSON.stringify(mode)}, ${FRAMES}, ${WARMUP});
-// The centre of the image: lit torus or not, to show both programs drew it.
+// A pixel on the torus's left arm, to show the program drew it.
 const centre = new Uint8Array(4);
 gl.readPixels(${W / 2 - 120}, ${H / 2}, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, centre);
 r.pixel = Array.from(centre);
@@ -330,10 +332,9 @@ async function phongLabRow(browser, pass, scheme, mode, frames) {
   }
 }
 
+// A page's result; an uncaught error on it (a shader that does not compile) fails the row.
 async function htmlRow(browser, html, what) {
   const page = await served(browser, html);
-  const errors = [];
-  page.on('pageerror', (e) => errors.push(String(e)));
   try {
     const r = await Promise.race([
       titled(page, 'http://bench.test/index.html', what),
@@ -354,6 +355,30 @@ function record(row) {
   console.log(`${row.backend.padEnd(7)} ${row.page.padEnd(18)} ${row.what.padEnd(8)} ${row.mode.padEnd(6)} round ${row.round}: ${row.ms.toFixed(3)} ms${row.note ? ' ' + row.note : ''}`);
 }
 
+// The GLSL wgpu itself hands WebGL2 for the seed's Phong, caught on its
+// way into shaderSource on a bench page: run on the plain page beside
+// naga's (as `phong-lab shader` prints it) and the hand-written one.
+async function wgpuGlsl(browser) {
+  const page = await browser.newPage({ viewport: { width: 1000, height: 640 }, deviceScaleFactor: 1 });
+  try {
+    await page.addInitScript(() => {
+      window.caughtSources = [];
+      const original = WebGL2RenderingContext.prototype.shaderSource;
+      WebGL2RenderingContext.prototype.shaderSource = function (shader, source) {
+        window.caughtSources.push(source);
+        return original.call(this, shader, source);
+      };
+    });
+    await titled(page, `${appUrl}/?bench=1&w=64&h=64&frames=2#v1&sh=phong`, 'the shaders wgpu compiles');
+    const sources = await page.evaluate(() => window.caughtSources);
+    const vertex = sources.find((t) => /PhongOut/.test(t) && /gl_Position =/.test(t));
+    const fragment = sources.find((t) => /PhongOut/.test(t) && /phong_parts/.test(t) && !/gl_Position =/.test(t));
+    return vertex && fragment ? { vertex, fragment, flipsY: true } : null;
+  } finally {
+    await page.close();
+  }
+}
+
 const torus = torusArrays();
 const uniforms = execFileSync(nativeBin, ['shader', '--emit', 'uniforms', '--size', `${W}x${H}`]).toString()
   .split('\n').filter((l) => l && !l.startsWith('//')).join('');
@@ -369,6 +394,12 @@ for (const backend of BACKENDS.filter((b) => !process.env.BACKENDS || process.en
     executablePath: process.env.CHROMIUM || '/usr/bin/chromium', headless: true, args: [...BASE_FLAGS, ...backend.flags],
   });
   try {
+    if (backend.name === 'WebGL2' && pages('plain')) {
+      const caught = await wgpuGlsl(browser);
+      console.log(caught ? 'caught the GLSL wgpu compiles for the seed\'s Phong' : 'did not catch wgpu\'s GLSL');
+      if (caught) plain['wgpu phong'] = caught;
+      if (caught && process.env.SAVE_GLSL) writeFileSync(process.env.SAVE_GLSL, `${caught.vertex}\n// ----\n${caught.fragment}`);
+    }
     for (let round = 1; round <= ROUNDS; round++) {
       for (const mode of MODES) {
         for (const [pass, scheme] of pages('phong-lab') ? [...SCHEMES.map((s) => ['scene', s]), ['floor', 'phong'], ['empty', 'phong']] : []) {

@@ -221,7 +221,13 @@ async function benchPages(browser, run) {
   const grid = await benchTitle(browser,
     'bench=1&w=160&h=120&frames=20#v1&gr=phong:phong:scene;gouraud:phong:scene;flat:phong:threejs');
   const g = grid.startsWith('DONE ') ? JSON.parse(grid.slice(5)) : {};
-  check(g.panes?.length === 3 && g.panes[0].ratio === 1 && g.panes.every((p) => p.median_ms > 0 && p.ratio > 0)
+  // Each ratio is a median of per-round ratios: near the ratio of the
+  // medians, within the rounds' spread (a factor of 2 on this shared machine).
+  const near = (p) => {
+    const r = p.median_ms / g.panes[0].median_ms;
+    return p.ratio > r / 2 && p.ratio < r * 2;
+  };
+  check(g.panes?.length === 3 && g.frames === 20 && g.panes.every((p) => p.median_ms > 0 && near(p))
     && /three\.js/.test(g.panes[2].label), `bench page, a grid: ${grid.slice(0, 300)}`);
 }
 
@@ -675,6 +681,10 @@ for (const run of RUNS) {
   } catch (e) {
     check(false, `${run.name}: ${e.message}${errors.length ? '; console errors: ' + errors.join(' | ') : ''}`);
   }
+  // Closed before the pages below: with it still open on software WebGPU,
+  // each of their frames took 0.4 to 0.65 s, against 0.01 to 0.02 s in a
+  // browser with no other page (frame_compare.sh), 2026-12-22.
+  await page.close().catch(() => {});
   // The bench and link pages are their own page loads: checked whatever happened above.
   try {
     if (!skipped) await linkPages(browser);
@@ -687,7 +697,10 @@ for (const run of RUNS) {
     check(false, `${run.name} Flat normal: ${e.message}`);
   }
   try {
-    if (!skipped) await gridTimes(browser);
+    // On WebGL2 only: the loop is the same wgpu code on both backends, and
+    // on software WebGPU, beside the viewer's own frames, a pane's frame took
+    // 4.6 s (2026-12-22), minutes for the check; the bench page's grid runs on both.
+    if (!skipped && run.name === 'WebGL2') await gridTimes(browser);
   } catch (e) {
     check(false, `${run.name} grid times: ${e.message}`);
   }

@@ -48,10 +48,6 @@ pub fn now_ms() -> f64 {
 /// Untimed frames first: pipeline creation and the driver's first-use costs.
 const WARMUP: u32 = 10;
 
-/// A grid's rounds: each pane in turn, this many times (fewer where there
-/// are fewer frames), so that a drift over the run cancels in the ratios.
-const PANE_ROUNDS: u32 = 10;
-
 /// Reads the page's query; in bench mode, starts the loop on eframe's
 /// device and reports into `document.title`.
 pub fn start(cc: &eframe::CreationContext<'_>) {
@@ -295,8 +291,7 @@ async fn rounds_of(
             .measure(device, queue, (scene, pass), mode, warmup)
             .await?;
     }
-    let rounds = PANE_ROUNDS.min(frames).max(1);
-    let per_round = (frames / rounds).max(1);
+    let (rounds, per_round) = super::pane_rounds(frames);
     let mut times = Vec::new();
     for _ in 0..rounds {
         let mut round = Vec::new();
@@ -315,18 +310,17 @@ async fn rounds_of(
 /// "Measure this grid" in the browser: `scenes` at `size`, each pane's
 /// median frame latency (wall time with the awaited read-back) in ms, timed
 /// in rounds against the others on the viewer's own device, after
-/// `warmup` untimed frames each.
+/// `warmup` untimed frames each, and its median ratio to pane 1 within a round.
 pub async fn time_panes(
     device: &wgpu::Device,
     queue: &wgpu::Queue,
     scenes: &[Scene],
     size: (u32, u32),
     (warmup, frames): (u32, u32),
-) -> Result<Vec<f64>, PageError> {
+) -> Result<Vec<(f64, f64)>, PageError> {
     let mut bench = Bench::new(device, queue, size)?;
     let how = (warmup, frames, Readback::Frame, PagePass::Scene);
-    let got = rounds_of(&mut bench, device, queue, scenes, how).await?;
-    Ok(got.into_iter().map(|(ms, _)| ms).collect())
+    Ok(rounds_of(&mut bench, device, queue, scenes, how).await?)
 }
 
 /// The request's scene, and with a grid each pane's label and scene.
@@ -382,6 +376,8 @@ async fn run(
             .collect();
         result.median_ms = result.panes[0].median_ms;
         result.ms_per_frame = result.median_ms;
+        let (rounds, per_round) = super::pane_rounds(r.frames);
+        result.frames = rounds * per_round;
         return Ok(result);
     }
     let what = (&scene, r.pass);

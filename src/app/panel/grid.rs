@@ -177,9 +177,13 @@ pub(super) fn grid_ui(ui: &mut Ui, view: &mut ViewOptions, actions: &mut PanelAc
     if view.grid == 0 {
         return;
     }
-    let r = ui.button("Measure this grid").on_hover_text(
-        "each pane's GPU time against the first's, in the bench's interleaved rounds",
-    );
+    let r = ui
+        .button("Measure this grid")
+        .on_hover_text(if cfg!(target_arch = "wasm32") {
+            "each pane's frame time (with its read-back) against the first's, in rounds"
+        } else {
+            "each pane's GPU time against the first's, in the bench's interleaved rounds"
+        });
     track(ui, "Measure this grid", r.rect);
     actions.measure_grid |= r.clicked();
     view.panes.resize(MAX_PANES, default_panes()[0]);

@@ -143,6 +143,14 @@ pub struct ViewOptions {
     pub shortcuts_shown: bool,
 }
 
+impl ViewOptions {
+    /// The pane Share's link and image are of: `None` with the grid off or
+    /// with the whole grid picked.
+    pub fn shared_pane(&self) -> Option<usize> {
+        self.share_pane.filter(|&i| i < self.grid)
+    }
+}
+
 impl Default for ViewOptions {
     fn default() -> Self {
         ViewOptions {

@@ -128,7 +128,6 @@ fn normalization_switch(ui: &mut Ui, lobe: &mut Lobe) {
         )
         .on_hover_text("the same lobe with its normalization constant and N·L, or without")
         .on_disabled_hover_text("this lobe has no other form");
-    track(ui, "energy-normalized", r.rect);
     if r.changed()
         && let Some(l) = other
     {

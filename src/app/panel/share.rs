@@ -55,14 +55,14 @@ pub(super) fn share_section(
 
 /// With the grid on: whether the link and the image are of the whole grid or of one pane.
 fn share_pane_ui(ui: &mut Ui, view: &mut ViewOptions) {
-    view.share_pane = view.share_pane.filter(|&i| i < view.grid);
+    view.share_pane = view.shared_pane();
     let title = |p: Option<usize>| match p {
         None => "the whole grid".to_string(),
         Some(i) => format!("pane {} alone", i + 1),
     };
     ui.horizontal(|ui| {
         ui.label("link and image of");
-        let r = egui::ComboBox::new("share pane", "")
+        egui::ComboBox::new("share pane", "")
             .selected_text(title(view.share_pane))
             .show_ui(ui, |ui| {
                 ui.selectable_value(&mut view.share_pane, None, title(None));
@@ -70,7 +70,6 @@ fn share_pane_ui(ui: &mut Ui, view: &mut ViewOptions) {
                     ui.selectable_value(&mut view.share_pane, Some(i), title(Some(i)));
                 }
             });
-        track(ui, "share pane", r.response.rect);
     });
 }
 
