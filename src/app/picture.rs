@@ -72,26 +72,50 @@ impl TilesRead {
 /// A read's state: waiting, failed with why, or the picture.
 enum Progress {
     Waiting,
-    Failed(String),
+    Failed(PictureError),
     Done(RgbaImage),
 }
 
-/// `read`'s pixels as an image once arrived: `Err` names a failed read.
-fn collect_image(read: &PendingRead, device: &wgpu::Device) -> Option<Result<RgbaImage, String>> {
+/// Why a picture's read gave no image.
+#[derive(Debug, thiserror::Error)]
+pub enum PictureError {
+    /// A target's pixels did not come back.
+    #[error(transparent)]
+    Read(#[from] crate::render::RenderError),
+    /// The pixels that came back are not the target's size.
+    #[error("a read of {got} bytes for a {width}×{height} target")]
+    Size {
+        /// Bytes read.
+        got: usize,
+        /// The target's width.
+        width: u32,
+        /// The target's height.
+        height: u32,
+    },
+}
+
+/// `read`'s pixels as an image once arrived.
+fn collect_image(
+    read: &PendingRead,
+    device: &wgpu::Device,
+) -> Option<Result<RgbaImage, PictureError>> {
     read.collect(device).map(|r| {
-        r.map_err(|e| e.to_string()).and_then(|bytes| {
-            RgbaImage::from_raw(read.width, read.height, bytes)
-                .ok_or_else(|| "a read of the wrong size".to_string())
+        let bytes = r?;
+        let got = bytes.len();
+        RgbaImage::from_raw(read.width, read.height, bytes).ok_or(PictureError::Size {
+            got,
+            width: read.width,
+            height: read.height,
         })
     })
 }
 
-/// Fills `got` with `read`'s image once it has arrived; `Err` names a failed read.
+/// Fills `got` with `read`'s image once it has arrived.
 fn fill(
     got: &mut Option<RgbaImage>,
     read: &PendingRead,
     device: &wgpu::Device,
-) -> Result<(), String> {
+) -> Result<(), PictureError> {
     if got.is_none() {
         match collect_image(read, device) {
             Some(Ok(image)) => *got = Some(image),
