@@ -265,7 +265,8 @@ gl.texStorage2D(gl.TEXTURE_2D, 1, gl.RGBA8, ${W}, ${H});
 gl.framebufferTexture2D(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.TEXTURE_2D, tex, 0);
 const depth = gl.createRenderbuffer();
 gl.bindRenderbuffer(gl.RENDERBUFFER, depth);
-gl.renderbufferStorage(gl.RENDERBUFFER, gl.DEPTH_COMPONENT24, ${W}, ${H});
+// 24-bit depth, or 32-bit float as phong-lab's Depth32Float (p.depth32f).
+gl.renderbufferStorage(gl.RENDERBUFFER, p.depth32f ? gl.DEPTH_COMPONENT32F : gl.DEPTH_COMPONENT24, ${W}, ${H});
 gl.framebufferRenderbuffer(gl.FRAMEBUFFER, gl.DEPTH_ATTACHMENT, gl.RENDERBUFFER, depth);
 gl.viewport(0, 0, ${W}, ${H});
 gl.enable(gl.DEPTH_TEST);
@@ -385,6 +386,8 @@ const uniforms = execFileSync(nativeBin, ['shader', '--emit', 'uniforms', '--siz
 const plain = {};
 for (const scheme of ['phong', 'gouraud']) {
   plain[`naga ${scheme}`] = { vertex: nagaGlsl(scheme, 'vertex'), fragment: nagaGlsl(scheme, 'fragment'), flipsY: true };
+  // The same program on a 32-bit float depth buffer, phong-lab's format.
+  plain[`naga-d32f ${scheme}`] = { ...plain[`naga ${scheme}`], depth32f: true };
   plain[`hand ${scheme}`] = { ...HAND[scheme], flipsY: false };
 }
 
