@@ -23,7 +23,8 @@
 //     block, the GLSL naga writes for the seed's variant (`phong-lab shader
 //     --emit glsl`), the GLSL wgpu hands WebGL2 for it in the page (caught
 //     on its way into shaderSource), and a hand-written equivalent: the
-//     shader's own cost.
+//     shader's own cost; naga's also on a 32-bit float depth buffer, the
+//     depth format phong-lab draws with.
 // Each set runs ROUNDS times in turn (phong-lab, three.js, plain, again),
 // so a load that comes and goes shows as a spread between rounds.
 import { chromium } from 'playwright-core';
