@@ -231,9 +231,7 @@ impl Bench {
     /// `n` frames submitted one after the other, the last with the
     /// read-back, waited for once: the wall time over `n`. Between frames
     /// the loop returns to the event loop without waiting for the GPU, as a
-    /// page's frame loop does: WebGL updates a sync object's status only
-    /// between tasks, so without it every submission's fence would stay
-    /// pending and wgpu would query each one again at every submission.
+    /// page's frame loop does.
     async fn throughput(
         &mut self,
         device: &wgpu::Device,
