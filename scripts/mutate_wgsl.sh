@@ -37,7 +37,9 @@ mutations=(
   'shaders/lighting.wgsl|s/let n = safe_normalize(n_in);/let n = n_in;/|normal not renormalized'
   'shaders/lighting.wgsl|s/let d = frame.lights\[i\].vector.xyz - p;/let d = p - frame.lights[i].vector.xyz;/|point light direction flipped'
   'shaders/lighting.wgsl|s/let ks = frame.ks.rgb;/let ks = frame.kd.rgb;/|specular times k_d'
-  'shaders/shading.wgsl|s/out.view_normal = safe_normalize(view_normal(v.normal));/out.view_normal = view_normal(v.normal);/|no unit normal per vertex'
+  'shaders/shading.wgsl|s/out.normal_depth = vec4<f32>(safe_normalize(view_normal(v.normal)), depth);/out.normal_depth = vec4<f32>(view_normal(v.normal), depth);/|no unit normal per vertex'
+  'shaders/shading.wgsl|s/return vec3<f32>(-z \* ((pixel - u.xy) \* u.zw), z);/return vec3<f32>(z * ((pixel - u.xy) * u.zw), z);/|Phong position rebuilt mirrored through the eye'
+  'shaders/shading.wgsl|s/return vec3<f32>(-z \* ((pixel - u.xy) \* u.zw), z);/return vec3<f32>(-z * ((pixel - u.xy + 0.5) * u.zw), z);/|Phong position rebuilt half a pixel off'
   'shaders/shading.wgsl|s/let toward_eye = safe_normalize(cross(dy, dx));/let toward_eye = safe_normalize(cross(dx, dy));/|Flat face normal facing away from the eye'
   'shaders/shading.wgsl|s/terminator = face_normal_rounding(in.view_pos, dx, dy);/terminator = 0.0;/|Flat lit to N.L = 0 despite its normal'"'"'s rounding'
 )

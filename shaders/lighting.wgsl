@@ -56,6 +56,9 @@ struct Frame {
     user: array<vec4<f32>, 2>,
     // x: the probe variant's slot to write (shaders/probe.wgsl); unused elsewhere.
     probe: vec4<u32>,
+    // xy: the target's centre in pixels; zw: view-space x and y per pixel at
+    // depth -1 (`FrameUniforms::unproject`; read by `view_position`).
+    unproject: vec4<f32>,
 }
 
 @group(0) @binding(0) var<uniform> frame: Frame;

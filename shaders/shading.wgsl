@@ -244,12 +244,17 @@ fn fs_flat(in: FlatOut, @builtin(front_facing) front: bool) -> @location(0) vec4
 #endif
 }
 
-// Phong: position and normal are interpolated (perspective-correct), and the
-// model runs per fragment on the renormalized normal (inside phong_model).
+// Phong: the normal is interpolated (perspective-correct), and the model
+// runs per fragment on the renormalized normal (inside phong_model). The
+// position is not a varying of its own: the view-space depth rides in the
+// normal's fourth lane (perspective-correct, so exact for a linear z), and
+// the pixel gives the rest (`view_position`). One vec4 instead of two vec3s
+// is the vertex stage's output that made Phong cost 1.25x its floor on the
+// H100's finest torus (docs/accuracy.md, "One varying for Phong").
 struct PhongOut {
     @builtin(position) clip: vec4<f32>,
-    @location(0) view_pos: vec3<f32>,
-    @location(1) view_normal: vec3<f32>,
+    // xyz: the view-space normal; w: the view-space depth.
+    @location(0) normal_depth: vec4<f32>,
 #if VERTEX_COLORS
     @location(2) tint: vec3<f32>,
 #endif
@@ -262,13 +267,13 @@ struct PhongOut {
 fn vs_phong(v: VertexIn) -> PhongOut {
     var out: PhongOut;
     out.clip = frame.clip_from_local * vec4<f32>(v.position, 1.0);
-    out.view_pos = (frame.view_from_local * vec4<f32>(v.position, 1.0)).xyz;
+    let depth = (frame.view_from_local * vec4<f32>(v.position, 1.0)).z;
     // A unit normal per vertex after the normal matrix, as three.js and the
     // Khronos viewer do: under a non-uniform scale the transformed normals'
     // lengths differ from vertex to vertex, and interpolating them unequal
     // would weight the fragment's normal towards the longer ones. Guarded:
     // zero-length and cancelling normals are hard cases.
-    out.view_normal = safe_normalize(view_normal(v.normal));
+    out.normal_depth = vec4<f32>(safe_normalize(view_normal(v.normal)), depth);
 #if VERTEX_COLORS
     out.tint = v.color;
 #endif
@@ -288,17 +293,29 @@ fn fs_phong(in: PhongOut, @builtin(front_facing) front: bool) -> @location(0) ve
 #if TEXTURED
     tint *= texel(in.uv);
 #endif
-    var n = in.view_normal;
+    var n = in.normal_depth.xyz;
 #if DOUBLE_SIDED
     if !front {
         n = -n;
     }
 #endif
+    let p = view_position(in.clip.xy, in.normal_depth.w);
 #if PROBE
-    return probe_pixel(in.view_pos, phong_model(in.view_pos, n, tint));
+    return probe_pixel(p, phong_model(p, n, tint));
 #else
-    return display(phong_model(in.view_pos, n, tint));
+    return display(phong_model(p, n, tint));
 #endif
+}
+
+// The view-space point seen at framebuffer pixel centre `pixel` at view
+// depth z (negative in front of the eye): x and y scale with -z from the
+// target's centre (`FrameUniforms::unproject`). Two roundings a coordinate,
+// where interpolating the position took the rasterizer's barycentrics and
+// three products; the same on every backend (WGSL's pixel centres, y down;
+// wgpu's GL backend flips both clip and framebuffer, so they agree).
+fn view_position(pixel: vec2<f32>, z: f32) -> vec3<f32> {
+    let u = frame.unproject;
+    return vec3<f32>(-z * ((pixel - u.xy) * u.zw), z);
 }
 
 // The benchmark's floor: the least a rasterizer can do with the scheme's own

@@ -55,7 +55,7 @@ impl Layers {
 /// camera, transform, terms), the mesh, your model, the scheme, switches,
 /// view and conventions, the size, and which layer (or pane) it is.
 pub(super) fn scene_key(s: &crate::scene::Scene, width: u32, height: u32, layer: u8) -> Vec<u8> {
-    let mut key = bytemuck::bytes_of(&FrameUniforms::new(s, width as f32 / height as f32)).to_vec();
+    let mut key = bytemuck::bytes_of(&FrameUniforms::new(s, width, height)).to_vec();
     key.extend_from_slice(&(std::sync::Arc::as_ptr(s.mesh()) as usize).to_le_bytes());
     // Your model's identity: a reload with the same values is a new image.
     let model = s.user.as_ref().map_or(0, |u| u.model.hash);
@@ -249,11 +249,7 @@ impl PhongApp {
         width: u32,
         height: u32,
     ) -> Result<CoverageImage, analytic::Unavailable> {
-        let mut key = bytemuck::bytes_of(&FrameUniforms::new(
-            &self.scene,
-            width as f32 / height as f32,
-        ))
-        .to_vec();
+        let mut key = bytemuck::bytes_of(&FrameUniforms::new(&self.scene, width, height)).to_vec();
         key.extend_from_slice(&width.to_le_bytes());
         key.extend_from_slice(&height.to_le_bytes());
         key.extend_from_slice(format!("{:?}", self.scene.surface()).as_bytes());

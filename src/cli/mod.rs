@@ -343,7 +343,7 @@ pub fn shader_text(args: &ShaderArgs) -> Result<String, CliError> {
         }
         Emit::Uniforms => {
             let (w, h) = args.size;
-            let u = crate::render::uniforms::FrameUniforms::new(&scene, w as f32 / h as f32);
+            let u = crate::render::uniforms::FrameUniforms::new(&scene, w, h);
             for b in bytemuck::bytes_of(&u) {
                 out.push_str(&format!("{b:02x}"));
             }

@@ -454,7 +454,7 @@ impl Renderer {
                 slots: UNIFORM_SLOTS,
             });
         }
-        let mut uniforms = FrameUniforms::new(scene, width as f32 / height as f32);
+        let mut uniforms = FrameUniforms::new(scene, width, height);
         if let Some(k) = probe {
             uniforms.probe = [k, 0, 0, 0];
         }

@@ -51,12 +51,17 @@ pub struct FrameUniforms {
     pub user: [[f32; 4]; 2],
     /// x: the slot the probe variant writes (`render::probe`); 0 elsewhere.
     pub probe: [u32; 4],
+    /// From a pixel to view space (`view_position` in shading.wgsl): xy the
+    /// target's centre in pixels, zw the view-space x and y per pixel at
+    /// depth −1 (`unproject`).
+    pub unproject: [f32; 4],
 }
 
 impl FrameUniforms {
-    /// The uniforms for `scene` drawn into a target of `aspect` (width / height).
+    /// The uniforms for `scene` drawn into a target of `width` × `height` pixels.
     /// Lights beyond `MAX_LIGHTS` are dropped (the scene's builders refuse them).
-    pub fn new(scene: &Scene, aspect: f32) -> Self {
+    pub fn new(scene: &Scene, width: u32, height: u32) -> Self {
+        let aspect = width as f32 / height as f32;
         let t = scene.transforms(aspect);
         let m = &scene.material;
         let n = t.normal_from_local;
@@ -116,8 +121,21 @@ impl FrameUniforms {
             lights,
             user: user_params(scene),
             probe: view_output(scene),
+            unproject: unproject(scene.camera.clip_from_view(aspect), width, height),
         }
     }
+}
+
+/// What takes a fragment's pixel centre (x, y) and its view-space depth z
+/// back to its view-space position: x_v = −z·(x − cx)·sx and y_v =
+/// −z·(y − cy)·sy, for the symmetric perspective projection the camera
+/// makes (clip x = P00·x_v, clip y = P11·y_v, clip w = −z_v; framebuffer y
+/// points down). x − cx is exact in f32 (half-integers well under 2²⁴), so
+/// each coordinate is two roundings from its exact value.
+fn unproject(clip_from_view: glam::Mat4, width: u32, height: u32) -> [f32; 4] {
+    let (w, h) = (width as f32, height as f32);
+    let (p00, p11) = (clip_from_view.x_axis.x, clip_from_view.y_axis.y);
+    [w / 2.0, h / 2.0, 2.0 / (w * p00), -2.0 / (h * p11)]
 }
 
 /// What the probe variant returns for the scene's view (`shaders/probe.wgsl`'s

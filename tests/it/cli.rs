@@ -278,8 +278,8 @@ fn shader_emits_the_uniform_block_for_the_target_s_aspect() {
             .collect::<Vec<u8>>()
     };
     let scene = phong_lab::scene::Scene::seed();
-    for (size, aspect) in [("640x480", 640.0 / 480.0), ("800x400", 2.0)] {
-        let want = FrameUniforms::new(&scene, aspect);
+    for (size, w, h) in [("640x480", 640, 480), ("800x400", 800, 400)] {
+        let want = FrameUniforms::new(&scene, w, h);
         assert_eq!(block(size), bytemuck::bytes_of(&want), "{size}");
     }
     assert_ne!(

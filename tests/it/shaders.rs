@@ -362,6 +362,7 @@ fn frame_uniforms_match_the_wgsl_struct_layout() {
         "lights" => offset_of!(FrameUniforms, lights),
         "user" => offset_of!(FrameUniforms, user),
         "probe" => offset_of!(FrameUniforms, probe),
+        "unproject" => offset_of!(FrameUniforms, unproject),
         other => panic!("WGSL field {other} has no Rust counterpart"),
     };
     for m in members {
@@ -372,7 +373,7 @@ fn frame_uniforms_match_the_wgsl_struct_layout() {
             "offset of Frame.{name}"
         );
     }
-    assert_eq!(members.len(), 12, "every Rust field has a WGSL one");
+    assert_eq!(members.len(), 13, "every Rust field has a WGSL one");
 
     let (handle, ty) = find("Light");
     let naga::TypeInner::Struct { members, .. } = &ty.inner else {
