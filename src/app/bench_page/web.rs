@@ -85,6 +85,26 @@ fn title(text: &str) {
     }
 }
 
+/// How long a wait polls without sleeping: a frame done by then is timed
+/// to the event loop's grain, a longer one to a timer's (1 ms, 4 ms once
+/// timers nest five deep).
+const SPIN_MS: f64 = 0.5;
+
+/// Sleeps about `ms` milliseconds on a browser timer (at once where the
+/// page has no window, which a bench page always has).
+async fn sleep_ms(ms: i32) {
+    let promise = js_sys::Promise::new(&mut |resolve, _reject| {
+        let slept = web_sys::window().and_then(|w| {
+            w.set_timeout_with_callback_and_timeout_and_arguments_0(&resolve, ms)
+                .ok()
+        });
+        if slept.is_none() {
+            let _ = resolve.call0(&JsValue::NULL);
+        }
+    });
+    let _ = wasm_bindgen_futures::JsFuture::from(promise).await;
+}
+
 /// Returns to the event loop once, through a `MessageChannel` post.
 async fn yield_now(channel: &web_sys::MessageChannel) {
     let promise = js_sys::Promise::new(&mut |resolve, _reject| {
@@ -201,13 +221,23 @@ impl Bench {
         encoder.copy_texture_to_buffer(self.target.color.as_image_copy(), dst, one);
     }
 
-    /// Waits, through the event loop, for the pixel read started last.
+    /// Waits, through the event loop, for the pixel read started last:
+    /// polling at once for the first `SPIN_MS`, then once a timer tick, so
+    /// the page's thread sleeps while the GPU works. A loop of `yield_now`s
+    /// alone kept a core busy for the whole wait: on a 2-core machine, one
+    /// of the two SwiftShader draws with (docs/web.md, "The page's own
+    /// thread"). The GPU's fences are polled at each `collect`.
     async fn wait(&mut self, device: &wgpu::Device) -> Result<(), RenderError> {
+        let started = now_ms();
         loop {
             if let Some(r) = self.pixel.collect(device) {
                 return r.map(|_| ());
             }
-            yield_now(&self.channel).await;
+            if now_ms() - started < SPIN_MS {
+                yield_now(&self.channel).await;
+            } else {
+                sleep_ms(1).await;
+            }
         }
     }
 
