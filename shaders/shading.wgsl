@@ -248,9 +248,10 @@ fn fs_flat(in: FlatOut, @builtin(front_facing) front: bool) -> @location(0) vec4
 // runs per fragment on the renormalized normal (inside phong_model). The
 // position is not a varying of its own: the view-space depth rides in the
 // normal's fourth lane (perspective-correct, so exact for a linear z), and
-// the pixel gives the rest (`view_position`). One vec4 instead of two vec3s
-// is the vertex stage's output that made Phong cost 1.25x its floor on the
-// H100's finest torus (docs/accuracy.md, "One varying for Phong").
+// the pixel gives the rest (`view_position`). One vec4 instead of two vec3s:
+// on fine meshes the vertex stage's output is what Phong pays for (on the
+// H100, 1.125 -> 1.081 its floor on the 512-segment torus; docs/accuracy.md,
+// "One varying for Phong").
 struct PhongOut {
     @builtin(position) clip: vec4<f32>,
     // xyz: the view-space normal; w: the view-space depth.

@@ -202,3 +202,52 @@ pub const UV_LAYOUT: wgpu::VertexBufferLayout<'static> = wgpu::VertexBufferLayou
     step_mode: wgpu::VertexStepMode::Vertex,
     attributes: &wgpu::vertex_attr_array![3 => Float32x3],
 };
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `view_position` in shading.wgsl, in f32 as the GPU computes it.
+    fn rebuilt(u: [f32; 4], pixel: [f32; 2], z: f32) -> [f32; 3] {
+        [
+            -z * ((pixel[0] - u[0]) * u[2]),
+            -z * ((pixel[1] - u[1]) * u[3]),
+            z,
+        ]
+    }
+
+    /// A view-space point's pixel and depth give it back: projected in f64
+    /// through the seed's camera onto a pixel centre, rebuilt in f32 from
+    /// `unproject`, it is within 4 ulps of its size (each coordinate is
+    /// two f32 roundings, plus the rounding of the uniforms themselves).
+    #[test]
+    fn a_pixel_and_its_depth_rebuild_the_view_space_point() {
+        let scene = Scene::seed();
+        let (w, h) = (640u32, 480u32);
+        let clip_from_view = scene.camera.clip_from_view(w as f32 / h as f32).as_dmat4();
+        let u = unproject(scene.camera.clip_from_view(w as f32 / h as f32), w, h);
+        for (px, py, z) in [
+            (0.5, 0.5, -25.0),
+            (320.5, 240.5, -12.0),
+            (639.5, 100.5, -1e4),
+            (17.5, 479.5, -0.3),
+        ] {
+            // The point seen at this pixel centre at depth z, exactly (f64).
+            let ndc =
+                glam::DVec2::new(2.0 * px / f64::from(w) - 1.0, 1.0 - 2.0 * py / f64::from(h));
+            let p = glam::DVec3::new(
+                -z * ndc.x / clip_from_view.x_axis.x,
+                -z * ndc.y / clip_from_view.y_axis.y,
+                z,
+            );
+            let got = rebuilt(u, [px as f32, py as f32], z as f32);
+            for (g, want) in got.iter().zip(p.to_array()) {
+                let ulp = f64::from(f32::EPSILON) * p.length();
+                assert!(
+                    (f64::from(*g) - want).abs() <= 4.0 * ulp,
+                    "pixel ({px}, {py}) at z {z}: {g} against {want}"
+                );
+            }
+        }
+    }
+}

@@ -21,6 +21,7 @@ if (!nativeBin || (flag && (flag !== '--inside' || !appUrl))) {
   console.error('usage: node gl_habits.mjs NATIVE-phong-lab [--inside APP-URL]');
   process.exit(2);
 }
+
 const [W, H] = [640, 480];
 const BLOCK = Number(process.env.BLOCK || 20), PAIRS = Number(process.env.PAIRS || 12);
 const naga = (scheme, stage) => { const t = execFileSync(nativeBin, ['shader', '--shading', scheme, '--emit', 'glsl', '--stage', stage]).toString(); return t.slice(t.indexOf('#version')); };
@@ -28,6 +29,35 @@ const uniforms = execFileSync(nativeBin, ['shader', '--emit', 'uniforms', '--siz
 const g = new THREE.TorusGeometry(10, 3, 16, 25);
 const torus = { position: Array.from(g.attributes.position.array), normal: Array.from(g.attributes.normal.array), index: Array.from(g.index.array) };
 const prog = { vertex: naga('phong', 'vertex'), fragment: naga('phong', 'fragment') };
+const F = prog.fragment;
+const SAFE = /vec3 safe_normalize\(vec3 v_4\) \{[\s\S]*?\n\}/, POW = /float specular_power\(float r_dot_v, float n_2\) \{[\s\S]*?\n\}/;
+if (!SAFE.test(F) || !POW.test(F)) throw new Error('guards not found');
+const FRAG = {
+  nosafe: F.replace(SAFE, 'vec3 safe_normalize(vec3 v_4) { return normalize(v_4); }'),
+  nopow: F.replace(POW, 'float specular_power(float r_dot_v, float n_2) { return pow(clamp(r_dot_v, 0.0, 1.0), n_2); }'),
+};
+FRAG.fastsafe = F.replace(SAFE, `vec3 safe_normalize(vec3 v_4) {
+    float d = dot(v_4, v_4);
+    if (d > 1e-30 && d < 1e30) { return v_4 * inversesqrt(d); }
+    float m = max(max(abs(v_4.x), abs(v_4.y)), abs(v_4.z));
+    if (!((m > 1e-30))) { return vec3(0.0); }
+    vec3 s_2 = (v_4 / vec3(m));
+    return (s_2 * inversesqrt(dot(s_2, s_2)));
+}`);
+FRAG.recip = F.replace(SAFE, `vec3 safe_normalize(vec3 v_4) {
+    float m = max(max(abs(v_4.x), abs(v_4.y)), abs(v_4.z));
+    if (!((m > 1e-30))) { return vec3(0.0); }
+    vec3 s_2 = v_4 * (1.0 / m);
+    return (s_2 * inversesqrt(dot(s_2, s_2)));
+}`);
+FRAG.recipsel = F.replace(SAFE, `vec3 safe_normalize(vec3 v_4) {
+    float m = max(max(abs(v_4.x), abs(v_4.y)), abs(v_4.z));
+    vec3 s_2 = v_4 * (1.0 / max(m, 1e-30));
+    vec3 r = s_2 * inversesqrt(max(dot(s_2, s_2), 1e-30));
+    return m > 1e-30 ? r : vec3(0.0);
+}`);
+FRAG.noguards = FRAG.nosafe.replace(POW, 'float specular_power(float r_dot_v, float n_2) { return pow(clamp(r_dot_v, 0.0, 1.0), n_2); }');
+
 // Each habit (B's only change; 'all' is every one but polls85):
 //   upload: the uniform block rewritten each frame; stencil: the stencil test on,
 //   a no-op; scissor: over the whole target; inst: drawElementsInstanced, one
@@ -36,14 +66,19 @@ const prog = { vertex: naga('phong', 'vertex'), fragment: naga('phong', 'fragmen
 //   depth cleared apart; fence: a fence and a flush a frame; polls: every
 //   pending fence polled a frame; polls85: 85 fences polled a frame (what the
 //   bench page held); reattach: the attachments re-attached each pass.
-const VARIANTS = (process.env.VARIANTS || 'same,upload,stencil,scissor,inst,inval,d32f,interleave,clears,fence,polls,polls85,reattach,all').split(',');
+// And B's fragment shader changed instead (what the guards cost): nosafe:
+//   safe_normalize as a plain normalize; nopow: specular_power's branches as
+//   one clamp; noguards: both; recip, recipsel, fastsafe: other forms of
+//   safe_normalize that keep its guarantees.
+const VARIANTS = (process.env.VARIANTS || 'same,upload,stencil,scissor,inst,inval,d32f,interleave,clears,fence,polls,polls85,reattach,all,nosafe,nopow,noguards,recip,recipsel,fastsafe').split(',');
 function page(variant) {
+  const P2 = { vertex: prog.vertex, fragment: FRAG[variant] || prog.fragment };
   return `<!doctype html><html><body><canvas id="c" width="${W}" height="${H}"></canvas><script type="module">
 const gl = document.getElementById('c').getContext('webgl2', { antialias: false });
-const P = ${JSON.stringify(prog)}; const t = ${JSON.stringify(torus)}; const hex = ${JSON.stringify(uniforms)};
+const P = ${JSON.stringify(prog)}; const P2 = ${JSON.stringify(P2)}; const t = ${JSON.stringify(torus)}; const hex = ${JSON.stringify(uniforms)};
 const v = ${JSON.stringify(variant)}; const has = (k) => v === k || (v === 'all' && k !== 'same' && k !== 'polls85');
 function compile(type, text) { const s = gl.createShader(type); gl.shaderSource(s, text); gl.compileShader(s); if (!gl.getShaderParameter(s, gl.COMPILE_STATUS)) throw new Error(gl.getShaderInfoLog(s)); return s; }
-function program() { const p = gl.createProgram(); gl.attachShader(p, compile(gl.VERTEX_SHADER, P.vertex)); gl.attachShader(p, compile(gl.FRAGMENT_SHADER, P.fragment)); gl.linkProgram(p);
+function program(Q) { const p = gl.createProgram(); gl.attachShader(p, compile(gl.VERTEX_SHADER, Q.vertex)); gl.attachShader(p, compile(gl.FRAGMENT_SHADER, Q.fragment)); gl.linkProgram(p);
   for (const n of ['Frame_block_0Vertex', 'Frame_block_0Fragment']) { const i = gl.getUniformBlockIndex(p, n); if (i !== gl.INVALID_INDEX) gl.uniformBlockBinding(p, i, 0); } return p; }
 const bytes = new Uint8Array(hex.length / 2).map((_, i) => parseInt(hex.substr(2 * i, 2), 16));
 const ubo = gl.createBuffer(); gl.bindBuffer(gl.UNIFORM_BUFFER, ubo); gl.bufferData(gl.UNIFORM_BUFFER, bytes, gl.DYNAMIC_DRAW);
@@ -57,7 +92,7 @@ function vao(interleave) { const a = gl.createVertexArray(); gl.bindVertexArray(
 function target(d32f) { const fb = gl.createFramebuffer(); gl.bindFramebuffer(gl.FRAMEBUFFER, fb); const tex = gl.createTexture(); gl.bindTexture(gl.TEXTURE_2D, tex); gl.texStorage2D(gl.TEXTURE_2D, 1, gl.RGBA8, ${W}, ${H});
   gl.framebufferTexture2D(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.TEXTURE_2D, tex, 0); const rb = gl.createRenderbuffer(); gl.bindRenderbuffer(gl.RENDERBUFFER, rb);
   gl.renderbufferStorage(gl.RENDERBUFFER, d32f ? gl.DEPTH_COMPONENT32F : gl.DEPTH_COMPONENT24, ${W}, ${H}); gl.framebufferRenderbuffer(gl.FRAMEBUFFER, gl.DEPTH_ATTACHMENT, gl.RENDERBUFFER, rb); return { fb, tex, rb }; }
-function setup(wgpu) { const t = target(wgpu && has('d32f')); return { prog: program(), vao: vao(wgpu && has('interleave')), fb: t.fb, tex: t.tex, rb: t.rb, wgpu }; }
+function setup(wgpu) { const t = target(wgpu && has('d32f')); return { prog: program(wgpu ? P2 : P), vao: vao(wgpu && has('interleave')), fb: t.fb, tex: t.tex, rb: t.rb, wgpu }; }
 const A = setup(false), B = setup(true);
 let fence = null; const fences = [];
 function draw(s) {

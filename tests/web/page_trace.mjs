@@ -37,18 +37,20 @@ const events = Array.isArray(trace) ? trace : trace.traceEvents;
 const threads = new Map();
 for (const e of events) if (e.ph === 'M' && e.name === 'thread_name') threads.set(`${e.pid}/${e.tid}`, e.args.name);
 const thread = (e) => threads.get(`${e.pid}/${e.tid}`) || '?';
-// The page's run, warm-up included (the bench page's 10 frames): from its
-// first event-loop turn (a MessagePort message each) to its last.
+// The page's run: from its first event-loop turn (a MessagePort message
+// each, the warm-up's first frame) over the time its frames took, warm-up
+// included (the bench page's 10 frames, at the timed frames' pace). A
+// waiting loop that never sleeps shows as many turns a frame.
 const turns = events.filter((e) => e.ph === 'X' && e.name === 'MessagePort::Accept').map((e) => e.ts).sort((a, b) => a - b);
-const [t0, t1] = [turns[0], turns[turns.length - 1]];
 const frames = result.frames + 10;
+const [t0, t1] = [turns[0], turns[0] + frames * result.median_ms * 1000];
 const busy = new Map();
 for (const e of events) {
   if (e.ph !== 'X' || e.ts < t0 || e.ts > t1 || e.name !== 'ThreadControllerImpl::RunTask') continue;
   busy.set(thread(e), (busy.get(thread(e)) || 0) + e.dur / 1000);
 }
 const inWindow = turns.filter((t) => t >= t0 && t <= t1).length;
-console.log(`${result.frames} frames and 10 untimed, ${result.median_ms.toFixed(2)} ms a timed frame (${result.readback}); over the run:`);
+console.log(`${result.frames} frames and 10 untimed, ${result.median_ms.toFixed(2)} ms a timed frame (${result.readback}); over their span from the first turn:`);
 console.log(`  event-loop turns a frame: ${(inWindow / frames).toFixed(1)}`);
 for (const name of ['CrRendererMain', 'CrGpuMain']) {
   console.log(`  ${name} busy: ${((busy.get(name) || 0) / frames).toFixed(2)} ms a frame of ${((t1 - t0) / 1000 / frames).toFixed(2)}`);

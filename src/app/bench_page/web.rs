@@ -86,8 +86,7 @@ fn title(text: &str) {
 }
 
 /// How long a wait polls without sleeping: a frame done by then is timed
-/// to the event loop's grain, a longer one to a timer's (1 ms, 4 ms once
-/// timers nest five deep).
+/// to the event loop's grain, a longer one to a timer's (about 1 ms).
 const SPIN_MS: f64 = 0.5;
 
 /// Sleeps about `ms` milliseconds on a browser timer (at once where the
@@ -233,9 +232,10 @@ impl Bench {
             if let Some(r) = self.pixel.collect(device) {
                 return r.map(|_| ());
             }
-            if now_ms() - started < SPIN_MS {
-                yield_now(&self.channel).await;
-            } else {
+            // The timer is set from a message task, so it is never nested
+            // (nested timers are clamped to 4 ms).
+            yield_now(&self.channel).await;
+            if now_ms() - started >= SPIN_MS {
                 sleep_ms(1).await;
             }
         }
