@@ -16,6 +16,7 @@
 import { chromium } from 'playwright-core';
 import { execFileSync } from 'node:child_process';
 import * as THREE from 'three';
+import { HAND } from './seed_glsl.mjs';
 const [nativeBin, flag, appUrl] = process.argv.slice(2);
 if (!nativeBin || (flag && (flag !== '--inside' || !appUrl))) {
   console.error('usage: node gl_habits.mjs NATIVE-phong-lab [--inside APP-URL]');
@@ -56,7 +57,105 @@ FRAG.recipsel = F.replace(SAFE, `vec3 safe_normalize(vec3 v_4) {
     vec3 r = s_2 * inversesqrt(max(dot(s_2, s_2), 1e-30));
     return m > 1e-30 ? r : vec3(0.0);
 }`);
+// twovar: the position a varying of its own again (the vertex stage writes
+// it; the fragment stage reads it instead of rebuilding it from the pixel).
+const VERT = {};
+VERT.twovar = prog.vertex.replace('smooth out vec4 _vs2fs_location0;', 'smooth out vec4 _vs2fs_location0;\nsmooth out vec3 _vs2fs_location1;')
+  .replace('_vs2fs_location0 = _e23.normal_depth;', '_vs2fs_location0 = _e23.normal_depth;\n    _vs2fs_location1 = (_e12 * vec4(v_2.position, 1.0)).xyz;');
+FRAG.twovar = F.replace('smooth in vec4 _vs2fs_location0;', 'smooth in vec4 _vs2fs_location0;\nsmooth in vec3 _vs2fs_location1;')
+  .replace('vec3 _e12 = view_position(in_2.clip.xy, in_2.normal_depth.w);', 'vec3 _e12 = _vs2fs_location1;');
+if (!VERT.twovar.includes('location1 =') || !FRAG.twovar.includes('_e12 = _vs2fs_location1')) throw new Error('varyings not found');
+// What a key that proved |v|² finite would allow: no scaling, only the zero guard, as a select.
+FRAG.zerosel = F.replace(SAFE, `vec3 safe_normalize(vec3 v_4) {
+    float d = dot(v_4, v_4);
+    return d > 1e-36 ? v_4 * inversesqrt(d) : vec3(0.0);
+}`);
+// The same members as a named block instead of one struct inside a block.
+{
+  const struct = F.match(/struct Frame \{([\s\S]*?)\n\};/)[1];
+  FRAG.blockinst = F.replace('layout(std140) uniform Frame_block_0Fragment { Frame _group_0_binding_0_fs; };',
+    `layout(std140) uniform Frame_block_0Fragment {${struct}\n} _group_0_binding_0_fs;`);
+  if (FRAG.blockinst === F) throw new Error('uniform block not found');
+}
+// naga's own inputs and uniforms, and main written as the hand-written
+// shader's (plain normalize and pow; the position rebuilt as naga's is):
+// what naga's helpers and structure cost. handfs_safe keeps safe_normalize.
+{
+  const head = F.slice(0, F.indexOf('vec3 safe_normalize('));
+  const safe = F.match(SAFE)[0];
+  const u = '_group_0_binding_0_fs';
+  const body = (norm) => `
+void main() {
+  vec4 u = ${u}.unproject;
+  float z = _vs2fs_location0.w;
+  vec3 p = vec3(-z * ((gl_FragCoord.xy - u.xy) * u.zw), z);
+  vec3 N = ${norm}(_vs2fs_location0.xyz);
+  vec3 L = ${norm}(${u}.lights[0].vector.xyz - p);
+  vec3 V = ${norm}(-p);
+  float nl = dot(N, L);
+  vec3 c = ${u}.ambient.rgb * ${u}.ka.rgb;
+  if (nl > 0.0) {
+    vec3 R = reflect(-L, N);
+    c += ${u}.lights[0].color.rgb * (${u}.kd.rgb * nl + ${u}.ks.rgb * pow(max(dot(R, V), 0.0), ${u}.params.x));
+  }
+  _fs2p_location0 = vec4(clamp(c, 0.0, 1.0), 1.0);
+}`;
+  FRAG.handfs = head + body('normalize');
+  // The same, its pieces in functions (as naga's are), then also returning
+  // naga's Shade struct from the light's function.
+  const calls = (shade) => `
+float sp(float r, float n) { return pow(max(r, 0.0), n); }
+${shade ? 'Shade' : 'vec3'} lt(vec3 N, vec3 V, vec3 L, vec3 rad) {
+  ${shade ? 'Shade s = Shade(vec3(0.0), vec3(0.0));' : 'vec3 c = vec3(0.0);'}
+  float nl = dot(N, L);
+  if (nl > 0.0) {
+    ${shade ? 's.tinted = rad * (' + u + '.kd.rgb * nl); s.specular = rad * (' + u + '.ks.rgb * sp(dot(reflect(-L, N), V), ' + u + '.params.x));'
+            : 'c = rad * (' + u + '.kd.rgb * nl + ' + u + '.ks.rgb * sp(dot(reflect(-L, N), V), ' + u + '.params.x));'}
+  }
+  return ${shade ? 's' : 'c'};
+}
+vec3 vp(vec2 px, float z) { vec4 u = ${u}.unproject; return vec3(-z * ((px - u.xy) * u.zw), z); }
+vec3 model(vec3 p, vec3 n) {
+  vec3 N = normalize(n); vec3 V = normalize(-p);
+  vec3 c = ${u}.ambient.rgb * ${u}.ka.rgb;
+  ${shade ? 'Shade t = lt(N, V, normalize(' + u + '.lights[0].vector.xyz - p), ' + u + '.lights[0].color.rgb); c += t.tinted + t.specular;'
+          : 'c += lt(N, V, normalize(' + u + '.lights[0].vector.xyz - p), ' + u + '.lights[0].color.rgb);'}
+  return c;
+}
+void main() { _fs2p_location0 = vec4(clamp(model(vp(gl_FragCoord.xy, _vs2fs_location0.w), _vs2fs_location0.xyz), 0.0, 1.0), 1.0); }`;
+  FRAG.handfs_calls = head + calls(false);
+  FRAG.handfs_struct = head + calls(true);
+  FRAG.handfs_safe = head + safe + '\n' + body('safe_normalize');
+}
 FRAG.noguards = FRAG.nosafe.replace(POW, 'float specular_power(float r_dot_v, float n_2) { return pow(clamp(r_dot_v, 0.0, 1.0), n_2); }');
+// noguards and then: the tint (1 here) not multiplied; the terminator a constant.
+FRAG.ng_notint = FRAG.noguards.replace(/ \* tint_[0-9]\)/g, ')');
+FRAG.ng_noterm = FRAG.noguards.replace('float _e13 = terminator;', 'float _e13 = 0.0;');
+FRAG.ng_nofront = FRAG.noguards.replace('bool front_2 = gl_FrontFacing;', '');
+FRAG.ng_max = FRAG.noguards.replace('pow(clamp(r_dot_v, 0.0, 1.0), n_2)', 'pow(max(r_dot_v, 0.0), n_2)');
+if (FRAG.ng_nofront === FRAG.noguards || FRAG.ng_max === FRAG.noguards) throw new Error('front or pow not found');
+// Halves of naga's program against the hand-written forms: main as one
+// expression (ng_main); phong_parts as one expression a light (ng_parts).
+FRAG.ng_main = FRAG.noguards.slice(0, FRAG.noguards.indexOf('void main()')) +
+  'void main() { _fs2p_location0 = display(phong_model(view_position(gl_FragCoord.xy, _vs2fs_location0.w), _vs2fs_location0.xyz, vec3(1.0))); }\n';
+const PARTS = /Shade phong_parts\(vec3 p, vec3 n_in, vec3 tint_3\) \{[\s\S]*?\n\}\n/;
+FRAG.ng_parts = FRAG.noguards.replace(PARTS, `Shade phong_parts(vec3 p, vec3 n_in, vec3 tint_3) {
+    vec3 n = safe_normalize(n_in); vec3 v = safe_normalize(-p);
+    Shade t = light_term(n, v, safe_normalize(_group_0_binding_0_fs.lights[0].vector.xyz - p), _group_0_binding_0_fs.lights[0].color.xyz, tint_3);
+    return Shade(t.tinted + _group_0_binding_0_fs.ambient.xyz * _group_0_binding_0_fs.ka.xyz * tint_3, t.specular);
+}
+`);
+// ng_parts in two steps: only the radiance var gone; only the Shade var.
+FRAG.ng_rad = FRAG.noguards.replace('vec3 radiance_1 = vec3(0.0);', '').replace('radiance_1 = _e37.xyz;', '').replace('vec3 _e41 = radiance_1;', 'vec3 _e41 = _e37.xyz;');
+FRAG.ng_shade = FRAG.noguards.replace('Shade s_1 = Shade(vec3(0.0), vec3(0.0));', '').replace('vec3 _e13 = s_1.tinted;', 'vec3 _e13 = vec3(0.0);')
+  .replace('s_1.tinted = (_e13 + ((_e16.xyz * _e20.xyz) * tint_3));', 'vec3 amb = (_e13 + ((_e16.xyz * _e20.xyz) * tint_3));')
+  .replace(/vec3 _e44 = s_1\.tinted;\s*s_1\.tinted = \(_e44 \+ _e42\.tinted\);\s*vec3 _e48 = s_1\.specular;\s*s_1\.specular = \(_e48 \+ _e42\.specular\);\s*\}\s*Shade _e51 = s_1;\s*return _e51;/,
+    'return Shade(amb + _e42.tinted, _e42.specular); }');
+if (FRAG.ng_rad === FRAG.noguards || !FRAG.ng_shade.includes('return Shade(amb') || /\bs_1\b/.test(FRAG.ng_shade)) throw new Error('radiance or Shade var not found');
+// The same phong_parts with every guard kept.
+FRAG.parts = F.replace(PARTS, FRAG.ng_parts.match(PARTS)[0]);
+if (FRAG.ng_parts === FRAG.noguards || FRAG.parts === F) throw new Error('phong_parts not found');
+if (FRAG.ng_notint === FRAG.noguards || FRAG.ng_noterm === FRAG.noguards) throw new Error('tint or terminator not found');
 
 // Each habit (B's only change; 'all' is every one but polls85):
 //   upload: the uniform block rewritten each frame; stencil: the stencil test on,
@@ -69,17 +168,24 @@ FRAG.noguards = FRAG.nosafe.replace(POW, 'float specular_power(float r_dot_v, fl
 // And B's fragment shader changed instead (what the guards cost): nosafe:
 //   safe_normalize as a plain normalize; nopow: specular_power's branches as
 //   one clamp; noguards: both; recip, recipsel, fastsafe: other forms of
-//   safe_normalize that keep its guarantees.
-const VARIANTS = (process.env.VARIANTS || 'same,upload,stencil,scissor,inst,inval,d32f,interleave,clears,fence,polls,polls85,reattach,all,nosafe,nopow,noguards,recip,recipsel,fastsafe').split(',');
+//   safe_normalize that keep its guarantees; zerosel: no scaling, the zero
+//   guard as a select (safe only where |v|² cannot overflow); blockinst:
+//   the uniforms as a named block's members, not a struct inside a block.
+// handfs, handfs_safe: naga's fragment stage with main written by hand
+//   (above).
+// twovar: the position as a varying, not rebuilt from the pixel (both stages).
+// hand: B is the hand-written Phong (tests/web/seed_glsl.mjs), both stages:
+//   the whole gap between naga's program and it, in this method.
+const VARIANTS = (process.env.VARIANTS || 'same,upload,stencil,scissor,inst,inval,d32f,interleave,clears,fence,polls,polls85,reattach,all,nosafe,nopow,noguards,recip,recipsel,fastsafe,zerosel,blockinst,handfs,handfs_safe,hand,ng_notint,ng_noterm,handfs_calls,handfs_struct,ng_nofront,ng_max,ng_main,ng_parts,ng_rad,ng_shade,parts,twovar').split(',');
 function page(variant) {
-  const P2 = { vertex: prog.vertex, fragment: FRAG[variant] || prog.fragment };
+  const P2 = variant === 'hand' ? HAND.phong : { vertex: VERT[variant] || prog.vertex, fragment: FRAG[variant] || prog.fragment };
   return `<!doctype html><html><body><canvas id="c" width="${W}" height="${H}"></canvas><script type="module">
 const gl = document.getElementById('c').getContext('webgl2', { antialias: false });
 const P = ${JSON.stringify(prog)}; const P2 = ${JSON.stringify(P2)}; const t = ${JSON.stringify(torus)}; const hex = ${JSON.stringify(uniforms)};
 const v = ${JSON.stringify(variant)}; const has = (k) => v === k || (v === 'all' && k !== 'same' && k !== 'polls85');
 function compile(type, text) { const s = gl.createShader(type); gl.shaderSource(s, text); gl.compileShader(s); if (!gl.getShaderParameter(s, gl.COMPILE_STATUS)) throw new Error(gl.getShaderInfoLog(s)); return s; }
 function program(Q) { const p = gl.createProgram(); gl.attachShader(p, compile(gl.VERTEX_SHADER, Q.vertex)); gl.attachShader(p, compile(gl.FRAGMENT_SHADER, Q.fragment)); gl.linkProgram(p);
-  for (const n of ['Frame_block_0Vertex', 'Frame_block_0Fragment']) { const i = gl.getUniformBlockIndex(p, n); if (i !== gl.INVALID_INDEX) gl.uniformBlockBinding(p, i, 0); } return p; }
+  for (const n of ['Frame', 'Frame_block_0Vertex', 'Frame_block_0Fragment']) { const i = gl.getUniformBlockIndex(p, n); if (i !== gl.INVALID_INDEX) gl.uniformBlockBinding(p, i, 0); } return p; }
 const bytes = new Uint8Array(hex.length / 2).map((_, i) => parseInt(hex.substr(2 * i, 2), 16));
 const ubo = gl.createBuffer(); gl.bindBuffer(gl.UNIFORM_BUFFER, ubo); gl.bufferData(gl.UNIFORM_BUFFER, bytes, gl.DYNAMIC_DRAW);
 function vao(interleave) { const a = gl.createVertexArray(); gl.bindVertexArray(a);

@@ -86,7 +86,8 @@ fn title(text: &str) {
 }
 
 /// How long a wait polls without sleeping: a frame done by then is timed
-/// to the event loop's grain, a longer one to a timer's (about 1 ms).
+/// to the event loop's grain, a longer one to a timer's (1 ms, 4 ms once
+/// timers nest five deep).
 const SPIN_MS: f64 = 0.5;
 
 /// Sleeps about `ms` milliseconds on a browser timer (at once where the
@@ -225,17 +226,20 @@ impl Bench {
     /// the page's thread sleeps while the GPU works. A loop of `yield_now`s
     /// alone kept a core busy for the whole wait: on a 2-core machine, one
     /// of the two SwiftShader draws with (docs/web.md, "The page's own
-    /// thread"). The GPU's fences are polled at each `collect`.
+    /// thread"). The timers nest, so after five 1 ms sleeps they are
+    /// clamped to 4 ms: a long wait (throughput's one read-back after every
+    /// frame) polls less often. Timers set from a message task instead
+    /// (never nested) woke the page three times a frame, not once, and
+    /// timed no frame faster. The GPU's fences are polled at each `collect`.
     async fn wait(&mut self, device: &wgpu::Device) -> Result<(), RenderError> {
         let started = now_ms();
         loop {
             if let Some(r) = self.pixel.collect(device) {
                 return r.map(|_| ());
             }
-            // The timer is set from a message task, so it is never nested
-            // (nested timers are clamped to 4 ms).
-            yield_now(&self.channel).await;
-            if now_ms() - started >= SPIN_MS {
+            if now_ms() - started < SPIN_MS {
+                yield_now(&self.channel).await;
+            } else {
                 sleep_ms(1).await;
             }
         }
