@@ -229,8 +229,9 @@ impl Bench {
     /// thread"). The timers nest, so after five 1 ms sleeps they are
     /// clamped to 4 ms: a long wait (throughput's one read-back after every
     /// frame) polls less often. Timers set from a message task instead
-    /// (never nested) woke the page three times a frame, not once, and
-    /// timed no frame faster. The GPU's fences are polled at each `collect`.
+    /// (never nested) woke the page three times a frame, not once, for no
+    /// gain that showed through the run-to-run spread. The GPU's fences are
+    /// polled at each `collect`.
     async fn wait(&mut self, device: &wgpu::Device) -> Result<(), RenderError> {
         let started = now_ms();
         loop {
